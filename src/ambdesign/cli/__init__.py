@@ -1,0 +1,1 @@
+"""The command-line interface (thin: parse options, call calculators, print)."""

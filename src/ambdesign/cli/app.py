@@ -1,0 +1,95 @@
+"""The ``ambdesign`` Typer application and its one error boundary.
+
+Command modules register themselves through ``register(app)``; each imports
+only typer and the standard library at top level so that ``ambdesign
+--help`` stays fast. Known errors (:class:`~ambdesign.errors.AmbDesignError`)
+become a short red message and their exit code; ``--debug`` shows the
+traceback.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+import typer
+
+from ambdesign import __version__
+from ambdesign.cli.common import STATE, err_console
+
+#: command modules, in --help order.
+COMMAND_MODULES: tuple[str, ...] = (
+    "ambdesign.cli.check",
+)
+
+app = typer.Typer(
+    name="ambdesign",
+    help=(
+        "Design-study tool for rotors on semi-active magnetic bearings: stiffness bounds, "
+        "Campbell diagram, axial budget, LQG/LTR control and robust-stability gates. "
+        "Every SPEC argument defaults to the bundled 127 mm fan of Yeh (2015)."
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"ambdesign {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    debug: bool = typer.Option(False, "--debug", help="Show tracebacks of errors."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress or info messages."),
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
+    STATE.debug = debug
+    STATE.quiet = quiet
+
+
+for _name in COMMAND_MODULES:
+    importlib.import_module(_name).register(app)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Console-script entry point with the error boundary."""
+    import click
+
+    from ambdesign.errors import AmbDesignError
+
+    args = sys.argv[1:] if argv is None else argv
+    STATE.debug = "--debug" in args
+    try:
+        rv = app(args=args, standalone_mode=False, prog_name="ambdesign")
+    except AmbDesignError as exc:
+        if STATE.debug:
+            raise
+        _report(exc)
+        sys.exit(exc.exit_code)
+    except click.exceptions.Abort:
+        err_console().print("[red]aborted[/red]")
+        sys.exit(130)
+    except click.ClickException as exc:
+        exc.show()
+        sys.exit(exc.exit_code)
+    except click.exceptions.Exit as exc:
+        sys.exit(exc.exit_code)
+    sys.exit(rv if isinstance(rv, int) else 0)
+
+
+def _report(exc: BaseException) -> None:
+    from ambdesign.errors import SpecError
+
+    from rich.markup import escape
+
+    con = err_console()
+    lines = [str(p) for p in exc.problems] if isinstance(exc, SpecError) else str(exc).splitlines()
+    for line in lines:
+        con.print(f"[bold red]error:[/bold red] {escape(line)}", markup=True, highlight=False, soft_wrap=True)

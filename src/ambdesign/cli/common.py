@@ -1,0 +1,127 @@
+"""Shared CLI pieces: state, consoles, spec loading, output helpers.
+
+Imported by every command module, so it stays light: no numpy, no
+matplotlib, no pydantic at import time.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from ambdesign.model import Design
+
+
+@dataclass
+class State:
+    """Global options (set by the app callback)."""
+
+    debug: bool = False
+    quiet: bool = False
+
+
+STATE = State()
+
+_console: Console | None = None
+_err_console: Console | None = None
+
+
+def console() -> Console:
+    """Console for results (stdout)."""
+    global _console
+    if _console is None:
+        from rich.console import Console
+
+        _console = Console(highlight=False, soft_wrap=False)
+    return _console
+
+
+def err_console() -> Console:
+    """Console for messages and errors (stderr)."""
+    global _err_console
+    if _err_console is None:
+        from rich.console import Console
+
+        _err_console = Console(stderr=True, highlight=False)
+    return _err_console
+
+
+def default_spec_path() -> Path:
+    """The bundled fan spec (package data)."""
+    from importlib.resources import files
+
+    return Path(str(files("ambdesign") / "data" / "fan.yaml"))
+
+
+def load_design(spec: Path | None, *, frf: Path | None = None) -> Design:
+    """Load a spec (the bundled fan when ``spec`` is None); ``frf`` overrides measured.frf."""
+    from ambdesign.spec import load_spec
+
+    path = spec if spec is not None else default_spec_path()
+    design = load_spec(path)
+    if frf is not None:
+        import dataclasses
+
+        if not frf.exists():
+            from ambdesign.errors import SpecError
+
+            raise SpecError(f"--frf: expected an existing CSV file, instead received {str(frf)!r}")
+        design = dataclasses.replace(
+            design, measured=dataclasses.replace(design.measured, frf=str(frf.resolve()))
+        )
+    return design
+
+
+def spec_label(spec: Path | None) -> str:
+    """How a spec is named in output (``fan.yaml (bundled)`` for the default)."""
+    return str(spec) if spec is not None else "fan.yaml (bundled)"
+
+
+def warn(message: str) -> None:
+    """Print a yellow warning line on stderr."""
+    from rich.markup import escape
+
+    err_console().print(f"[yellow]warning:[/yellow] {escape(message)}", markup=True, highlight=False)
+
+
+def info(message: str) -> None:
+    """Print an informational line on stderr unless --quiet."""
+    if not STATE.quiet:
+        err_console().print(message, markup=False, highlight=False)
+
+
+def fmt(x: Any, digits: int = 4) -> str:
+    """Format a number with ``digits`` significant digits, thousands separated."""
+    if x is None:
+        return "-"
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return str(x)
+    if v != v:
+        return "nan"
+    if v in (float("inf"), float("-inf")):
+        return "inf" if v > 0 else "-inf"
+    if v == 0:
+        return "0"
+    mag = abs(v)
+    if 1e-3 <= mag < 1e6:
+        decimals = max(0, digits - 1 - int(_floor_log10(mag)))
+        return f"{v:,.{decimals}f}"
+    return f"{v:.{digits - 1}e}"
+
+
+def _floor_log10(x: float) -> int:
+    import math
+
+    return math.floor(math.log10(x))
+
+
+def stdout_is_tty() -> bool:
+    """Whether stdout is a terminal (progress bars only then)."""
+    return sys.stdout.isatty()
