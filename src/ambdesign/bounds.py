@@ -31,7 +31,7 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from scipy.constants import g as GRAVITY
+from scipy import constants
 
 from ambdesign.model import Design, Rotor
 
@@ -110,7 +110,7 @@ def tilt_stability_bound(rotor: Rotor) -> float:
     ----------
     Yeh (2015), eq. 3-4 and sec. 2 ("if k_theta > m g L, the rotor is stable").
     """
-    return rotor.mass * GRAVITY * rotor.cg_to_pivot
+    return rotor.mass * constants.g * rotor.cg_to_pivot
 
 
 def tilt_crossing_free_bounds(rotor: Rotor) -> tuple[float, float]:
@@ -168,7 +168,9 @@ def unbalance_amplitude(rotor: Rotor, radial_stiffness: float, speed: float) -> 
     return math.inf if d == 0 else rotor.mass * rotor.eccentricity * speed**2 / d
 
 
-def stiffness_bounds(rotor: Rotor, *, radial_stiffness: float, tilt_stiffness: float) -> StiffnessBounds:
+def stiffness_bounds(
+    rotor: Rotor, *, radial_stiffness: float, tilt_stiffness: float
+) -> StiffnessBounds:
     """All bounds of the rotor, and the given totals against them."""
     fwd, bwd = tilt_crossing_free_bounds(rotor)
     cf, cb = tilt_crossings(rotor, tilt_stiffness)

@@ -10,12 +10,13 @@ ill-conditioned).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
+FloatArray = NDArray[np.floating[Any]]
+ComplexArray = NDArray[np.complexfloating[Any, Any]]
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,7 +58,9 @@ class StateSpace:
 
     def poles(self) -> ComplexArray:
         """Eigenvalues of A."""
-        return np.linalg.eigvals(self.A) if self.order else np.zeros(0, complex)
+        if not self.order:
+            return np.zeros(0, dtype=complex)
+        return np.asarray(np.linalg.eigvals(self.A), dtype=complex)
 
     def freqresp(self, frequency: FloatArray) -> ComplexArray:
         """SISO frequency response at the given frequencies.
@@ -135,14 +138,14 @@ def tf2ss(num: tuple[float, ...] | FloatArray, den: tuple[float, ...] | FloatArr
     num_p = np.concatenate([np.zeros(n + 1 - num_a.size), num_a])
     d = num_p[0]
     if n == 0:
-        return StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[d]])
+        return StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[d]]))
     A = np.zeros((n, n))
     A[0, :] = -den_a[1:]
     A[1:, :-1] = np.eye(n - 1)
     B = np.zeros((n, 1))
     B[0, 0] = 1.0
     C = (num_p[1:] - d * den_a[1:]).reshape(1, n)
-    return StateSpace(A, B, C, [[d]])
+    return StateSpace(A, B, C, np.array([[d]]))
 
 
 def feedback_negative(G: StateSpace, K: StateSpace) -> StateSpace:

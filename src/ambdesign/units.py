@@ -12,8 +12,12 @@ without an angle (Hz, 1/s) counts revolutions per second; for a frequency
 (kind ``frequency``, stored in Hz) a unit with an angle (rad/s, rpm) is
 divided by 2 pi. Stiffness per radian and per degree convert exactly.
 
-pint is imported on the first string that needs it, keeping it off the
-start-up path of commands that never parse units.
+pint is imported on the first string that needs it. Because importing pint
+and building its registry costs about 0.3 s, the SI value of every
+(string, kind) pair pint has converted is kept in a small JSON cache in the
+user's cache folder (``$XDG_CACHE_HOME/ambdesign``, keyed by the ambdesign and
+pint versions; ``AMBDESIGN_NO_CACHE=1`` turns it off). A cached value is
+exactly what pint returned; errors are never cached.
 """
 
 from __future__ import annotations
@@ -103,7 +107,9 @@ def registry() -> Any:
 
 
 def _describe(kind: Kind) -> str:
-    return f"a {kind.name.replace('_', ' ')} in {kind.si} or a string with units like {kind.example!r}"
+    return (
+        f"a {kind.name.replace('_', ' ')} in {kind.si} or a string with units like {kind.example!r}"
+    )
 
 
 @lru_cache(maxsize=512)
@@ -114,7 +120,14 @@ def _parse_string(text: str, kind_name: str) -> float:
 
     try:
         q = ureg.Quantity(text)
-    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError, KeyError) as exc:
+    except (
+        pint.errors.PintError,
+        ValueError,
+        TypeError,
+        AttributeError,
+        SyntaxError,
+        KeyError,
+    ) as exc:
         raise UnitError(f"expected {_describe(kind)}, instead received {text!r} ({exc})") from None
     except Exception as exc:  # pint's parser can raise odd types on junk input
         raise UnitError(f"expected {_describe(kind)}, instead received {text!r} ({exc})") from None
@@ -124,7 +137,7 @@ def _parse_string(text: str, kind_name: str) -> float:
     base = q.to_base_units()
     units = dict(base.units._units)
     angle = units.pop("radian", 0)
-    dims = {}
+    dims: dict[str, float] = {}
     for name, exp in units.items():
         for d, e in ureg.get_dimensionality(name).items():
             dims[d] = dims.get(d, 0) + e * exp
@@ -132,9 +145,7 @@ def _parse_string(text: str, kind_name: str) -> float:
     want = dict(kind.dims)
     if dims != want:
         got = str(q.dimensionality) if dims else "dimensionless"
-        raise UnitError(
-            f"expected {_describe(kind)}, instead received {text!r} (dimension {got})"
-        )
+        raise UnitError(f"expected {_describe(kind)}, instead received {text!r} (dimension {got})")
     value = float(base.magnitude)
     # Reconcile the angle exponent (pint drops radians from dimensions).
     if kind.angle == 1 and angle == 0:
@@ -147,6 +158,79 @@ def _parse_string(text: str, kind_name: str) -> float:
     if not math.isfinite(value):
         raise UnitError(f"expected a finite {_describe(kind)}, instead received {text!r}")
     return value
+
+
+_CACHE: dict[str, float] | None = None
+_CACHE_DIRTY = False
+
+
+def _cache_path() -> Any:
+    import os
+    from importlib.metadata import PackageNotFoundError, version
+    from pathlib import Path
+
+    from ambdesign import __version__
+
+    if os.environ.get("AMBDESIGN_NO_CACHE"):
+        return None
+    try:
+        pint_version = version("pint")
+    except PackageNotFoundError:  # pragma: no cover - pint is a dependency
+        return None
+    root = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(root) / "ambdesign" / f"units-{__version__}-pint{pint_version}.json"
+
+
+def _cache() -> dict[str, float]:
+    global _CACHE
+    if _CACHE is None:
+        _CACHE = {}
+        path = _cache_path()
+        if path is not None and path.is_file():
+            import json
+
+            try:
+                data = json.loads(path.read_text(encoding="utf-8"))
+            except (OSError, ValueError):
+                data = {}  # a damaged cache is rebuilt, never trusted
+            if isinstance(data, dict):
+                _CACHE = {k: float(v) for k, v in data.items() if isinstance(v, int | float)}
+    return _CACHE
+
+
+def flush_cache() -> None:
+    """Write new cache entries (atomically; a read-only cache folder is not an error)."""
+    global _CACHE_DIRTY
+    if not _CACHE_DIRTY or _CACHE is None:
+        return
+    path = _cache_path()
+    _CACHE_DIRTY = False
+    if path is None:
+        return
+    import json
+    import os
+    import tempfile
+
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".units.", suffix=".tmp")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(_CACHE, fh, sort_keys=True)
+        os.replace(tmp, path)
+    except OSError:
+        return  # the cache only saves time; without it pint parses every run
+
+
+def _cached_parse(text: str, kind: str) -> float:
+    global _CACHE_DIRTY
+    key = f"{kind}|{text}"
+    cache = _cache()
+    if key in cache:
+        return cache[key]
+    v = _parse_string(text, kind)
+    cache[key] = v
+    _CACHE_DIRTY = True
+    return v
 
 
 def to_si(value: object, kind: str) -> float:
@@ -181,7 +265,7 @@ def to_si(value: object, kind: str) -> float:
         try:
             v = float(text)  # "0.2" is SI; also catches "nan" and "inf" below
         except ValueError:
-            v = _parse_string(text, kind)
+            v = _cached_parse(text, kind)
     else:
         raise UnitError(f"expected {_describe(k)}, instead received {value!r}")
     if not math.isfinite(v):

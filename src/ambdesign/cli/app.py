@@ -18,9 +18,7 @@ from ambdesign import __version__
 from ambdesign.cli.common import STATE, err_console
 
 #: command modules, in --help order.
-COMMAND_MODULES: tuple[str, ...] = (
-    "ambdesign.cli.check",
-)
+COMMAND_MODULES: tuple[str, ...] = ("ambdesign.cli.check",)
 
 app = typer.Typer(
     name="ambdesign",
@@ -85,11 +83,16 @@ def main(argv: list[str] | None = None) -> None:
 
 
 def _report(exc: BaseException) -> None:
-    from ambdesign.errors import SpecError
-
     from rich.markup import escape
+
+    from ambdesign.errors import SpecError
 
     con = err_console()
     lines = [str(p) for p in exc.problems] if isinstance(exc, SpecError) else str(exc).splitlines()
     for line in lines:
-        con.print(f"[bold red]error:[/bold red] {escape(line)}", markup=True, highlight=False, soft_wrap=True)
+        con.print(
+            f"[bold red]error:[/bold red] {escape(line)}",
+            markup=True,
+            highlight=False,
+            soft_wrap=True,
+        )

@@ -6,6 +6,7 @@ matplotlib, no pydantic at import time.
 
 from __future__ import annotations
 
+import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,9 +36,15 @@ def console() -> Console:
     """Console for results (stdout)."""
     global _console
     if _console is None:
+        import shutil
+
         from rich.console import Console
 
-        _console = Console(highlight=False, soft_wrap=False)
+        # Wide enough for the gate table when piped (CI logs), the terminal's width otherwise.
+        width = (
+            None if sys.stdout.isatty() else max(shutil.get_terminal_size((120, 24)).columns, 120)
+        )
+        _console = Console(highlight=False, soft_wrap=False, width=width)
     return _console
 
 
@@ -86,7 +93,9 @@ def warn(message: str) -> None:
     """Print a yellow warning line on stderr."""
     from rich.markup import escape
 
-    err_console().print(f"[yellow]warning:[/yellow] {escape(message)}", markup=True, highlight=False)
+    err_console().print(
+        f"[yellow]warning:[/yellow] {escape(message)}", markup=True, highlight=False
+    )
 
 
 def info(message: str) -> None:
@@ -103,7 +112,7 @@ def fmt(x: Any, digits: int = 4) -> str:
         v = float(x)
     except (TypeError, ValueError):
         return str(x)
-    if v != v:
+    if math.isnan(v):
         return "nan"
     if v in (float("inf"), float("-inf")):
         return "inf" if v > 0 else "-inf"
@@ -125,3 +134,31 @@ def _floor_log10(x: float) -> int:
 def stdout_is_tty() -> bool:
     """Whether stdout is a terminal (progress bars only then)."""
     return sys.stdout.isatty()
+
+
+_DISPLAY: dict[str, tuple[str, float]] = {
+    "m": ("um", 1e6),
+    "rad/s": ("rpm", 60.0 / (2.0 * 3.141592653589793)),
+    "s": ("ms", 1e3),
+}
+
+
+def display(value: float | None, unit: str) -> str:
+    """A gate value in the unit an engineer reads (um, rpm, ms), with the unit."""
+    if value is None:
+        return "-"
+    shown, factor = _DISPLAY.get(unit, (unit, 1.0))
+    shown = {"1": "", "N*m/rad": "N m/rad"}.get(shown, shown)
+    return f"{fmt(value * factor)} {shown}".rstrip()
+
+
+def margin_text(margin: float) -> str:
+    """A relative margin for tables: ``+33.9%``, ``-0.049%``, or ``x418`` when huge."""
+    if math.isnan(margin):
+        return "nan"
+    if margin > 9.0:
+        return f"x{1.0 + margin:,.0f}"
+    pct = margin * 100.0
+    if pct == 0 or abs(pct) >= 1:
+        return f"{pct:+.1f}%"
+    return f"{pct:+.2g}%"

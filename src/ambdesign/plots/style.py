@@ -30,7 +30,9 @@ RC: dict[str, Any] = {
 }
 
 
-def figure(ax: Axes | None = None, *, nrows: int = 1, ncols: int = 1, **kw: Any) -> tuple[Figure, Any]:
+def figure(
+    ax: Axes | None = None, *, nrows: int = 1, ncols: int = 1, **kw: Any
+) -> tuple[Figure, Any]:
     """A new figure with the project style, or the figure of a given ``ax``.
 
     Returns
@@ -40,7 +42,10 @@ def figure(ax: Axes | None = None, *, nrows: int = 1, ncols: int = 1, **kw: Any)
     """
     import matplotlib
 
-    if matplotlib.get_backend().lower() not in ("agg", "pdf", "svg", "cairo") and not _interactive():
+    if (
+        matplotlib.get_backend().lower() not in ("agg", "pdf", "svg", "cairo")
+        and not _interactive()
+    ):
         matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
@@ -48,10 +53,10 @@ def figure(ax: Axes | None = None, *, nrows: int = 1, ncols: int = 1, **kw: Any)
         fig = ax.get_figure()
         assert fig is not None
         return fig, ax  # type: ignore[return-value]
-    with matplotlib.rc_context(RC):
+    with matplotlib.rc_context(RC):  # type: ignore[arg-type]
         fig = Figure(figsize=kw.pop("figsize", RC["figure.figsize"]), layout="constrained")
         axes = fig.subplots(nrows, ncols, **kw)
-    for a in (axes.flat if hasattr(axes, "flat") else [axes]):
+    for a in axes.flat if hasattr(axes, "flat") else [axes]:
         apply_style(a)
     return fig, axes
 

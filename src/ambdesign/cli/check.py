@@ -1,0 +1,224 @@
+"""``ambdesign check``, ``init`` and ``schema``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import typer
+
+from ambdesign.cli.common import (
+    STATE,
+    console,
+    display,
+    err_console,
+    fmt,
+    info,
+    margin_text,
+    spec_label,
+)
+
+if TYPE_CHECKING:
+    from ambdesign.verdict import CheckOutcome
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``check``, ``init`` and ``schema`` to the app."""
+    app.command("check")(check)
+    app.command("init")(init)
+    app.command("schema")(schema)
+
+
+def check(
+    specs: list[Path] = typer.Argument(
+        None, help="Spec files (default: the bundled fan).", show_default=False
+    ),
+    json_out: str = typer.Option(
+        None, "--json", metavar="FILE", help="Write the verdict as JSON ('-' = stdout)."
+    ),
+    junit: Path = typer.Option(
+        None, "--junit", metavar="FILE", help="Write JUnit XML, one testcase per gate."
+    ),
+    frf: Path = typer.Option(
+        None, "--frf", metavar="CSV", help="Measured plant FRF overriding the spec's."
+    ),
+    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+) -> None:
+    """Check designs against every gate; exit 0 pass, 1 fail, 2 invalid input."""
+    from ambdesign.errors import AmbDesignError, SpecError
+    from ambdesign.verdict import run_check
+
+    paths: list[Path | None] = list(specs) if specs else [None]
+    outcomes: list[CheckOutcome] = []
+    worst = 0
+    for path in paths:
+        label = spec_label(path)
+        try:
+            from ambdesign.cli.common import load_design
+
+            design = load_design(path, frf=frf)
+            outcome = run_check(design, spec_label=label)
+        except SpecError as exc:
+            if STATE.debug:
+                raise
+            for p in exc.problems:
+                _error(str(p))
+            worst = max(worst, exc.exit_code)
+            continue
+        except AmbDesignError as exc:
+            if STATE.debug:
+                raise
+            _error(f"{label}: {exc}")
+            worst = max(worst, exc.exit_code)
+            continue
+        outcomes.append(outcome)
+        if json_out != "-":
+            _print_outcome(outcome)
+        worst = max(worst, 0 if outcome.passed else 1)
+
+    from ambdesign.io import write_json, write_text
+
+    if json_out is not None and outcomes:
+        doc = outcomes[0].to_dict() if len(paths) == 1 else [o.to_dict() for o in outcomes]
+        write_json(json_out, doc, force=force)
+    if junit is not None and outcomes:
+        from ambdesign.verdict import junit_xml
+
+        write_text(junit, junit_xml(outcomes), force=force)
+        info(f"wrote {junit}")
+    raise typer.Exit(worst)
+
+
+def _error(line: str) -> None:
+    from rich.markup import escape
+
+    err_console().print(f"[bold red]error:[/bold red] {escape(line)}", soft_wrap=True)
+
+
+def _print_outcome(outcome: CheckOutcome) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+
+    con = console()
+    table = Table(
+        title=f"{escape(outcome.name)}  [dim]({escape(outcome.spec)})[/dim]", title_justify="left"
+    )
+    table.add_column("result", no_wrap=True)
+    table.add_column("gate", no_wrap=True)
+    table.add_column("value", justify="right", no_wrap=True)
+    table.add_column("limit", justify="right", no_wrap=True)
+    table.add_column("margin", justify="right", no_wrap=True)
+    table.add_column("what it checks", overflow="fold", ratio=1, min_width=20)
+    for g in outcome.gates:
+        if g.passed:
+            mark = "[green]pass[/green]"
+        elif g.severity == "error":
+            mark = "[bold red]FAIL[/bold red]"
+        else:
+            mark = "[yellow]warn[/yellow]"
+        sense = ">=" if g.sense == "min" else "<="
+        table.add_row(
+            mark,
+            escape(g.id),
+            display(g.value, g.unit),
+            f"{sense} {display(g.limit, g.unit)}",
+            margin_text(g.margin),
+            f"[dim]{escape(g.title)}[/dim]",
+        )
+    con.print(table)
+    for g in outcome.gates:
+        if not g.passed:
+            style = "red" if g.severity == "error" else "yellow"
+            con.print(f"[{style}]{escape(g.id)}[/{style}]: {escape(g.explanation)}", soft_wrap=True)
+            if g.reason:
+                con.print(f"  [dim]relaxed: {escape(g.reason)}[/dim]", soft_wrap=True)
+    _print_key_results(outcome)
+    n_err = sum(1 for g in outcome.gates if g.blocking)
+    n_warn = sum(1 for g in outcome.gates if not g.passed and g.severity == "warning")
+    if outcome.passed:
+        verdict = "[bold green]PASS[/bold green]"
+    else:
+        verdict = f"[bold red]FAIL[/bold red] ({n_err} error gate{'s' if n_err != 1 else ''})"
+    warn = f", {n_warn} warning{'s' if n_warn != 1 else ''}" if n_warn else ""
+    con.print(f"verdict: {verdict}  {len(outcome.gates)} gates{warn}\n")
+
+
+def _print_key_results(outcome: CheckOutcome) -> None:
+    from rich.table import Table
+
+    b = outcome.results.get("bounds")
+    if not b:
+        return
+    t = Table(
+        title="stiffness bounds (physics notes sec. 2)", title_justify="left", show_header=True
+    )
+    t.add_column("quantity")
+    t.add_column("bound", justify="right")
+    t.add_column("design", justify="right")
+    t.add_row(
+        "radial, resonance-free  m W_r^2",
+        f"{fmt(b['radial_resonance_free'])} N/m",
+        f"{fmt(b['radial_stiffness'])} N/m",
+    )
+    t.add_row(
+        "radial, unbalance  m W_r^2 (1 + e/X)",
+        f"{fmt(b['radial_unbalance'])} N/m",
+        f"{fmt(b['radial_stiffness'])} N/m",
+    )
+    t.add_row(
+        "tilt, stability  m g L",
+        f"{fmt(b['tilt_stability'])} N m/rad",
+        f"{fmt(b['tilt_stiffness'])} N m/rad",
+    )
+    t.add_row(
+        "tilt, crossing-free forward",
+        f"{fmt(b['tilt_crossing_free_forward'])} N m/rad",
+        f"{fmt(b['tilt_stiffness'])} N m/rad",
+    )
+    t.add_row(
+        "tilt, crossing-free backward",
+        f"{fmt(b['tilt_crossing_free_backward'])} N m/rad",
+        f"{fmt(b['tilt_stiffness'])} N m/rad",
+    )
+    t.add_row(
+        "tilt crossings (fwd / bwd)",
+        "",
+        f"{display(b['crossing_forward'], 'rad/s')} / {display(b['crossing_backward'], 'rad/s')}",
+    )
+    console().print(t)
+
+
+def init(
+    path: Path = typer.Argument(Path("fan.yaml"), help="Where to write the example spec."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
+) -> None:
+    """Write the bundled fan spec (and the data files it names) to start a design from."""
+    from importlib.resources import files
+
+    from ambdesign.io import write_bytes
+    from ambdesign.spec import load_spec
+
+    data = files("ambdesign") / "data"
+    src = data / "fan.yaml"
+    written = [write_bytes(path, src.read_bytes(), force=force)]
+    design = load_spec(Path(str(src)))
+    for name in (design.measured.frf, design.measured.actuator_force):
+        if name is None:
+            continue
+        target = path.parent / Path(name).name
+        written.append(write_bytes(target, Path(name).read_bytes(), force=force))
+    for p in written:
+        info(f"wrote {p}")
+
+
+def schema(
+    output: str = typer.Option(
+        "-", "--output", "-o", metavar="FILE", help="Where to write ('-' = stdout)."
+    ),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
+) -> None:
+    """Print the spec's JSON Schema (for the YAML language server in editors)."""
+    from ambdesign.io import write_json
+    from ambdesign.spec import json_schema
+
+    write_json(output, json_schema(), force=force)

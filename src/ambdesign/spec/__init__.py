@@ -1,0 +1,179 @@
+"""The spec layer: YAML -> validated pydantic spec -> frozen SI :class:`~ambdesign.model.Design`.
+
+The only place that knows about files, YAML and units. Every problem found is
+reported at once, one line each, as ``FILE:LINE:COL field.path: expected ...,
+instead received ...`` (a :class:`~ambdesign.errors.SpecError`).
+"""
+
+from __future__ import annotations
+
+import difflib
+import types
+import typing
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from ambdesign.errors import Problem, SpecError
+from ambdesign.model import Design
+from ambdesign.spec.yamlload import Loc, Located, dotted, load_yaml_file, load_yaml_text
+
+__all__ = ["json_schema", "load_spec", "load_spec_text"]
+
+
+def load_spec(path: str | Path, *, display: str | None = None) -> Design:
+    """Load a spec file into a :class:`Design`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The YAML spec. Data files it names are resolved against its folder.
+    display : str, optional
+        Name of the file in messages (default: the path as given).
+
+    Raises
+    ------
+    SpecError
+        With every problem found, each located.
+    """
+    p = Path(path)
+    located = load_yaml_file(p, display=display)
+    return _build(located, base=p.resolve().parent)
+
+
+def load_spec_text(text: str, *, file: str = "<spec>", base: str | Path | None = None) -> Design:
+    """Load a spec from YAML text (data paths resolved against ``base``, default the cwd)."""
+    located = load_yaml_text(text, file)
+    return _build(located, base=Path(base) if base is not None else Path.cwd())
+
+
+def json_schema() -> dict[str, Any]:
+    """The JSON Schema of the spec (for editors' YAML language server)."""
+    from ambdesign.spec.schema import Spec
+
+    schema = Spec.model_json_schema(by_alias=True)
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "ambdesign design spec"
+    gates = schema.get("properties", {}).get("gates")
+    if isinstance(gates, dict):
+        from ambdesign.gates import gate_ids
+
+        gates["propertyNames"] = {"enum": gate_ids()}
+    return schema
+
+
+def _build(located: Located, *, base: Path) -> Design:
+    from ambdesign.spec.schema import Spec
+    from ambdesign.units import flush_cache
+
+    try:
+        spec = Spec.model_validate(located.data)
+    except ValidationError as exc:
+        raise SpecError(_problems(exc, located)) from None
+    finally:
+        flush_cache()
+    from ambdesign.spec.convert import to_design
+
+    problems: list[Problem] = []
+    design = to_design(spec, located, base=base, problems=problems)
+    if problems:
+        raise SpecError(problems)
+    return design
+
+
+def _problems(exc: ValidationError, located: Located) -> list[Problem]:
+    from ambdesign.spec.schema import Spec
+
+    out: list[Problem] = []
+    seen: set[tuple[Loc, str]] = set()
+    for err in exc.errors(include_url=False):
+        loc = tuple(err["loc"])
+        etype = err["type"]
+        if etype == "extra_forbidden":
+            key = str(loc[-1])
+            allowed = _fields_at(Spec, loc[:-1])
+            guess = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
+            hint = f"; did you mean {guess[0]!r}?" if guess else ""
+            msg = (
+                f"expected one of {', '.join(allowed)}, instead received unknown key {key!r}{hint}"
+            )
+            line, col = located.where(loc, key=True)
+        elif etype == "missing":
+            msg = f"expected a value for required field {str(loc[-1])!r}, instead received none"
+            line, col = located.where(loc[:-1])
+        else:
+            msg = _message(err)
+            line, col = located.where(loc)
+        k = (loc, msg)
+        if k in seen:
+            continue
+        seen.add(k)
+        out.append(Problem(located.file, line, col, dotted(loc), msg))
+    out.sort(key=lambda p: (p.line or 0, p.column or 0))
+    return out
+
+
+def _message(err: Any) -> str:
+    msg = str(err["msg"])
+    for prefix in ("Value error, ", "Assertion failed, "):
+        if msg.startswith(prefix):
+            return msg[len(prefix) :]
+    received = err.get("input")
+    text = msg[0].lower() + msg[1:] if msg else msg
+    text = text.replace("input should be", "expected")
+    if not text.startswith("expected"):
+        text = "expected a valid value: " + text
+    return f"{text}, instead received {received!r}"
+
+
+def _fields_at(cls: type[BaseModel], loc: Loc) -> list[str]:
+    """Field names (by alias) of the model reached by ``loc`` from ``cls``."""
+    current: Any = cls
+    for part in loc:
+        current = _descend(current, part)
+        if current is None:
+            return []
+    models = _models_in(current)
+    names: list[str] = []
+    for m in models:
+        for name, f in m.model_fields.items():
+            alias = f.alias or name
+            if alias not in names:
+                names.append(alias)
+    return names
+
+
+def _models_in(tp: Any) -> list[type[BaseModel]]:
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        return _models_in(typing.get_args(tp)[0])
+    if origin in (typing.Union, types.UnionType):
+        out: list[type[BaseModel]] = []
+        for a in typing.get_args(tp):
+            out.extend(_models_in(a))
+        return out
+    if isinstance(tp, type) and issubclass(tp, BaseModel):
+        return [tp]
+    return []
+
+
+def _descend(tp: Any, part: str | int) -> Any:
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        return _descend(typing.get_args(tp)[0], part)
+    if origin in (typing.Union, types.UnionType):
+        for a in typing.get_args(tp):
+            r = _descend(a, part)
+            if r is not None:
+                return r
+        return None
+    if origin is list and isinstance(part, int):
+        return typing.get_args(tp)[0]
+    if origin is dict and isinstance(part, str):
+        return typing.get_args(tp)[1]
+    if isinstance(tp, type) and issubclass(tp, BaseModel) and isinstance(part, str):
+        for name, f in tp.model_fields.items():
+            if part in (name, f.alias):
+                return f.annotation
+    return None

@@ -1,0 +1,280 @@
+"""Validated spec -> frozen SI :class:`~ambdesign.model.Design`.
+
+Also the checks that need more than one section or the file system: data
+paths (relative to the spec file), gate ids (against the gate registry, with
+did-you-mean) and gate limits (parsed in each gate's unit).
+"""
+
+from __future__ import annotations
+
+import difflib
+from pathlib import Path
+
+from ambdesign import model as m
+from ambdesign.errors import Problem
+from ambdesign.spec import schema as s
+from ambdesign.spec.yamlload import Loc, Located, dotted
+from ambdesign.units import KINDS, UnitError, to_si
+
+
+def _sign(magnetization: str) -> float:
+    return 1.0 if magnetization == "up" else -1.0
+
+
+def _polymul(factors: list[float | list[float]]) -> tuple[float, ...]:
+    if not any(isinstance(f, list) for f in factors):
+        return tuple(float(x) for x in factors)  # type: ignore[arg-type]
+    out = [1.0]
+    for f in factors:
+        assert isinstance(f, list)
+        new = [0.0] * (len(out) + len(f) - 1)
+        for i, a in enumerate(out):
+            for j, b in enumerate(f):
+                new[i + j] += a * b
+        out = new
+    return tuple(out)
+
+
+class _Ctx:
+    def __init__(self, located: Located, base: Path, problems: list[Problem]) -> None:
+        self.located = located
+        self.base = base
+        self.problems = problems
+
+    def problem(self, loc: Loc, msg: str, *, key: bool = False) -> None:
+        line, col = self.located.where(loc, key=key)
+        self.problems.append(Problem(self.located.file, line, col, dotted(loc), msg))
+
+
+def _rings(
+    rings: list[s.RingSpec],
+    stack: s.StackSpec | None,
+    default_br: float | None,
+    loc: Loc,
+    ctx: _Ctx,
+) -> tuple[m.Ring, ...]:
+    out: list[m.Ring] = []
+    for i, r in enumerate(rings):
+        br = r.remanence if r.remanence is not None else default_br
+        if br is None:
+            ctx.problem(
+                (*loc, i), "expected a remanence on the ring or its bearing, instead received none"
+            )
+            continue
+        out.append(
+            m.Ring(
+                r.inner_radius, r.outer_radius, r.height, r.z, _sign(r.magnetization) * br, r.mu_r
+            )
+        )
+    if stack is not None:
+        br = stack.remanence if stack.remanence is not None else default_br
+        stack_loc = (
+            (*loc[:-1], loc[-1].replace("rings", "stack")) if isinstance(loc[-1], str) else loc
+        )
+        if br is None:
+            ctx.problem(
+                stack_loc, "expected a remanence on the stack or its bearing, instead received none"
+            )
+            return tuple(out)
+        pitch = stack.pitch if stack.pitch is not None else stack.height
+        z0 = stack.z - pitch * (stack.count - 1) / 2.0
+        sign = _sign(stack.first)
+        for k in range(stack.count):
+            pol = sign * (-1.0) ** k if stack.alternating else sign
+            out.append(
+                m.Ring(
+                    stack.inner_radius,
+                    stack.outer_radius,
+                    stack.height,
+                    z0 + k * pitch,
+                    pol * br,
+                    stack.mu_r,
+                )
+            )
+    return tuple(out)
+
+
+def _data_path(value: str | None, loc: Loc, ctx: _Ctx) -> str | None:
+    if value is None:
+        return None
+    p = Path(value)
+    if not p.is_absolute():
+        p = ctx.base / p
+    if not p.is_file():
+        ctx.problem(
+            loc,
+            f"expected an existing data file (relative to the spec's folder), instead received {value!r}",
+        )
+        return None
+    return str(p.resolve())
+
+
+def _gates(spec: s.Spec, ctx: _Ctx) -> dict[str, m.GateConfig]:
+    from ambdesign.gates import definitions
+
+    defs = definitions()
+    out: dict[str, m.GateConfig] = {}
+    for gid, g in spec.gates.items():
+        loc: Loc = ("gates", gid)
+        if gid not in defs:
+            guess = difflib.get_close_matches(gid, list(defs), n=1, cutoff=0.5)
+            hint = f"; did you mean {guess[0]!r}?" if guess else ""
+            ctx.problem(loc, f"expected a known gate id, instead received {gid!r}{hint}", key=True)
+            continue
+        limit = None
+        if g.limit is not None:
+            unit = defs[gid].unit
+            kind = next((k.name for k in KINDS.values() if k.si == unit), None)
+            try:
+                limit = to_si(g.limit, kind) if kind else float(g.limit)
+            except (UnitError, ValueError) as exc:
+                ctx.problem((*loc, "limit"), str(exc))
+                continue
+        out[gid] = m.GateConfig(
+            enabled=g.enabled, severity=g.severity, limit=limit, reason=g.reason
+        )
+    return out
+
+
+def to_design(spec: s.Spec, located: Located, *, base: Path, problems: list[Problem]) -> m.Design:
+    """Build the model from a validated spec; cross-section problems go to ``problems``."""
+    ctx = _Ctx(located, base, problems)
+    r = spec.rotor
+    ecc = r.unbalance.eccentricity
+    grade = r.unbalance.balance_grade
+    if ecc is None:
+        assert grade is not None
+        ecc = grade / r.rated_speed  # ISO 21940-11: e_per = G / Omega
+    rotor = m.Rotor(
+        mass=r.mass,
+        inertia_transverse=r.inertia_transverse,
+        inertia_polar=r.inertia_polar,
+        cg_to_pivot=r.cg_to_pivot,
+        eccentricity=ecc,
+        balance_grade=grade,
+        rated_speed=r.rated_speed,
+        bearing_gap=r.bearing_gap,
+        vibration_limit=r.vibration_limit if r.vibration_limit is not None else r.bearing_gap / 2.0,
+        damping_ratio=r.damping_ratio,
+    )
+    passive = []
+    for i, b in enumerate(spec.passive_bearings):
+        loc: Loc = ("passive_bearings", i)
+        stated = None
+        if b.stated is not None:
+            st = b.stated
+            stated = m.StatedBearingProperties(
+                st.radial_stiffness, st.tilt_stiffness, st.axial_instability, st.axial_force
+            )
+        passive.append(
+            m.PassiveBearing(
+                name=b.name,
+                stated=stated,
+                rotor_rings=_rings(
+                    b.rotor_rings, b.rotor_stack, b.remanence, (*loc, "rotor_rings"), ctx
+                ),
+                stator_rings=_rings(
+                    b.stator_rings, b.stator_stack, b.remanence, (*loc, "stator_rings"), ctx
+                ),
+                position=b.position,
+                radial_damping=b.radial_damping,
+            )
+        )
+    a = spec.active_bearing
+    active = m.ActiveBearing(
+        pole_area_inner=a.pole_area_inner,
+        pole_area_outer=a.pole_area_outer,
+        turns=a.turns,
+        remanence=a.remanence,
+        magnet_thickness=a.magnet_thickness,
+        magnet_mu_r=a.magnet_mu_r,
+        leakage_factor=a.leakage_factor,
+        nominal_gap=a.nominal_gap,
+        coil_resistance=a.coil_resistance,
+        current_limit=a.current_limit,
+        radial_stiffness=a.radial_stiffness,
+        tilt_stiffness=a.tilt_stiffness,
+        coil_inductance=a.coil_inductance,
+        supply_voltage=a.supply_voltage,
+        position=a.position,
+    )
+    identified = None
+    if spec.plant.identified is not None:
+        num = _polymul(spec.plant.identified.num)
+        den = _polymul(spec.plant.identified.den)
+        if len(num) > len(den):
+            ctx.problem(
+                ("plant", "identified", "num"),
+                f"expected a proper transfer function (numerator order <= {len(den) - 1}), "
+                f"instead received order {len(num) - 1}",
+            )
+        identified = m.TransferFunction(num, den)
+    plant = m.Plant(
+        source=spec.plant.source,
+        identified=identified,
+        structural_modes=tuple(
+            m.StructuralMode(x.frequency, x.damping_ratio, x.gain)
+            for x in spec.plant.structural_modes
+        ),
+    )
+    measured = m.MeasuredData(
+        frf=_data_path(spec.measured.frf, ("measured", "frf"), ctx),
+        actuator_force=_data_path(
+            spec.measured.actuator_force, ("measured", "actuator_force"), ctx
+        ),
+    )
+    c = spec.controller
+    controller = m.Controller(
+        bandwidth=c.bandwidth,
+        sample_rate=c.sample_rate,
+        recovery=c.recovery,
+        recovery_error=c.recovery_error,
+        prewarp=c.prewarp,
+        safety_factor=c.safety_factor,
+        sweep_from=c.sweep.from_,
+        sweep_to=c.sweep.to,
+    )
+    if c.bandwidth >= c.sample_rate / 2:
+        ctx.problem(
+            ("controller", "bandwidth"),
+            f"expected a bandwidth below the Nyquist frequency ({c.sample_rate / 2:g} Hz), "
+            f"instead received {c.bandwidth:g} Hz",
+        )
+    liftoff = None
+    if spec.liftoff is not None:
+        lo = spec.liftoff
+        liftoff = m.LiftOff(
+            lo.touchdown_gap, lo.time_constant, lo.duration, lo.sensor_noise, lo.settling_band
+        )
+    runup = None
+    if spec.runup is not None:
+        runup = m.RunUp(spec.runup.acceleration, spec.runup.motor_torque)
+    an = spec.analysis
+    speed_range = an.speed_range or [0.0, 1.25 * rotor.rated_speed]
+    operating = an.operating_range or [0.0, rotor.rated_speed]
+    analysis = m.Analysis(
+        speed_min=speed_range[0],
+        speed_max=speed_range[1],
+        speed_points=an.speed_points,
+        operating_min=operating[0],
+        operating_max=operating[1],
+        harmonics=tuple(an.harmonics),
+        frequency_min=an.frequency_range[0],
+        frequency_max=an.frequency_range[1],
+        frequency_points=an.frequency_points,
+        disturbance_speeds=tuple(an.disturbance_speeds),
+    )
+    return m.Design(
+        name=spec.name,
+        rotor=rotor,
+        passive_bearings=tuple(passive),
+        active_bearing=active,
+        controller=controller,
+        analysis=analysis,
+        plant=plant,
+        measured=measured,
+        liftoff=liftoff,
+        runup=runup,
+        gates=_gates(spec, ctx),
+        source=located.file,
+    )

@@ -1,0 +1,429 @@
+"""The spec schema: pydantic models of the YAML a designer writes.
+
+Field names are the model's (``ambdesign.model``); every physical quantity
+is a number in SI or a string with units. ``extra="forbid"`` everywhere:
+an unknown key is an error (with a did-you-mean from the loader).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StrictBool,
+    StrictInt,
+    field_validator,
+    model_validator,
+)
+
+from ambdesign.spec.types import Number, Quantity
+
+if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
+    AngularAccelerationGt0 = float
+    AreaGt0 = float
+    CurrentGt0 = float
+    DampingGe0 = float
+    FluxDensityGt0 = float
+    Force = float
+    FrequencyGt0 = float
+    InductanceGe0 = float
+    InertiaGt0 = float
+    Length = float
+    LengthGe0 = float
+    LengthGt0 = float
+    MassGt0 = float
+    NumGe0Lt1 = float
+    NumGe1 = float
+    NumGe1Le100 = float
+    NumGt0 = float
+    NumGt0Le100 = float
+    NumGt0Le2 = float
+    NumGt0Lt1 = float
+    Receptance = float
+    ResistanceGt0 = float
+    SpeedGe0 = float
+    SpeedGt0 = float
+    Stiffness = float
+    TiltStiffness = float
+    TimeGt0 = float
+    TimeGt0Le60 = float
+    TorqueGt0 = float
+    VelocityGe0 = float
+    VoltageGt0 = float
+else:
+    AngularAccelerationGt0 = Quantity("angular_acceleration", gt=0)
+    AreaGt0 = Quantity("area", gt=0)
+    CurrentGt0 = Quantity("current", gt=0)
+    DampingGe0 = Quantity("damping", ge=0)
+    FluxDensityGt0 = Quantity("flux_density", gt=0)
+    Force = Quantity("force")
+    FrequencyGt0 = Quantity("frequency", gt=0)
+    InductanceGe0 = Quantity("inductance", ge=0)
+    InertiaGt0 = Quantity("inertia", gt=0)
+    Length = Quantity("length")
+    LengthGe0 = Quantity("length", ge=0)
+    LengthGt0 = Quantity("length", gt=0)
+    MassGt0 = Quantity("mass", gt=0)
+    NumGe0Lt1 = Number(ge=0, lt=1)
+    NumGe1 = Number(ge=1)
+    NumGe1Le100 = Number(ge=1, le=100)
+    NumGt0 = Number(gt=0)
+    NumGt0Le100 = Number(gt=0, le=100)
+    NumGt0Le2 = Number(gt=0, le=2)
+    NumGt0Lt1 = Number(gt=0, lt=1)
+    Receptance = Quantity("receptance")
+    ResistanceGt0 = Quantity("resistance", gt=0)
+    SpeedGe0 = Quantity("speed", ge=0)
+    SpeedGt0 = Quantity("speed", gt=0)
+    Stiffness = Quantity("stiffness")
+    TiltStiffness = Quantity("tilt_stiffness")
+    TimeGt0 = Quantity("time", gt=0)
+    TimeGt0Le60 = Quantity("time", gt=0, le=60)
+    TorqueGt0 = Quantity("torque", gt=0)
+    VelocityGe0 = Quantity("velocity", ge=0)
+    VoltageGt0 = Quantity("voltage", gt=0)
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+class UnbalanceSpec(_Section):
+    """Mass unbalance: an eccentricity, or an ISO 21940-11 balance grade (e = G / rated speed)."""
+
+    eccentricity: LengthGe0 | None = Field(None, description="Eccentricity e of the CG [m].")
+    balance_grade: VelocityGe0 | None = Field(
+        None, description="ISO 21940-11 balance grade G as a velocity, e.g. '6.3 mm/s' for G6.3."
+    )
+
+    @model_validator(mode="after")
+    def _one(self) -> UnbalanceSpec:
+        if (self.eccentricity is None) == (self.balance_grade is None):
+            raise ValueError(
+                "expected exactly one of eccentricity or balance_grade, instead received "
+                + ("both" if self.eccentricity is not None else "neither")
+            )
+        return self
+
+
+class RotorSpec(_Section):
+    """The rigid rotor (paper sec. 2, eq. 1-4)."""
+
+    mass: MassGt0 = Field(description="Rotor mass m.")
+    inertia_transverse: InertiaGt0 = Field(description="Transverse inertia I_t about the pivot O.")
+    inertia_polar: InertiaGt0 = Field(description="Polar inertia I_a.")
+    cg_to_pivot: Length = Field(description="CG to pivot distance L, positive when the CG is above O.")
+    unbalance: UnbalanceSpec
+    rated_speed: SpeedGt0 = Field(description="Rated spin speed.")
+    bearing_gap: LengthGt0 = Field(description="Radial bearing clearance.")
+    vibration_limit: LengthGt0 | None = Field(
+        None, description="Allowed radial amplitude (default half the gap)."
+    )
+    damping_ratio: NumGe0Lt1 = Field(0.0, description="Modal damping ratio of the whirl modes.")
+
+    @model_validator(mode="after")
+    def _limit(self) -> RotorSpec:
+        if self.vibration_limit is not None and self.vibration_limit > self.bearing_gap:
+            raise ValueError(
+                f"expected vibration_limit <= bearing_gap ({self.bearing_gap:g} m), "
+                f"instead received {self.vibration_limit:g} m"
+            )
+        return self
+
+
+class RunUpSpec(_Section):
+    """Run-up: a constant acceleration, or the motor torque (acceleration = torque / I_a)."""
+
+    acceleration: AngularAccelerationGt0 | None = None
+    motor_torque: TorqueGt0 | None = None
+
+    @model_validator(mode="after")
+    def _one(self) -> RunUpSpec:
+        if (self.acceleration is None) == (self.motor_torque is None):
+            raise ValueError(
+                "expected exactly one of acceleration or motor_torque, instead received "
+                + ("both" if self.acceleration is not None else "neither")
+            )
+        return self
+
+
+class StatedSpec(_Section):
+    """Bearing properties as stated (the paper's Table 1)."""
+
+    radial_stiffness: Stiffness = Field(description="Radial stiffness, positive restoring.")
+    tilt_stiffness: TiltStiffness = Field(description="Tilting stiffness about O, positive restoring.")
+    axial_instability: Stiffness = Field(description="Axial negative stiffness, positive destabilising.")
+    axial_force: Force = Field(description="Axial force on the rotor, positive up.")
+
+
+Magnetization = Literal["up", "down"]
+
+
+class RingSpec(_Section):
+    """One axially magnetised ring (z = mid-plane in the rotor frame, pivot O at 0, up +)."""
+
+    inner_radius: LengthGe0
+    outer_radius: LengthGt0
+    height: LengthGt0
+    z: Length
+    magnetization: Magnetization
+    remanence: FluxDensityGt0 | None = Field(None, description="Br (default: the bearing's).")
+    mu_r: NumGe1Le100 = 1.0
+
+    @model_validator(mode="after")
+    def _radii(self) -> RingSpec:
+        if self.inner_radius >= self.outer_radius:
+            raise ValueError(
+                f"expected inner_radius < outer_radius ({self.outer_radius:g} m), "
+                f"instead received {self.inner_radius:g} m"
+            )
+        return self
+
+
+class StackSpec(_Section):
+    """A stack of identical rings: ``count`` rings centred on ``z`` at ``pitch``."""
+
+    count: Annotated[StrictInt, Field(ge=1, le=50)]
+    inner_radius: LengthGe0
+    outer_radius: LengthGt0
+    height: LengthGt0
+    pitch: LengthGt0 | None = Field(None, description="Centre-to-centre spacing (default: height).")
+    z: Length = Field(description="Axial position of the stack's centre.")
+    first: Magnetization = Field("up", description="Magnetisation of the lowest ring.")
+    alternating: StrictBool = True
+    remanence: FluxDensityGt0 | None = None
+    mu_r: NumGe1Le100 = 1.0
+
+    @model_validator(mode="after")
+    def _geometry(self) -> StackSpec:
+        if self.inner_radius >= self.outer_radius:
+            raise ValueError(
+                f"expected inner_radius < outer_radius ({self.outer_radius:g} m), "
+                f"instead received {self.inner_radius:g} m"
+            )
+        if self.pitch is not None and self.pitch < self.height * (1 - 1e-12):
+            raise ValueError(
+                f"expected pitch >= height ({self.height:g} m) so rings do not overlap, "
+                f"instead received {self.pitch:g} m"
+            )
+        return self
+
+
+class PassiveBearingSpec(_Section):
+    """A passive permanent-magnet bearing: stated properties, ring geometry, or both."""
+
+    name: str = Field(min_length=1, max_length=40)
+    stated: StatedSpec | None = None
+    remanence: FluxDensityGt0 | None = Field(None, description="Default Br of its rings.")
+    rotor_rings: list[RingSpec] = Field(default_factory=list)
+    stator_rings: list[RingSpec] = Field(default_factory=list)
+    rotor_stack: StackSpec | None = None
+    stator_stack: StackSpec | None = None
+    position: Length | None = Field(
+        None, description="Axial position of its radial force (free-rotor model)."
+    )
+    radial_damping: DampingGe0 = 0.0
+
+    @model_validator(mode="after")
+    def _content(self) -> PassiveBearingSpec:
+        rotor = bool(self.rotor_rings) or self.rotor_stack is not None
+        stator = bool(self.stator_rings) or self.stator_stack is not None
+        if rotor != stator:
+            raise ValueError(
+                "expected both rotor and stator rings (rings or a stack on each side), instead received "
+                + ("only rotor rings" if rotor else "only stator rings")
+            )
+        if not rotor and self.stated is None:
+            raise ValueError("expected stated properties or ring geometry, instead received neither")
+        return self
+
+
+class ActiveBearingSpec(_Section):
+    """The active axial bearing (paper sec. 4, eq. 6, Table 2)."""
+
+    pole_area_inner: AreaGt0 = Field(description="A1, inner circular pole face.")
+    pole_area_outer: AreaGt0 = Field(description="A2, outer annular pole face.")
+    turns: Annotated[StrictInt, Field(ge=1, le=100_000)]
+    remanence: FluxDensityGt0 = Field(description="Thrust-disk magnet Br.")
+    magnet_thickness: LengthGt0 = Field(description="Magnet thickness l.")
+    magnet_mu_r: NumGe1Le100 = Field(description="Magnet relative permeability.")
+    leakage_factor: NumGt0Le2 = Field(1.0, description="eta: l -> eta l (1 = no correction).")
+    nominal_gap: LengthGt0 = Field(description="Nominal air gap z0.")
+    coil_resistance: ResistanceGt0
+    coil_inductance: InductanceGe0 = 0.0
+    current_limit: CurrentGt0 = Field(description="Amplifier current limit.")
+    supply_voltage: VoltageGt0 | None = None
+    radial_stiffness: Stiffness = 0.0
+    tilt_stiffness: TiltStiffness = 0.0
+    position: Length = 0.0
+
+
+Coefficients = list[float | list[float]]
+
+
+class TransferFunctionSpec(_Section):
+    """A transfer function in s: coefficient lists (highest power first), or lists of factors."""
+
+    num: Coefficients
+    den: Coefficients
+
+    @field_validator("num", "den")
+    @classmethod
+    def _finite(cls, v: Coefficients) -> Coefficients:
+        import math
+
+        flat = [x for item in v for x in (item if isinstance(item, list) else [item])]
+        if not flat:
+            raise ValueError("expected at least one coefficient, instead received an empty list")
+        if any(not math.isfinite(x) for x in flat):
+            raise ValueError(f"expected finite coefficients, instead received {v!r}")
+        if any(isinstance(i, list) for i in v) and not all(isinstance(i, list) for i in v):
+            raise ValueError(
+                "expected a list of numbers or a list of factor lists, instead received a mixture"
+            )
+        if all(x == 0 for x in flat):
+            raise ValueError(f"expected a non-zero polynomial, instead received {v!r}")
+        return v
+
+
+class StructuralModeSpec(_Section):
+    """A structural mode added to the nominal plant: gain w^2 / (s^2 + 2 zeta w s + w^2)."""
+
+    frequency: FrequencyGt0
+    damping_ratio: NumGt0Lt1
+    gain: Receptance
+
+
+class PlantSpec(_Section):
+    """Which axial plant the controller is designed on."""
+
+    source: Literal["physics", "identified"] = "physics"
+    identified: TransferFunctionSpec | None = None
+    structural_modes: list[StructuralModeSpec] = Field(default_factory=list)
+
+    @model_validator(mode="after")
+    def _source(self) -> PlantSpec:
+        if self.source == "identified" and self.identified is None:
+            raise ValueError("expected plant.identified when source is 'identified', instead received none")
+        return self
+
+
+class MeasuredSpec(_Section):
+    """Measured-data files, relative to the spec file."""
+
+    frf: str | None = Field(None, description="Plant frequency response CSV.")
+    actuator_force: str | None = Field(None, description="Force against gap CSV for the leakage fit.")
+
+
+class SweepSpec(_Section):
+    """Bandwidth sweep range."""
+
+    from_: FrequencyGt0 = Field(10.0, alias="from")
+    to: FrequencyGt0 = 100.0
+
+    @model_validator(mode="after")
+    def _order(self) -> SweepSpec:
+        if not self.to > self.from_:
+            raise ValueError(f"expected to > from ({self.from_:g} Hz), instead received {self.to:g} Hz")
+        return self
+
+
+class ControllerSpec(_Section):
+    """LQG/LTR controller settings (paper sec. 4.2)."""
+
+    bandwidth: FrequencyGt0 = Field(description="Designated bandwidth f_b.")
+    recovery: NumGt0 | None = Field(None, description="LTR recovery weight q (null: automatic).")
+    recovery_error: NumGt0Lt1 = 0.1
+    sample_rate: FrequencyGt0
+    prewarp: StrictBool = False
+    safety_factor: NumGe1 = 1.0
+    sweep: SweepSpec = Field(default_factory=SweepSpec)
+
+
+class LiftOffSpec(_Section):
+    """Lift-off simulation settings (paper Figures 11-12)."""
+
+    touchdown_gap: LengthGt0
+    time_constant: TimeGt0
+    duration: TimeGt0Le60 = 0.5
+    sensor_noise: LengthGe0 = 0.0
+    settling_band: NumGt0Lt1 = 0.02
+
+
+SpeedPair = Annotated[list[SpeedGe0], Field(min_length=2, max_length=2)]
+FrequencyPair = Annotated[list[FrequencyGt0], Field(min_length=2, max_length=2)]
+
+
+class AnalysisSpec(_Section):
+    """Analysis options."""
+
+    speed_range: SpeedPair | None = Field(None, description="Default [0, 1.25 x rated].")
+    speed_points: Annotated[StrictInt, Field(ge=2, le=100_000)] = 400
+    operating_range: SpeedPair | None = Field(None, description="Default [0, rated].")
+    harmonics: list[NumGt0Le100] = Field(default_factory=lambda: [1.0])
+    frequency_range: FrequencyPair = Field(default_factory=lambda: [1.0, 10_000.0])
+    frequency_points: Annotated[StrictInt, Field(ge=10, le=1_000_000)] = 2000
+    disturbance_speeds: list[SpeedGe0] = Field(default_factory=list)
+
+    @field_validator("speed_range", "operating_range", "frequency_range")
+    @classmethod
+    def _ordered(cls, v: list[float] | None) -> list[float] | None:
+        if v is not None and not v[1] > v[0]:
+            raise ValueError(f"expected [low, high] with high > low, instead received {v!r}")
+        return v
+
+
+class GateSpec(_Section):
+    """Settings of one gate: enable, severity, limit (in the gate's unit), and why."""
+
+    enabled: StrictBool = True
+    severity: Literal["error", "warning"] | None = None
+    limit: float | str | None = Field(
+        None, description="Limit in the gate's unit (number in SI or string with units)."
+    )
+    reason: str | None = Field(
+        None, min_length=3, description="Why the gate was relaxed or its limit changed."
+    )
+
+    @field_validator("limit", mode="before")
+    @classmethod
+    def _no_bool(cls, v: Any) -> Any:
+        if isinstance(v, bool):
+            raise ValueError(f"expected a number or a string with units, instead received {v!r}")
+        return v
+
+    @model_validator(mode="after")
+    def _reason(self) -> GateSpec:
+        relaxed = not self.enabled or self.severity == "warning"
+        if relaxed and not self.reason:
+            raise ValueError(
+                "expected a reason when a gate is disabled or lowered to a warning, instead received none"
+            )
+        return self
+
+
+class Spec(_Section):
+    """An ambdesign design spec."""
+
+    name: str = Field(min_length=1, max_length=200)
+    rotor: RotorSpec
+    runup: RunUpSpec | None = None
+    passive_bearings: list[PassiveBearingSpec] = Field(default_factory=list, max_length=20)
+    active_bearing: ActiveBearingSpec
+    plant: PlantSpec = Field(default_factory=PlantSpec)
+    measured: MeasuredSpec = Field(default_factory=MeasuredSpec)
+    controller: ControllerSpec
+    liftoff: LiftOffSpec | None = None
+    analysis: AnalysisSpec = Field(default_factory=AnalysisSpec)
+    gates: dict[str, GateSpec] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _names(self) -> Spec:
+        names = [b.name for b in self.passive_bearings]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"expected unique passive bearing names, instead received {dup[0]!r} twice")
+        return self

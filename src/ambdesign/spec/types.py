@@ -1,0 +1,121 @@
+"""Pydantic field types for physical quantities.
+
+``Quantity("length", gt=0)`` is a float field that accepts a number (SI) or a
+string with units, checks the dimension with :func:`ambdesign.units.to_si`,
+then the physical bounds, and documents itself in the JSON Schema.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any
+
+from pydantic import BeforeValidator, WithJsonSchema
+
+from ambdesign.units import KINDS, UnitError, to_si
+
+_UNIT_PATTERN = r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*\S.*$"
+
+
+def _fmt(x: float) -> str:
+    return f"{x:g}"
+
+
+def _bounds_text(
+    si: str, gt: float | None, ge: float | None, lt: float | None, le: float | None
+) -> str:
+    parts = []
+    unit = "" if si == "1" else f" {si}"
+    if gt is not None:
+        parts.append(f"> {_fmt(gt)}{unit}")
+    if ge is not None:
+        parts.append(f">= {_fmt(ge)}{unit}")
+    if lt is not None:
+        parts.append(f"< {_fmt(lt)}{unit}")
+    if le is not None:
+        parts.append(f"<= {_fmt(le)}{unit}")
+    return " and ".join(parts)
+
+
+def Quantity(
+    kind: str,
+    *,
+    gt: float | None = None,
+    ge: float | None = None,
+    lt: float | None = None,
+    le: float | None = None,
+) -> Any:
+    """Annotated float type of the given physical kind with optional bounds."""
+    k = KINDS[kind]
+
+    def convert(value: Any) -> float:
+        try:
+            v = to_si(value, kind)
+        except UnitError as exc:
+            raise ValueError(str(exc)) from None
+        bad = (
+            (gt is not None and not v > gt)
+            or (ge is not None and not v >= ge)
+            or (lt is not None and not v < lt)
+            or (le is not None and not v <= le)
+        )
+        if bad:
+            si = "" if k.si == "1" else f" {k.si}"
+            raise ValueError(
+                f"expected a {k.name.replace('_', ' ')} {_bounds_text(k.si, gt, ge, lt, le)}, "
+                f"instead received {value!r}"
+                + (f" (= {v:g}{si})" if isinstance(value, str) else "")
+            )
+        return v
+
+    desc = (
+        f"{k.name.replace('_', ' ')}: a number in {k.si} or a string with units, e.g. {k.example!r}"
+    )
+    bounds = _bounds_text(k.si, gt, ge, lt, le)
+    if bounds:
+        desc += f"; must be {bounds}"
+    schema = {
+        "anyOf": [{"type": "number"}, {"type": "string", "pattern": _UNIT_PATTERN}],
+        "description": desc,
+        "examples": [k.example],
+    }
+    return Annotated[float, BeforeValidator(convert), WithJsonSchema(schema)]
+
+
+def Number(
+    *,
+    gt: float | None = None,
+    ge: float | None = None,
+    lt: float | None = None,
+    le: float | None = None,
+    description: str = "",
+) -> Any:
+    """Annotated dimensionless finite float with bounds (rejects NaN and infinities)."""
+
+    def convert(value: Any) -> float:
+        if isinstance(value, bool) or not isinstance(value, int | float | str):
+            raise ValueError(f"expected a number, instead received {value!r}")
+        try:
+            v = float(value)
+        except ValueError:
+            raise ValueError(f"expected a number, instead received {value!r}") from None
+        if not math.isfinite(v):
+            raise ValueError(f"expected a finite number, instead received {value!r}")
+        bad = (
+            (gt is not None and not v > gt)
+            or (ge is not None and not v >= ge)
+            or (lt is not None and not v < lt)
+            or (le is not None and not v <= le)
+        )
+        if bad:
+            raise ValueError(
+                f"expected a number {_bounds_text('1', gt, ge, lt, le)}, instead received {value!r}"
+            )
+        return v
+
+    schema: dict[str, Any] = {"type": "number"}
+    if description:
+        schema["description"] = description
+    limits = (("exclusiveMinimum", gt), ("minimum", ge), ("exclusiveMaximum", lt), ("maximum", le))
+    schema.update({name: val for name, val in limits if val is not None})
+    return Annotated[float, BeforeValidator(convert), WithJsonSchema(schema)]

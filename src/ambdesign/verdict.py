@@ -1,0 +1,109 @@
+"""The verdict of ``check`` as data: JSON document and JUnit XML.
+
+Consumers of the gate list; no printing here (the CLI prints).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+from xml.etree import ElementTree as ET
+
+from ambdesign import __version__
+from ambdesign.gates import Gate
+
+
+@dataclass(frozen=True)
+class CheckOutcome:
+    """The verdict on one spec.
+
+    Attributes
+    ----------
+    spec : str
+        The spec as named by the user.
+    name : str
+        The design's name.
+    gates : tuple of Gate
+    results : dict
+        Analysis name -> JSON-ready dict (SI).
+    """
+
+    spec: str
+    name: str
+    gates: tuple[Gate, ...]
+    results: dict[str, Any]
+
+    @property
+    def passed(self) -> bool:
+        """True when no error-severity gate fails."""
+        return not any(g.blocking for g in self.gates)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The documented JSON document (docs/json.md)."""
+        return {
+            "ambdesign": __version__,
+            "spec": self.spec,
+            "name": self.name,
+            "passed": self.passed,
+            "gates": [g.to_dict() for g in self.gates],
+            "results": self.results,
+        }
+
+
+def run_check(design: Any, *, spec_label: str, only: set[str] | None = None) -> CheckOutcome:
+    """Evaluate every enabled gate of a design and collect the analyses they used."""
+    from ambdesign.analyses import Results
+    from ambdesign.gates import evaluate
+
+    results = Results(design)
+    results["bounds"]  # always reported, even with every gate disabled
+    gates = evaluate(design, results, only=only)
+    return CheckOutcome(
+        spec=spec_label,
+        name=design.name,
+        gates=tuple(gates),
+        results={k: v.to_dict() for k, v in results.computed().items()},
+    )
+
+
+def junit_xml(outcomes: list[CheckOutcome]) -> str:
+    """JUnit XML: one testsuite per spec, one testcase per gate.
+
+    A failing error gate is a ``<failure>`` carrying the explanation; a failing
+    warning gate is ``<skipped>`` with the explanation and the spec's reason.
+    """
+    root = ET.Element("testsuites", name="ambdesign")
+    total = failures = skipped = 0
+    for o in outcomes:
+        suite = ET.SubElement(root, "testsuite", name=f"ambdesign: {o.spec}")
+        nf = ns = 0
+        for g in o.gates:
+            case = ET.SubElement(suite, "testcase", classname=f"ambdesign.{o.spec}", name=g.id)
+            msg = (
+                f"{g.title}: value {g.value:.6g} {g.unit}, limit {g.limit:.6g} {g.unit} "
+                f"({'>=' if g.sense == 'min' else '<='}), margin {g.margin:+.2%}"
+            )
+            if not g.passed and g.severity == "error":
+                f = ET.SubElement(case, "failure", message=msg, type="GateFailed")
+                f.text = g.explanation
+                nf += 1
+            elif not g.passed:
+                s = ET.SubElement(case, "skipped", message=f"warning: {msg}")
+                s.text = g.explanation + (f" Relaxed: {g.reason}" if g.reason else "")
+                ns += 1
+            else:
+                out = ET.SubElement(case, "system-out")
+                out.text = f"{msg}. {g.explanation}"
+        suite.set("tests", str(len(o.gates)))
+        suite.set("failures", str(nf))
+        suite.set("errors", "0")
+        suite.set("skipped", str(ns))
+        total += len(o.gates)
+        failures += nf
+        skipped += ns
+    root.set("tests", str(total))
+    root.set("failures", str(failures))
+    root.set("errors", "0")
+    root.set("skipped", str(skipped))
+    ET.indent(root)
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
