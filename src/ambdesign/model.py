@@ -190,6 +190,10 @@ class ActiveBearing:
         Tilting stiffness it adds about O [N m/rad].
     position : float or None
         Axial position of its radial-force plane [m] (O at 0).
+    current_factor : float
+        kappa: the coil's effective ampere-turns are kappa N i (1 = no
+        correction); the optional second correction of the force fit
+        (``ambdesign.actuator.fit_force``), for coil flux leakage.
     """
 
     pole_area_inner: float
@@ -207,6 +211,7 @@ class ActiveBearing:
     coil_inductance: float = 0.0
     supply_voltage: float | None = None
     position: float | None = 0.0
+    current_factor: float = 1.0
 
 
 @dataclass(frozen=True)

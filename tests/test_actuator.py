@@ -1,0 +1,201 @@
+"""Tests of the active bearing's force law, linearisation and force fit (ambdesign.actuator)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.constants import mu_0
+
+from ambdesign import actuator
+from ambdesign.analyses import Results
+from ambdesign.errors import DataError
+from axial_fixtures import active_bearing, fan_design
+
+# --- tier 1: closed forms -------------------------------------------------------------------
+
+
+def test_force_is_eq6_written_out() -> None:
+    ab = active_bearing()
+    i, z = 0.7, 0.35e-3
+    a = ab.leakage_factor * ab.magnet_thickness / ab.magnet_mu_r
+    expected = (
+        ab.pole_area_outer
+        * (mu_0 * ab.turns * i + ab.remanence * a) ** 2
+        / (2 * mu_0 * (z + a) ** 2 * (1 + ab.pole_area_outer / ab.pole_area_inner))
+    )
+    assert float(actuator.force(ab, i, z)) == pytest.approx(expected, rel=1e-14)
+
+
+def test_force_broadcasts_current_against_gap() -> None:
+    ab = active_bearing()
+    i = np.array([-1.0, 0.0, 1.0, 2.0])[:, None]
+    z = np.linspace(0.1e-3, 1e-3, 7)[None, :]
+    f = actuator.force(ab, i, z)
+    assert f.shape == (4, 7)
+    assert f[2, 3] == pytest.approx(float(actuator.force(ab, 1.0, z[0, 3])), rel=1e-15)
+    assert np.all(f >= 0)  # pulls one way whatever the current
+
+
+def test_current_for_force_inverts_the_law() -> None:
+    ab = active_bearing()
+    i = np.array([-1.5, -0.2, 0.0, 0.3, 2.5])
+    z = np.array([0.1e-3, 0.2e-3, 0.3e-3, 0.5e-3, 0.9e-3])
+    back = actuator.current_for_force(ab, actuator.force(ab, i, z), z)
+    np.testing.assert_allclose(back, i, rtol=0, atol=1e-12)
+    assert np.isnan(actuator.current_for_force(ab, -1.0, 0.2e-3))
+
+
+# --- tier 3: the paper's printed numbers (sec. 4.1, below eq. 7) -----------------------------
+
+
+def test_bias_force_printed_value_follows_only_from_unit_leakage() -> None:
+    # the paper prints F_b = 21.385 N at z0 = 0.2 mm; eta = 1 gives it to 5 digits, eta = 0.946 does not
+    printed = 21.385
+    unity = actuator.linearise(active_bearing(leakage_factor=1.0))
+    corrected = actuator.linearise(active_bearing())
+    assert unity.bias_force == pytest.approx(printed, abs=5e-4)
+    assert corrected.bias_force == pytest.approx(21.15, abs=5e-3)
+    assert abs(corrected.bias_force - printed) > 0.2
+
+
+def test_current_gain_and_stiffness_at_nominal_gap() -> None:
+    unity = actuator.linearise(active_bearing(leakage_factor=1.0))
+    corrected = actuator.linearise(active_bearing())
+    assert unity.current_gain == pytest.approx(15.54, abs=5e-3)
+    assert corrected.current_gain == pytest.approx(16.25, abs=5e-3)
+    assert unity.negative_stiffness == pytest.approx(20_496, rel=1e-4)
+    assert corrected.negative_stiffness == pytest.approx(21_314, rel=1e-4)
+
+
+def test_eq9_coefficients_follow_from_unit_leakage_at_half_a_millimetre() -> None:
+    # eq. 9 prints 11.9 / (0.2 s^2 - 114,000); at z = 0.5 mm, eta = 1, k_p = 26,300 + 74,400:
+    lin = actuator.linearise(active_bearing(leakage_factor=1.0), gap=0.5e-3)
+    assert lin.current_gain == pytest.approx(11.9, rel=5e-3)
+    assert lin.negative_stiffness + 26_300 + 74_400 == pytest.approx(114_000, rel=5e-3)
+    # while at the nominal 0.2 mm neither leakage factor does
+    for eta in (1.0, 0.946):
+        nominal = actuator.linearise(active_bearing(leakage_factor=eta))
+        assert nominal.current_gain / 11.9 > 1.3
+        assert (nominal.negative_stiffness + 100_700) / 114_000 > 1.06
+
+
+# --- tier 2: invariants -----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("eta", [1.0, 0.946, 0.8])
+@pytest.mark.parametrize("gap", [0.1e-3, 0.2e-3, 0.5e-3])
+def test_linearisation_equals_central_differences(eta: float, gap: float) -> None:
+    ab = active_bearing(leakage_factor=eta)
+    lin = actuator.linearise(ab, gap=gap)
+    di, dz = 1e-3, 1e-7
+    k_i = (actuator.force(ab, di, gap) - actuator.force(ab, -di, gap)) / (2 * di)
+    k_s = -(actuator.force(ab, 0.0, gap + dz) - actuator.force(ab, 0.0, gap - dz)) / (2 * dz)
+    assert lin.current_gain == pytest.approx(float(k_i), rel=1e-6)
+    assert lin.negative_stiffness == pytest.approx(float(k_s), rel=1e-6)
+    assert lin.bias_force == pytest.approx(float(actuator.force(ab, 0.0, gap)), rel=1e-14)
+
+
+def test_negative_stiffness_scales_as_inverse_cube_of_effective_gap() -> None:
+    ab = active_bearing()
+    a = ab.leakage_factor * ab.magnet_thickness / ab.magnet_mu_r
+    z = np.array([0.1e-3, 0.2e-3, 0.4e-3, 0.8e-3])
+    k = np.array([actuator.linearise(ab, gap=g).negative_stiffness for g in z])
+    np.testing.assert_allclose(k * (z + a) ** 3, k[0] * (z[0] + a) ** 3, rtol=1e-12)
+
+
+def test_current_factor_scales_only_the_current_gain() -> None:
+    base = actuator.linearise(active_bearing())
+    kappa = actuator.linearise(active_bearing(current_factor=0.9))
+    assert kappa.current_gain == pytest.approx(0.9 * base.current_gain, rel=1e-14)
+    assert kappa.negative_stiffness == base.negative_stiffness
+    assert kappa.bias_force == base.bias_force
+
+
+def test_analysis_returns_linearisation_at_nominal_gap() -> None:
+    lin = Results(fan_design())["actuator"]
+    assert lin.gap == 0.2e-3
+    assert set(lin.to_dict()) >= {"current_gain", "negative_stiffness", "bias_force"}
+
+
+def test_force_curves_grid() -> None:
+    curves = actuator.force_curves(active_bearing(), [0.0, 1.0], np.linspace(1e-4, 1e-3, 5))
+    assert curves.force.shape == (2, 5)
+    assert np.all(np.diff(curves.force, axis=1) < 0)  # pull falls as the gap opens
+    assert np.all(curves.force[1] > curves.force[0])
+
+
+# --- the fit ------------------------------------------------------------------------------------
+
+
+def _synthetic(eta: float, kappa: float = 1.0, noise: float = 0.01, seed: int = 5) -> actuator.ForceData:
+    truth = active_bearing(leakage_factor=eta, current_factor=kappa)
+    i, z = np.meshgrid([-1.0, 0.0, 1.0, 2.0], np.linspace(0.1e-3, 1.0e-3, 10), indexing="ij")
+    f = actuator.force(truth, i, z)
+    rng = np.random.default_rng(seed)
+    f = f * (1 + noise * rng.standard_normal(f.shape))
+    return actuator.ForceData(i.ravel(), z.ravel(), f.ravel(), source="synthetic")
+
+
+@pytest.mark.parametrize("seed", [0, 5])  # 5: the F-test alone would (wrongly) keep kappa
+def test_fit_recovers_known_leakage_factor_from_noisy_data(seed: int) -> None:
+    data = _synthetic(0.946, noise=0.01, seed=seed)
+    start = active_bearing(leakage_factor=1.0)
+    fit = actuator.fit_force(start, data)
+    assert fit.correction == "none"  # eq. 6 data do not ask for the coil factor
+    assert fit.leakage_factor == pytest.approx(0.946, abs=3 * fit.leakage_factor_std)
+    assert fit.leakage_factor == pytest.approx(0.946, abs=5e-3)
+    assert fit.max_error < 0.04  # 1 % noise over 40 points
+    assert fit.max_error_design > fit.max_error  # eta = 1 was worse
+
+
+def test_fit_noise_free_is_exact() -> None:
+    fit = actuator.fit_force(active_bearing(leakage_factor=1.0), _synthetic(0.93, noise=0.0))
+    assert fit.leakage_factor == pytest.approx(0.93, rel=1e-7)
+    assert fit.max_error < 1e-7
+
+
+def test_fit_keeps_coil_factor_when_data_ask_for_it() -> None:
+    data = _synthetic(0.946, kappa=0.85, noise=0.005)
+    fit = actuator.fit_force(active_bearing(), data)
+    assert fit.correction == "current_factor"
+    assert fit.p_value is not None
+    assert fit.p_value < 1e-6
+    assert fit.current_factor == pytest.approx(0.85, abs=0.02)
+    assert fit.leakage_factor == pytest.approx(0.946, abs=5e-3)
+    assert fit.max_error < fit.max_error_leakage_only
+    forced_off = actuator.fit_force(active_bearing(), data, correction="none")
+    assert forced_off.correction == "none"
+    assert forced_off.current_factor == 1.0
+
+
+def test_fit_rejects_pushes_and_too_few_points() -> None:
+    ab = active_bearing()
+    with pytest.raises(DataError, match="expected positive"):
+        actuator.fit_force(ab, actuator.ForceData([0, 0, 0], [1e-4, 2e-4, 3e-4], [1.0, -1.0, 2.0]))
+    with pytest.raises(DataError, match="at least 3"):
+        actuator.fit_force(ab, actuator.ForceData([0, 0], [1e-4, 2e-4], [1.0, 2.0]))
+    with pytest.raises(DataError, match="one length"):
+        actuator.ForceData([0, 0], [1e-4], [1.0, 2.0])
+
+
+def test_calculator_imports_no_edge_libraries() -> None:
+    import ast
+    import pathlib
+
+    for module in ("actuator", "budget", "plant"):
+        src = pathlib.Path(actuator.__file__).with_name(f"{module}.py").read_text()
+        names = {
+            alias.name.split(".")[0]
+            for node in ast.walk(ast.parse(src))
+            if isinstance(node, ast.Import | ast.ImportFrom)
+            for alias in (node.names if isinstance(node, ast.Import) else [ast.alias(node.module or "")])
+        }
+        assert not names & {"typer", "rich", "yaml", "pydantic", "matplotlib"}, module
+
+
+def test_design_replace_keeps_frozen_model() -> None:
+    ab = active_bearing()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        ab.leakage_factor = 1.0  # type: ignore[misc]
