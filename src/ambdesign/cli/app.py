@@ -68,7 +68,9 @@ def main(argv: list[str] | None = None) -> None:
         rv = app(args=args, standalone_mode=False, prog_name="ambdesign")
     except AmbDesignError as exc:
         if STATE.debug:
-            raise
+            import traceback
+
+            traceback.print_exc()
         _report(exc)
         sys.exit(exc.exit_code)
     except click.exceptions.Abort:

@@ -19,7 +19,7 @@ from pydantic import (
     model_validator,
 )
 
-from ambdesign.spec.types import Number, Quantity
+from ambdesign.spec.quantity import Number, Quantity
 
 if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
     AngularAccelerationGt0 = float

@@ -90,6 +90,10 @@ class _Builder:
                 )
             )
         self.positions.setdefault(loc, self._pos(node))
+        expected_tag = {yaml.MappingNode: "map", yaml.SequenceNode: "seq"}.get(type(node))
+        if expected_tag and node.tag != f"tag:yaml.org,2002:{expected_tag}":
+            self._problem(node, loc, f"expected plain YAML values, instead received the tag {node.tag!r}")
+            return None
         if isinstance(node, yaml.MappingNode):
             self.constructor.flatten_mapping(node)  # merge keys (<<)
             out: dict[str, Any] = {}

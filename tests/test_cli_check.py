@@ -1,0 +1,142 @@
+"""``ambdesign check``, ``init`` and ``schema`` through the CLI (exit codes, messages, outputs)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+import pytest
+from typer.testing import CliRunner
+
+from ambdesign.cli.app import app, main
+
+runner = CliRunner()
+
+
+def run(*args: str) -> tuple[int, str, str]:
+    """Run through main() (the real error boundary), capturing output."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "ambdesign", *args], capture_output=True, text=True, check=False
+    )
+    return proc.returncode, proc.stdout, proc.stderr
+
+
+def test_check_bundled_fan_passes() -> None:
+    result = runner.invoke(app, ["check"])
+    assert result.exit_code == 0, result.output
+    assert "verdict: PASS" in result.output
+    assert "radial-resonance-free" in result.output
+
+
+def test_check_json_schema_and_determinism(tmp_path: Path, fan_path: Path) -> None:
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    assert runner.invoke(app, ["check", str(fan_path), "--json", str(a)]).exit_code == 0
+    assert runner.invoke(app, ["check", str(fan_path), "--json", str(b)]).exit_code == 0
+    assert a.read_bytes() == b.read_bytes()
+    doc = json.loads(a.read_text())
+    assert {"ambdesign", "spec", "passed", "gates", "results"} <= set(doc)
+    assert doc["passed"] is True
+    for g in doc["gates"]:
+        assert {"id", "title", "passed", "severity", "value", "limit", "unit"} <= set(g)
+    assert doc["results"]["bounds"]["radial_resonance_free"] == pytest.approx(35_091.93, abs=0.01)
+
+
+def test_check_json_to_stdout() -> None:
+    result = runner.invoke(app, ["check", "--json", "-"])
+    assert result.exit_code == 0
+    assert json.loads(result.stdout)["passed"] is True
+
+
+def test_outputs_not_overwritten_without_force(tmp_path: Path) -> None:
+    out = tmp_path / "v.json"
+    out.write_text("mine")
+    code, _, err = run("check", "--json", str(out))
+    assert code == 2
+    assert "--force" in err
+    assert out.read_text() == "mine"
+    code, _, _ = run("check", "--json", str(out), "--force")
+    assert code == 0
+    assert json.loads(out.read_text())["passed"] is True
+
+
+def test_failing_gate_exits_1_with_junit(tmp_path: Path, fan_path: Path) -> None:
+    spec = tmp_path / "weak.yaml"
+    spec.write_text(
+        fan_path.read_text().replace("radial_stiffness: 38000 N/m", "radial_stiffness: 20000 N/m")
+    )
+    junit = tmp_path / "gates.xml"
+    result = runner.invoke(app, ["check", str(spec), "--junit", str(junit)])
+    assert result.exit_code == 1, result.output
+    assert "FAIL" in result.output
+    root = ET.parse(junit).getroot()
+    cases = {c.get("name"): c for c in root.iter("testcase")}
+    failure = cases["radial-resonance-free"].find("failure")
+    assert failure is not None
+    assert "m W_r^2" in (failure.text or "")
+    assert cases["tilt-crossing-free"].find("skipped") is not None  # relaxed to a warning
+    assert int(root.get("failures", "0")) >= 1
+
+
+def test_several_specs_worst_exit_code(tmp_path: Path, fan_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(fan_path.read_text().replace("mass: 0.2 kg", "mass: 0.2 rpm"))
+    out = tmp_path / "all.json"
+    code, _, err = run("check", str(fan_path), str(bad), "--json", str(out))
+    assert code == 2
+    assert f"{bad}:" in err
+    assert "rotor.mass" in err
+    docs = json.loads(out.read_text())
+    assert isinstance(docs, list)
+    assert len(docs) == 1
+
+
+def test_invalid_spec_no_traceback(tmp_path: Path, fan_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(fan_path.read_text().replace("turns: 300", "turns: three hundred"))
+    code, out, err = run("check", str(bad))
+    assert code == 2
+    assert "Traceback" not in err
+    line = next(x for x in err.splitlines() if "active_bearing.turns" in x)
+    assert line.startswith("error: ")
+    assert f"{bad}:" in line
+    code, _, err = run("--debug", "check", str(bad))
+    assert code == 2
+    assert "Traceback" in err
+
+
+def test_missing_spec_file() -> None:
+    code, _, err = run("check", "nowhere.yaml")
+    assert code == 2
+    assert "nowhere.yaml" in err
+    assert "does not exist" in err
+
+
+def test_init_writes_and_refuses(tmp_path: Path, fan_path: Path) -> None:
+    target = tmp_path / "fan.yaml"
+    code, _, _ = run("init", str(target))
+    assert code == 0
+    assert target.read_bytes() == fan_path.read_bytes()
+    target.write_text("edited")
+    code, _, err = run("init", str(target))
+    assert code == 2
+    assert "--force" in err
+    assert target.read_text() == "edited"
+    assert run("init", str(target), "--force")[0] == 0
+    assert runner.invoke(app, ["check", str(target)]).exit_code == 0
+
+
+def test_schema_prints_json() -> None:
+    result = runner.invoke(app, ["schema"])
+    assert result.exit_code == 0
+    schema = json.loads(result.stdout)
+    assert schema["title"] == "ambdesign design spec"
+
+
+def test_help_and_version() -> None:
+    assert "check" in runner.invoke(app, ["--help"]).output
+    with pytest.raises(SystemExit) as exc:
+        main(["--version"])
+    assert exc.value.code == 0

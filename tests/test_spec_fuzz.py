@@ -1,0 +1,96 @@
+"""Property test: any generated or mutated spec gives a Design or a SpecError, never another exception."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any
+
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from ambdesign.errors import SpecError
+from ambdesign.model import Design
+from ambdesign.spec import load_spec_text
+
+FAN_TEXT = (Path(__file__).resolve().parents[1] / "configs" / "fan.yaml").read_text(encoding="utf-8")
+FAN = yaml.safe_load(FAN_TEXT)
+
+scalars = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(min_value=-(10**12), max_value=10**12),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from(["4000 rpm", "85 um", "-3 mm", "1e400 m", "nan mm", "5 kg", "18.02 N*m/rad", "x", ""]),
+    st.text(max_size=12),
+)
+values = st.recursive(
+    scalars,
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=8), inner, max_size=3),
+    max_leaves=6,
+)
+
+
+def _paths(obj: Any, prefix: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
+    out = [prefix]
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            out += _paths(v, (*prefix, k))
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            out += _paths(v, (*prefix, i))
+    return out
+
+
+PATHS = [p for p in _paths(FAN) if p]
+
+
+@st.composite
+def mutated(draw: st.DrawFn) -> dict[str, Any]:
+    data = copy.deepcopy(FAN)
+    for _ in range(draw(st.integers(min_value=1, max_value=4))):
+        path = draw(st.sampled_from(PATHS))
+        parent: Any = data
+        try:
+            for part in path[:-1]:
+                parent = parent[part]
+            action = draw(st.sampled_from(["replace", "delete", "add"]))
+            if action == "replace":
+                parent[path[-1]] = draw(values)
+            elif action == "delete":
+                del parent[path[-1]]
+            elif isinstance(parent, dict):
+                parent[draw(st.text(min_size=1, max_size=10))] = draw(values)
+        except (KeyError, IndexError, TypeError):
+            continue  # the path vanished through an earlier mutation
+    return data
+
+
+def _check(text: str) -> None:
+    try:
+        result = load_spec_text(text, file="fuzz.yaml")
+    except SpecError as exc:
+        assert exc.problems
+        for p in exc.problems:
+            assert str(p).startswith("fuzz.yaml")
+        return
+    assert isinstance(result, Design)
+
+
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mutated())
+def test_mutated_specs(data: dict[str, Any]) -> None:
+    _check(yaml.safe_dump(data, allow_unicode=True))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(min_value=0, max_value=len(FAN_TEXT) - 1), st.text(max_size=5), st.integers(0, 5))
+def test_text_edits(pos: int, insert: str, delete: int) -> None:
+    _check(FAN_TEXT[:pos] + insert + FAN_TEXT[pos + delete :])
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.dictionaries(st.text(max_size=10), values, max_size=5))
+def test_arbitrary_documents(data: dict[str, Any]) -> None:
+    _check(yaml.safe_dump(data, allow_unicode=True))
