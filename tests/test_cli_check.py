@@ -96,7 +96,7 @@ def test_several_specs_worst_exit_code(tmp_path: Path, fan_path: Path) -> None:
 def test_invalid_spec_no_traceback(tmp_path: Path, fan_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text(fan_path.read_text().replace("turns: 300", "turns: three hundred"))
-    code, out, err = run("check", str(bad))
+    code, _, err = run("check", str(bad))
     assert code == 2
     assert "Traceback" not in err
     line = next(x for x in err.splitlines() if "active_bearing.turns" in x)

@@ -94,7 +94,7 @@ def test_units(text: object, kind: str, expected: float) -> None:
 def test_unit_errors(text: str, kind: str) -> None:
     from ambdesign.units import UnitError
 
-    with pytest.raises(UnitError, match="expected .* instead received"):
+    with pytest.raises(UnitError, match=r"expected .* instead received"):
         to_si(text, kind)
 
 
@@ -191,7 +191,7 @@ def test_missing_data_file(fan_path: Path, tmp_path: Path) -> None:
     text = fan_text(fan_path).replace("gates:\n", "measured:\n  frf: nowhere.csv\n\ngates:\n", 1)
     spec = tmp_path / "s.yaml"
     spec.write_text(text)
-    with pytest.raises(SpecError, match="measured.frf: expected an existing data file"):
+    with pytest.raises(SpecError, match=r"measured\.frf: expected an existing data file"):
         load_spec(spec)
 
 

@@ -68,14 +68,17 @@ def mutated(draw: st.DrawFn) -> dict[str, Any]:
 
 
 def _check(text: str) -> None:
+    problems: tuple[object, ...] = ()
     try:
         result = load_spec_text(text, file="fuzz.yaml")
     except SpecError as exc:
-        assert exc.problems
-        for p in exc.problems:
-            assert str(p).startswith("fuzz.yaml")
-        return
-    assert isinstance(result, Design)
+        problems = exc.problems
+        result = None
+    if result is None:
+        assert problems
+        assert all(str(p).startswith("fuzz.yaml") for p in problems)
+    else:
+        assert isinstance(result, Design)
 
 
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
