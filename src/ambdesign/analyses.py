@@ -24,6 +24,10 @@ ANALYSES: dict[str, str] = {
     "actuator": "ambdesign.actuator:analyse",
     "budget": "ambdesign.budget:analyse",
     "plant": "ambdesign.plant:analyse",
+    "frf": "ambdesign.frf_io:analyse",
+    "controller": "ambdesign.ltr:analyse",
+    "robust": "ambdesign.robust:analyse",
+    "bandwidth_sweep": "ambdesign.robust:analyse_sweep",
 }
 
 

@@ -25,7 +25,7 @@ from ambdesign.model import Design, GateConfig, Severity
 Sense = Literal["min", "max"]
 
 #: topic modules holding gate definitions, in report order.
-GATE_MODULES: tuple[str, ...] = ("ambdesign.gates.stiffness",)
+GATE_MODULES: tuple[str, ...] = ("ambdesign.gates.stiffness", "ambdesign.gates.control")
 
 
 @dataclass(frozen=True)

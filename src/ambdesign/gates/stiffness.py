@@ -22,6 +22,7 @@ _RPM = 60.0 / (2.0 * math.pi)
     sense="min",
 )
 def radial_resonance_free(design: Design, results: Any) -> Measure:
+    """Total radial stiffness >= m W_r^2: no radial resonance up to rated speed (paper eq. 1-2)."""
     b = results["bounds"]
     crit = "none" if b.radial_resonance is None else f"{b.radial_resonance * _RPM:,.0f} rpm"
     return Measure(
@@ -39,6 +40,7 @@ def radial_resonance_free(design: Design, results: Any) -> Measure:
     sense="min",
 )
 def radial_unbalance(design: Design, results: Any) -> Measure:
+    """Total radial stiffness >= m W_r^2 (1 + e/X): undamped unbalance amplitude within X at rated speed."""
     b = results["bounds"]
     return Measure(
         b.radial_stiffness,
@@ -51,6 +53,7 @@ def radial_unbalance(design: Design, results: Any) -> Measure:
 
 @gate("tilt-stability", title="Tilting stiffness above m g L", unit="N*m/rad", sense="min")
 def tilt_stability(design: Design, results: Any) -> Measure:
+    """Total tilting stiffness > m g L (paper sec. 2, after eq. 4)."""
     b = results["bounds"]
     return Measure(
         b.tilt_stiffness,
@@ -66,6 +69,7 @@ def tilt_stability(design: Design, results: Any) -> Measure:
     sense="min",
 )
 def tilt_crossing_free(design: Design, results: Any) -> Measure:
+    """Total tilting stiffness above both crossing-free bounds (eq. 5, Figure 4): the larger is the limit."""
     b = results["bounds"]
     limit = max(b.tilt_crossing_free_forward, b.tilt_crossing_free_backward)
     parts = []

@@ -78,6 +78,7 @@ def Quantity(
         "anyOf": [{"type": "number"}, {"type": "string", "pattern": _UNIT_PATTERN}],
         "description": desc,
         "examples": [k.example],
+        "x-unit": k.si,
     }
     return Annotated[float, BeforeValidator(convert), WithJsonSchema(schema)]
 
