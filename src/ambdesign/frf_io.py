@@ -1,0 +1,217 @@
+"""Reading measured frequency responses (CSV) at the edge of the package.
+
+Two column layouts are accepted, named by a header row (``#`` starts a
+comment line, e.g. a description of how the data were made):
+
+- ``frequency_hz, magnitude, phase_deg``: magnitude [m/A], phase [deg];
+- ``frequency_hz, real, imag``: real and imaginary parts [m/A].
+
+Every problem is a :class:`~ambdesign.errors.DataError` naming
+``file:line``. The analysis ``frf`` (the measured response of
+``design.measured.frf``) lives here too, so that calculators never touch
+files.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ambdesign.errors import DataError
+
+FrfFormat = Literal["magnitude-phase", "real-imag"]
+
+LAYOUTS: dict[FrfFormat, tuple[str, str, str]] = {
+    "magnitude-phase": ("frequency_hz", "magnitude", "phase_deg"),
+    "real-imag": ("frequency_hz", "real", "imag"),
+}
+
+
+@dataclass(frozen=True, eq=False)
+class MeasuredFrf:
+    """A measured plant frequency response.
+
+    Attributes
+    ----------
+    path : str or None
+        File read (None when the design names no measured response).
+    format : {"magnitude-phase", "real-imag"} or None
+        Column layout of the file.
+    frequency : ndarray, shape (k,)
+        Strictly increasing frequencies [Hz].
+    response : ndarray, shape (k,)
+        Complex response, position per coil current [m/A].
+    header : tuple of str
+        The comment lines of the file (without ``#``).
+    """
+
+    path: str | None
+    format: FrfFormat | None
+    frequency: NDArray[Any] = field(repr=False)
+    response: NDArray[Any] = field(repr=False)
+    header: tuple[str, ...] = ()
+
+    @property
+    def available(self) -> bool:
+        """Whether measured data are present."""
+        return self.path is not None and self.frequency.size > 0
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (the data stay in the file)."""
+        f = self.frequency
+        return {
+            "path": self.path,
+            "format": self.format,
+            "points": int(f.size),
+            "frequency_min": float(f[0]) if f.size else None,
+            "frequency_max": float(f[-1]) if f.size else None,
+        }
+
+
+def parse_frf(text: str, *, name: str = "<frf>") -> MeasuredFrf:
+    """Parse the CSV text of a measured frequency response.
+
+    Parameters
+    ----------
+    text : str
+        File contents.
+    name : str
+        File name used in messages.
+
+    Returns
+    -------
+    MeasuredFrf
+
+    Raises
+    ------
+    DataError
+        ``name:line: expected ..., instead received ...``.
+    """
+    header_lines: list[str] = []
+    rows: list[tuple[int, list[str]]] = []
+    columns: list[str] | None = None
+    header_line = 0
+    for lineno, line in enumerate(io.StringIO(text), start=1):
+        stripped = line.strip()
+        if not stripped:
+            continue
+        if stripped.startswith("#"):
+            header_lines.append(stripped[1:].strip())
+            continue
+        cells = [c.strip() for c in next(csv.reader([stripped]))]
+        if columns is None:
+            columns = [c.lower() for c in cells]
+            header_line = lineno
+            continue
+        rows.append((lineno, cells))
+    if columns is None:
+        raise DataError(
+            f"{name}: expected a header row 'frequency_hz,magnitude,phase_deg' or "
+            "'frequency_hz,real,imag', instead received no data lines"
+        )
+    layout: FrfFormat | None = None
+    for key, names in LAYOUTS.items():
+        if tuple(columns) == names:
+            layout = key
+    if layout is None:
+        raise DataError(
+            f"{name}:{header_line}: expected the columns 'frequency_hz,magnitude,phase_deg' or "
+            f"'frequency_hz,real,imag', instead received {','.join(columns)!r}"
+        )
+    if len(rows) < 2:
+        raise DataError(f"{name}: expected at least 2 data rows, instead received {len(rows)}")
+    values = np.empty((len(rows), 3))
+    for i, (lineno, cells) in enumerate(rows):
+        if len(cells) != 3:
+            raise DataError(
+                f"{name}:{lineno}: expected 3 comma-separated values, instead received "
+                f"{len(cells)}: {','.join(cells)!r}"
+            )
+        for j, cell in enumerate(cells):
+            try:
+                v = float(cell)
+            except ValueError:
+                raise DataError(
+                    f"{name}:{lineno}: expected a number in column {columns[j]!r}, "
+                    f"instead received {cell!r}"
+                ) from None
+            if not math.isfinite(v):
+                raise DataError(
+                    f"{name}:{lineno}: expected a finite number in column {columns[j]!r}, "
+                    f"instead received {cell!r}"
+                )
+            values[i, j] = v
+        if values[i, 0] <= 0:
+            raise DataError(
+                f"{name}:{lineno}: expected a positive frequency_hz, instead received {cells[0]!r}"
+            )
+        if i and values[i, 0] <= values[i - 1, 0]:
+            raise DataError(
+                f"{name}:{lineno}: expected frequency_hz increasing (after "
+                f"{values[i - 1, 0]:g}), instead received {cells[0]!r}"
+            )
+        if layout == "magnitude-phase" and values[i, 1] < 0:
+            raise DataError(
+                f"{name}:{lineno}: expected a magnitude >= 0 [m/A], instead received {cells[1]!r}"
+            )
+    if layout == "magnitude-phase":
+        response = values[:, 1] * np.exp(1j * np.radians(values[:, 2]))
+    else:
+        response = values[:, 1] + 1j * values[:, 2]
+    return MeasuredFrf(name, layout, values[:, 0].copy(), response, tuple(header_lines))
+
+
+def read_frf(path: str | Path) -> MeasuredFrf:
+    """Read a measured frequency response CSV (see :func:`parse_frf`)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise DataError(
+            f"{p}: expected an existing frequency-response CSV, instead received a missing file"
+        ) from None
+    except UnicodeDecodeError as exc:
+        raise DataError(
+            f"{p}: expected UTF-8 text, instead received undecodable bytes ({exc.reason})"
+        ) from None
+    return parse_frf(text, name=str(p))
+
+
+def format_frf(
+    frequency: NDArray[np.float64],
+    response: NDArray[np.complex128],
+    *,
+    layout: FrfFormat = "magnitude-phase",
+    header: tuple[str, ...] = (),
+) -> str:
+    """CSV text of a frequency response (the inverse of :func:`parse_frf`).
+
+    Values are written with 10 significant digits.
+    """
+    lines = [f"# {h}" if h else "#" for h in header]
+    lines.append(",".join(LAYOUTS[layout]))
+    for f, g in zip(frequency, response, strict=True):
+        if layout == "magnitude-phase":
+            a, b = abs(g), math.degrees(math.atan2(g.imag, g.real))
+        else:
+            a, b = g.real, g.imag
+        lines.append(f"{f:.10g},{a:.10g},{b:.10g}")
+    return "\n".join(lines) + "\n"
+
+
+def empty() -> MeasuredFrf:
+    """No measured response."""
+    return MeasuredFrf(None, None, np.zeros(0), np.zeros(0, complex))
+
+
+def analyse(design: Any, results: Any) -> MeasuredFrf:
+    """Analysis ``frf``: the measured response named by ``design.measured.frf`` (or none)."""
+    path = design.measured.frf
+    return empty() if path is None else read_frf(path)

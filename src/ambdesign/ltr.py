@@ -1,0 +1,1055 @@
+"""Integrator-augmented LQG/LTR design of the axial controller.
+
+The design of the paper's sec. 4.2 (Athans 1986; Stein and Athans 1987):
+
+1. Augment the plant ``G`` (coil current [A] -> position [m]) with an
+   integrator at its input: ``x_a = [w; x]``, ``w' = v``, ``i = w``, so
+   ``A_a = [[0, 0], [B, A]]``, ``B_a = [1; 0]``, ``C_a = [0, C]`` and
+   ``G_a = G / s``.
+2. Fictitious process noise ``L = [L_L; L_H]`` with ``L_L = G(0)^-1`` and
+   ``L_H = -A^-1 B L_L``, chosen so that ``C_a (sI - A_a)^-1 L = 1/s``
+   exactly (checked numerically in :func:`augment`).
+3. Kalman filter with measurement intensity ``mu = 1 / (2 pi f_b)^2``:
+   ``A_a S + S A_a' + L L' - S C_a' C_a S / mu = 0``, ``H = S C_a' / mu``.
+   The target loop ``G_KF = C_a (sI - A_a)^-1 H`` behaves like
+   ``1 / (sqrt(mu) s)`` for a stable plant; with an unstable plant pole
+   ``p`` its crossover moves to about ``1/sqrt(mu) + 2 p`` [rad/s].
+4. Cheap-control LQR with ``Q = q C_a' C_a``, ``R = 1``:
+   ``G_c = B_a' P``. As ``q`` grows the loop ``G_a K_LQG`` recovers
+   ``G_KF`` (for a minimum-phase plant).
+5. ``K_LQG(s) = G_c (sI - A_a + B_a G_c + H C_a)^-1 H`` and the controller
+   on the plant is ``K = K_LQG / s``, used as ``u = -K y``.
+
+The Riccati equations are solved numpy-only by the matrix sign function of
+the Hamiltonian (Roberts 1980; Byers 1987) after diagonal balancing,
+batched over designs: importing ``scipy.linalg`` costs about 0.3 s, which
+``ambdesign check`` cannot afford. The eigenvector method of Laub (1979) is
+not used because the LTR filter problem has a double eigenvalue by
+construction (the mirrored unstable pole lands on the stable pole of the
+same magnitude), where eigenvectors are nearly parallel.
+
+References
+----------
+.. [1] Yeh, T.-J. et al. (2015), Design, analysis and control of a
+   semi-active magnetic bearing system for rotating machine applications,
+   sec. 4.2 and eqs. 10-12.
+.. [2] Athans, M. (1986), A tutorial on the LQG/LTR method, Proc. ACC.
+.. [3] Stein, G. and Athans, M. (1987), The LQG/LTR procedure for
+   multivariable feedback control design, IEEE TAC 32(2), 105-114.
+.. [4] Laub, A. J. (1979), A Schur method for solving algebraic Riccati
+   equations, IEEE TAC 24(6), 913-921 (Hamiltonian formulation).
+.. [5] Roberts, J. D. (1980), Linear model reduction and solution of the
+   algebraic Riccati equation by use of the sign function, Int. J. Control
+   32(4), 677-687.
+.. [6] Byers, R. (1987), Solving the algebraic Riccati equation with the
+   matrix sign function, Linear Algebra Appl. 85, 267-279.
+.. [7] ISO 14839-3:2006, Mechanical vibration - Vibration of rotating
+   machinery equipped with active magnetic bearings - Part 3: Evaluation
+   of stability (sensitivity zones A-D).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ambdesign.errors import DesignError
+from ambdesign.lti import StateSpace, feedback_negative, tf2ss
+from ambdesign.model import Design
+
+# numpy dtype generics are not tracked precisely by mypy here; shapes and units are in the docs.
+FloatArray = NDArray[Any]
+ComplexArray = NDArray[Any]
+
+#: ISO 14839-3 peak-sensitivity zone limits A/B, B/C, C/D (ratios, not dB).
+ISO_14839_ZONES: tuple[float, float, float] = (3.0, 4.0, 5.0)
+
+#: Decades of recovery weight searched by the automatic choice of q, upwards from
+#: ``q_0 = G(0)^-2`` (which puts the regulator's integrator pole near 1 rad/s).
+LOG_Q_SPAN = 30.0
+
+
+# --------------------------------------------------------------------------- Riccati
+
+
+def _balance(M: FloatArray, *, sweeps: int = 12) -> FloatArray:
+    """Diagonal balancing of (stacks of) square matrices by powers of two.
+
+    Returns ``d`` such that ``diag(d)^-1 M diag(d)`` has nearly equal row
+    and column norms: the scaling step of LAPACK ``gebal`` (Parlett and
+    Reinsch 1969), here with all rows updated together in each sweep so
+    that a stack of matrices costs a dozen array operations. Exact in
+    floating point because the factors are powers of two; it is only a
+    preconditioner, so a few sweeps suffice.
+
+    Parameters
+    ----------
+    M : ndarray, shape (..., n, n)
+
+    Returns
+    -------
+    ndarray, shape (..., n)
+    """
+    work = np.abs(np.asarray(M, dtype=float))
+    n = work.shape[-1]
+    off = work * (1.0 - np.eye(n))
+    logd = np.zeros(work.shape[:-1])
+    for _ in range(sweeps):
+        d = np.exp2(logd)
+        scaled = off / d[..., :, None] * d[..., None, :]
+        c = scaled.sum(axis=-2)
+        r = scaled.sum(axis=-1)
+        ok = (c > 0) & (r > 0)
+        step = np.where(ok, np.round(0.5 * np.log2(np.where(ok, r, 1.0) / np.where(ok, c, 1.0))), 0.0)
+        if not np.any(step):
+            break
+        logd = logd + step
+    out: FloatArray = np.exp2(logd)
+    return out
+
+
+def solve_care(
+    A: FloatArray, B: FloatArray, Q: FloatArray, R: FloatArray, *, tol: float = 1e-13
+) -> FloatArray:
+    """Stabilising solution of the continuous algebraic Riccati equation.
+
+    ``A' P + P A - P B R^-1 B' P + Q = 0``, batched over leading axes.
+
+    Parameters
+    ----------
+    A : ndarray, shape (..., n, n)
+    B : ndarray, shape (..., n, m)
+    Q : ndarray, shape (..., n, n)
+        Symmetric positive semi-definite.
+    R : ndarray, shape (m, m) or (..., m, m)
+        Symmetric positive definite.
+    tol : float
+        Relative step of the sign iteration at which it stops.
+
+    Returns
+    -------
+    ndarray, shape (..., n, n)
+        Symmetric ``P`` with ``A - B R^-1 B' P`` stable.
+
+    Raises
+    ------
+    DesignError
+        When the Hamiltonian has eigenvalues on the imaginary axis (no
+        stabilising solution: the pair is not stabilisable/detectable).
+
+    References
+    ----------
+    Laub (1979) for the Hamiltonian ``[[A, -B R^-1 B'], [-Q, -A']]`` whose
+    stable invariant subspace is ``range [I; P]``; Roberts (1980) and
+    Byers (1987) for its computation by the sign function with determinant
+    scaling: ``Z <- (Z / c + c Z^-1) / 2``, ``c = |det Z|^(1/2n)``, then
+    ``(sign(H) + I) [I; P] = 0`` solved in least squares.
+    """
+    A = np.asarray(A, dtype=float)
+    n = A.shape[-1]
+    Bt = np.swapaxes(B, -1, -2)
+    S = B @ np.linalg.solve(R, Bt)
+    At = np.swapaxes(A, -1, -2)
+    ham = np.concatenate(
+        [np.concatenate([A, -S], axis=-1), np.concatenate([-np.asarray(Q, float), -At], axis=-1)],
+        axis=-2,
+    )
+    d = _balance(ham)
+    Z = ham / d[..., :, None] * d[..., None, :]
+    two_n = 2 * n
+    for _ in range(100):
+        sign, logdet = np.linalg.slogdet(Z)
+        if np.any(sign == 0) or not np.all(np.isfinite(logdet)):
+            raise DesignError(
+                "expected a Hamiltonian without imaginary-axis eigenvalues (a stabilisable and "
+                "detectable design), instead received a singular sign iteration"
+            )
+        c = np.exp(logdet / two_n)[..., None, None]
+        Z_next = 0.5 * (Z / c + c * np.linalg.inv(Z))
+        step = np.linalg.norm(Z_next - Z, axis=(-2, -1)) / np.linalg.norm(Z_next, axis=(-2, -1))
+        Z = Z_next
+        if np.all(step < tol):
+            break
+    eye = np.eye(n)
+    M = np.concatenate([Z[..., :n, n:], Z[..., n:, n:] + eye], axis=-2)
+    rhs = -np.concatenate([Z[..., :n, :n] + eye, Z[..., n:, :n]], axis=-2)
+    # (2n x n) least squares by QR (batched); M is well scaled after balancing.
+    Qm, Rm = np.linalg.qr(M)
+    Y = np.linalg.solve(Rm, np.swapaxes(Qm, -1, -2) @ rhs)
+    d1, d2 = d[..., :n], d[..., n:]
+    P = d2[..., :, None] * Y / d1[..., None, :]
+    return 0.5 * (P + np.swapaxes(P, -1, -2))
+
+
+# --------------------------------------------------------------------------- augmentation
+
+
+@dataclass(frozen=True, eq=False)
+class Augmented:
+    """The integrator-augmented plant and its fictitious noise matrix.
+
+    Attributes
+    ----------
+    A : ndarray, shape (n + 1, n + 1)
+        ``[[0, 0], [B, A]]`` (state: integrator output = coil current [A], then plant).
+    B : ndarray, shape (n + 1, 1)
+        ``[1; 0]``.
+    C : ndarray, shape (1, n + 1)
+        ``[0, C]``.
+    L : ndarray, shape (n + 1, 1)
+        ``[G(0)^-1; -A^-1 B G(0)^-1]``.
+    dc_gain : float
+        ``G(0)`` [m/A] (either sign).
+    unstable_poles : ndarray, shape (k,)
+        Plant poles with positive real part [rad/s].
+    """
+
+    A: FloatArray
+    B: FloatArray
+    C: FloatArray
+    L: FloatArray
+    dc_gain: float
+    unstable_poles: ComplexArray
+
+
+def augment(plant: StateSpace) -> Augmented:
+    """Integrator-augmented plant and the noise matrix giving a ``1/s`` target.
+
+    Parameters
+    ----------
+    plant : StateSpace
+        SISO, strictly proper, no pole at 0; input coil current [A], output
+        position [m].
+
+    Returns
+    -------
+    Augmented
+
+    Raises
+    ------
+    DesignError
+        If the plant has a feed-through, a pole at the origin, or the noise
+        shaping does not give ``C_a (sI - A_a)^-1 L = 1/s``.
+
+    References
+    ----------
+    Athans (1986); physics notes sec. 5.
+    """
+    if plant.D.shape != (1, 1) or plant.B.shape[1] != 1 or plant.C.shape[0] != 1:
+        raise DesignError(f"expected a SISO plant, instead received D of shape {plant.D.shape}")
+    if abs(plant.D[0, 0]) > 0:
+        raise DesignError(
+            f"expected a strictly proper plant (D = 0), instead received D = {plant.D[0, 0]!r}"
+        )
+    A, B, C = plant.A, plant.B, plant.C
+    n = plant.order
+    if n == 0 or np.min(np.abs(np.linalg.eigvals(A))) < 1e-9 * max(1.0, np.abs(A).max()):
+        raise DesignError("expected a plant without a pole at s = 0, instead received one")
+    AinvB = np.linalg.solve(A, B)
+    dc = float(-(C @ AinvB)[0, 0])
+    if dc == 0.0:
+        raise DesignError("expected a plant with non-zero static gain G(0), instead received 0")
+    L_L = 1.0 / dc
+    Aa = np.zeros((n + 1, n + 1))
+    Aa[1:, 0] = B[:, 0]
+    Aa[1:, 1:] = A
+    Ba = np.zeros((n + 1, 1))
+    Ba[0, 0] = 1.0
+    Ca = np.hstack([np.zeros((1, 1)), C])
+    L = np.vstack([[[L_L]], -AinvB * L_L])
+    poles = np.linalg.eigvals(A)
+    aug = Augmented(Aa, Ba, Ca, L, dc, poles[poles.real > 0])
+    # The target must be 1/s exactly: check at a few points spread over the plant's poles.
+    scale = max(1.0, float(np.max(np.abs(poles))))
+    s = 1j * scale * np.array([1e-2, 1.0, 1e2])
+    target = StateSpace(Aa, L, Ca, np.zeros((1, 1))).evaluate(s) * s
+    if not np.allclose(target, 1.0, rtol=1e-6, atol=0):
+        raise DesignError(
+            "expected C_a (sI - A_a)^-1 L = 1/s for the augmented plant, instead received "
+            f"s C_a (sI - A_a)^-1 L = {target.tolist()!r}"
+        )
+    return aug
+
+
+def kalman_gain(aug: Augmented, mu: FloatArray | float) -> FloatArray:
+    """Kalman filter gains ``H = S C_a' / mu`` for one or many intensities.
+
+    Parameters
+    ----------
+    aug : Augmented
+    mu : float or ndarray, shape (k,)
+        Measurement-noise intensities [m^2 s] (``1 / (2 pi f_b)^2`` scaled by the
+        ``1/s`` target).
+
+    Returns
+    -------
+    ndarray, shape (n + 1, 1) or (k, n + 1, 1)
+    """
+    mu_a = np.asarray(mu, dtype=float)
+    k = mu_a.reshape(-1)
+    At = np.broadcast_to(aug.A.T, (k.size, *aug.A.shape))
+    Ct = np.broadcast_to(aug.C.T, (k.size, *aug.C.T.shape))
+    LL = np.broadcast_to(aug.L @ aug.L.T, (k.size, *aug.A.shape))
+    S = solve_care(At, Ct, LL, k.reshape(-1, 1, 1))
+    H = S @ aug.C.T / k.reshape(-1, 1, 1)
+    return H[0] if mu_a.ndim == 0 else H
+
+
+def regulator_gain(aug: Augmented, q: FloatArray | float) -> FloatArray:
+    """LQR gains ``G_c = B_a' P`` for ``Q = q C_a' C_a``, ``R = 1``.
+
+    Parameters
+    ----------
+    aug : Augmented
+    q : float or ndarray, shape (k,)
+        Recovery weights.
+
+    Returns
+    -------
+    ndarray, shape (1, n + 1) or (k, 1, n + 1)
+    """
+    q_a = np.asarray(q, dtype=float)
+    k = q_a.reshape(-1)
+    A = np.broadcast_to(aug.A, (k.size, *aug.A.shape))
+    B = np.broadcast_to(aug.B, (k.size, *aug.B.shape))
+    Q = k.reshape(-1, 1, 1) * (aug.C.T @ aug.C)
+    P = solve_care(A, B, Q, np.ones((1, 1)))
+    Gc = aug.B.T @ P
+    return Gc[0] if q_a.ndim == 0 else Gc
+
+
+def compensator_matrices(
+    aug: Augmented, Gc: FloatArray, H: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """State matrices of ``K = K_LQG / s`` (batched over leading axes).
+
+    States: the observer ``x_hat`` (n + 1) then the output integrator.
+    ``x_hat' = (A_a - B_a G_c - H C_a) x_hat + H y``, ``w' = G_c x_hat``,
+    ``K y = w`` (the coil current is ``u = -w``).
+
+    Returns
+    -------
+    A_K : ndarray, shape (..., n + 2, n + 2)
+    B_K : ndarray, shape (..., n + 2, 1)
+    C_K : ndarray, shape (1, n + 2)
+    """
+    m = aug.A.shape[0]
+    F = aug.A - aug.B @ Gc - H @ aug.C
+    lead = F.shape[:-2]
+    A_K = np.zeros((*lead, m + 1, m + 1))
+    A_K[..., :m, :m] = F
+    A_K[..., m, :m] = Gc[..., 0, :]
+    B_K = np.zeros((*lead, m + 1, 1))
+    B_K[..., :m, :] = H
+    C_K = np.zeros((1, m + 1))
+    C_K[0, m] = 1.0
+    return A_K, B_K, C_K
+
+
+# --------------------------------------------------------------------------- frequency responses
+
+
+def modal_response(
+    A: FloatArray, B: FloatArray, C: FloatArray, s: ComplexArray
+) -> ComplexArray:
+    """``C (sI - A)^-1 B`` for stacks of SISO systems at many points.
+
+    Diagonalises each ``A`` once (``A = V diag(lam) V^-1``) so that the
+    response is a sum of first-order terms, ``O(k n f)`` instead of one
+    solve per point; falls back to batched solves where ``V`` is
+    ill-conditioned.
+
+    Parameters
+    ----------
+    A : ndarray, shape (k, n, n)
+    B : ndarray, shape (k, n, 1)
+    C : ndarray, shape (k, 1, n) or (1, n)
+    s : ndarray, shape (f,)
+
+    Returns
+    -------
+    ndarray, shape (k, f)
+    """
+    lam, V = np.linalg.eig(A)
+    cond = np.linalg.cond(V)
+    out = np.empty((A.shape[0], s.size), dtype=complex)
+    good = cond < 1e8
+    if np.any(good):
+        Vg = V[good]
+        left = (np.broadcast_to(C, (A.shape[0], *np.shape(C)[-2:]))[good] @ Vg)[:, 0, :]
+        right = np.linalg.solve(Vg, B[good].astype(complex))[:, :, 0]
+        res = left * right  # (kg, n)
+        out[good] = np.einsum("kn,kfn->kf", res, 1.0 / (s[None, :, None] - lam[good][:, None, :]))
+    for i in np.flatnonzero(~good):
+        Ci = np.broadcast_to(C, (A.shape[0], *np.shape(C)[-2:]))[i]
+        out[i] = StateSpace(A[i], B[i], Ci, np.zeros((1, 1))).evaluate(s)
+    return out
+
+
+# --------------------------------------------------------------------------- loop properties
+
+
+def _log_interp(f: FloatArray, y: FloatArray, i: NDArray[np.intp]) -> FloatArray:
+    """Frequencies where ``y`` crosses zero between samples ``i`` and ``i+1`` (linear in log f)."""
+    lf = np.log(f)
+    t = y[i] / (y[i] - y[i + 1])
+    out: FloatArray = np.exp(lf[i] + t * (lf[i + 1] - lf[i]))
+    return out
+
+
+def iso_zone(peak: float, limits: tuple[float, float, float] = ISO_14839_ZONES) -> str:
+    """ISO 14839-3 zone (A-D) of a peak sensitivity (ratio, not dB)."""
+    for zone, lim in zip("ABC", limits, strict=True):
+        if peak < lim:
+            return zone
+    return "D"
+
+
+@dataclass(frozen=True)
+class LoopMetrics:
+    """Margins of the loop ``L = G K`` from its frequency response.
+
+    Attributes
+    ----------
+    crossover : float
+        Highest gain-crossover frequency (``|L| = 1``) [Hz].
+    phase_margin : float
+        Smallest phase margin over the gain crossovers [deg].
+    gain_margin_upper : float
+        Factor by which the loop gain may grow before instability (``inf`` if none).
+    gain_margin_lower : float
+        Factor (< 1) to which it may fall before instability (0 if none).
+    peak_sensitivity, peak_sensitivity_frequency : float
+        ``max |S|``, ``S = 1 / (1 + L)``, and where [Hz].
+    peak_complementary_sensitivity : float
+        ``max |T|``, ``T = L / (1 + L)``.
+    """
+
+    crossover: float
+    phase_margin: float
+    gain_margin_upper: float
+    gain_margin_lower: float
+    peak_sensitivity: float
+    peak_sensitivity_frequency: float
+    peak_complementary_sensitivity: float
+
+
+def loop_metrics(frequency: FloatArray, loop: ComplexArray) -> LoopMetrics:
+    """Crossover, margins and peak sensitivities of a stable closed loop.
+
+    The gain margins for an open-loop unstable plant: each crossing of the
+    negative real axis at ``-1/k`` puts a closed-loop pole on the imaginary
+    axis at gain ``k``, so the stable interval around ``k = 1`` is bounded
+    by the nearest such ``k`` on either side (Nyquist criterion;
+    Skogestad and Postlethwaite 2005, sec. 2.4).
+
+    Parameters
+    ----------
+    frequency : ndarray, shape (f,)
+        Increasing frequencies [Hz].
+    loop : ndarray, shape (f,)
+        ``L(j 2 pi f)``.
+
+    Returns
+    -------
+    LoopMetrics
+    """
+    mag = np.abs(loop)
+    g = np.log(mag)
+    ic = np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0)
+    if ic.size:
+        fc = _log_interp(frequency, g, ic)
+        phase = np.angle(loop[ic]) + (np.angle(loop[ic + 1] / loop[ic])) * (
+            np.log(fc / frequency[ic]) / np.log(frequency[ic + 1] / frequency[ic])
+        )
+        pm = np.degrees(np.angle(-np.exp(1j * phase)))  # 180 deg + angle, wrapped
+        crossover = float(fc[-1])
+        phase_margin = float(np.min(pm))
+    else:
+        crossover, phase_margin = math.nan, math.nan
+    im = loop.imag
+    ir = np.flatnonzero(np.sign(im[:-1]) * np.sign(im[1:]) < 0)
+    re_at = loop.real[ir] - im[ir] * (loop.real[ir + 1] - loop.real[ir]) / (im[ir + 1] - im[ir])
+    neg = re_at < 0
+    k = 1.0 / -re_at[neg]
+    upper = float(np.min(k[k > 1.0])) if np.any(k > 1.0) else math.inf
+    lower = float(np.max(k[k < 1.0])) if np.any(k < 1.0) else 0.0
+    S = 1.0 / (1.0 + loop)
+    iS = int(np.argmax(np.abs(S)))
+    T = loop * S
+    return LoopMetrics(
+        crossover=crossover,
+        phase_margin=phase_margin,
+        gain_margin_upper=upper,
+        gain_margin_lower=lower,
+        peak_sensitivity=float(np.abs(S[iS])),
+        peak_sensitivity_frequency=float(frequency[iS]),
+        peak_complementary_sensitivity=float(np.max(np.abs(T))),
+    )
+
+
+# --------------------------------------------------------------------------- recovery
+
+
+def target_crossover(aug: Augmented, H: FloatArray, frequency: FloatArray) -> FloatArray:
+    """Gain-crossover frequency of the Kalman-filter loop ``G_KF`` [Hz].
+
+    Parameters
+    ----------
+    aug : Augmented
+    H : ndarray, shape (k, n + 1, 1)
+    frequency : ndarray, shape (f,)
+        Search grid [Hz] (the highest crossing on it, refined in log f).
+
+    Returns
+    -------
+    ndarray, shape (k,)
+    """
+    s = 2j * np.pi * frequency
+    A = np.broadcast_to(aug.A, (H.shape[0], *aug.A.shape))
+    g = np.log(np.abs(modal_response(A, H, aug.C, s)))
+    crosses = np.sign(g[:, :-1]) * np.sign(g[:, 1:]) < 0
+    last = np.where(crosses.any(axis=1), crosses.shape[1] - 1 - np.argmax(crosses[:, ::-1], axis=1), -1)
+    if np.any(last < 0):
+        raise DesignError(
+            "expected the Kalman-filter loop to cross 0 dB inside the analysis frequency range, "
+            "instead received no crossing: widen analysis.frequency_range"
+        )
+    rows = np.arange(H.shape[0])
+    lf = np.log(frequency)
+    t = g[rows, last] / (g[rows, last] - g[rows, last + 1])
+    out: FloatArray = np.exp(lf[last] + t * (lf[last + 1] - lf[last]))
+    return out
+
+
+def recovery_errors(
+    aug: Augmented, Gc: FloatArray, H: FloatArray, frequency: FloatArray
+) -> FloatArray:
+    """Relative recovery error ``|G_KF - G_a K_LQG| / |G_KF|`` at one frequency per design.
+
+    Parameters
+    ----------
+    aug : Augmented
+    Gc : ndarray, shape (k, 1, n + 1)
+    H : ndarray, shape (k, n + 1, 1)
+    frequency : ndarray, shape (k,)
+        [Hz], typically the target crossover of each design.
+
+    Returns
+    -------
+    ndarray, shape (k,)
+
+    References
+    ----------
+    Stein and Athans (1987), eq. 23 (recovery of the filter loop).
+    """
+    s = (2j * np.pi * frequency).reshape(-1, 1, 1)
+    m = aug.A.shape[0]
+    eye = np.eye(m)
+    phi_H = np.linalg.solve(s * eye - aug.A, H.astype(complex))  # (k, m, 1)
+    g_kf = (aug.C @ phi_H)[:, 0, 0]
+    phi_B = np.linalg.solve(s * eye - aug.A, np.broadcast_to(aug.B, H.shape).astype(complex))
+    g_a = (aug.C @ phi_B)[:, 0, 0]
+    F = aug.A - aug.B @ Gc - H @ aug.C
+    k_lqg = (Gc @ np.linalg.solve(s * eye - F, H.astype(complex)))[:, 0, 0]
+    out: FloatArray = np.abs(g_kf - g_a * k_lqg) / np.abs(g_kf)
+    return out
+
+
+def smallest_recovery(
+    aug: Augmented,
+    H: FloatArray,
+    crossover: FloatArray,
+    *,
+    recovery_error: float,
+    resolution: float = 0.01,
+) -> tuple[FloatArray, FloatArray]:
+    """Smallest recovery weights ``q`` meeting a recovery error at the target crossover.
+
+    Bisection in ``log10 q`` over ``[log10 q_0, log10 q_0 + LOG_Q_SPAN]``
+    with ``q_0 = G(0)^-2``, all designs at once. The error is not monotone
+    for small ``q`` (it first grows) but falls steadily once recovery
+    starts, so the bracket ``err(q_lo) > target >= err(q_hi)`` converges to
+    the first ``q`` meeting the target from above.
+
+    Parameters
+    ----------
+    aug : Augmented
+    H : ndarray, shape (k, n + 1, 1)
+    crossover : ndarray, shape (k,)
+        Target crossover of each design [Hz].
+    recovery_error : float
+        Allowed relative recovery error.
+    resolution : float
+        Bracket width at which bisection stops [decades].
+
+    Returns
+    -------
+    q : ndarray, shape (k,)
+        The weights (the top of the range where the target is out of reach).
+    error : ndarray, shape (k,)
+        The recovery error reached.
+    """
+    k = H.shape[0]
+    lo = np.full(k, -2.0 * math.log10(abs(aug.dc_gain)))
+    hi = lo + LOG_Q_SPAN
+    err_hi = recovery_errors(aug, regulator_gain(aug, 10.0**hi), H, crossover)
+    reachable = err_hi <= recovery_error
+    top = hi.copy()
+    while np.max(hi - lo) > resolution:
+        mid = 0.5 * (lo + hi)
+        err = recovery_errors(aug, regulator_gain(aug, 10.0**mid), H, crossover)
+        ok = err <= recovery_error
+        hi = np.where(ok, mid, hi)
+        err_hi = np.where(ok, err, err_hi)
+        lo = np.where(ok, lo, mid)
+    hi = np.where(reachable, hi, top)
+    q: FloatArray = 10.0**hi
+    return q, err_hi
+
+
+# --------------------------------------------------------------------------- discretisation
+
+
+def tustin(system: StateSpace, dt: float, *, prewarp_frequency: float | None = None) -> StateSpace:
+    """Bilinear (Tustin) discretisation, optionally prewarped.
+
+    ``s = k (z - 1) / (z + 1)`` with ``k = 2 / dt``, or ``k = w0 / tan(w0
+    dt / 2)`` to match the response exactly at ``w0``. Realisation:
+    ``A_d = (I - A/k)^-1 (I + A/k)``, ``B_d = (2/k) (I - A/k)^-1 B``,
+    ``C_d = C (I - A/k)^-1``, ``D_d = D + C (I - A/k)^-1 B / k``
+    (Franklin, Powell and Workman, *Digital Control of Dynamic Systems*, 3rd ed., sec. 6.3).
+
+    Parameters
+    ----------
+    system : StateSpace
+        Continuous.
+    dt : float
+        Sample time [s].
+    prewarp_frequency : float, optional
+        Frequency matched exactly [rad/s] (below the Nyquist frequency).
+
+    Returns
+    -------
+    StateSpace
+        Discrete with ``dt``.
+    """
+    if prewarp_frequency is None:
+        k = 2.0 / dt
+    else:
+        if not 0 < prewarp_frequency * dt < math.pi:
+            raise DesignError(
+                f"expected a prewarp frequency below the Nyquist frequency {math.pi / dt:.6g} rad/s, "
+                f"instead received {prewarp_frequency!r} rad/s"
+            )
+        k = prewarp_frequency / math.tan(prewarp_frequency * dt / 2.0)
+    n = system.order
+    M = np.eye(n) - system.A / k
+    Minv_B = np.linalg.solve(M, system.B)
+    Ad = np.linalg.solve(M, np.eye(n) + system.A / k)
+    Bd = 2.0 / k * Minv_B
+    Cd = np.linalg.solve(M.T, system.C.T).T
+    Dd = system.D + system.C @ Minv_B / k
+    return StateSpace(Ad, Bd, Cd, Dd, dt=dt)
+
+
+# --------------------------------------------------------------------------- display forms
+
+
+def zpk(system: StateSpace) -> tuple[ComplexArray, ComplexArray, float]:
+    """Zeros, poles and high-frequency gain of a SISO system (display only).
+
+    Zeros are the finite generalised eigenvalues of the Rosenbrock pencil,
+    computed here as the eigenvalues of ``A - B C / (C B)`` restricted
+    through the transfer-function numerator (ss2tf) for the small orders of
+    these controllers.
+
+    Returns
+    -------
+    zeros : ndarray
+    poles : ndarray
+    gain : float
+        ``k`` in ``k prod(s - z) / prod(s - p)``.
+    """
+    num, den = tf_coefficients(system)
+    zeros = np.roots(num) if num.size > 1 else np.zeros(0, complex)
+    poles = np.roots(den) if den.size > 1 else np.zeros(0, complex)
+    return zeros.astype(complex), poles.astype(complex), float(num[0] / den[0]) if num.size else 0.0
+
+
+def tf_coefficients(system: StateSpace) -> tuple[FloatArray, FloatArray]:
+    """Transfer-function coefficients (display and export only; ss2tf is ill-conditioned).
+
+    ``den = det(sI - A)`` (``numpy.poly``) and ``num = det(sI - A + B C) -
+    det(sI - A) + D det(sI - A)`` (the SISO determinant identity), leading
+    zeros of ``num`` trimmed.
+
+    Returns
+    -------
+    num, den : ndarray
+        Highest power first, ``den`` monic.
+    """
+    den = np.real(np.poly(system.A)) if system.order else np.ones(1)
+    d = system.D[0, 0]
+    num = (
+        np.real(np.poly(system.A - system.B @ system.C)) - den + d * den
+        if system.order
+        else np.array([d])
+    )
+    scale = max(np.abs(num).max(), 1e-300)
+    nz = np.flatnonzero(np.abs(num) > 1e-12 * scale)
+    num = num[nz[0] :] if nz.size else np.zeros(1)
+    return num, den
+
+
+# --------------------------------------------------------------------------- the design
+
+
+@dataclass(frozen=True, eq=False)
+class LtrDesign:
+    """One LQG/LTR design and its loop properties.
+
+    Attributes
+    ----------
+    plant : StateSpace
+        Design plant (coil current [A] -> position [m]).
+    controller : StateSpace
+        ``K = K_LQG / s`` for negative feedback ``u = -K y``: input position
+        [m], output coil current [A]; order n + 2.
+    discrete : StateSpace
+        Tustin discretisation of ``controller`` at ``sample_rate``.
+    discretisation : str
+        ``"tustin"`` or ``"tustin-prewarp"``.
+    prewarp_frequency : float or None
+        [Hz] when prewarped (the achieved crossover).
+    sample_rate : float
+        [Hz].
+    bandwidth : float
+        Designated bandwidth f_b [Hz] (``mu = 1 / (2 pi f_b)^2``).
+    mu : float
+        Fictitious measurement-noise intensity.
+    recovery : float
+        LTR weight q used.
+    recovery_automatic : bool
+        Whether q was chosen automatically to meet ``recovery_error_limit``.
+    recovery_error_limit : float
+        Target of the automatic choice.
+    recovery_error : float
+        ``|G_KF - G_a K_LQG| / |G_KF|`` at the target crossover.
+    kalman_gain : ndarray, shape (n + 1, 1)
+        H.
+    regulator_gain : ndarray, shape (1, n + 1)
+        G_c.
+    unstable_poles : ndarray
+        Plant poles in the right half plane [rad/s].
+    target_crossover : float
+        Crossover of the Kalman-filter loop ``G_KF`` [Hz].
+    crossover_estimate : float
+        ``(2 pi f_b + 2 sum(p)) / 2 pi`` with the unstable poles ``p`` [Hz].
+    crossover : float
+        Achieved crossover of ``L = G K`` [Hz].
+    gain_margin_upper, gain_margin_lower : float
+        Gain factors at the edges of the stable range (ratios).
+    phase_margin : float
+        [deg].
+    peak_sensitivity : float
+        ``max |S|`` (ratio).
+    peak_sensitivity_frequency : float
+        [Hz].
+    sensitivity_zone : str
+        ISO 14839-3 zone A-D.
+    sensitivity_zone_limits : tuple of float
+        The zone limits used.
+    peak_complementary_sensitivity : float
+        ``max |T|``.
+    closed_loop_poles : ndarray
+        [rad/s].
+    closed_loop_stable : bool
+    controller_zeros, controller_poles : ndarray
+        [rad/s] (display).
+    controller_gain : float
+        High-frequency gain of ``K`` in zpk form (display).
+    controller_num, controller_den : ndarray
+        Transfer-function coefficients of ``K`` (display, like the paper's eq. 12).
+    nonminimum_phase : bool
+        Plant has right-half-plane zeros (recovery cannot succeed there).
+    warnings : tuple of str
+    frequency : ndarray, shape (f,)
+        Frequency grid [Hz] of the responses below.
+    loop : ndarray, shape (f,)
+        ``L(j w) = G K``.
+    target_loop : ndarray, shape (f,)
+        ``G_KF(j w)``.
+    controller_response : ndarray, shape (f,)
+        ``K(j w)``.
+    """
+
+    plant: StateSpace
+    controller: StateSpace
+    discrete: StateSpace
+    discretisation: str
+    prewarp_frequency: float | None
+    sample_rate: float
+    bandwidth: float
+    mu: float
+    recovery: float
+    recovery_automatic: bool
+    recovery_error_limit: float
+    recovery_error: float
+    kalman_gain: FloatArray
+    regulator_gain: FloatArray
+    unstable_poles: ComplexArray
+    target_crossover: float
+    crossover_estimate: float
+    crossover: float
+    gain_margin_upper: float
+    gain_margin_lower: float
+    phase_margin: float
+    peak_sensitivity: float
+    peak_sensitivity_frequency: float
+    sensitivity_zone: str
+    sensitivity_zone_limits: tuple[float, float, float]
+    peak_complementary_sensitivity: float
+    closed_loop_poles: ComplexArray
+    closed_loop_stable: bool
+    controller_zeros: ComplexArray
+    controller_poles: ComplexArray
+    controller_gain: float
+    controller_num: FloatArray
+    controller_den: FloatArray
+    nonminimum_phase: bool
+    frequency: FloatArray = field(repr=False)
+    loop: ComplexArray = field(repr=False)
+    target_loop: ComplexArray = field(repr=False)
+    controller_response: ComplexArray = field(repr=False)
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def gain_margin_upper_db(self) -> float:
+        """Upper gain margin [dB]."""
+        return 20 * math.log10(self.gain_margin_upper) if self.gain_margin_upper > 0 else math.nan
+
+    @property
+    def gain_margin_lower_db(self) -> float:
+        """Lower gain margin [dB] (negative)."""
+        return 20 * math.log10(self.gain_margin_lower) if self.gain_margin_lower > 0 else -math.inf
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (SI; complex numbers as [real, imag] pairs)."""
+
+        def cx(z: ComplexArray) -> list[list[float]]:
+            return [[float(v.real), float(v.imag)] for v in np.asarray(z).ravel()]
+
+        return {
+            "bandwidth": self.bandwidth,
+            "mu": self.mu,
+            "recovery": self.recovery,
+            "recovery_automatic": self.recovery_automatic,
+            "recovery_error": self.recovery_error,
+            "recovery_error_limit": self.recovery_error_limit,
+            "target_crossover": self.target_crossover,
+            "crossover_estimate": self.crossover_estimate,
+            "crossover": self.crossover,
+            "gain_margin_upper": self.gain_margin_upper,
+            "gain_margin_lower": self.gain_margin_lower,
+            "phase_margin": self.phase_margin,
+            "peak_sensitivity": self.peak_sensitivity,
+            "peak_sensitivity_frequency": self.peak_sensitivity_frequency,
+            "sensitivity_zone": self.sensitivity_zone,
+            "sensitivity_zone_limits": list(self.sensitivity_zone_limits),
+            "peak_complementary_sensitivity": self.peak_complementary_sensitivity,
+            "closed_loop_stable": self.closed_loop_stable,
+            "closed_loop_poles": cx(self.closed_loop_poles),
+            "unstable_poles": cx(self.unstable_poles),
+            "kalman_gain": self.kalman_gain.tolist(),
+            "regulator_gain": self.regulator_gain.tolist(),
+            "controller": self.controller.to_dict(),
+            "discrete": {**self.discrete.to_dict(), "method": self.discretisation},
+            "prewarp_frequency": self.prewarp_frequency,
+            "sample_rate": self.sample_rate,
+            "controller_zeros": cx(self.controller_zeros),
+            "controller_poles": cx(self.controller_poles),
+            "controller_gain": self.controller_gain,
+            "controller_num": self.controller_num.tolist(),
+            "controller_den": self.controller_den.tolist(),
+            "nonminimum_phase": self.nonminimum_phase,
+            "warnings": list(self.warnings),
+        }
+
+
+def design_frequencies(design: Design) -> FloatArray:
+    """The analysis frequency grid [Hz] (log-spaced)."""
+    a = design.analysis
+    return np.geomspace(a.frequency_min, a.frequency_max, a.frequency_points)
+
+
+def ltr_design(
+    plant: StateSpace,
+    *,
+    bandwidth: float,
+    sample_rate: float,
+    frequency: FloatArray,
+    recovery: float | None = None,
+    recovery_error: float = 0.1,
+    prewarp: bool = False,
+    zone_limits: tuple[float, float, float] = ISO_14839_ZONES,
+) -> LtrDesign:
+    """Design the integrator-augmented LQG/LTR controller for one bandwidth.
+
+    Parameters
+    ----------
+    plant : StateSpace
+        Coil current [A] -> position [m], strictly proper.
+    bandwidth : float
+        Designated bandwidth f_b [Hz].
+    sample_rate : float
+        Controller sample rate [Hz] for the Tustin discretisation.
+    frequency : ndarray, shape (f,)
+        Increasing frequency grid [Hz] for margins and crossovers.
+    recovery : float, optional
+        LTR weight q; None chooses the smallest q with
+        ``recovery_error`` at the target crossover.
+    recovery_error : float
+        Allowed recovery error for the automatic q.
+    prewarp : bool
+        Prewarp the Tustin map at the achieved crossover.
+    zone_limits : tuple of float
+        ISO 14839-3 peak-sensitivity zone limits A/B, B/C, C/D.
+
+    Returns
+    -------
+    LtrDesign
+
+    References
+    ----------
+    Yeh (2015) sec. 4.2; Athans (1986); physics notes sec. 5.
+    """
+    if not bandwidth > 0:
+        raise DesignError(f"expected a positive bandwidth [Hz], instead received {bandwidth!r}")
+    aug = augment(plant)
+    mu = 1.0 / (2 * math.pi * bandwidth) ** 2
+    H = kalman_gain(aug, np.array([mu]))
+    f_target = target_crossover(aug, H, frequency)
+    warnings: list[str] = []
+    zeros_p = np.roots(tf_coefficients(plant)[0])
+    nonminimum = bool(np.any(zeros_p.real > 0))
+    if nonminimum:
+        warnings.append(
+            "the plant is non-minimum phase (zeros "
+            + ", ".join(f"{z:.4g}" for z in zeros_p[zeros_p.real > 0])
+            + " rad/s): loop transfer recovery cannot succeed"
+        )
+    if recovery is None:
+        q_arr, err_arr = smallest_recovery(aug, H, f_target, recovery_error=recovery_error)
+        q = float(q_arr[0])
+        if err_arr[0] > recovery_error:
+            warnings.append(
+                f"recovery error {err_arr[0]:.3g} at crossover stays above {recovery_error:.3g} "
+                f"up to q = {q:.3g}"
+            )
+    else:
+        if not recovery > 0:
+            raise DesignError(f"expected a positive recovery weight q, instead received {recovery!r}")
+        q = float(recovery)
+    Gc = regulator_gain(aug, np.array([q]))
+    err = float(recovery_errors(aug, Gc, H, f_target)[0])
+    A_K, B_K, C_K = compensator_matrices(aug, Gc, H)
+    K = StateSpace(A_K[0], B_K[0], C_K, np.zeros((1, 1)))
+    closed = feedback_negative(plant, K)
+    cl_poles = closed.poles()
+    stable = bool(np.all(cl_poles.real < 0))
+    if not stable:
+        warnings.append("the nominal closed loop is unstable")
+    g_resp = plant.freqresp(frequency)
+    k_resp = K.freqresp(frequency)
+    loop = g_resp * k_resp
+    metrics = loop_metrics(frequency, loop)
+    target = StateSpace(aug.A, H[0], aug.C, np.zeros((1, 1))).freqresp(frequency)
+    p_sum = float(np.sum(aug.unstable_poles.real))
+    prewarp_hz = metrics.crossover if prewarp else None
+    dt = 1.0 / sample_rate
+    discrete = tustin(
+        K, dt, prewarp_frequency=None if prewarp_hz is None else 2 * math.pi * prewarp_hz
+    )
+    num, den = tf_coefficients(K)
+    zeros_k, poles_k, gain_k = zpk(K)
+    peak = metrics.peak_sensitivity
+    return LtrDesign(
+        plant=plant,
+        controller=K,
+        discrete=discrete,
+        discretisation="tustin-prewarp" if prewarp else "tustin",
+        prewarp_frequency=prewarp_hz,
+        sample_rate=sample_rate,
+        bandwidth=bandwidth,
+        mu=mu,
+        recovery=q,
+        recovery_automatic=recovery is None,
+        recovery_error_limit=recovery_error,
+        recovery_error=err,
+        kalman_gain=H[0],
+        regulator_gain=Gc[0],
+        unstable_poles=aug.unstable_poles,
+        target_crossover=float(f_target[0]),
+        crossover_estimate=(2 * math.pi * bandwidth + 2 * p_sum) / (2 * math.pi),
+        crossover=metrics.crossover,
+        gain_margin_upper=metrics.gain_margin_upper,
+        gain_margin_lower=metrics.gain_margin_lower,
+        phase_margin=metrics.phase_margin,
+        peak_sensitivity=peak,
+        peak_sensitivity_frequency=metrics.peak_sensitivity_frequency,
+        sensitivity_zone=iso_zone(peak, zone_limits),
+        sensitivity_zone_limits=zone_limits,
+        peak_complementary_sensitivity=metrics.peak_complementary_sensitivity,
+        closed_loop_poles=cl_poles,
+        closed_loop_stable=stable,
+        controller_zeros=zeros_k,
+        controller_poles=poles_k,
+        controller_gain=gain_k,
+        controller_num=num,
+        controller_den=den,
+        nonminimum_phase=nonminimum,
+        frequency=frequency,
+        loop=loop,
+        target_loop=target,
+        controller_response=k_resp,
+        warnings=tuple(warnings),
+    )
+
+
+def nominal_plant(design: Design, results: Any) -> StateSpace:
+    """The design plant: ``results["plant"].nominal`` when that analysis exists.
+
+    Falls back to the spec's identified transfer function (``plant.identified``)
+    while no plant analysis is registered.
+    """
+    from ambdesign.analyses import ANALYSES
+
+    if "plant" in ANALYSES:
+        nominal: StateSpace = results["plant"].nominal
+        return nominal
+    tf = design.plant.identified
+    if tf is None:
+        raise DesignError(
+            "expected plant.identified in the spec (no plant analysis is available), "
+            "instead received none"
+        )
+    return tf2ss(tf.num, tf.den)
+
+
+def analyse(design: Design, results: Any) -> LtrDesign:
+    """Analysis ``controller``: the LQG/LTR design at the spec's bandwidth."""
+    c = design.controller
+    return ltr_design(
+        nominal_plant(design, results),
+        bandwidth=c.bandwidth,
+        sample_rate=c.sample_rate,
+        frequency=design_frequencies(design),
+        recovery=c.recovery,
+        recovery_error=c.recovery_error,
+        prewarp=c.prewarp,
+    )

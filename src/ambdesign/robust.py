@@ -1,0 +1,591 @@
+"""Robust stability against the modelling error: the small-gain test and the bandwidth sweep.
+
+With a nominal plant ``G``, an additive modelling error ``dG = G_true - G``
+and a controller ``K`` stabilising ``G`` (``u = -K y``), the closed loop
+with ``G_true`` stays stable if
+
+    |dG(jw)| * safety_factor < 1 / |K(jw) (1 + K(jw) G(jw))^-1|   for all w
+
+(the paper's eq. 11; Zhou, Doyle and Glover, *Robust and Optimal
+Control*, 1996, Theorem 9.1, additive uncertainty, SISO). ``dG`` comes from
+a measured frequency response (``G_measured - G``) or, before any
+measurement exists, from the structural modes of the spec.
+
+The sweep designs the LQG/LTR controller for many designated bandwidths at
+once (batched Riccati solutions and modal frequency responses, no Python
+loop over designs) and reports the largest bandwidth that passes: the
+paper's Figure 9.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ambdesign import ltr
+from ambdesign.errors import DataError, DesignError
+from ambdesign.lti import StateSpace
+from ambdesign.model import Design, StructuralMode
+
+# numpy dtype generics are not tracked precisely by mypy here; shapes and units are in the docs.
+FloatArray = NDArray[Any]
+ComplexArray = NDArray[Any]
+ErrorSource = Literal["measured", "structural_modes"]
+
+
+# --------------------------------------------------------------------------- modelling error
+
+
+def mode_response(modes: tuple[StructuralMode, ...], frequency: FloatArray) -> ComplexArray:
+    """Sum of structural-mode responses ``g w^2 / (s^2 + 2 zeta w s + w^2)`` [m/A].
+
+    Parameters
+    ----------
+    modes : tuple of StructuralMode
+    frequency : ndarray, shape (f,)
+        [Hz].
+
+    Returns
+    -------
+    ndarray, shape (f,)
+    """
+    s = 2j * np.pi * np.asarray(frequency, dtype=float)
+    out = np.zeros(s.shape, dtype=complex)
+    for m in modes:
+        w = 2 * math.pi * m.frequency
+        out += m.gain * w**2 / (s**2 + 2 * m.damping_ratio * w * s + w**2)
+    return out
+
+
+def modes_state_space(modes: tuple[StructuralMode, ...]) -> StateSpace:
+    """State-space sum of structural modes (modal coordinates, one pair per mode)."""
+    n = 2 * len(modes)
+    A = np.zeros((n, n))
+    B = np.zeros((n, 1))
+    C = np.zeros((1, n))
+    for i, m in enumerate(modes):
+        w = 2 * math.pi * m.frequency
+        A[2 * i, 2 * i + 1] = w
+        A[2 * i + 1, 2 * i] = -w
+        A[2 * i + 1, 2 * i + 1] = -2 * m.damping_ratio * w
+        B[2 * i + 1, 0] = w
+        C[0, 2 * i] = m.gain
+    return StateSpace(A, B, C, np.zeros((1, 1)))
+
+
+def true_plant(nominal: StateSpace, modes: tuple[StructuralMode, ...]) -> StateSpace:
+    """Nominal plant plus structural modes in parallel (the "true" plant of a study)."""
+    M = modes_state_space(modes)
+    n, k = nominal.order, M.order
+    A = np.block([[nominal.A, np.zeros((n, k))], [np.zeros((k, n)), M.A]])
+    return StateSpace(A, np.vstack([nominal.B, M.B]), np.hstack([nominal.C, M.C]), nominal.D + M.D)
+
+
+@dataclass(frozen=True, eq=False)
+class ModellingError:
+    """Additive modelling error ``dG = G_true - G_nominal`` on a frequency grid.
+
+    Attributes
+    ----------
+    source : {"measured", "structural_modes"}
+    frequency : ndarray, shape (f,)
+        [Hz].
+    nominal : ndarray, shape (f,)
+        ``G_nominal(j w)`` [m/A].
+    true : ndarray, shape (f,)
+        Measured response, or nominal plus modes [m/A].
+    error : ndarray, shape (f,)
+        ``dG`` [m/A].
+    sign_flipped : bool
+        The measured data had the opposite sign convention (compared as ``-G_measured``).
+    warnings : tuple of str
+    """
+
+    source: ErrorSource
+    frequency: FloatArray = field(repr=False)
+    nominal: ComplexArray = field(repr=False)
+    true: ComplexArray = field(repr=False)
+    error: ComplexArray = field(repr=False)
+    sign_flipped: bool = False
+    warnings: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary."""
+        mag = np.abs(self.error)
+        i = int(np.argmax(mag))
+        return {
+            "source": self.source,
+            "points": int(self.frequency.size),
+            "peak_error": float(mag[i]),
+            "peak_error_frequency": float(self.frequency[i]),
+            "sign_flipped": self.sign_flipped,
+            "warnings": list(self.warnings),
+        }
+
+
+def error_from_measured(
+    nominal: StateSpace, frequency: FloatArray, measured: ComplexArray
+) -> ModellingError:
+    """``dG = G_measured - G_nominal`` at the measured frequencies.
+
+    The sign convention of an identified model is easily lost (the paper's
+    eq. 10); when the measured response is opposite in sign to the nominal
+    at the lowest decade of the data it is compared as ``-G_measured`` and
+    a warning says so.
+
+    Parameters
+    ----------
+    nominal : StateSpace
+    frequency : ndarray, shape (f,)
+        [Hz].
+    measured : ndarray, shape (f,)
+        [m/A].
+
+    Returns
+    -------
+    ModellingError
+    """
+    f = np.asarray(frequency, dtype=float)
+    g = nominal.freqresp(f)
+    low = f <= f[0] * 10
+    agreement = np.real(np.sum(measured[low] * np.conj(g[low])))
+    warnings: list[str] = []
+    flipped = bool(agreement < 0)
+    true = -measured if flipped else measured
+    if flipped:
+        warnings.append(
+            "the measured response has the opposite sign to the nominal plant at low frequency: "
+            "compared as -G_measured"
+        )
+    rel = np.abs(true[low] - g[low]) / np.abs(g[low])
+    if np.median(rel) > 0.5:
+        raise DataError(
+            "expected the measured response to follow the nominal plant at its lowest decade "
+            f"(relative error < 0.5), instead received a median relative error of {np.median(rel):.3g}"
+        )
+    return ModellingError("measured", f, g, true, true - g, flipped, tuple(warnings))
+
+
+def error_from_modes(
+    nominal: StateSpace, modes: tuple[StructuralMode, ...], frequency: FloatArray
+) -> ModellingError:
+    """``dG`` = the structural modes, on ``frequency`` plus each mode's resonance.
+
+    The natural frequencies and their half-power points are added to the
+    grid so that lightly damped peaks are never stepped over.
+    """
+    extra = [m.frequency * (1 + k * m.damping_ratio) for m in modes for k in (-1.0, 0.0, 1.0)]
+    f = np.unique(np.concatenate([np.asarray(frequency, dtype=float), np.asarray(extra, float)]))
+    g = nominal.freqresp(f)
+    dg = mode_response(modes, f)
+    return ModellingError("structural_modes", f, g, g + dg, dg)
+
+
+def modelling_error(
+    design: Design, nominal: StateSpace, measured: Any | None
+) -> ModellingError | None:
+    """The design's modelling error: measured data first, else the spec's structural modes.
+
+    Parameters
+    ----------
+    design : Design
+    nominal : StateSpace
+    measured : MeasuredFrf or None
+        From the analysis ``frf``.
+    """
+    if measured is not None and measured.available:
+        return error_from_measured(nominal, measured.frequency, measured.response)
+    if design.plant.structural_modes:
+        return error_from_modes(nominal, design.plant.structural_modes, ltr.design_frequencies(design))
+    return None
+
+
+# --------------------------------------------------------------------------- batched designs
+
+
+@dataclass(frozen=True, eq=False)
+class Sweep:
+    """Small-gain test of LQG/LTR designs over designated bandwidths (Figure 9).
+
+    Attributes
+    ----------
+    bandwidths : ndarray, shape (k,)
+        Designated bandwidths [Hz].
+    recovery : ndarray, shape (k,)
+        Recovery weight q of each design.
+    stable : ndarray of bool, shape (k,)
+        Nominal closed loop stable.
+    ratio : ndarray, shape (k,)
+        ``min_w 1 / (safety_factor |dG| |K S|)``: > 1 passes.
+    worst_frequency : ndarray, shape (k,)
+        Where the minimum is [Hz].
+    passed : ndarray of bool, shape (k,)
+        Stable and ``ratio > 1``.
+    safety_factor : float
+    frequency : ndarray, shape (f,)
+        Test frequencies [Hz].
+    error_magnitude : ndarray, shape (f,)
+        ``|dG|`` [m/A].
+    inverse_ks : ndarray, shape (k, f)
+        ``1 / |K S|`` [m/A] of each design.
+    largest_passing : float or None
+        Largest bandwidth such that it and every smaller swept one pass [Hz].
+    method : {"step", "bisect", "single"}
+    """
+
+    bandwidths: FloatArray
+    recovery: FloatArray
+    stable: NDArray[np.bool_]
+    ratio: FloatArray
+    worst_frequency: FloatArray
+    passed: NDArray[np.bool_]
+    safety_factor: float
+    frequency: FloatArray = field(repr=False)
+    error_magnitude: FloatArray = field(repr=False)
+    inverse_ks: FloatArray = field(repr=False)
+    largest_passing: float | None = None
+    method: str = "step"
+
+    @property
+    def margin(self) -> FloatArray:
+        """Relative small-gain margin ``ratio - 1`` of each design."""
+        out: FloatArray = self.ratio - 1.0
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (curves left out)."""
+        return {
+            "method": self.method,
+            "safety_factor": self.safety_factor,
+            "largest_passing": self.largest_passing,
+            "bandwidths": self.bandwidths.tolist(),
+            "recovery": self.recovery.tolist(),
+            "stable": self.stable.tolist(),
+            "ratio": self.ratio.tolist(),
+            "worst_frequency": self.worst_frequency.tolist(),
+            "passed": self.passed.tolist(),
+        }
+
+
+def _designs(
+    plant: StateSpace,
+    aug: ltr.Augmented,
+    bandwidths: FloatArray,
+    *,
+    grid: FloatArray,
+    recovery: float | None,
+    recovery_error: float,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Controllers ``K`` of many bandwidths at once.
+
+    Returns
+    -------
+    A_K : ndarray, shape (k, n + 2, n + 2)
+    B_K : ndarray, shape (k, n + 2, 1)
+    C_K : ndarray, shape (1, n + 2)
+    q : ndarray, shape (k,)
+    """
+    mu = 1.0 / (2 * np.pi * bandwidths) ** 2
+    H = ltr.kalman_gain(aug, mu)
+    if recovery is None:
+        f_target = ltr.target_crossover(aug, H, grid)
+        q, _ = ltr.smallest_recovery(aug, H, f_target, recovery_error=recovery_error)
+    else:
+        q = np.full(bandwidths.shape, float(recovery))
+    Gc = ltr.regulator_gain(aug, q)
+    A_K, B_K, C_K = ltr.compensator_matrices(aug, Gc, H)
+    return A_K, B_K, C_K, q
+
+
+def evaluate_bandwidths(
+    plant: StateSpace,
+    error: ModellingError,
+    bandwidths: FloatArray,
+    *,
+    grid: FloatArray,
+    recovery: float | None = None,
+    recovery_error: float = 0.1,
+    safety_factor: float = 1.0,
+) -> Sweep:
+    """Design and test every bandwidth at once (vectorised over designs).
+
+    Parameters
+    ----------
+    plant : StateSpace
+        Nominal plant.
+    error : ModellingError
+    bandwidths : ndarray, shape (k,)
+        Designated bandwidths [Hz].
+    grid : ndarray
+        Frequency grid [Hz] on which target crossovers are found.
+    recovery : float, optional
+        Fixed q for every design (None: smallest meeting ``recovery_error``).
+    recovery_error : float
+    safety_factor : float
+        Factor >= 1 on ``|dG|``.
+
+    Returns
+    -------
+    Sweep
+        ``largest_passing`` from the contiguous run of passing bandwidths from the lowest.
+    """
+    if safety_factor < 1:
+        raise DesignError(f"expected a safety factor >= 1, instead received {safety_factor!r}")
+    b = np.atleast_1d(np.asarray(bandwidths, dtype=float))
+    aug = ltr.augment(plant)
+    A_K, B_K, C_K, q = _designs(
+        plant, aug, b, grid=grid, recovery=recovery, recovery_error=recovery_error
+    )
+    k = b.size
+    # Closed-loop A of u = -K y for every design: [[A, -B C_K], [B_K C, A_K]].
+    n, m = plant.order, A_K.shape[-1]
+    Acl = np.zeros((k, n + m, n + m))
+    Acl[:, :n, :n] = plant.A
+    Acl[:, :n, n:] = -plant.B @ C_K
+    Acl[:, n:, :n] = B_K @ plant.C
+    Acl[:, n:, n:] = A_K
+    stable = np.max(np.linalg.eigvals(Acl).real, axis=1) < 0
+    s = 2j * np.pi * error.frequency
+    K = ltr.modal_response(A_K, B_K, C_K, s)  # (k, f)
+    G = error.nominal[None, :]
+    ks = np.abs(K / (1.0 + G * K))
+    inverse_ks = 1.0 / ks
+    dg = np.abs(error.error)
+    with np.errstate(divide="ignore"):
+        r = inverse_ks / (safety_factor * dg[None, :])
+    i = np.argmin(r, axis=1)
+    ratio = r[np.arange(k), i]
+    passed = stable & (ratio > 1.0)
+    run = np.cumprod(passed).astype(bool)
+    largest = float(b[run][-1]) if run.any() and np.all(np.diff(b) > 0) else None
+    return Sweep(
+        bandwidths=b,
+        recovery=q,
+        stable=stable,
+        ratio=ratio,
+        worst_frequency=error.frequency[i],
+        passed=passed,
+        safety_factor=safety_factor,
+        frequency=error.frequency,
+        error_magnitude=dg,
+        inverse_ks=inverse_ks,
+        largest_passing=largest,
+        method="step" if k > 1 else "single",
+    )
+
+
+def bisect_bandwidth(
+    plant: StateSpace,
+    error: ModellingError,
+    low: float,
+    high: float,
+    *,
+    grid: FloatArray,
+    recovery: float | None = None,
+    recovery_error: float = 0.1,
+    safety_factor: float = 1.0,
+    tolerance: float = 0.1,
+) -> Sweep:
+    """Largest passing designated bandwidth in ``[low, high]`` by bisection.
+
+    Assumes the test passes below and fails above one boundary (the
+    step sweep shows whether it does). Returns every evaluated design,
+    sorted, with ``largest_passing`` (None when ``low`` fails, ``high``
+    when it passes).
+
+    Parameters
+    ----------
+    tolerance : float
+        Final bracket width [Hz].
+    """
+    kw: dict[str, Any] = {
+        "grid": grid,
+        "recovery": recovery,
+        "recovery_error": recovery_error,
+        "safety_factor": safety_factor,
+    }
+    ends = evaluate_bandwidths(plant, error, np.array([low, high]), **kw)
+    tried = [ends]
+    if not ends.passed[0]:
+        largest: float | None = None
+    elif ends.passed[1]:
+        largest = high
+    else:
+        lo, hi = low, high
+        while hi - lo > tolerance:
+            mid = 0.5 * (lo + hi)
+            one = evaluate_bandwidths(plant, error, np.array([mid]), **kw)
+            tried.append(one)
+            lo, hi = (mid, hi) if one.passed[0] else (lo, mid)
+        largest = lo
+    b = np.concatenate([t.bandwidths for t in tried])
+    order = np.argsort(b)
+
+    def cat(name: str) -> Any:
+        return np.concatenate([getattr(t, name) for t in tried])[order]
+
+    return Sweep(
+        bandwidths=b[order],
+        recovery=cat("recovery"),
+        stable=cat("stable"),
+        ratio=cat("ratio"),
+        worst_frequency=cat("worst_frequency"),
+        passed=cat("passed"),
+        safety_factor=safety_factor,
+        frequency=ends.frequency,
+        error_magnitude=ends.error_magnitude,
+        inverse_ks=np.concatenate([t.inverse_ks for t in tried])[order],
+        largest_passing=largest,
+        method="bisect",
+    )
+
+
+def sweep_bandwidths(low: float, high: float, *, step: float | None = None) -> FloatArray:
+    """Bandwidths ``low, low + step, ..., high`` [Hz] (default step 1 Hz, at least 2 points)."""
+    if not 0 < low < high:
+        raise DesignError(
+            f"expected 0 < from < to for the bandwidth sweep, instead received {low!r}, {high!r}"
+        )
+    st = 1.0 if step is None else step
+    if not st > 0:
+        raise DesignError(f"expected a positive sweep step [Hz], instead received {step!r}")
+    n = max(2, math.floor((high - low) / st + 1e-9) + 1)
+    out: FloatArray = low + st * np.arange(n)
+    return out[out <= high + 1e-9]
+
+
+# --------------------------------------------------------------------------- the analysis
+
+
+@dataclass(frozen=True, eq=False)
+class Robustness:
+    """Analysis ``robust``: the small-gain test of the chosen design.
+
+    Attributes
+    ----------
+    error : ModellingError or None
+        None when the design has neither measured data nor structural modes.
+    test : Sweep or None
+        The chosen bandwidth (one design, the q of the ``controller`` analysis).
+    bandwidth : float
+        Chosen designated bandwidth [Hz].
+    safety_factor : float
+    """
+
+    error: ModellingError | None
+    test: Sweep | None
+    bandwidth: float
+    safety_factor: float
+
+    @property
+    def available(self) -> bool:
+        """Whether a modelling error was available to test against."""
+        return self.error is not None
+
+    @property
+    def ratio(self) -> float:
+        """Small-gain ratio of the chosen design (> 1 passes)."""
+        return float(self.test.ratio[0]) if self.test is not None else math.nan
+
+    @property
+    def passed(self) -> bool:
+        """Whether the chosen design passes."""
+        return bool(self.test.passed[0]) if self.test is not None else False
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        t = self.test
+        return {
+            "available": self.available,
+            "bandwidth": self.bandwidth,
+            "safety_factor": self.safety_factor,
+            "error": None if self.error is None else self.error.to_dict(),
+            "ratio": None if t is None else float(t.ratio[0]),
+            "margin": None if t is None else float(t.ratio[0] - 1.0),
+            "worst_frequency": None if t is None else float(t.worst_frequency[0]),
+            "passed": None if t is None else bool(t.passed[0]),
+        }
+
+
+def analyse(design: Design, results: Any) -> Robustness:
+    """Analysis ``robust``: the small-gain test (eq. 11) at the chosen bandwidth."""
+    c = design.controller
+    chosen = results["controller"]
+    error = modelling_error(design, chosen.plant, results["frf"])
+    if error is None:
+        return Robustness(None, None, c.bandwidth, c.safety_factor)
+    test = evaluate_bandwidths(
+        chosen.plant,
+        error,
+        np.array([c.bandwidth]),
+        grid=ltr.design_frequencies(design),
+        recovery=chosen.recovery,
+        safety_factor=c.safety_factor,
+    )
+    return Robustness(error, test, c.bandwidth, c.safety_factor)
+
+
+def sweep_design(
+    design: Design,
+    results: Any,
+    *,
+    low: float | None = None,
+    high: float | None = None,
+    step: float | None = None,
+    method: Literal["step", "bisect"] = "step",
+    safety_factor: float | None = None,
+) -> Sweep | None:
+    """The bandwidth sweep of a design (None without a modelling error).
+
+    Defaults come from ``design.controller`` (sweep range, safety factor,
+    recovery settings); every design uses the automatic q unless the spec
+    fixes one.
+    """
+    c = design.controller
+    plant = ltr.nominal_plant(design, results)
+    error = modelling_error(design, plant, results["frf"])
+    if error is None:
+        return None
+    lo = c.sweep_from if low is None else low
+    hi = c.sweep_to if high is None else high
+    sf = c.safety_factor if safety_factor is None else safety_factor
+    kw: dict[str, Any] = {
+        "grid": ltr.design_frequencies(design),
+        "recovery": c.recovery,
+        "recovery_error": c.recovery_error,
+        "safety_factor": sf,
+    }
+    if method == "bisect":
+        return bisect_bandwidth(plant, error, lo, hi, **kw)
+    return evaluate_bandwidths(plant, error, sweep_bandwidths(lo, hi, step=step), **kw)
+
+
+@dataclass(frozen=True, eq=False)
+class BandwidthSweep:
+    """Analysis ``bandwidth_sweep``: the spec's sweep range at 1 Hz steps.
+
+    Attributes
+    ----------
+    sweep : Sweep or None
+        None when the design has no modelling error.
+    """
+
+    sweep: Sweep | None
+
+    @property
+    def largest_passing(self) -> float | None:
+        """Largest passing designated bandwidth [Hz]."""
+        return None if self.sweep is None else self.sweep.largest_passing
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {"sweep": None if self.sweep is None else self.sweep.to_dict()}
+
+
+def analyse_sweep(design: Design, results: Any) -> BandwidthSweep:
+    """Analysis ``bandwidth_sweep`` (kept out of ``check``'s path: about 0.1 s)."""
+    return BandwidthSweep(sweep_design(design, results))
