@@ -75,6 +75,8 @@ KINDS: dict[str, Kind] = {
         _k("speed", "rad/s", "4000 rpm", angle=1, time=-1),
         _k("angular_acceleration", "rad/s^2", "2000 rpm/s", angle=1, time=-2),
         _k("frequency", "Hz", "50 Hz", time=-1),
+        _k("rate", "1/s", "-50 1/s", time=-1),
+        _k("angle", "rad", "30 deg", angle=1),
         _k("time", "s", "0.05 s", time=1),
         _k("velocity", "m/s", "6.3 mm/s", length=1, time=-1),
         _k("current", "A", "2.5 A", current=1),
@@ -148,7 +150,7 @@ def _parse_string(text: str, kind_name: str) -> float:
         raise UnitError(f"expected {_describe(kind)}, instead received {text!r} (dimension {got})")
     value = float(base.magnitude)
     # Reconcile the angle exponent (pint drops radians from dimensions).
-    if kind.angle == 1 and angle == 0:
+    if kind.angle == 1 and angle == 0 and kind.name != "angle":
         value *= 2.0 * math.pi  # "Hz" as a rotation rate means revolutions per second
     elif kind.angle == 0 and angle == 1 and kind.name == "frequency":
         value /= 2.0 * math.pi  # "rad/s" as a frequency in Hz
