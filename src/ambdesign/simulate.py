@@ -53,11 +53,14 @@ Amplifier and coil. The command is clipped at the amplifier's current limit
 stop, as it does on a plain implementation). Without coil inductance the
 current equals the clipped command (and never exceeds ``V/R`` when a supply
 voltage is given). With inductance ``L`` the coil obeys
-``L di/dt = v - R i`` driven by a current-mode amplifier
-``v = R i_c + L w_a (i_c - i)`` (clipped at the supply voltage when given),
-so that unsaturated the current follows the command with the rate
-``w_a + R/L``; ``w_a = 2 pi amplifier_bandwidth``. The motional EMF of the
-thrust-disk magnet is neglected.
+``L di/dt = v - R i``, driven by ``v = R i_c + L w_a (i_c - i)`` (clipped at
+the supply voltage when given), ``w_a = 2 pi current_loop_bandwidth``:
+``w_a = 0`` is a voltage-mode drive, in which the current follows the
+command with the coil's own time constant ``L/R``; ``w_a > 0`` a
+proportional current loop, rate ``w_a + R/L``. Either way the unsaturated
+coil is the lag ``r / (s + r)``, ``r = w_a + R/L``
+(:func:`coil_model`). The motional EMF of the thrust-disk magnet is
+neglected.
 
 Sensor noise is white, one Gaussian draw per controller sample (per
 integration step for the continuous controller), from a seeded generator so
@@ -80,6 +83,7 @@ Figures 11-12.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -92,7 +96,7 @@ from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace
 
 if TYPE_CHECKING:
-    from ambdesign.model import Design
+    from ambdesign.model import ActiveBearing, Design
 
 FloatArray = NDArray[np.float64]
 #: ``pull(current, gap) -> downward force`` [A], [m] -> [N], batched.
@@ -107,8 +111,6 @@ _MAX_STEP = 1.0e-4
 #: Finite-difference increments of the per-step force expansion.
 _DI = 1.0e-3  # [A]
 _DG = 1.0e-7  # [m]
-#: Default current-loop bandwidth of the amplifier when the coil has inductance [Hz].
-AMPLIFIER_BANDWIDTH = 1000.0
 #: Fraction of the record at its end over which the steady current is averaged.
 _STEADY_FRACTION = 0.1
 
@@ -162,15 +164,15 @@ class Amplifier:
         L [H]; 0 = the current follows the command instantly.
     supply_voltage : float or None
         Voltage limit [V].
-    bandwidth : float
-        Current-loop bandwidth w_a / (2 pi) [Hz] when ``coil_inductance > 0``.
+    current_loop_bandwidth : float
+        w_a / (2 pi) [Hz] when ``coil_inductance > 0``; 0 = voltage-mode drive.
     """
 
     current_limit: float
     coil_resistance: float = 0.0
     coil_inductance: float = 0.0
     supply_voltage: float | None = None
-    bandwidth: float = AMPLIFIER_BANDWIDTH
+    current_loop_bandwidth: float = 0.0
 
     @property
     def effective_current_limit(self) -> float:
@@ -185,7 +187,7 @@ class Amplifier:
         """Fastest coil rate w_a + R/L [1/s] (0 without inductance)."""
         if self.coil_inductance <= 0:
             return 0.0
-        return 2.0 * math.pi * self.bandwidth + self.coil_resistance / self.coil_inductance
+        return 2.0 * math.pi * self.current_loop_bandwidth + self.coil_resistance / self.coil_inductance
 
 
 @dataclass(frozen=True, eq=False)
@@ -277,6 +279,7 @@ def simulate_axial(
     sensor_noise: float = 0.0,
     seed: int = 0,
     disturbance: Callable[[FloatArray], FloatArray] | None = None,
+    current_disturbance: Callable[[FloatArray], FloatArray] | None = None,
     record_rate: float = 10_000.0,
     controller_state: FloatArray | None = None,
 ) -> AxialResponse:
@@ -310,6 +313,10 @@ def simulate_axial(
         Seed of the noise generator.
     disturbance : callable, optional
         ``F_d(t) [s] -> [N]`` upward disturbance force, batched.
+    current_disturbance : callable, optional
+        ``i_d(t) [s] -> [A]`` added to the current command before the limit
+        (the paper's disturbance injection, sec. 4.1 and 5), batched; sampled
+        at the sample instants with a discrete controller.
     record_rate : float
         Output rate of the continuous simulation [Hz] (the discrete one
         records every sample).
@@ -341,7 +348,7 @@ def simulate_axial(
     x0 = np.zeros(controller.order) if controller_state is None else np.array(controller_state, float)
     run = _Run(dynamics, pull, controller, amplifier, start_gap, target_gap, time_constant,
                duration, lower, upper, operating_current, sensor_noise,
-               np.random.default_rng(seed), disturbance, record_rate, x0)
+               np.random.default_rng(seed), disturbance, current_disturbance, record_rate, x0)
     return _run_discrete(run) if controller.dt > 0 else _run_continuous(run)
 
 
@@ -363,6 +370,7 @@ class _Run:
     noise_std: float
     rng: np.random.Generator
     disturbance: Callable[[FloatArray], FloatArray] | None
+    current_disturbance: Callable[[FloatArray], FloatArray] | None
     record_rate: float
     x0: FloatArray
 
@@ -397,7 +405,7 @@ def _grid(n: int, dt: float) -> FloatArray:
 def _coil_rate(amp: Amplifier, icmd: float, ic: float) -> float:
     """di/dt of the inductive coil driven by the amplifier [A/s] (module docstring)."""
     L, R = amp.coil_inductance, amp.coil_resistance
-    v = R * icmd + L * 2.0 * math.pi * amp.bandwidth * (icmd - ic)
+    v = R * icmd + L * 2.0 * math.pi * amp.current_loop_bandwidth * (icmd - ic)
     if amp.supply_voltage is not None:
         v = min(max(v, -amp.supply_voltage), amp.supply_voltage)
     return (v - R * ic) / L
@@ -416,6 +424,8 @@ def _run_discrete(run: _Run) -> AxialResponse:
     noise = run.noise(n)
     fd = (np.asarray(run.disturbance(_grid(2 * n * n_sub + 1, h / 2)), dtype=np.float64)
           if run.disturbance is not None else None)
+    injected = (np.asarray(run.current_disturbance(time), dtype=np.float64)
+                if run.current_disturbance is not None else np.zeros(n))
 
     Ad, Bd, Cd, Dd = K.A, K.B[:, 0].copy(), K.C[0].copy(), float(K.D[0, 0])
     xk = run.x0.copy()
@@ -437,7 +447,7 @@ def _run_discrete(run: _Run) -> AxialResponse:
         e = g - g0 + noise[k] - z_ref[k]
         u = float(Cd @ xk) + Dd * e
         xk = Ad @ xk + Bd * e
-        icmd = run.i_op - u
+        icmd = run.i_op - u + injected[k]
         ihold = min(max(icmd, -ilim), ilim)
         if not inductive:
             ic = ihold
@@ -499,6 +509,8 @@ def _run_continuous(run: _Run) -> AxialResponse:
     noise = run.noise(n)
     fd = (np.asarray(run.disturbance(t_half), dtype=np.float64) if run.disturbance is not None
           else np.zeros(2 * n + 1))
+    injected = (np.asarray(run.current_disturbance(t_half), dtype=np.float64)
+                if run.current_disturbance is not None else np.zeros(2 * n + 1))
 
     Ac, Bc, Cc, Dc = K.A, K.B[:, 0].copy(), K.C[0].copy(), float(K.D[0, 0])
     x = run.x0.copy()
@@ -521,7 +533,7 @@ def _run_continuous(run: _Run) -> AxialResponse:
     def command(xs: FloatArray, gs: float, idx: int, nz: float) -> tuple[float, float, float]:
         """(error, unclipped command, clipped command) at a stage."""
         e = gs - g0 + nz - z_ref[idx]
-        icmd = i_op - (float(Cc @ xs) + Dc * e)
+        icmd = i_op - (float(Cc @ xs) + Dc * e) + injected[idx]
         return e, icmd, min(max(icmd, -ilim), ilim)
 
     for step in range(n):
@@ -588,17 +600,33 @@ def _run_continuous(run: _Run) -> AxialResponse:
 
 
 def settling_time(time: FloatArray, value: FloatArray, *, start: float, target: float,
-                  band: float) -> float:
+                  band: float, hold: float = _STEADY_FRACTION) -> float:
     """Time after which ``value`` stays within ``band * |target - start|`` of ``target`` [s].
 
-    ``inf`` when it is outside the band at the end of the record.
+    Parameters
+    ----------
+    time, value : ndarray, shape (n,)
+    start, target : float
+        Start and target of the manoeuvre.
+    band : float
+        Band as a fraction of the travel.
+    hold : float
+        Fraction of the record at its end that must lie inside the band for
+        the response to count as settled (a limit cycle can be inside the band
+        at the last sample by chance).
+
+    Returns
+    -------
+    float
+        Settling time [s]; ``inf`` when not settled.
     """
     tol = band * abs(target - start)
     outside = np.abs(np.asarray(value) - target) > tol
+    n = len(time)
     if not outside.any():
         return float(time[0])
     last = int(np.flatnonzero(outside)[-1])
-    if last == len(time) - 1:
+    if last >= n - max(1, round(hold * n)):
         return math.inf
     return float(time[last + 1])
 
@@ -633,6 +661,8 @@ class LiftOffResult:
         Actuator gap and its reference [m].
     current : ndarray, shape (n,)
         Coil current [A].
+    current_command : ndarray, shape (n,)
+        Controller command before the limit [A].
     touchdown_gap, nominal_gap : float
         Start (stop) and target gap [m].
     stop_side : {"upper", "lower"}
@@ -652,6 +682,8 @@ class LiftOffResult:
         Fraction of the travel.
     peak_current : float
         Largest |current| [A].
+    peak_command : float
+        Largest |command| [A] (above ``peak_current`` when the limit clipped it).
     steady_current : float
         Mean current over the last 10 % of the record [A].
     current_limit : float
@@ -675,6 +707,7 @@ class LiftOffResult:
     gap: FloatArray
     gap_reference: FloatArray
     current: FloatArray
+    current_command: FloatArray
     touchdown_gap: float
     nominal_gap: float
     stop_side: Literal["upper", "lower"]
@@ -685,6 +718,7 @@ class LiftOffResult:
     settling_time: float
     overshoot: float
     peak_current: float
+    peak_command: float
     steady_current: float
     current_limit: float
     saturated_time: float
@@ -715,6 +749,7 @@ class LiftOffResult:
             "settled": self.settled,
             "overshoot": self.overshoot,
             "peak_current": self.peak_current,
+            "peak_command": self.peak_command,
             "steady_current": self.steady_current,
             "current_limit": self.current_limit,
             "saturated_time": self.saturated_time,
@@ -726,6 +761,7 @@ class LiftOffResult:
             "gap": self.gap.tolist(),
             "gap_reference": self.gap_reference.tolist(),
             "current": self.current.tolist(),
+            "current_command": self.current_command.tolist(),
         }
 
 
@@ -743,13 +779,378 @@ def axial_dynamics(design: Design, results: Any) -> AxialDynamics:
     )
 
 
-def amplifier(design: Design, *, bandwidth: float = AMPLIFIER_BANDWIDTH) -> Amplifier:
-    """The amplifier and coil of ``design``'s active bearing."""
+def amplifier(design: Design, *, current_loop_bandwidth: float = 0.0) -> Amplifier:
+    """The amplifier and coil of ``design``'s active bearing.
+
+    Parameters
+    ----------
+    design : Design
+    current_loop_bandwidth : float
+        [Hz]; 0 = voltage-mode drive (module docstring).
+    """
     a = design.active_bearing
     return Amplifier(
         current_limit=a.current_limit,
         coil_resistance=a.coil_resistance,
         coil_inductance=a.coil_inductance,
         supply_voltage=a.supply_voltage,
-        bandwidth=bandwidth,
+        current_loop_bandwidth=current_loop_bandwidth,
     )
+
+
+def pull_law(active: ActiveBearing, force_law: ForceLaw = "nonlinear") -> PullLaw:
+    """The actuator's downward pull as ``pull(current, gap)``.
+
+    ``"nonlinear"``: :func:`ambdesign.actuator.force` (eq. 6 with leakage);
+    ``"linear"``: its linearisation at i = 0 and the nominal gap,
+    ``F_b + k_i i - k_s (g - z0)`` (eq. 7, :func:`ambdesign.actuator.linearise`).
+    """
+    from ambdesign import actuator
+
+    if force_law == "nonlinear":
+        return functools.partial(actuator.force, active)
+    lin = actuator.linearise(active)
+
+    def linear(current: FloatArray, gap: FloatArray) -> FloatArray:
+        out: FloatArray = (lin.bias_force + lin.current_gain * current
+                           - lin.negative_stiffness * (gap - lin.gap))
+        return out
+
+    return linear
+
+
+def coil_model(amp: Amplifier) -> StateSpace:
+    """The unsaturated coil from current command to current: ``r / (s + r)``, or 1 without inductance."""
+    r = amp.rate
+    if r <= 0:
+        return StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1)))
+    return StateSpace(np.full((1, 1), -r), np.full((1, 1), r), np.ones((1, 1)), np.zeros((1, 1)))
+
+
+def series(first: StateSpace, second: StateSpace) -> StateSpace:
+    """``second`` after ``first`` (SISO, continuous): y = second(first(u))."""
+    n1, n2 = first.order, second.order
+    A = np.block([[first.A, np.zeros((n1, n2))], [second.B @ first.C, second.A]])
+    B = np.vstack([first.B, second.B @ first.D])
+    C = np.hstack([second.D @ first.C, second.C])
+    D = second.D @ first.D
+    return StateSpace(A, B, C, D)
+
+
+def simulated_plant(design: Design, results: Any, amp: Amplifier) -> StateSpace:
+    """The linearisation of what the simulation integrates: coil lag, then eq. 8 (physics).
+
+    Input current command [A], output position z [m]. It differs from the
+    design plant (``results["plant"].nominal``) when the spec designs on an
+    identified model.
+    """
+    physics: StateSpace = results["plant"].physics
+    return series(coil_model(amp), physics)
+
+
+def _ltr(design: Design, results: Any) -> Any:
+    """The LTR design: ``results["controller"]`` (or computed here while not registered)."""
+    from ambdesign.analyses import ANALYSES
+
+    if "controller" in ANALYSES:
+        return results["controller"]
+    from ambdesign import ltr
+
+    return ltr.analyse(design, results)
+
+
+def controller_for(design: Design, results: Any, *, mode: Mode = "discrete",
+                   sample_rate: float | None = None) -> StateSpace:
+    """The controller to simulate: the LTR design's continuous form, or its Tustin form.
+
+    Parameters
+    ----------
+    design, results
+    mode : {"discrete", "continuous"}
+    sample_rate : float, optional
+        [Hz]; the spec's rate when omitted (``LtrDesign.discrete``), otherwise
+        :func:`ambdesign.ltr.tustin` at this rate with the design's prewarp frequency.
+    """
+    design_ltr = _ltr(design, results)
+    if mode == "continuous":
+        continuous: StateSpace = design_ltr.controller
+        return continuous
+    if sample_rate is None or math.isclose(sample_rate, design_ltr.sample_rate, rel_tol=1e-12):
+        discrete: StateSpace = design_ltr.discrete
+        return discrete
+    if sample_rate <= 0:
+        raise DesignError(f"expected a positive sample rate, instead received {sample_rate!r} Hz")
+    from ambdesign import ltr
+
+    return ltr.tustin(design_ltr.controller, 1.0 / sample_rate,
+                      prewarp_frequency=design_ltr.prewarp_frequency)
+
+
+def liftoff(
+    design: Design,
+    results: Any,
+    *,
+    mode: Mode = "discrete",
+    sample_rate: float | None = None,
+    duration: float | None = None,
+    force_law: ForceLaw = "nonlinear",
+    sensor_noise: float | None = None,
+    seed: int = 0,
+    current_loop_bandwidth: float = 0.0,
+    controller: StateSpace | None = None,
+) -> LiftOffResult:
+    """Simulate the lift-off of ``design`` (paper sec. 5, Figures 11-12).
+
+    Parameters
+    ----------
+    design : Design
+        Needs a ``liftoff`` section.
+    results : Results
+        Uses ``bearings``, ``plant`` and ``controller``.
+    mode : {"discrete", "continuous"}
+        Discrete controller with sample-and-hold (default) or the continuous one.
+    sample_rate : float, optional
+        Override of the spec's sample rate [Hz] (discrete mode).
+    duration : float, optional
+        Override of ``liftoff.duration`` [s].
+    force_law : {"nonlinear", "linear"}
+        Eq. 6 or its linearisation.
+    sensor_noise : float, optional
+        Override of ``liftoff.sensor_noise`` [m].
+    seed : int
+        Seed of the sensor noise.
+    current_loop_bandwidth : float
+        Amplifier current-loop bandwidth [Hz] when the coil has inductance
+        (0 = voltage-mode drive).
+    controller : StateSpace, optional
+        Simulate this controller instead of the LTR design's.
+
+    Returns
+    -------
+    LiftOffResult
+
+    Raises
+    ------
+    DesignError
+        No ``liftoff`` section, or a touchdown gap equal to the nominal gap.
+    """
+    lo = design.liftoff
+    if lo is None:
+        raise DesignError("expected a liftoff section in the spec (touchdown_gap, time_constant), "
+                          "instead received none")
+    active = design.active_bearing
+    g0, gt = active.nominal_gap, lo.touchdown_gap
+    if gt == g0:
+        raise DesignError(f"expected liftoff.touchdown_gap different from the nominal gap {g0:g} m, "
+                          f"instead received {gt!r} m")
+    dynamics = axial_dynamics(design, results)
+    amp = amplifier(design, current_loop_bandwidth=current_loop_bandwidth)
+    pull = pull_law(active, force_law)
+    K = controller if controller is not None else controller_for(
+        design, results, mode=mode, sample_rate=sample_rate)
+    run_mode: Mode = "discrete" if K.dt > 0 else "continuous"
+    noise = lo.sensor_noise if sensor_noise is None else sensor_noise
+    resp = simulate_axial(
+        dynamics, pull, K, amp,
+        start_gap=gt, target_gap=g0, time_constant=lo.time_constant,
+        duration=lo.duration if duration is None else duration,
+        stop_gap=gt, sensor_noise=noise, seed=seed,
+    )
+    side: Literal["upper", "lower"] = "upper" if gt > g0 else "lower"
+    rest_force = float(dynamics.net_force(pull, np.zeros(1), np.array([gt]))[0])
+    rests = rest_force > 0 if side == "upper" else rest_force < 0
+    n = resp.time.size
+    tail = slice(n - max(1, round(_STEADY_FRACTION * n)), n)
+    ilim = amp.effective_current_limit
+    dt = float(resp.time[1] - resp.time[0]) if n > 1 else resp.step
+    saturated = float(np.count_nonzero(np.abs(resp.current_command) > ilim) * dt)
+    settle = settling_time(resp.time, resp.gap, start=gt, target=g0, band=lo.settling_band)
+    notes = _notes(design, results, rests=rests, rest_force=rest_force, side=side,
+                   saturated=saturated, settled=math.isfinite(settle), amp=amp)
+    return LiftOffResult(
+        mode=run_mode,
+        sample_rate=1.0 / K.dt if K.dt > 0 else None,
+        force_law=force_law,
+        time=resp.time,
+        gap=resp.gap,
+        gap_reference=resp.gap_reference,
+        current=resp.current,
+        current_command=resp.current_command,
+        touchdown_gap=gt,
+        nominal_gap=g0,
+        stop_side=side,
+        rests_on_stop=bool(rests),
+        rest_force=rest_force,
+        lift_off_time=resp.lift_off_time,
+        settling_band=lo.settling_band,
+        settling_time=settle,
+        overshoot=overshoot(resp.gap, start=gt, target=g0),
+        peak_current=float(np.max(np.abs(resp.current))),
+        peak_command=float(np.max(np.abs(resp.current_command))),
+        steady_current=float(np.mean(resp.current[tail])),
+        current_limit=ilim,
+        saturated_time=saturated,
+        final_gap=float(np.mean(resp.gap[tail])),
+        sensor_noise=noise,
+        step=resp.step,
+        notes=notes,
+    )
+
+
+def _notes(design: Design, results: Any, *, rests: bool, rest_force: float, side: str,
+           saturated: float, settled: bool, amp: Amplifier) -> tuple[str, ...]:
+    notes: list[str] = []
+    if not rests:
+        notes.append(
+            f"At zero current the net force at the touchdown gap is {rest_force:+.3g} N: it pulls "
+            f"the rotor off this {side} stop, so the rotor would rest on the other side."
+        )
+    if saturated > 0:
+        notes.append(f"The current command exceeded the {amp.effective_current_limit:g} A limit "
+                     f"for {saturated * 1e3:.3g} ms.")
+    if not settled:
+        notes.append("The gap did not settle within the simulated time.")
+    plant = results["plant"]
+    if plant.source == "identified":
+        notes.append(
+            "The controller was designed on the identified plant; the simulation integrates the "
+            "physics (eq. 6 force law, passive stiffnesses"
+            + (", coil lag" if amp.rate > 0 else ", no coil lag") + "), a different plant: "
+            f"static gain ratio identified/physics {plant.gain_ratio:.3g}."
+        )
+    return tuple(notes)
+
+
+def analyse(design: Design, results: Any) -> LiftOffResult:
+    """Analysis ``liftoff``: the spec's lift-off with the discrete controller at the spec's rate."""
+    return liftoff(design, results)
+
+
+# --------------------------------------------------------------------------- sample rate
+
+
+def sampled_loop_radius(plant: StateSpace, controller: StateSpace) -> float:
+    """Spectral radius of the sampled loop: ZOH plant and discrete controller, u = -K y.
+
+    Parameters
+    ----------
+    plant : StateSpace
+        Continuous plant (current command [A] -> position [m]).
+    controller : StateSpace
+        Discrete controller (``dt > 0``).
+
+    Returns
+    -------
+    float
+        Largest |eigenvalue| of the closed loop; > 1 is unstable.
+
+    References
+    ----------
+    Franklin, Powell and Workman, *Digital Control of Dynamic Systems*, 3rd ed.
+    (1998), sec. 4.3.3 (ZOH equivalent via the matrix exponential of
+    ``[[A, B], [0, 0]] T``).
+    """
+    from scipy.linalg import expm
+
+    T = controller.dt
+    if T <= 0:
+        raise DesignError(f"expected a discrete controller, instead received dt = {T!r}")
+    n = plant.order
+    M = np.zeros((n + 1, n + 1))
+    M[:n, :n] = plant.A
+    M[:n, n:] = plant.B
+    E = expm(M * T)
+    Ad, Bd = E[:n, :n], E[:n, n:]
+    C, Dp = plant.C, plant.D
+    Ak, Bk, Ck, Dk = controller.A, controller.B, controller.C, controller.D
+    if np.any(Dp != 0):
+        raise DesignError("expected a strictly proper plant, instead received a direct feed-through")
+    top = np.hstack([Ad - Bd @ Dk @ C, -Bd @ Ck])
+    bottom = np.hstack([Bk @ C, Ak])
+    return float(np.max(np.abs(np.linalg.eigvals(np.vstack([top, bottom])))))
+
+
+@dataclass(frozen=True, eq=False)
+class SampleRateStudy:
+    """Lift-off against the controller sample rate.
+
+    Attributes
+    ----------
+    sample_rate : ndarray, shape (k,)
+        [Hz].
+    loop_radius : ndarray, shape (k,)
+        Spectral radius of the linearised sampled loop (> 1 unstable) on the
+        simulated plant (:func:`simulated_plant`).
+    settled : ndarray of bool, shape (k,)
+        The nonlinear lift-off settled.
+    settling_time, peak_current, final_error : ndarray, shape (k,)
+        [s], [A], and the RMS gap error over the last 10 % of the record [m].
+    """
+
+    sample_rate: FloatArray
+    loop_radius: FloatArray
+    settled: NDArray[np.bool_]
+    settling_time: FloatArray
+    peak_current: FloatArray
+    final_error: FloatArray
+
+    @property
+    def lowest_stable_rate(self) -> float | None:
+        """Lowest studied rate from which every higher one has a stable sampled loop [Hz]."""
+        order = np.argsort(self.sample_rate)
+        ok = self.loop_radius[order] < 1.0
+        if not ok[-1]:
+            return None
+        k = len(ok) - 1
+        while k > 0 and ok[k - 1]:
+            k -= 1
+        return float(self.sample_rate[order][k])
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (SI)."""
+        return {
+            "sample_rate": self.sample_rate.tolist(),
+            "loop_radius": self.loop_radius.tolist(),
+            "settled": self.settled.tolist(),
+            "settling_time": self.settling_time.tolist(),
+            "peak_current": self.peak_current.tolist(),
+            "final_error": self.final_error.tolist(),
+            "lowest_stable_rate": self.lowest_stable_rate,
+        }
+
+
+def sample_rate_study(design: Design, results: Any, sample_rates: FloatArray, *,
+                      duration: float | None = None,
+                      current_loop_bandwidth: float = 0.0) -> SampleRateStudy:
+    """Simulate the lift-off at several sample rates and compare with the sampled loop's stability.
+
+    Parameters
+    ----------
+    design, results
+    sample_rates : ndarray, shape (k,)
+        [Hz].
+    duration : float, optional
+        Override of ``liftoff.duration`` [s].
+    current_loop_bandwidth : float
+        [Hz] (:func:`amplifier`).
+
+    Returns
+    -------
+    SampleRateStudy
+    """
+    rates = np.asarray(sample_rates, dtype=np.float64)
+    plant = simulated_plant(design, results, amplifier(design, current_loop_bandwidth=current_loop_bandwidth))
+    radius, settled, t_s, peak, err = [], [], [], [], []
+    for fs in rates:
+        K = controller_for(design, results, mode="discrete", sample_rate=float(fs))
+        radius.append(sampled_loop_radius(plant, K))
+        r = liftoff(design, results, controller=K, duration=duration,
+                    current_loop_bandwidth=current_loop_bandwidth)
+        settled.append(r.settled)
+        t_s.append(r.settling_time)
+        peak.append(r.peak_current)
+        n = r.gap.size
+        tail = slice(n - max(1, round(_STEADY_FRACTION * n)), n)
+        err.append(float(np.sqrt(np.mean((r.gap[tail] - r.nominal_gap) ** 2))))
+    return SampleRateStudy(rates, np.array(radius), np.array(settled, dtype=bool),
+                           np.array(t_s), np.array(peak), np.array(err))
