@@ -24,6 +24,7 @@ ANALYSES: dict[str, str] = {
     "actuator": "ambdesign.actuator:analyse",
     "budget": "ambdesign.budget:analyse",
     "plant": "ambdesign.plant:analyse",
+    "actuator_fit": "ambdesign.actuator_io:analyse_fit",
     "frf": "ambdesign.frf_io:analyse",
     "controller": "ambdesign.ltr:analyse",
     "robust": "ambdesign.robust:analyse",

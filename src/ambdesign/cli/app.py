@@ -18,7 +18,10 @@ from ambdesign import __version__
 from ambdesign.cli.common import STATE, err_console
 
 #: command modules, in --help order.
-COMMAND_MODULES: tuple[str, ...] = ("ambdesign.cli.check",)
+COMMAND_MODULES: tuple[str, ...] = (
+    "ambdesign.cli.check",
+    "ambdesign.cli.axial",
+)
 
 app = typer.Typer(
     name="ambdesign",

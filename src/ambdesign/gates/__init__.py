@@ -25,7 +25,11 @@ from ambdesign.model import Design, GateConfig, Severity
 Sense = Literal["min", "max"]
 
 #: topic modules holding gate definitions, in report order.
-GATE_MODULES: tuple[str, ...] = ("ambdesign.gates.stiffness", "ambdesign.gates.control")
+GATE_MODULES: tuple[str, ...] = (
+    "ambdesign.gates.stiffness",
+    "ambdesign.gates.axial",
+    "ambdesign.gates.control",
+)
 
 
 @dataclass(frozen=True)

@@ -16,8 +16,8 @@ Default limits and why:
   127 mm fan draws (a few watts); the paper's claim is 14.7 % less power than
   the ball-bearing fan, so levitation must cost a small fraction of the input.
 - ``zero-current-gap`` (warning): the gap where the static forces balance
-  with no current is positive, so a zero-power set-point exists inside the
-  actuator's travel.
+  with no current, as a fraction of z0, is positive: a zero-power set-point
+  exists short of contact (NaN, failing, when it does not).
 """
 
 from __future__ import annotations
@@ -109,12 +109,19 @@ def current_headroom(design: Design, results: Any) -> Measure:
     return Measure(b.headroom_fraction, HEADROOM_FRACTION_LIMIT, text)
 
 
-@gate("zero-current-gap", title="Zero-current equilibrium gap", unit="m", sense="min", severity="warning")
+@gate(
+    "zero-current-gap",
+    title="Zero-current equilibrium gap / nominal gap",
+    unit="1",
+    sense="min",
+    severity="warning",
+)
 def zero_current_gap(design: Design, results: Any) -> Measure:
-    """Gap where the static forces balance with no current (passive forces following the rotor)."""
+    """Gap where the static forces balance with no current, as a fraction of z0 (> 0: it exists)."""
     b = results["budget"]
     text = (
-        f"with no current the forces balance at {b.zero_current_gap * 1e3:.4g} mm "
-        f"({b.zero_current_shift * 1e6:+.3g} um from the nominal {b.gap * 1e3:.3g} mm)"
+        f"with no current the forces balance at {b.zero_current_gap * 1e3:.4g} mm, "
+        f"{b.zero_current_shift * 1e6:+.3g} um from the nominal {b.gap * 1e3:.3g} mm "
+        "(the passive forces following the rotor)."
     )
-    return Measure(b.zero_current_gap, 0.0, text)
+    return Measure(b.zero_current_gap / b.gap, 0.0, text)
