@@ -21,6 +21,9 @@ from ambdesign.model import Design
 ANALYSES: dict[str, str] = {
     "bearings": "ambdesign.bearings:analyse",
     "bounds": "ambdesign.bounds:analyse",
+    "campbell": "ambdesign.campbell:analyse",
+    "unbalance": "ambdesign.unbalance:analyse",
+    "runup": "ambdesign.runup:analyse",
     "actuator": "ambdesign.actuator:analyse",
     "budget": "ambdesign.budget:analyse",
     "plant": "ambdesign.plant:analyse",

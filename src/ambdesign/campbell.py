@@ -1,0 +1,506 @@
+"""Campbell diagram: whirl frequencies against spin speed, and critical speeds.
+
+All speeds are solved in one batched eigen-solve of the first-order matrices
+of :meth:`ambdesign.rotor.RotorModel.state_matrices` (shape (n, 4, 4), the
+complex form of the isotropic rotor; decoupled translation and tilt blocks
+are solved as (n, 2, 2) batches). An eigenvalue lambda gives the whirl
+frequency |Im lambda| and the direction sign(Im lambda): forward (with the
+spin) when positive. Each mode is further classified by where its kinetic
+energy sits: translation or tilt (fixed-point model: ``radial``/``tilt``;
+free rotor, energy about the CG: ``cylindrical``/``conical``).
+
+Branches are the four whirl modes, tracked over speed: within each
+direction by type when translation and tilt are decoupled (so that branches
+may cross), by frequency otherwise (coupled branches veer and do not cross).
+
+A critical speed is a crossing of a branch with an excitation line
+``w = h W`` (h the harmonic order; 1 = synchronous), located by linear
+interpolation between the grid speeds and refined by two regula-falsi steps
+on eigenvalues solved at the estimates.
+
+Separation margins follow API 684 (physics notes sec. 7), with the
+amplification factor from the modal damping ratio at the critical speed,
+``AF = sqrt(1 - zeta^2) / (2 zeta)`` (= pi / log decrement, API 684 sec. 2.3):
+below the operating range SM = min(16, 17 (1 - 1/(AF - 1.5))) %, above it
+SM = min(26, 10 + 17 (1 - 1/(AF - 1.5))) %; none needed when AF < 2.5.
+Undamped modes (AF infinite) need the plain 16 % below and 26 % above.
+The actual margin is ``(N_min - N_c) / N_min`` below the range,
+``(N_c - N_max) / N_max`` above it and minus the relative distance to the
+nearer end inside it.
+
+References
+----------
+Yeh (2015), eq. 5 and Figure 4. API Standard 684, 2nd ed. (2005), sec. 2.3.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ambdesign.model import Design
+from ambdesign.rotor import RotorModel
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+Direction = Literal["forward", "backward"]
+
+#: Separation margins of undamped modes (API 684's limits as AF -> infinity).
+PLAIN_MARGIN_BELOW = 0.16
+PLAIN_MARGIN_ABOVE = 0.26
+
+
+@dataclass(frozen=True)
+class Branch:
+    """One whirl mode tracked over speed.
+
+    Attributes
+    ----------
+    name : str
+        e.g. ``"tilt forward"``.
+    direction : {"forward", "backward"}
+    mode_type : str
+        ``radial``/``tilt`` (fixed-point model) or ``cylindrical``/``conical``
+        (free rotor), by the dominant energy at the lowest speed.
+    frequency : ndarray, shape (n,)
+        Whirl frequency [rad/s] at each speed (>= 0).
+    damping_ratio : ndarray, shape (n,)
+        -Re(lambda) / |lambda| (negative: unstable).
+    tilt_fraction : ndarray, shape (n,)
+        Share of the mode's kinetic energy in tilt.
+    """
+
+    name: str
+    direction: Direction
+    mode_type: str
+    frequency: FloatArray
+    damping_ratio: FloatArray
+    tilt_fraction: FloatArray
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (SI)."""
+        return {
+            "name": self.name,
+            "direction": self.direction,
+            "mode_type": self.mode_type,
+            "frequency": self.frequency.tolist(),
+            "damping_ratio": self.damping_ratio.tolist(),
+            "tilt_fraction": self.tilt_fraction.tolist(),
+        }
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    """A crossing of a whirl branch with an excitation line.
+
+    Attributes
+    ----------
+    speed : float
+        Critical speed [rad/s].
+    harmonic : float
+        Excitation order h (the line w = h W).
+    branch : str
+        Branch name.
+    direction : {"forward", "backward"}
+    mode_type : str
+    frequency : float
+        Whirl frequency at the crossing [Hz].
+    damping_ratio : float
+        Modal damping ratio at the crossing.
+    amplification_factor : float
+        API 684 AF (inf when undamped).
+    required_margin : float
+        API 684 separation margin required (fraction).
+    margin : float
+        Actual separation margin from the operating range (fraction; negative inside it).
+    unbalance_excited : bool
+        True for forward crossings of the 1x line: those the unbalance drives
+        (backward whirl of an isotropic rotor is not excited by unbalance).
+    """
+
+    speed: float
+    harmonic: float
+    branch: str
+    direction: Direction
+    mode_type: str
+    frequency: float
+    damping_ratio: float
+    amplification_factor: float
+    required_margin: float
+    margin: float
+    unbalance_excited: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (SI)."""
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class Campbell:
+    """Result of :func:`campbell`.
+
+    Attributes
+    ----------
+    assembly : str
+        ``fixed-point`` or ``free``.
+    speed : ndarray, shape (n,)
+        Spin speeds [rad/s].
+    branches : tuple of Branch
+    critical_speeds : tuple of CriticalSpeed
+        Sorted by speed.
+    harmonics : tuple of float
+    operating_range : tuple of float
+        (N_min, N_max) [rad/s].
+    stable : bool
+        True when every eigenvalue has a negative or zero real part at every speed.
+    tilt_stiffness : float
+        Total tilting stiffness used [N m/rad].
+    overlays : tuple of Campbell
+        Diagrams for other tilting stiffnesses (the paper's Figure 4), if asked.
+    """
+
+    assembly: str
+    speed: FloatArray
+    branches: tuple[Branch, ...]
+    critical_speeds: tuple[CriticalSpeed, ...]
+    harmonics: tuple[float, ...]
+    operating_range: tuple[float, float]
+    stable: bool
+    tilt_stiffness: float
+    overlays: tuple[Campbell, ...] = field(default=())
+
+    def critical(self, *, harmonic: float = 1.0, direction: Direction | None = None) -> list[CriticalSpeed]:
+        """Critical speeds of one harmonic (and direction)."""
+        return [
+            c
+            for c in self.critical_speeds
+            if c.harmonic == harmonic and (direction is None or c.direction == direction)
+        ]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (SI)."""
+        return {
+            "assembly": self.assembly,
+            "speed": self.speed.tolist(),
+            "branches": [b.to_dict() for b in self.branches],
+            "critical_speeds": [c.to_dict() for c in self.critical_speeds],
+            "harmonics": list(self.harmonics),
+            "operating_range": list(self.operating_range),
+            "stable": self.stable,
+            "tilt_stiffness": self.tilt_stiffness,
+            "overlays": [o.to_dict() for o in self.overlays],
+        }
+
+
+def eigensolve(model: RotorModel, speed: FloatArray) -> tuple[ComplexArray, ComplexArray]:
+    """Eigenvalues and eigenvectors of the rotor at each speed, one batched solve.
+
+    Parameters
+    ----------
+    model : RotorModel
+    speed : ndarray, shape (n,)
+        [rad/s].
+
+    Returns
+    -------
+    lam : ndarray, shape (n, 4)
+        Eigenvalues [1/s].
+    disp : ndarray, shape (n, 2, 4)
+        Displacement part (u) of each eigenvector (column j for lam[:, j]).
+    """
+    from ambdesign.rotor import eig_blocks
+
+    lam, vec = eig_blocks(model.state_matrices(speed), decoupled=model.decoupled)
+    return lam, vec[:, 0:2, :]
+
+
+def _tilt_fraction(model: RotorModel, disp: ComplexArray) -> FloatArray:
+    """Share of kinetic energy in tilt of each mode shape, (n, 2, k) -> (n, k)."""
+    r, phi = disp[:, 0, :], disp[:, 1, :]
+    if model.assembly == "free":
+        L = model.cg_to_pivot
+        trans = model.mass * np.abs(r + L * phi) ** 2
+        rot = (model.inertia_transverse - model.mass * L**2) * np.abs(phi) ** 2
+    else:
+        trans = model.mass * np.abs(r) ** 2
+        rot = model.inertia_transverse * np.abs(phi) ** 2
+    out: FloatArray = rot / np.maximum(trans + rot, np.finfo(float).tiny)
+    return out
+
+
+def _order(model: RotorModel, lam: ComplexArray, frac: FloatArray) -> NDArray[np.intp]:
+    """Column order putting the modes into branches.
+
+    Returns indices (n, 4) into the eigenvalue columns for the branches
+    [backward A, backward B, forward A, forward B]: A/B by tilt fraction
+    (translation first) when decoupled, by frequency (lower first) otherwise.
+    """
+    im = lam.imag
+    by_im = np.argsort(im, axis=1, kind="stable")  # two most negative = backward
+    bwd, fwd = by_im[:, :2], by_im[:, 2:]
+    key = frac if model.decoupled else np.abs(im)
+    bwd = np.take_along_axis(bwd, np.argsort(np.take_along_axis(key, bwd, 1), axis=1), 1)
+    fwd = np.take_along_axis(fwd, np.argsort(np.take_along_axis(key, fwd, 1), axis=1), 1)
+    return np.concatenate([bwd, fwd], axis=1)
+
+
+def _names(model: RotorModel, frac0: FloatArray) -> list[tuple[str, Direction, str]]:
+    """Branch names from the tilt fractions at the first speed, order as :func:`_order`."""
+    types = ("radial", "tilt") if model.assembly == "fixed-point" else ("cylindrical", "conical")
+    out: list[tuple[str, Direction, str]] = []
+    for half, direction in ((0, "backward"), (1, "forward")):
+        pair = frac0[2 * half : 2 * half + 2]
+        labels = [types[int(f > 0.5)] for f in pair]
+        if labels[0] == labels[1]:
+            labels = [f"{labels[0]} {i + 1}" for i in range(2)]
+        out.extend((f"{lab} {direction}", direction, lab) for lab in labels)  # type: ignore[misc]
+    return out
+
+
+def branch_frequencies(model: RotorModel, speed: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Whirl frequency, damping ratio and tilt fraction of the four branches.
+
+    Parameters
+    ----------
+    speed : ndarray, shape (n,)
+        [rad/s].
+
+    Returns
+    -------
+    frequency, damping_ratio, tilt_fraction : ndarray, shape (n, 4)
+        Branch order [backward A, backward B, forward A, forward B] (see :func:`_order`).
+    """
+    lam, disp = eigensolve(model, speed)
+    frac = _tilt_fraction(model, disp)
+    idx = _order(model, lam, frac)
+    lam = np.take_along_axis(lam, idx, 1)
+    frac = np.take_along_axis(frac, idx, 1)
+    mag = np.abs(lam)
+    zeta = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 1.0)
+    return np.abs(lam.imag), zeta, frac
+
+
+def amplification_factor(damping_ratio: FloatArray | float) -> FloatArray:
+    """API 684 amplification factor from a modal damping ratio, sqrt(1 - zeta^2) / (2 zeta).
+
+    AF = pi / delta with the logarithmic decrement delta = 2 pi zeta / sqrt(1 - zeta^2)
+    (API 684 sec. 2.3); infinite for zeta <= 0.
+    """
+    z = np.asarray(damping_ratio, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = np.where(z > 0, np.sqrt(np.clip(1 - z**2, 0, None)) / (2 * np.where(z > 0, z, 1.0)), np.inf)
+    return np.asarray(out, dtype=float)
+
+
+def required_margin(amplification: float, *, below: bool) -> float:
+    """API 684 required separation margin (fraction) of a critical speed.
+
+    Parameters
+    ----------
+    amplification : float
+        AF (inf for an undamped mode: the plain 16 % below, 26 % above).
+    below : bool
+        True for a critical speed below the operating range (or nearer its lower end).
+    """
+    if amplification < 2.5:
+        return 0.0
+    core = 17.0 * (1.0 - 1.0 / (amplification - 1.5)) if np.isfinite(amplification) else 17.0
+    pct = min(16.0, core) if below else min(26.0, 10.0 + core)
+    return pct / 100.0
+
+
+def separation_margin(speed: float, operating_range: tuple[float, float]) -> tuple[float, bool]:
+    """Actual separation margin of a critical speed from the operating range.
+
+    Returns
+    -------
+    margin : float
+        ``(N_min - N_c) / N_min`` below, ``(N_c - N_max) / N_max`` above, and
+        minus the relative distance to the nearer end inside (fraction).
+    below : bool
+        Whether the lower end's rule applies (below the range or nearer its lower end).
+    """
+    lo, hi = operating_range
+    if speed < lo:
+        return (lo - speed) / lo, True
+    if speed > hi:
+        return (speed - hi) / hi, False
+    d_lo = (speed - lo) / speed
+    d_hi = (hi - speed) / hi
+    if lo > 0 and d_lo < d_hi:
+        return -d_lo, True
+    return -d_hi, False
+
+
+def _crossings(
+    model: RotorModel,
+    speed: FloatArray,
+    freq: FloatArray,
+    names: list[tuple[str, Direction, str]],
+    *,
+    harmonics: tuple[float, ...],
+    operating_range: tuple[float, float],
+) -> list[CriticalSpeed]:
+    """Crossings of the branches with the harmonic lines, refined on the eigenvalues."""
+    found: list[tuple[int, float, float, float]] = []  # branch, h, w_lo, w_hi
+    for h in harmonics:
+        g = freq - h * speed[:, None]
+        s = np.sign(g)
+        k, b = np.nonzero(s[:-1] * s[1:] < 0)
+        for ki, bi in zip(k, b, strict=True):
+            found.append((int(bi), float(h), float(speed[ki]), float(speed[ki + 1])))
+        # exact zeros on the grid (not at W = 0, where every line starts)
+        k0, b0 = np.nonzero(g[1:] == 0)
+        for ki, bi in zip(k0, b0, strict=True):
+            found.append((int(bi), float(h), float(speed[ki + 1]), float(speed[ki + 1])))
+    if not found:
+        return []
+    br = np.array([f[0] for f in found])
+    hh = np.array([f[1] for f in found])
+    lo = np.array([f[2] for f in found])
+    hi = np.array([f[3] for f in found])
+
+    def resid(w: FloatArray) -> tuple[FloatArray, FloatArray]:
+        f, z, _ = branch_frequencies(model, w)
+        rows = np.arange(w.size)
+        return f[rows, br] - hh * w, z[rows, br]
+
+    g_lo, _ = resid(lo)
+    g_hi, _ = resid(hi)
+    est = hi.copy()
+    for _ in range(3):  # regula falsi, batched over all crossings
+        same = g_hi == g_lo
+        est = np.where(same, hi, lo - g_lo * (hi - lo) / np.where(same, 1.0, g_hi - g_lo))
+        g_est, _ = resid(est)
+        left = np.sign(g_est) == np.sign(g_lo)
+        lo, g_lo = np.where(left, est, lo), np.where(left, g_est, g_lo)
+        hi, g_hi = np.where(left, hi, est), np.where(left, g_hi, g_est)
+    f_est, z_est = resid(est)
+    out = []
+    afs = amplification_factor(z_est)
+    for i, (w, h) in enumerate(zip(est, hh, strict=True)):
+        name, direction, mtype = names[br[i]]
+        margin, below = separation_margin(float(w), operating_range)
+        out.append(
+            CriticalSpeed(
+                speed=float(w),
+                harmonic=float(h),
+                branch=name,
+                direction=direction,
+                mode_type=mtype,
+                frequency=float((f_est[i] + h * w) / (2 * np.pi)),
+                damping_ratio=float(z_est[i]),
+                amplification_factor=float(afs[i]),
+                required_margin=required_margin(float(afs[i]), below=below),
+                margin=margin,
+                unbalance_excited=direction == "forward" and h == 1.0,
+            )
+        )
+    out.sort(key=lambda c: c.speed)
+    return out
+
+
+def campbell(
+    model: RotorModel,
+    speed: FloatArray,
+    *,
+    harmonics: tuple[float, ...] = (1.0,),
+    operating_range: tuple[float, float],
+    tilt_stiffness: float = float("nan"),
+) -> Campbell:
+    """Campbell diagram of a rotor model.
+
+    Parameters
+    ----------
+    model : RotorModel
+    speed : ndarray, shape (n,)
+        Increasing spin speeds [rad/s].
+    harmonics : tuple of float
+        Excitation orders.
+    operating_range : (float, float)
+        (N_min, N_max) [rad/s] for the separation margins.
+    tilt_stiffness : float
+        For the record only [N m/rad].
+
+    Returns
+    -------
+    Campbell
+    """
+    w = np.asarray(speed, dtype=float)
+    freq, zeta, frac = branch_frequencies(model, w)
+    names = _names(model, frac[0])
+    branches = tuple(Branch(n, d, t, freq[:, i], zeta[:, i], frac[:, i]) for i, (n, d, t) in enumerate(names))
+    crit = _crossings(model, w, freq, names, harmonics=harmonics, operating_range=operating_range)
+    stable = bool(np.all(zeta >= -1e-12))
+    return Campbell(
+        assembly=model.assembly,
+        speed=w,
+        branches=branches,
+        critical_speeds=tuple(crit),
+        harmonics=tuple(harmonics),
+        operating_range=operating_range,
+        stable=stable,
+        tilt_stiffness=tilt_stiffness,
+    )
+
+
+def speed_grid(design: Design, *, speed_max: float | None = None, points: int | None = None) -> FloatArray:
+    """The analysis speed grid [rad/s] (spec's speed range and points)."""
+    a = design.analysis
+    return np.linspace(a.speed_min, a.speed_max if speed_max is None else speed_max, points or a.speed_points)
+
+
+def with_tilt_stiffness(design: Design, bearings: Any, tilt_stiffness: float) -> RotorModel:
+    """The design's rotor model with the total tilting stiffness replaced (Figure 4 overlays).
+
+    The difference from the design's total is put on the tilt diagonal, so in
+    the free rotor it acts like a pure moment stiffness about O.
+    """
+    from ambdesign.rotor import assemble
+
+    base = assemble(design, bearings)
+    k = base.stiffness_matrix.copy()
+    k[1, 1] += tilt_stiffness - bearings.tilt_stiffness
+    from ambdesign.rotor import modal_damping
+
+    d = base.damping_matrix - modal_damping(
+        base.mass_matrix, base.stiffness_matrix, design.rotor.damping_ratio
+    )
+    d = d + modal_damping(base.mass_matrix, k, design.rotor.damping_ratio)
+    import dataclasses
+
+    return dataclasses.replace(base, stiffness_matrix=k, damping_matrix=d)
+
+
+def campbell_of_design(
+    design: Design,
+    bearings: Any,
+    *,
+    speed_max: float | None = None,
+    points: int | None = None,
+    tilt_stiffnesses: tuple[float, ...] = (),
+) -> Campbell:
+    """Campbell diagram of a design, with optional overlays for other tilting stiffnesses."""
+    from ambdesign.rotor import assemble
+
+    w = speed_grid(design, speed_max=speed_max, points=points)
+    op = (design.analysis.operating_min, design.analysis.operating_max)
+    kw = {"harmonics": tuple(design.analysis.harmonics), "operating_range": op}
+    main = campbell(assemble(design, bearings), w, tilt_stiffness=bearings.tilt_stiffness, **kw)  # type: ignore[arg-type]
+    overlays = tuple(
+        campbell(with_tilt_stiffness(design, bearings, kt), w, tilt_stiffness=kt, **kw)  # type: ignore[arg-type]
+        for kt in tilt_stiffnesses
+    )
+    if overlays:
+        import dataclasses
+
+        main = dataclasses.replace(main, overlays=overlays)
+    return main
+
+
+def analyse(design: Design, results: Any) -> Campbell:
+    """Analysis entry point ``campbell`` (see :mod:`ambdesign.analyses`)."""
+    return campbell_of_design(design, results["bearings"])

@@ -1,0 +1,401 @@
+"""Equations of motion of the rigid rotor on its magnetic bearings.
+
+The rotor has four degrees of freedom ``q = [x, y, theta_x, theta_y]``: the
+radial displacement of the pivot O (the centre of the thrust disk, the
+origin of the model frame) and the tilts about the x and y axes. With the
+spin speed W(t) and the angular acceleration alpha = W'::
+
+    M q'' + (D + W G) q' + alpha G q + K q = f(t)
+
+(Friswell et al. 2010, sec. 5.2 and eq. 5.32 for the alpha term). The
+unbalance (eccentricity e of the CG, at height L above O) gives, with the
+unbalance angle phi(t) = integral of W dt, the force at the CG
+``m e (W^2 cos phi + alpha sin phi, W^2 sin phi - alpha cos phi)`` and its
+moment about O.
+
+Two assemblies
+--------------
+``fixed-point`` (default; the paper's eq. 1-4): translation and tilt are
+decoupled, ``M = diag(m, m, I_t, I_t)``, ``K = diag(k_r, k_r, k_t - m g L,
+k_t - m g L)`` with the bearing totals k_r and k_t about O, and the
+gyroscopic coupling I_a W between the two tilts.
+
+``free`` (every passive bearing has a ``position``): the general free rigid
+rotor in O coordinates. The CG lies at height L, so the mass matrix couples
+translation and tilt through m L; bearing i (radial stiffness k_i at height
+z_i, tilting stiffness k_t,i about O) contributes
+``[[k_i, k_i z_i], [k_i z_i, k_t,i]]`` to the (translation, tilt) pair of
+each plane. The transverse inertia about the CG is ``I_t - m L^2``. The
+modes couple into cylindrical and conical whirl. With L = 0 and
+sum k_i z_i = 0 this is the fixed-point model again.
+
+Complex coordinates
+-------------------
+Every bearing here is isotropic (same stiffness in x and y), so the four
+real equations reduce exactly to two complex ones in
+``u = [x + j y, theta_y - j theta_x]`` (the displacement of O, and the tilt
+written as the displacement per unit height it causes)::
+
+    Mc u'' + (Dc - j W I_a E) u' - j alpha I_a E u + Kc u = Fc (W^2 - j alpha) e^{j phi}
+
+with ``E = diag(0, 1)`` and real symmetric 2x2 ``Mc``, ``Dc``, ``Kc``,
+``Fc = m e [1, L]``. A solution ``u(t) ~ e^{lambda t}`` whirls forward (with
+the spin, counter-clockwise seen from +z) when Im(lambda) > 0 and backward
+when Im(lambda) < 0, which is the whirl direction of the eigenvector in real
+coordinates, exactly, even at zero speed where the real form's forward and
+backward pairs are degenerate. The displacement at height z is
+``u[0] + z u[1]``.
+
+Sign note: the paper's eq. 3-4 as extracted pair the gyroscopic term with an
+unbalance moment rotating against it, which would make the unbalance drive
+the backward whirl. The consistent form (the moment is r x F of the
+unbalance force at the CG) drives the forward whirl: the synchronous
+forward crossing W_f^2 = K / (I_t - I_a) is the tilt critical speed under
+unbalance (Genta 2005, sec. 4.6: rotors with I_a > I_t have none).
+
+Damping
+-------
+``Rotor.damping_ratio`` zeta is applied as modal damping of the non-spinning
+undamped modes, ``Dc += Mc Phi diag(2 zeta w_i) Phi^T Mc`` with
+mass-normalised modes Phi (Friswell et al. 2010, sec. 2.3.2). A passive
+bearing's ``radial_damping`` c acts at its plane like its stiffness:
+``[[c, c z], [c z, c z^2]]``; in the fixed-point model only the diagonal
+terms are kept, and the tilt term only for bearings with a position.
+
+References
+----------
+Yeh (2015), eq. 1-5. M. I. Friswell, J. E. T. Penny, S. D. Garvey,
+A. W. Lees, *Dynamics of Rotating Machines*, Cambridge University Press,
+2010. G. Genta, *Dynamics of Rotating Systems*, Springer, 2005.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ambdesign.model import Design
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+Assembly = Literal["fixed-point", "free"]
+
+#: standard gravity [m/s^2] (scipy.constants.g; typed here because importing
+#: scipy.constants costs 0.2 s on the start-up path of ``check``; a test
+#: asserts the two agree).
+GRAVITY = 9.80665
+
+
+@dataclass(frozen=True)
+class Plane:
+    """An axial plane where the radial displacement is checked.
+
+    Attributes
+    ----------
+    name : str
+        Plane name (bearing name, ``"active"`` or ``"CG"``).
+    z : float
+        Height above the pivot O [m].
+    """
+
+    name: str
+    z: float
+
+
+@dataclass(frozen=True, eq=False)
+class RotorModel:
+    """The assembled rotor, in the complex coordinates ``u = [x + j y, theta_y - j theta_x]``.
+
+    Attributes
+    ----------
+    assembly : {"fixed-point", "free"}
+        Which model was assembled (see the module docstring).
+    mass_matrix : ndarray, shape (2, 2)
+        Mc [kg, kg m, kg m^2].
+    damping_matrix : ndarray, shape (2, 2)
+        Dc, bearing plus modal damping [N s/m, N s, N m s].
+    stiffness_matrix : ndarray, shape (2, 2)
+        Kc including ``- m g L`` on the tilt [N/m, N, N m].
+    inertia_polar : float
+        I_a [kg m^2]; the gyroscopic matrix is ``-j I_a diag(0, 1)``.
+    unbalance : ndarray, shape (2,)
+        Fc = m e [1, L] [kg m, kg m^2]: the forcing is Fc (W^2 - j alpha) e^{j phi}.
+    mass, inertia_transverse, cg_to_pivot : float
+        m [kg], I_t about O [kg m^2], L [m] (for the mode classification).
+    planes : tuple of Plane
+        Planes where displacements are reported.
+    """
+
+    assembly: Assembly
+    mass_matrix: FloatArray
+    damping_matrix: FloatArray
+    stiffness_matrix: FloatArray
+    inertia_polar: float
+    unbalance: FloatArray
+    mass: float
+    inertia_transverse: float
+    cg_to_pivot: float
+    planes: tuple[Plane, ...]
+
+    @property
+    def decoupled(self) -> bool:
+        """True when translation and tilt are uncoupled (no off-diagonal terms)."""
+        off = (self.mass_matrix[0, 1], self.damping_matrix[0, 1], self.stiffness_matrix[0, 1])
+        return all(v == 0.0 for v in off)
+
+    def gyroscopic_matrix(self) -> ComplexArray:
+        """Gc = -j I_a diag(0, 1) [kg m^2], multiplying W u' (and alpha u)."""
+        g = np.zeros((2, 2), complex)
+        g[1, 1] = -1j * self.inertia_polar
+        return g
+
+    def state_matrices(self, speed: FloatArray) -> ComplexArray:
+        """First-order matrices of ``w = [u, u']`` at each speed (Campbell form).
+
+        Parameters
+        ----------
+        speed : ndarray, shape (n,)
+            Spin speeds W [rad/s].
+
+        Returns
+        -------
+        ndarray, shape (n, 4, 4)
+            ``[[0, I], [-Mc^-1 Kc, -Mc^-1 (Dc + W Gc)]]``.
+        """
+        w = np.asarray(speed, dtype=float)
+        minv = np.linalg.inv(self.mass_matrix)
+        a = np.zeros((w.size, 4, 4), complex)
+        a[:, 0:2, 2:4] = np.eye(2)
+        a[:, 2:4, 0:2] = -minv @ self.stiffness_matrix
+        a[:, 2:4, 2:4] = -(minv @ self.damping_matrix) - w[:, None, None] * (minv @ self.gyroscopic_matrix())
+        return a
+
+    def momentum_state_matrices(self, speed: FloatArray) -> ComplexArray:
+        """First-order matrices of ``w = [u, p]``, ``p = Mc u' + W Gc u`` (run-up form).
+
+        With this state the acceleration term ``alpha Gc u`` is absorbed, so the
+        matrix depends on the speed only: ``u' = Mc^-1 (p - W Gc u)``,
+        ``p' = -Dc u' - Kc u + f``.
+
+        Returns
+        -------
+        ndarray, shape (n, 4, 4)
+        """
+        w = np.asarray(speed, dtype=float)[:, None, None]
+        minv = np.linalg.inv(self.mass_matrix)
+        mg = minv @ self.gyroscopic_matrix()
+        d = self.damping_matrix
+        a = np.zeros((w.shape[0], 4, 4), complex)
+        a[:, 0:2, 0:2] = -w * mg
+        a[:, 0:2, 2:4] = minv
+        a[:, 2:4, 0:2] = -self.stiffness_matrix + w * (d @ mg)
+        a[:, 2:4, 2:4] = -(d @ minv)
+        return a
+
+    def real_matrices(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """The real 4-DOF matrices M, G, D, K for ``q = [x, y, theta_x, theta_y]``.
+
+        ``M q'' + (D + W G) q' + K q = f``; G is skew (``G[2, 3] = I_a``,
+        ``G[3, 2] = -I_a``: the paper's eq. 3-4).
+
+        Returns
+        -------
+        M, G, D, K : ndarray, shape (4, 4)
+        """
+        return (
+            _real_form(self.mass_matrix),
+            _real_form(self.gyroscopic_matrix()),
+            _real_form(self.damping_matrix),
+            _real_form(self.stiffness_matrix),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (SI)."""
+        return {
+            "assembly": self.assembly,
+            "mass_matrix": self.mass_matrix.tolist(),
+            "damping_matrix": self.damping_matrix.tolist(),
+            "stiffness_matrix": self.stiffness_matrix.tolist(),
+            "inertia_polar": self.inertia_polar,
+            "planes": [{"name": p.name, "z": p.z} for p in self.planes],
+        }
+
+
+# u = T q with q = [x, y, theta_x, theta_y]; the complex equations are T times the real ones.
+_T = np.array([[1, 1j, 0, 0], [0, 0, -1j, 1]])
+_T_STACKED = np.vstack([_T.real, _T.imag])
+
+
+def _real_form(c: NDArray[Any]) -> FloatArray:
+    """Real 4x4 matrix R of a complex 2x2 one C (isotropic rotor): T R = C T, R real."""
+    rhs = c @ _T
+    out: FloatArray = np.linalg.solve(_T_STACKED, np.vstack([rhs.real, rhs.imag]))
+    return out
+
+
+def eig_blocks(a: ComplexArray, *, decoupled: bool) -> tuple[ComplexArray, ComplexArray]:
+    """Eigen-decomposition of a batch of first-order matrices, one batched solve.
+
+    Parameters
+    ----------
+    a : ndarray, shape (n, 4, 4)
+        First-order matrices with states ``[u_r, u_phi, v_r, v_phi]``
+        (:meth:`RotorModel.state_matrices` or :meth:`RotorModel.momentum_state_matrices`).
+    decoupled : bool
+        When translation and tilt are uncoupled, the translation block (states
+        0, 2; independent of the speed) is solved once and the tilt block
+        (states 1, 3) as an (n, 2, 2) batch.
+
+    Returns
+    -------
+    lam : ndarray, shape (n, 4)
+        Eigenvalues [1/s].
+    vec : ndarray, shape (n, 4, 4)
+        Right eigenvectors (column j for ``lam[:, j]``).
+    """
+    if not decoupled:
+        lam, vec = np.linalg.eig(a)
+        return lam, vec
+    n = a.shape[0]
+    lam = np.empty((n, 4), complex)
+    vec = np.zeros((n, 4, 4), complex)
+    for block, idx in enumerate(([0, 2], [1, 3])):
+        sub = a[:1] if block == 0 else a
+        lb, vb = np.linalg.eig(sub[:, idx][:, :, idx])
+        cols = [2 * block, 2 * block + 1]
+        lam[:, cols] = lb
+        for r, i in enumerate(idx):
+            vec[:, i, cols[0] : cols[1] + 1] = vb[:, r, :]
+    return lam, vec
+
+
+def modal_damping(mass: FloatArray, stiffness: FloatArray, ratio: float) -> FloatArray:
+    """Damping matrix giving every non-spinning undamped mode the damping ratio ``ratio``.
+
+    ``D = M Phi diag(2 zeta w_i) Phi^T M`` with ``Phi^T M Phi = I`` (Friswell et
+    al. 2010, sec. 2.3.2). Modes with a negative stiffness (unstable) get none.
+
+    Parameters
+    ----------
+    mass, stiffness : ndarray, shape (n, n)
+        Symmetric M (positive definite) and K.
+    ratio : float
+        zeta.
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+    """
+    if ratio == 0.0:
+        return np.zeros_like(mass)
+    chol = np.linalg.cholesky(mass)
+    linv = np.linalg.inv(chol)
+    lam, vec = np.linalg.eigh(linv @ stiffness @ linv.T)
+    phi = linv.T @ vec  # mass-normalised
+    omega = np.sqrt(np.clip(lam, 0.0, None))
+    mphi = mass @ phi
+    out: FloatArray = mphi @ np.diag(2.0 * ratio * omega) @ mphi.T
+    return out
+
+
+def uses_free_rotor(design: Design) -> bool:
+    """True when every passive bearing and the active bearing have a ``position``."""
+    return (
+        bool(design.passive_bearings)
+        and all(b.position is not None for b in design.passive_bearings)
+        and design.active_bearing.position is not None
+    )
+
+
+def planes(design: Design) -> tuple[Plane, ...]:
+    """Planes where the radial displacement is checked.
+
+    The active bearing's plane (when it has a position) and each passive
+    bearing with a position; when no passive bearing has one, the CG plane
+    (z = L) stands for them (an assumption the docs state).
+    """
+    out = []
+    ab = design.active_bearing
+    if ab.position is not None:
+        out.append(Plane("active", ab.position))
+    passive = [Plane(b.name, b.position) for b in design.passive_bearings if b.position is not None]
+    out.extend(passive)
+    if not passive:
+        out.append(Plane("CG", design.rotor.cg_to_pivot))
+    return tuple(out)
+
+
+def assemble(design: Design, bearings: Any, *, assembly: Assembly | None = None) -> RotorModel:
+    """Assemble the rotor model of a design.
+
+    Parameters
+    ----------
+    design : Design
+    bearings : BearingTotals
+        ``results["bearings"]`` (per-bearing and total stiffnesses).
+    assembly : {"fixed-point", "free"}, optional
+        Force an assembly; default: ``free`` when :func:`uses_free_rotor`,
+        else ``fixed-point``.
+
+    Returns
+    -------
+    RotorModel
+
+    Raises
+    ------
+    DesignError
+        ``free`` asked for while a bearing has no position.
+    """
+    rotor = design.rotor
+    m, it, ia, L = rotor.mass, rotor.inertia_transverse, rotor.inertia_polar, rotor.cg_to_pivot
+    mgl = m * GRAVITY * L
+    kind: Assembly = assembly or ("free" if uses_free_rotor(design) else "fixed-point")
+    ab = design.active_bearing
+    if kind == "fixed-point":
+        mc = np.diag([m, it])
+        kc = np.diag([bearings.radial_stiffness, bearings.tilt_stiffness - mgl])
+        c_r = sum(b.radial_damping for b in design.passive_bearings)
+        c_t = sum(b.radial_damping * b.position**2 for b in design.passive_bearings if b.position is not None)
+        dc = np.diag([c_r, c_t])
+    else:
+        if not uses_free_rotor(design):
+            from ambdesign.errors import DesignError
+
+            missing = [b.name for b in design.passive_bearings if b.position is None]
+            raise DesignError(
+                "free-rotor model: expected a position for every bearing, instead received none for "
+                f"{missing or ['active']!r}"
+            )
+        mc = np.array([[m, m * L], [m * L, it]])
+        kc = np.zeros((2, 2))
+        dc = np.zeros((2, 2))
+        stations: list[tuple[float, float, float, float]] = [
+            (p.radial_stiffness, p.tilt_stiffness, float(b.position or 0.0), b.radial_damping)
+            for p, b in zip(bearings.passive, design.passive_bearings, strict=True)
+        ]
+        stations.append((ab.radial_stiffness, ab.tilt_stiffness, float(ab.position or 0.0), 0.0))
+        for k, kt, z, c in stations:
+            kc += np.array([[k, k * z], [k * z, kt]])
+            dc += c * np.array([[1.0, z], [z, z * z]])
+        kc[1, 1] -= mgl
+    dc = dc + modal_damping(mc, kc, rotor.damping_ratio)
+    return RotorModel(
+        assembly=kind,
+        mass_matrix=mc,
+        damping_matrix=dc,
+        stiffness_matrix=kc,
+        inertia_polar=ia,
+        unbalance=m * rotor.eccentricity * np.array([1.0, L]),
+        mass=m,
+        inertia_transverse=it,
+        cg_to_pivot=L,
+        planes=planes(design),
+    )
+
+
+def analyse_model(design: Design, results: Any) -> RotorModel:
+    """The rotor model from ``results["bearings"]`` (helper of the analyses)."""
+    return assemble(design, results["bearings"])
