@@ -350,6 +350,36 @@ def compensator_matrices(
     return A_K, B_K, C_K
 
 
+def balance_realisation(system: StateSpace) -> StateSpace:
+    """Diagonally rescaled states of a SISO system, same transfer function.
+
+    The LTR controller in the plant's companion coordinates spans 20 orders
+    of magnitude (``cond(I - A dt/2)`` about 1e25 at 10 kHz); balancing
+    ``[[A, B], [C, 0]]`` by powers of two brings it to about 30, which the
+    Tustin map and a DSP's arithmetic need.
+
+    References
+    ----------
+    Parlett and Reinsch (1969), as LAPACK ``gebal``.
+    """
+    n = system.order
+    if n == 0:
+        return system
+    M = np.zeros((n + 1, n + 1))
+    M[:n, :n] = system.A
+    M[:n, n:] = system.B[:, :1]
+    M[n:, :n] = system.C[:1, :]
+    d = _balance(M)
+    d = d[:n] / d[n]
+    return StateSpace(
+        system.A / d[:, None] * d[None, :],
+        system.B / d[:, None],
+        system.C * d[None, :],
+        system.D,
+        dt=system.dt,
+    )
+
+
 # --------------------------------------------------------------------------- frequency responses
 
 
@@ -418,7 +448,7 @@ class LoopMetrics:
     crossover : float
         Highest gain-crossover frequency (``|L| = 1``) [Hz].
     phase_margin : float
-        Smallest phase margin over the gain crossovers [deg].
+        Smallest phase margin over the gain crossovers [rad].
     gain_margin_upper : float
         Factor by which the loop gain may grow before instability (``inf`` if none).
     gain_margin_lower : float
@@ -466,7 +496,7 @@ def loop_metrics(frequency: FloatArray, loop: ComplexArray) -> LoopMetrics:
         phase = np.angle(loop[ic]) + (np.angle(loop[ic + 1] / loop[ic])) * (
             np.log(fc / frequency[ic]) / np.log(frequency[ic + 1] / frequency[ic])
         )
-        pm = np.degrees(np.angle(-np.exp(1j * phase)))  # 180 deg + angle, wrapped
+        pm = np.angle(-np.exp(1j * phase))  # pi + angle, wrapped to (-pi, pi]
         crossover = float(fc[-1])
         phase_margin = float(np.min(pm))
     else:
@@ -719,7 +749,8 @@ class LtrDesign:
         Design plant (coil current [A] -> position [m]).
     controller : StateSpace
         ``K = K_LQG / s`` for negative feedback ``u = -K y``: input position
-        [m], output coil current [A]; order n + 2.
+        [m], output coil current [A]; order n + 2, states diagonally
+        balanced (:func:`balance_realisation`).
     discrete : StateSpace
         Tustin discretisation of ``controller`` at ``sample_rate``.
     discretisation : str
@@ -755,7 +786,7 @@ class LtrDesign:
     gain_margin_upper, gain_margin_lower : float
         Gain factors at the edges of the stable range (ratios).
     phase_margin : float
-        [deg].
+        [rad] (``phase_margin_deg`` for display).
     peak_sensitivity : float
         ``max |S|`` (ratio).
     peak_sensitivity_frequency : float
@@ -827,6 +858,11 @@ class LtrDesign:
     target_loop: ComplexArray = field(repr=False)
     controller_response: ComplexArray = field(repr=False)
     warnings: tuple[str, ...] = ()
+
+    @property
+    def phase_margin_deg(self) -> float:
+        """Phase margin [deg] (display)."""
+        return math.degrees(self.phase_margin)
 
     @property
     def gain_margin_upper_db(self) -> float:
@@ -958,7 +994,7 @@ def ltr_design(
     Gc = regulator_gain(aug, np.array([q]))
     err = float(recovery_errors(aug, Gc, H, f_target)[0])
     A_K, B_K, C_K = compensator_matrices(aug, Gc, H)
-    K = StateSpace(A_K[0], B_K[0], C_K, np.zeros((1, 1)))
+    K = balance_realisation(StateSpace(A_K[0], B_K[0], C_K, np.zeros((1, 1))))
     closed = feedback_negative(plant, K)
     cl_poles = closed.poles()
     stable = bool(np.all(cl_poles.real < 0))

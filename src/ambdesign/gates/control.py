@@ -15,18 +15,13 @@ from ambdesign.model import Design
 
 #: Default smallest gain margin, as a factor in either direction (6 dB).
 GAIN_MARGIN = 2.0
-#: Default smallest phase margin [deg].
-PHASE_MARGIN = 30.0
+#: Default smallest phase margin [rad] (30 deg).
+PHASE_MARGIN = math.radians(30.0)
 #: ISO 14839-3 A/B zone limit of the peak sensitivity (newly commissioned machines).
 PEAK_SENSITIVITY = 3.0
 
 
-@gate(
-    "closed-loop-stable",
-    title="Nominal closed loop stable (slowest pole, rad/s)",
-    unit="1",  # a pole's real part in rad/s; the "speed" kind would print it as rpm
-    sense="max",
-)
+@gate("closed-loop-stable", title="Nominal closed loop stable", unit="1/s", sense="max")
 def closed_loop_stable(design: Design, results: Any) -> Measure:
     c = results["controller"]
     worst = float(max(p.real for p in c.closed_loop_poles))
@@ -34,7 +29,7 @@ def closed_loop_stable(design: Design, results: Any) -> Measure:
         worst,
         0.0,
         f"the slowest closed-loop pole of the {c.bandwidth:g} Hz LQG/LTR design on the nominal "
-        f"plant has real part {worst:,.4g} rad/s (stable when < 0).",
+        f"plant has real part {worst:,.4g} 1/s (stable when < 0).",
     )
 
 
@@ -53,13 +48,13 @@ def gain_margin(design: Design, results: Any) -> Measure:
     )
 
 
-@gate("phase-margin", title="Phase margin (degrees)", unit="1", sense="min")
+@gate("phase-margin", title="Phase margin", unit="rad", sense="min")
 def phase_margin(design: Design, results: Any) -> Measure:
     c = results["controller"]
     return Measure(
         c.phase_margin,
         PHASE_MARGIN,
-        f"phase margin {c.phase_margin:.1f} deg at the {c.crossover:.0f} Hz loop crossover "
+        f"phase margin {c.phase_margin_deg:.1f} deg at the {c.crossover:.0f} Hz loop crossover "
         f"(target loop crosses at {c.target_crossover:.0f} Hz).",
     )
 
