@@ -32,6 +32,8 @@ ANALYSES: dict[str, str] = {
     "controller": "ambdesign.ltr:analyse",
     "robust": "ambdesign.robust:analyse",
     "bandwidth_sweep": "ambdesign.robust:analyse_sweep",
+    "liftoff": "ambdesign.simulate:analyse",
+    "disturbance": "ambdesign.disturbance:analyse",
 }
 
 

@@ -282,6 +282,7 @@ def simulate_axial(
     current_disturbance: Callable[[FloatArray], FloatArray] | None = None,
     record_rate: float = 10_000.0,
     controller_state: FloatArray | None = None,
+    initial_current: float = 0.0,
 ) -> AxialResponse:
     """Simulate the rotor's axial motion under feedback (module docstring).
 
@@ -322,6 +323,8 @@ def simulate_axial(
         records every sample).
     controller_state : ndarray, shape (n_k,), optional
         Initial controller state (zero by default).
+    initial_current : float
+        Initial coil current [A] (matters only with coil inductance).
 
     Returns
     -------
@@ -348,7 +351,8 @@ def simulate_axial(
     x0 = np.zeros(controller.order) if controller_state is None else np.array(controller_state, float)
     run = _Run(dynamics, pull, controller, amplifier, start_gap, target_gap, time_constant,
                duration, lower, upper, operating_current, sensor_noise,
-               np.random.default_rng(seed), disturbance, current_disturbance, record_rate, x0)
+               np.random.default_rng(seed), disturbance, current_disturbance, record_rate, x0,
+               initial_current)
     return _run_discrete(run) if controller.dt > 0 else _run_continuous(run)
 
 
@@ -373,6 +377,7 @@ class _Run:
     current_disturbance: Callable[[FloatArray], FloatArray] | None
     record_rate: float
     x0: FloatArray
+    i0: float
 
     def expansion(
         self, i: float, g: float, bufs: tuple[FloatArray, FloatArray]
@@ -429,6 +434,9 @@ def _run_discrete(run: _Run) -> AxialResponse:
 
     Ad, Bd, Cd, Dd = K.A, K.B[:, 0].copy(), K.C[0].copy(), float(K.D[0, 0])
     xk = run.x0.copy()
+    # per-step inputs as Python floats: numpy scalars would make every RK4 operation slower
+    z_ref_l, noise_l, inj_l = z_ref.tolist(), noise.tolist(), injected.tolist()
+    fd_l = fd.tolist() if fd is not None else None
     m = dynamics.mass
     lower, upper = run.lower, run.upper
     ilim = amp.effective_current_limit
@@ -439,15 +447,15 @@ def _run_discrete(run: _Run) -> AxialResponse:
     cur_out = np.empty(n)
     cmd_out = np.empty(n)
     g, v = run.start, 0.0
-    ic = 0.0
+    ic = run.i0
     started_on_stop = run.start in (lower, upper)
     lift_off: float | None = None
     half = 0.5 * h
     for k in range(n):
-        e = g - g0 + noise[k] - z_ref[k]
+        e = g - g0 + noise_l[k] - z_ref_l[k]
         u = float(Cd @ xk) + Dd * e
         xk = Ad @ xk + Bd * e
-        icmd = run.i_op - u + injected[k]
+        icmd = run.i_op - u + inj_l[k]
         ihold = min(max(icmd, -ilim), ilim)
         if not inductive:
             ic = ihold
@@ -459,8 +467,8 @@ def _run_discrete(run: _Run) -> AxialResponse:
         base = 2 * k * n_sub
         for j in range(n_sub):
             d0 = d1 = d2 = 0.0
-            if fd is not None:
-                d0, d1, d2 = fd[base + 2 * j], fd[base + 2 * j + 1], fd[base + 2 * j + 2]
+            if fd_l is not None:
+                d0, d1, d2 = fd_l[base + 2 * j], fd_l[base + 2 * j + 1], fd_l[base + 2 * j + 2]
             a1 = (F0 + Fg * (g - gk) + Fi * (ic - ick) + d0) / m
             held = (g <= lower and a1 <= 0.0 and v <= 0.0) or (g >= upper and a1 >= 0.0 and v >= 0.0)
             if inductive:
@@ -514,6 +522,7 @@ def _run_continuous(run: _Run) -> AxialResponse:
 
     Ac, Bc, Cc, Dc = K.A, K.B[:, 0].copy(), K.C[0].copy(), float(K.D[0, 0])
     x = run.x0.copy()
+    z_ref_l, noise_l, inj_l, fd_l = z_ref.tolist(), noise.tolist(), injected.tolist(), fd.tolist()
     m = dynamics.mass
     lower, upper = run.lower, run.upper
     ilim = amp.effective_current_limit
@@ -525,19 +534,19 @@ def _run_continuous(run: _Run) -> AxialResponse:
     gap_out = np.empty(n_rec)
     cur_out = np.empty(n_rec)
     cmd_out = np.empty(n_rec)
-    g, v, ic = run.start, 0.0, 0.0
+    g, v, ic = run.start, 0.0, run.i0
     started_on_stop = run.start in (lower, upper)
     lift_off: float | None = None
     half = 0.5 * h
 
     def command(xs: FloatArray, gs: float, idx: int, nz: float) -> tuple[float, float, float]:
         """(error, unclipped command, clipped command) at a stage."""
-        e = gs - g0 + nz - z_ref[idx]
-        icmd = i_op - (float(Cc @ xs) + Dc * e) + injected[idx]
+        e = gs - g0 + nz - z_ref_l[idx]
+        icmd = i_op - (float(Cc @ xs) + Dc * e) + inj_l[idx]
         return e, icmd, min(max(icmd, -ilim), ilim)
 
     for step in range(n):
-        nz = noise[step]
+        nz = noise_l[step]
         b = 2 * step
         e1, icmd1, il1 = command(x, g, b, nz)
         i1 = ic if inductive else il1
@@ -546,7 +555,7 @@ def _run_continuous(run: _Run) -> AxialResponse:
             gap_out[r], cur_out[r], cmd_out[r] = g, i1, icmd1
         F0, Fi, Fg = run.expansion(i1, g, bufs)
         gk, ik = g, i1
-        a1 = (F0 + Fi * (i1 - ik) + fd[b]) / m
+        a1 = (F0 + Fi * (i1 - ik) + fd_l[b]) / m
         held = (g <= lower and a1 <= 0.0 and v <= 0.0) or (g >= upper and a1 >= 0.0 and v >= 0.0)
         k1 = Ac @ x + Bc * e1
         c1 = _coil_rate(amp, il1, ic) if inductive else 0.0
@@ -556,7 +565,7 @@ def _run_continuous(run: _Run) -> AxialResponse:
         ic2 = ic + half * c1
         e2, _, il2 = command(x2, g2, b + 1, nz)
         i2 = ic2 if inductive else il2
-        a2 = 0.0 if held else (F0 + Fg * (g2 - gk) + Fi * (i2 - ik) + fd[b + 1]) / m
+        a2 = 0.0 if held else (F0 + Fg * (g2 - gk) + Fi * (i2 - ik) + fd_l[b + 1]) / m
         k2 = Ac @ x2 + Bc * e2
         c2 = _coil_rate(amp, il2, ic2) if inductive else 0.0
         # stage 3
@@ -565,7 +574,7 @@ def _run_continuous(run: _Run) -> AxialResponse:
         ic3 = ic + half * c2
         e3, _, il3 = command(x3, g3, b + 1, nz)
         i3 = ic3 if inductive else il3
-        a3 = 0.0 if held else (F0 + Fg * (g3 - gk) + Fi * (i3 - ik) + fd[b + 1]) / m
+        a3 = 0.0 if held else (F0 + Fg * (g3 - gk) + Fi * (i3 - ik) + fd_l[b + 1]) / m
         k3 = Ac @ x3 + Bc * e3
         c3 = _coil_rate(amp, il3, ic3) if inductive else 0.0
         # stage 4
@@ -574,7 +583,7 @@ def _run_continuous(run: _Run) -> AxialResponse:
         ic4 = ic + h * c3
         e4, _, il4 = command(x4, g4, b + 2, nz)
         i4 = ic4 if inductive else il4
-        a4 = 0.0 if held else (F0 + Fg * (g4 - gk) + Fi * (i4 - ik) + fd[b + 2]) / m
+        a4 = 0.0 if held else (F0 + Fg * (g4 - gk) + Fi * (i4 - ik) + fd_l[b + 2]) / m
         k4 = Ac @ x4 + Bc * e4
         c4 = _coil_rate(amp, il4, ic4) if inductive else 0.0
 

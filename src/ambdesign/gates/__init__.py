@@ -29,6 +29,7 @@ GATE_MODULES: tuple[str, ...] = (
     "ambdesign.gates.stiffness",
     "ambdesign.gates.axial",
     "ambdesign.gates.control",
+    "ambdesign.gates.liftoff",
 )
 
 

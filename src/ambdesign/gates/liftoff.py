@@ -1,0 +1,86 @@
+"""Lift-off and disturbance-rejection gates (paper sec. 5, Figures 11-13).
+
+The lift-off gates read the ``liftoff`` analysis (the nonlinear simulation
+with the discrete controller at the spec's sample rate,
+:mod:`ambdesign.simulate`); they do not apply to a spec without a
+``liftoff`` section. The stiffness gate reads ``disturbance``
+(:mod:`ambdesign.disturbance`).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ambdesign.gates import Measure, gate
+from ambdesign.model import Design
+
+#: Paper sec. 5: "the controller can inhibit the transiency to within 0.3 sec" [s].
+PAPER_SETTLING_TIME = 0.3
+#: Paper sec. 5: "the maximum coil current is less than 2.5 A" [A].
+PAPER_PEAK_CURRENT = 2.5
+
+
+@gate("liftoff-settling", title="Lift-off settles in time", unit="s", sense="max")
+def liftoff_settling(design: Design, results: Any) -> Measure | None:
+    """Settling time of the simulated lift-off (paper: within 0.3 s)."""
+    if design.liftoff is None:
+        return None
+    r = results["liftoff"]
+    rate = f"{r.sample_rate / 1e3:g} kHz" if r.sample_rate else "continuous"
+    return Measure(
+        r.settling_time, PAPER_SETTLING_TIME,
+        f"The gap reaches and stays within {r.settling_band:.0%} of the "
+        f"{(r.touchdown_gap - r.nominal_gap) * 1e3:.3g} mm travel (controller {rate}, "
+        f"reference tau {design.liftoff.time_constant * 1e3:g} ms; paper Fig. 11: within 0.3 s).",
+    )
+
+
+@gate("liftoff-peak-current", title="Lift-off peak coil current", unit="A", sense="max")
+def liftoff_peak_current(design: Design, results: Any) -> Measure | None:
+    """Peak current of the lift-off; when the amplifier clipped, the peak command."""
+    if design.liftoff is None:
+        return None
+    r = results["liftoff"]
+    limit = min(PAPER_PEAK_CURRENT, r.current_limit)
+    if r.saturated_time > 0:
+        value = r.peak_command
+        why = (f"the command reached {r.peak_command:.3g} A and the {r.current_limit:g} A "
+               f"amplifier clipped it for {r.saturated_time * 1e3:.3g} ms")
+    else:
+        value = r.peak_current
+        why = f"the current stayed below the {r.current_limit:g} A amplifier limit"
+    return Measure(value, limit, f"Peak coil current pulling the rotor off the stop; {why} "
+                                 "(paper Fig. 12: below 2.5 A).")
+
+
+@gate("liftoff-steady-current", title="Steady coil current after lift-off", unit="A", sense="max",
+      severity="warning")
+def liftoff_steady_current(design: Design, results: Any) -> Measure | None:
+    """|mean current| at the end of the simulated lift-off (the integrator's steady current)."""
+    from ambdesign.budget import PAPER_STEADY_CURRENT
+
+    if design.liftoff is None:
+        return None
+    r = results["liftoff"]
+    return Measure(
+        abs(r.steady_current), PAPER_STEADY_CURRENT,
+        f"The integrator settles at {r.steady_current:+.3g} A: the pull the passive forces and "
+        "weight leave to the actuator at the nominal gap (paper: below 0.1 A).",
+    )
+
+
+@gate("static-stiffness", title="Axial stiffness at the stated low frequency", unit="N/m",
+      sense="min", severity="warning")
+def static_stiffness(design: Design, results: Any) -> Measure:
+    """|k| at :data:`ambdesign.disturbance.STATIC_FREQUENCY` (unbounded at DC with the integrator)."""
+    r = results["disturbance"]
+    if r.static_unbounded:
+        where = (f"; it exceeds 1e7 N/m below {r.paper_stiffness_frequency:.3g} Hz"
+                 if r.paper_stiffness_frequency is not None else "")
+        text = (f"With the integrator the DC stiffness is unbounded (~1/f), so it is stated at "
+                f"{r.static_frequency:g} Hz{where}; minimum {r.minimum_stiffness:.3g} N/m at "
+                f"{r.minimum_frequency:.3g} Hz (paper: static > 1e7 N/m).")
+    else:
+        text = (f"Stiffness at {r.static_frequency:g} Hz; minimum {r.minimum_stiffness:.3g} N/m at "
+                f"{r.minimum_frequency:.3g} Hz (paper: static > 1e7 N/m).")
+    return Measure(r.static_stiffness, 1.0e7, text)
