@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 import dataclasses
+import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.constants import mu_0
 
-from ambdesign import actuator
+from ambdesign import actuator, actuator_io
 from ambdesign.analyses import Results
 from ambdesign.errors import DataError
+from ambdesign.model import MeasuredData
 from axial_fixtures import active_bearing, fan_design
 
 # --- tier 1: closed forms -------------------------------------------------------------------
@@ -199,3 +202,122 @@ def test_design_replace_keeps_frozen_model() -> None:
     ab = active_bearing()
     with pytest.raises(dataclasses.FrozenInstanceError):
         ab.leakage_factor = 1.0  # type: ignore[misc]
+
+
+# --- CSV reading (ambdesign.actuator_io) --------------------------------------------------------------
+
+ROOT = Path(__file__).resolve().parents[1]
+SHIPPED = ROOT / "configs" / "actuator-force.csv"
+
+
+def test_shipped_data_and_package_copy_are_identical() -> None:
+    assert SHIPPED.read_bytes() == (ROOT / "src" / "ambdesign" / "data" / "actuator-force.csv").read_bytes()
+
+
+def test_shipped_data_are_what_the_generator_makes() -> None:
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "make_actuator_force", ROOT / "configs" / "make_actuator_force.py"
+    )
+    assert spec is not None
+    assert spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.csv_text() == SHIPPED.read_text()
+
+
+def test_shipped_data_fit_gives_back_the_generating_leakage_factor() -> None:
+    data, header = actuator_io.read_force_data(SHIPPED)
+    assert any("SYNTHETIC" in h for h in header)
+    assert data.size == 40
+    assert data.gap.max() == pytest.approx(1e-3)
+    fit = actuator.fit_force(active_bearing(leakage_factor=1.0), data)
+    assert fit.correction == "none"
+    assert fit.leakage_factor == pytest.approx(0.946, abs=3 * fit.leakage_factor_std)
+    assert fit.max_error < 0.03  # the paper's "less than 3 %"
+
+
+def test_parse_accepts_gap_in_metres_and_reports_bad_rows() -> None:
+    data, _ = actuator_io.parse_force_data("current_a,gap_m,force_n\n0,1e-4,23\n0,2e-4,21\n1,2e-4,40\n")
+    np.testing.assert_allclose(data.gap, [1e-4, 2e-4, 2e-4])
+    with pytest.raises(
+        DataError, match=r"x.csv:3: expected a number in column force_n, instead received 'abc'"
+    ):
+        actuator_io.parse_force_data("# c\ncurrent_a,gap_mm,force_n\n0,0.1,abc\n", name="x.csv")
+    with pytest.raises(DataError, match="expected columns current_a, gap_mm"):
+        actuator_io.parse_force_data("i,z,f\n0,0.1,20\n")
+    with pytest.raises(DataError, match="expected 3 values"):
+        actuator_io.parse_force_data("current_a,gap_mm,force_n\n0,0.1\n")
+    with pytest.raises(DataError, match="at least 3 data rows"):
+        actuator_io.parse_force_data("current_a,gap_mm,force_n\n0,0.1,20\n")
+    with pytest.raises(DataError, match="expected an existing"):
+        actuator_io.read_force_data(ROOT / "no-such.csv")
+
+
+def test_actuator_fit_analysis_reads_the_designs_file() -> None:
+    d = dataclasses.replace(fan_design(), measured=MeasuredData(actuator_force=str(SHIPPED)))
+    r = Results(d)["actuator_fit"]
+    assert r.fit is not None
+    assert r.fit.leakage_factor == pytest.approx(0.946, abs=0.01)
+    assert Results(fan_design())["actuator_fit"].fit is None
+
+
+# --- plot ------------------------------------------------------------------------------------------------
+
+
+def test_plot_draws_the_force_law_and_the_data() -> None:
+    from ambdesign.plots.actuator import plot_force_curves
+
+    data, _ = actuator_io.read_force_data(SHIPPED)
+    ab = active_bearing()
+    curves = actuator.force_curves(ab, np.unique(data.current), np.linspace(1e-4, 1e-3, 50))
+    fig = plot_force_curves(curves, data=data, budget=Results(fan_design())["budget"])
+    ax = fig.axes[0]
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    np.testing.assert_allclose(lines["eq. 6, i = 1 A"].get_ydata(), curves.force[2])
+    np.testing.assert_allclose(lines["eq. 6, i = 1 A"].get_xdata(), curves.gap * 1e3)
+    np.testing.assert_allclose(lines["data, i = 2 A"].get_ydata(), data.force[data.current == 2.0])
+    assert "pull the rotor needs (budget)" in lines
+    assert ax.get_xlabel() == "air gap [mm]"
+    assert ax.get_ylabel() == "downward pull [N]"
+
+
+# --- CLI ---------------------------------------------------------------------------------------------------
+
+
+def test_cli_actuator_with_fit_json_and_plot(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from ambdesign.cli.app import app
+
+    runner = CliRunner()
+    out, png = tmp_path / "a.json", tmp_path / "a.svg"
+    result = runner.invoke(app, ["actuator", "--fit", str(SHIPPED), "--json", str(out), "--plot", str(png)])
+    assert result.exit_code == 0, result.output
+    assert "21.15 N" in result.output
+    assert "leakage factor eta" in result.output
+    doc = json.loads(out.read_text())
+    assert doc["actuator"]["bias_force"] == pytest.approx(21.153, abs=1e-3)
+    assert doc["plant"]["identified_sign_flipped"] is True
+    assert doc["fit"]["leakage_factor"] == pytest.approx(0.946, abs=0.01)
+    assert png.read_text().lstrip().startswith("<?xml")
+    strict = runner.invoke(app, ["actuator", "--fit", str(SHIPPED), "--max-error", "0.001"])
+    assert strict.exit_code == 1
+
+
+def test_cli_actuator_bad_inputs_exit_2(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    bad = tmp_path / "bad.csv"
+    bad.write_text("current_a,gap_mm,force_n\n0,0.1,x\n")
+    for args in (["--fit", str(bad)], ["--correction", "sometimes"]):
+        proc = subprocess.run(
+            [sys.executable, "-m", "ambdesign", "actuator", *args],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert proc.returncode == 2, proc.stderr
+        assert "expected" in proc.stderr

@@ -456,9 +456,7 @@ def fit_force(
             sol = least_squares(lambda x: rel(x[0], x[1]), x0, bounds=([1e-3, 1e-3], [10.0, 10.0]))
         else:
             x0 = np.array([active.leakage_factor])
-            sol = least_squares(
-                lambda x: rel(x[0], active.current_factor), x0, bounds=([1e-3], [10.0])
-            )
+            sol = least_squares(lambda x: rel(x[0], active.current_factor), x0, bounds=([1e-3], [10.0]))
         J = sol.jac
         dof = max(n - J.shape[1], 1)
         s2 = float(sol.fun @ sol.fun) / dof

@@ -199,7 +199,8 @@ def equilibrium_gap(
     (a = eta l / mu_r) the residual ``h(u) = F_req + k_p (u - u0) - C / u^2``
     is increasing and concave for u > 0 (k_p >= 0), so its root is unique
     and Newton's method started left of it (h < 0, found by halving u)
-    converges monotonically; batched over currents.
+    converges monotonically; batched over currents. (With k_p < 0, h stays
+    concave and the root at the smaller gap is found.)
 
     Parameters
     ----------
@@ -229,17 +230,19 @@ def equilibrium_gap(
         return np.asarray(required_pull + kp * (u - u0) - C / u**2)
 
     u = np.full_like(C, u0)
-    for _ in range(_HALVINGS):
-        pos = h(u) > 0
-        if not pos.any():
-            break
-        u = np.where(pos, 0.5 * u, u)
-    for _ in range(_NEWTON_STEPS):
-        step = h(u) / (kp + 2.0 * C / u**3)
-        u = u - step
-        if np.all(np.abs(step) <= 1e-14 * u):
-            break
-    ok = np.abs(h(u)) <= 1e-9 * (abs(required_pull) + kp * u0 + C / u**2)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        for _ in range(_HALVINGS):
+            pos = h(u) > 0
+            if not pos.any():
+                break
+            u = np.where(pos, 0.5 * u, u)
+        for _ in range(_NEWTON_STEPS):
+            step = h(u) / (kp + 2.0 * C / u**3)
+            u = u - step
+            if np.all(~np.isfinite(step) | (np.abs(step) <= 1e-14 * np.abs(u))):
+                break
+        # without a root (k_p <= 0 and nothing to pull against) Newton runs away: NaN
+        ok = np.isfinite(u) & (np.abs(h(u)) <= 1e-9 * (abs(required_pull) + abs(kp) * u0 + C / u**2))
     return np.where(ok & (u > 0), u - a, np.nan)
 
 
@@ -286,9 +289,7 @@ def axial_budget(
     one_way = required > 0
     steady = float(current_for_force(ab, required, z0)) if one_way else float("nan")
     headroom = ab.current_limit - abs(steady)
-    zc = float(
-        equilibrium_gap(ab, 0.0, required_pull=required, passive_stiffness=kp, nominal_gap=z0)[0]
-    )
+    zc = float(equilibrium_gap(ab, 0.0, required_pull=required, passive_stiffness=kp, nominal_gap=z0)[0])
     lo, hi = (
         float(x)
         for x in equilibrium_gap(

@@ -297,8 +297,13 @@ def _print_budget(design: Design, b: Any, gates: list[Any], spec: Path | None) -
     con.print(r)
 
     g = Table(title="axial gates", title_justify="left")
-    for col, just in (("result", "left"), ("gate", "left"), ("value", "right"), ("limit", "right"),
-                      ("margin", "right")):
+    for col, just in (
+        ("result", "left"),
+        ("gate", "left"),
+        ("value", "right"),
+        ("limit", "right"),
+        ("margin", "right"),
+    ):
         g.add_column(col, justify=just, no_wrap=True)  # type: ignore[arg-type]
     for gate in gates:
         if gate.passed:
