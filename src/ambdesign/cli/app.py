@@ -20,7 +20,10 @@ from ambdesign.cli.common import STATE, err_console
 #: command modules, in --help order.
 COMMAND_MODULES: tuple[str, ...] = (
     "ambdesign.cli.check",
+    "ambdesign.cli.rotor",
     "ambdesign.cli.axial",
+    "ambdesign.cli.simulate",
+    "ambdesign.cli.report",
 )
 
 app = typer.Typer(

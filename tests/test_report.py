@@ -1,0 +1,291 @@
+"""The design report: its sections, renderers, determinism, CLI and the rendering check."""
+
+from __future__ import annotations
+
+import base64
+import importlib.util
+import io
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from ambdesign import report as rp
+from ambdesign.cli.app import app, main
+from ambdesign.errors import DesignError
+from ambdesign.io import dumps_json
+from ambdesign.model import Design
+from ambdesign.report_html import render_html
+from ambdesign.report_markdown import render_markdown
+from ambdesign.verdict import run_check
+
+ROOT = Path(__file__).resolve().parents[1]
+STAMP = "2026-01-01T00:00:00Z"
+
+
+@pytest.fixture(scope="module")
+def fan_report(fan_design: Design) -> rp.Report:
+    """The bundled fan's report, built once for the module."""
+    return rp.build_report(fan_design, spec_label="fan.yaml (bundled)", generated=STAMP)
+
+
+# --------------------------------------------------------------------------- content
+
+
+def test_core_sections_present(fan_report: rp.Report) -> None:
+    ids = [s.id for s in fan_report.sections]
+    assert ids[:4] == ["verdict", "spec", "bounds", "bearings"]
+    # every registered section is either built or omitted with a reason
+    assert {*ids, *(o.id for o in fan_report.omitted)} == set(rp.SECTIONS)
+    for o in fan_report.omitted:
+        assert o.reason
+
+
+def test_every_section_states_assumptions_and_equations(fan_report: rp.Report) -> None:
+    for s in fan_report.sections:
+        assert s.assumptions, s.id
+        assert s.equations, s.id
+
+
+def test_verdict_is_the_check_document(fan_design: Design, fan_report: rp.Report) -> None:
+    """The report's check.json equals `ambdesign check --json` for the same spec."""
+    expected = run_check(fan_design, spec_label="fan.yaml (bundled)").to_dict()
+    assert fan_report.check == expected
+    assert fan_report.passed == expected["passed"]
+
+
+def test_bounds_section_shows_the_bounds_result(fan_design: Design, fan_report: rp.Report) -> None:
+    """Numbers in the section are the bounds analysis' values, formatted (not recomputed)."""
+    from ambdesign.analyses import Results
+
+    b = Results(fan_design)["bounds"]
+    sec = next(s for s in fan_report.sections if s.id == "bounds")
+    table = next(x for x in sec.blocks if isinstance(x, rp.Table))
+    cells = [c for row in table.rows for c in row]
+    assert rp.q(b.radial_resonance_free, "N/m") in cells
+    assert rp.q(b.tilt_crossing_free_backward, "N m/rad") in cells
+    assert "35,092 N/m" in cells
+
+
+def test_spec_section_shows_display_units(fan_report: rp.Report) -> None:
+    sec = next(s for s in fan_report.sections if s.id == "spec")
+    rotor = next(x for x in sec.blocks if isinstance(x, rp.Table) and x.caption == "Rotor")
+    values = dict(rotor.rows)
+    assert values["rated_speed"] == "4,000 rpm"
+    assert values["eccentricity"] == "85 µm"
+    assert values["cg_to_pivot"] == "22 mm"
+    assert values["inertia_polar"] == "0.00014 kg m²"
+
+
+def test_every_figure_is_a_readable_png(fan_report: rp.Report) -> None:
+    import matplotlib.image as mpimg
+    import numpy as np
+
+    names = [f.name for f in fan_report.figures]
+    assert len(names) == len(set(names))
+    for f in fan_report.figures:
+        img = mpimg.imread(io.BytesIO(f.png), format="png")
+        assert img.shape[:2] == (f.height, f.width), f.name
+        assert np.ptp(img[..., :3]) > 0.1, f"{f.name} is blank"
+        assert f.caption
+
+
+# --------------------------------------------------------------------------- registry
+
+
+def _isolated_sections(monkeypatch: pytest.MonkeyPatch) -> dict[str, rp.SectionDef]:
+    registry: dict[str, rp.SectionDef] = {}
+    monkeypatch.setattr(rp, "SECTIONS", registry)
+    return registry
+
+
+def test_section_with_unknown_analysis_is_omitted(
+    fan_design: Design, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    _isolated_sections(monkeypatch)
+
+    @rp.section("nowhere", title="Nowhere", analyses=("no-such-analysis",))
+    def _nowhere(ctx: rp.Context) -> rp.Body:
+        raise AssertionError("must not run")
+
+    r = rp.build_report(fan_design, spec_label="x", generated=STAMP)
+    assert r.sections == ()
+    assert r.omitted[0].id == "nowhere"
+    assert "no-such-analysis" in r.omitted[0].reason
+
+
+def test_omit_and_design_error_are_notes(fan_design: Design, monkeypatch: pytest.MonkeyPatch) -> None:
+    _isolated_sections(monkeypatch)
+
+    @rp.section("a", title="A")
+    def _a(ctx: rp.Context) -> rp.Omit:
+        return rp.Omit("no lift-off settings")
+
+    @rp.section("b", title="B")
+    def _b(ctx: rp.Context) -> rp.Body:
+        raise DesignError("expected a stabilising controller, instead received none")
+
+    @rp.section("c", title="C")
+    def _c(ctx: rp.Context) -> rp.Body:
+        missing = ctx.plot("ambdesign.no_such_module:plot_x", None, name="x", caption="x")
+        return rp.Body(blocks=(rp.Paragraph("ok"), missing), assumptions=("a",), equations=("e",))
+
+    r = rp.build_report(fan_design, spec_label="x", generated=STAMP)
+    assert [o.reason for o in r.omitted] == [
+        "no lift-off settings",
+        "does not apply to this design: expected a stabilising controller, instead received none",
+    ]
+    (c,) = r.sections
+    assert isinstance(c.blocks[1], rp.Note)
+    assert "not part of this ambdesign build" in c.blocks[1].text
+
+
+def test_other_errors_propagate(fan_design: Design, monkeypatch: pytest.MonkeyPatch) -> None:
+    _isolated_sections(monkeypatch)
+
+    @rp.section("bad", title="Bad")
+    def _bad(ctx: rp.Context) -> rp.Body:
+        raise ZeroDivisionError
+
+    with pytest.raises(ZeroDivisionError):
+        rp.build_report(fan_design, spec_label="x", generated=STAMP)
+
+
+def test_table_rejects_ragged_rows() -> None:
+    with pytest.raises(ValueError, match="expected 2 cells"):
+        rp.Table(("a", "b"), (("1",),))
+
+
+# --------------------------------------------------------------------------- renderers
+
+
+def test_renderings_are_deterministic(fan_design: Design, fan_report: rp.Report) -> None:
+    again = rp.build_report(fan_design, spec_label="fan.yaml (bundled)", generated=STAMP)
+    assert render_html(again) == render_html(fan_report)
+    assert render_markdown(again) == render_markdown(fan_report)
+
+
+def test_html_is_self_contained_and_prints(fan_report: rp.Report) -> None:
+    html = render_html(fan_report)
+    assert html.startswith("<!DOCTYPE html>")
+    assert "@media print" in html
+    assert "break-before: page" in html
+    # nothing is fetched: every src is a data URI, no external link or style sheet
+    srcs = re.findall(r'src="([^"]*)"', html)
+    assert all(s.startswith("data:image/png;base64,") for s in srcs)
+    assert len(srcs) == len(fan_report.figures)
+    assert not re.search(r'(href|src)="(https?:)?//', html)
+    assert "<link" not in html
+    for s in fan_report.sections:
+        assert f'id="{s.id}"' in html
+    for src in srcs:
+        assert base64.b64decode(src.split(",", 1)[1])[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_markdown_names_its_figures(fan_report: rp.Report) -> None:
+    text, files = render_markdown(fan_report)
+    assert text.startswith(f"# {fan_report.title}")
+    assert set(files) == {f"figures/{f.name}.png" for f in fan_report.figures}
+    for rel in files:
+        assert f"]({rel})" in text
+    for s in fan_report.sections:
+        assert f"## {s.title}" in text
+
+
+def test_markdown_escapes_table_pipes() -> None:
+    r = rp.Report(
+        title="t",
+        design_name="d",
+        spec="s",
+        version="0",
+        generated=STAMP,
+        passed=True,
+        sections=(
+            rp.Section(
+                id="x",
+                title="X",
+                blocks=(rp.Table(("a", "b"), (("|x|", "2"),)),),
+                assumptions=(),
+                equations=(),
+            ),
+        ),
+        omitted=(),
+        check={},
+    )
+    text, _ = render_markdown(r)
+    assert "| \\|x\\| | 2 |" in text
+
+
+def test_write_report_refuses_to_overwrite(tmp_path: Path, fan_report: rp.Report) -> None:
+    from ambdesign.errors import OutputExistsError
+
+    out = tmp_path / "r"
+    written = rp.write_report(fan_report, out)
+    assert [p.name for p in written[:3]] == ["report.html", "report.md", "check.json"]
+    assert (out / "check.json").read_text() == dumps_json(fan_report.check)
+    before = (out / "report.html").read_bytes()
+    with pytest.raises(OutputExistsError, match="--force"):
+        rp.write_report(fan_report, out)
+    assert (out / "report.html").read_bytes() == before
+    rp.write_report(fan_report, out, force=True)
+
+
+# --------------------------------------------------------------------------- CLI
+
+
+def _main(*args: str) -> int:
+    """Run through main(), the real error boundary, and return the exit code."""
+    with pytest.raises(SystemExit) as exc:
+        main(list(args))
+    return int(exc.value.code or 0)
+
+
+def test_cli_report_writes_the_folder(tmp_path: Path, fan_report: rp.Report) -> None:
+    out = tmp_path / "out"
+    runner = CliRunner()
+    res = runner.invoke(app, ["report", "-o", str(out), "--quiet"])
+    assert res.exit_code == (0 if fan_report.passed else 1), res.output
+    for name in ("report.html", "report.md", "check.json"):
+        assert (out / name).is_file()
+    pngs = sorted(p.name for p in (out / "figures").glob("*.png"))
+    assert pngs == sorted(f"{f.name}.png" for f in fan_report.figures)
+    md = (out / "report.md").read_text()
+    for png in pngs:
+        assert f"figures/{png}" in md
+    # again without --force: refused, exit 2, nothing half-written
+    assert _main("report", "-o", str(out), "--quiet") == 2
+    res = runner.invoke(app, ["report", "-o", str(out), "--quiet", "--force"])
+    assert res.exit_code in (0, 1)
+
+
+def test_cli_report_bad_spec_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nrotor: {mass: 4000 rpm}\n")
+    assert _main("report", str(bad), "-o", str(tmp_path / "o"), "--quiet") == 2
+    assert "rotor.mass" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
+# --------------------------------------------------------------------------- rendering check
+
+
+def _render_module() -> object:
+    spec = importlib.util.spec_from_file_location("render_report", ROOT / "docs" / "render_report.py")
+    assert spec is not None
+    assert spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="Debian's chromium is not installed")
+def test_report_renders_in_headless_chromium(tmp_path: Path, fan_report: rp.Report) -> None:
+    """docs/render_report.py: Chromium renders the page, screenshots are not blank, it prints."""
+    rp.write_report(fan_report, tmp_path / "r")
+    mod = _render_module()
+    problems = mod.render(tmp_path / "r", tmp_path / "shots")  # type: ignore[attr-defined]
+    assert problems == []
+    assert (tmp_path / "shots" / "full.png").stat().st_size > 10_000

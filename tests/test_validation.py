@@ -1,0 +1,113 @@
+"""The validation page: rows against the paper, and docs/validation.md up to date with the code."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from ambdesign import validation as va
+from ambdesign.cli.app import app, main
+
+ROOT = Path(__file__).resolve().parents[1]
+PAGE = ROOT / "docs" / "validation.md"
+
+ROWS = va.validation_rows()
+MIN_ROWS = 14
+
+
+def _id(row: va.Row) -> str:
+    return f"{row.topic}: {row.quantity}"
+
+
+def test_enough_rows() -> None:
+    assert len(ROWS) >= MIN_ROWS
+    assert len({_id(r) for r in ROWS}) == len(ROWS), "row names must be unique"
+
+
+@pytest.mark.parametrize("row", ROWS, ids=_id)
+def test_row_comes_out_as_the_page_claims(row: va.Row) -> None:
+    """Rows that must agree agree at their stated tolerance; known differences stay differences."""
+    assert row.as_expected, f"{row.quantity}: {row.status}, the page claims {row.expect}"
+
+
+@pytest.mark.parametrize("row", ROWS, ids=_id)
+def test_every_row_is_explained(row: va.Row) -> None:
+    assert row.reason
+    assert row.source
+    if row.status == "differs":
+        assert len(row.reason) > 20, "a difference needs its reason"
+
+
+def test_published_bounds_at_source_tolerance() -> None:
+    """The headline numbers (Yeh 2015 sec. 2) directly, at the precision printed."""
+    by = {r.quantity: r for r in ROWS}
+    r = by["Radial resonance-free bound m Ω_r²"]
+    assert r.value == pytest.approx(35_092, abs=0.5)
+    assert by["Radial unbalance-amplitude bound m Ω_r² (1 + e/X)"].value == pytest.approx(47_023, abs=0.5)
+    assert by["Crossing-free tilt bound, backward whirl, printed I_a"].value == pytest.approx(77.2, abs=0.05)
+    assert by["Crossing-free tilt bound, forward whirl, printed I_a"].value == pytest.approx(28.1, abs=0.05)
+    assert by["Crossing-free tilt bound (backward binds), I_a = 1.4e-5"].value == pytest.approx(
+        55.1, abs=0.05
+    )
+
+
+def test_relative_difference_and_kinds() -> None:
+    r = va.equal(
+        "t", "q", "s", paper=100.0, value=101.0, unit="N", tolerance=0.02, expect="agrees", reason="r"
+    )
+    assert r.relative_difference == pytest.approx(0.01)
+    assert r.status == "agrees"
+    assert r.difference_text == "+1.00%"
+    r = va.equal(
+        "t", "q", "s", paper=100.0, value=103.0, unit="N", tolerance=0.02, expect="agrees", reason="r"
+    )
+    assert r.status == "differs"
+    assert not r.as_expected
+    r = va.inequality(
+        "t", "q", "s", limit=1.0, value=2.0, sense="below", unit="", expect="differs", reason="r"
+    )
+    assert r.status == "differs"
+    assert r.as_expected
+    assert r.relative_difference is None
+    r = va.within("t", "q", "s", low=1, high=3, values=(2.0, None), unit="", expect=None, reason="r")
+    assert r.status == "differs"
+
+
+def test_page_is_up_to_date() -> None:
+    """docs/validation.md is what `ambdesign validate` generates now.
+
+    Regenerate with ``ambdesign validate -o docs/validation.md --force`` and review the diff.
+    """
+    assert PAGE.read_text(encoding="utf-8") == va.render_markdown(ROWS), (
+        "docs/validation.md is stale: run `ambdesign validate -o docs/validation.md --force`"
+    )
+
+
+def test_cli_validate(tmp_path: Path) -> None:
+    runner = CliRunner()
+    res = runner.invoke(app, ["validate"])
+    assert res.exit_code == 0, res.output
+    assert "agree" in res.output
+    out = tmp_path / "v.md"
+    assert runner.invoke(app, ["validate", "-o", str(out)]).exit_code == 0
+    assert out.read_text() == va.render_markdown(ROWS)
+    with pytest.raises(SystemExit) as exc:  # through the error boundary: no --force
+        main(["validate", "-o", str(out)])
+    assert exc.value.code == 2
+    res = runner.invoke(app, ["validate", "-o", "-"])
+    assert res.output == va.render_markdown(ROWS)
+
+
+def test_missing_provider_module_is_a_row(monkeypatch: pytest.MonkeyPatch) -> None:
+    providers = dict(va.PROVIDERS)
+    monkeypatch.setattr(va, "PROVIDERS", providers)
+
+    @va.provider("future", title="Future topic", modules=("ambdesign.no_such_module",))
+    def _future(design: object, results: object) -> list[va.Row]:
+        raise AssertionError("must not run")
+
+    rows = va.validation_rows()
+    assert rows[-1].status == "not computed"
+    assert "ambdesign.no_such_module" in rows[-1].reason
