@@ -23,6 +23,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "ambdesign.cli.rotor",
     "ambdesign.cli.axial",
     "ambdesign.cli.simulate",
+    "ambdesign.cli.simulate",
     "ambdesign.cli.report",
 )
 

@@ -1,0 +1,124 @@
+"""Lift-off (the paper's Figures 11-12) and dynamic stiffness (Figure 13) plots."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from ambdesign.plots.style import COLORS, figure
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from ambdesign.disturbance import DisturbanceResult, SineDwellResult
+    from ambdesign.simulate import LiftOffResult
+
+_RPM = 60.0 / (2.0 * math.pi)
+
+
+def _label(r: LiftOffResult) -> str:
+    if r.sample_rate:
+        return f"discrete {r.sample_rate / 1e3:g} kHz"
+    return "continuous"
+
+
+def plot_liftoff(
+    result: LiftOffResult,
+    *,
+    ax: Sequence[Axes] | None = None,
+    others: Sequence[LiftOffResult] = (),
+) -> Figure:
+    """Gap and coil current against time during lift-off.
+
+    Parameters
+    ----------
+    result : LiftOffResult
+        The run drawn in full (gap, reference, current).
+    ax : pair of Axes, optional
+        (gap axes, current axes); a new two-panel figure when omitted.
+    others : sequence of LiftOffResult
+        Further runs (e.g. the continuous controller) drawn as thin lines.
+
+    Returns
+    -------
+    Figure
+    """
+    if ax is None:
+        fig, axes = figure(nrows=2, ncols=1, sharex=True, figsize=(7.0, 5.6))
+        ax_gap, ax_cur = axes[0], axes[1]
+    else:
+        ax_gap, ax_cur = ax[0], ax[1]
+        fig, _ = figure(ax_gap)
+    ax_gap.plot(result.time, result.gap_reference * 1e3, color=COLORS[7], lw=1.0, ls="--",
+                label="reference (critically damped)")
+    ax_gap.plot(result.time, result.gap * 1e3, color=COLORS[0], label=f"gap, {_label(result)}")
+    ax_cur.plot(result.time, result.current, color=COLORS[0], label=f"current, {_label(result)}")
+    for n, other in enumerate(others):
+        c = COLORS[(n + 1) % len(COLORS)]
+        ax_gap.plot(other.time, other.gap * 1e3, color=c, lw=1.2, ls="--", label=f"gap, {_label(other)}")
+        ax_cur.plot(other.time, other.current, color=c, lw=1.2, ls="--",
+                    label=f"current, {_label(other)}")
+    band = result.settling_band * abs(result.touchdown_gap - result.nominal_gap) * 1e3
+    g0 = result.nominal_gap * 1e3
+    ax_gap.axhspan(g0 - band, g0 + band, color=COLORS[2], alpha=0.15, lw=0,
+                   label=f"settling band ±{result.settling_band:.0%}")
+    if math.isfinite(result.settling_time):
+        ax_gap.axvline(result.settling_time, color=COLORS[2], lw=1.0, ls=":",
+                       label=f"settled {result.settling_time * 1e3:.0f} ms")
+    ax_gap.axvline(0.3, color=COLORS[4], lw=1.2, ls="-.", label="paper: within 0.3 s")
+    ax_gap.set_ylabel("actuator gap [mm]")
+    ax_gap.set_title(f"lift-off from the {result.stop_side} stop "
+                     f"({result.touchdown_gap * 1e3:g} mm to {g0:g} mm)")
+    ax_gap.legend(loc="best")
+    lim = result.current_limit
+    ax_cur.axhline(lim, color=COLORS[7], lw=0.8, ls=":", label=f"amplifier limit ±{lim:g} A")
+    ax_cur.axhline(-lim, color=COLORS[7], lw=0.8, ls=":")
+    ax_cur.axhline(2.5, color=COLORS[4], lw=1.2, ls="-.", label="paper: peak < 2.5 A")
+    ax_cur.axhline(0.1, color=COLORS[3], lw=1.2, ls="-.", label="paper: steady < 0.1 A")
+    ax_cur.set_xlabel("time [s]")
+    ax_cur.set_ylabel("coil current [A]")
+    ax_cur.legend(loc="best")
+    return fig
+
+
+def plot_stiffness(
+    result: DisturbanceResult,
+    *,
+    ax: Axes | None = None,
+    dwell: SineDwellResult | None = None,
+) -> Figure:
+    """Dynamic axial stiffness against frequency (the paper's Figure 13).
+
+    Parameters
+    ----------
+    result : DisturbanceResult
+    ax : Axes, optional
+    dwell : SineDwellResult, optional
+        Sine-dwell points of the time simulation, drawn as markers.
+
+    Returns
+    -------
+    Figure
+    """
+    fig, a = figure(ax)
+    speeds = ", ".join(f"{w * _RPM:,.0f}" for w in result.speeds)
+    a.loglog(result.frequency, result.stiffness, color=COLORS[0],
+             label=f"design plant, {speeds} rpm (identical: no gyroscopic coupling)")
+    a.loglog(result.frequency, result.stiffness_simulated, color=COLORS[1], lw=1.0, ls="--",
+             label="simulated plant at its operating point")
+    if dwell is not None:
+        a.loglog(dwell.frequency, dwell.stiffness_time, ls="none", marker="o", mfc="none",
+                 color=COLORS[1], label="sine dwell (nonlinear time simulation)")
+    a.axhline(1e7, color=COLORS[7], lw=1.0, ls="-.", label="paper: static > 1e7 N/m")
+    a.plot([result.static_frequency], [result.static_stiffness], ls="none", marker="s",
+           color=COLORS[2], label=f"{result.static_frequency:g} Hz: {result.static_stiffness:.3g} N/m")
+    a.plot([result.minimum_frequency], [result.minimum_stiffness], ls="none", marker="v",
+           color=COLORS[3],
+           label=f"minimum {result.minimum_stiffness:.3g} N/m at {result.minimum_frequency:.3g} Hz")
+    a.set_xlabel("frequency [Hz]")
+    a.set_ylabel("dynamic axial stiffness |k| [N/m]")
+    a.set_title("disturbance rejection: force (injected current x k_i) to position")
+    a.legend(loc="upper center", fontsize=8)
+    return fig
