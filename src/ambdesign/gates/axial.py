@@ -44,13 +44,13 @@ def actuator_direction(design: Design, results: Any) -> Measure:
     b = results["budget"]
     if b.pulls_one_way:
         text = (
-            f"the passive bearings and the weight leave {b.required_pull:.3g} N up, which the "
-            f"actuator balances by pulling down (magnet bias {b.linearisation.bias_force:.3g} N)"
+            f"The passive bearings and the weight leave {b.required_pull:.3g} N up, which the "
+            f"actuator balances by pulling down (magnet bias {b.linearisation.bias_force:.3g} N, eq. 6)."
         )
     else:
         text = (
-            f"the rotor needs {-b.required_pull:.3g} N of upward force, which a pulling-only "
-            "actuator cannot give: move force from the passive bearings"
+            f"The rotor needs {-b.required_pull:.3g} N of upward force, which a pulling-only "
+            "actuator cannot give (eq. 6 is a square): shift force between the passive bearings."
         )
     return Measure(b.required_pull, 0.0, text)
 
@@ -64,7 +64,7 @@ def steady_current(design: Design, results: Any) -> Measure:
     limit = _limit(design, "steady-current", STEADY_CURRENT_LIMIT)
     value = abs(b.steady_current)
     if not b.pulls_one_way:
-        return Measure(float("nan"), limit, "no current holds the rotor: the actuator would have to push")
+        return Measure(float("nan"), limit, "No current holds the rotor: the actuator would have to push.")
     lo, hi = equilibrium_gap(
         design.active_bearing,
         [-limit, limit],
@@ -75,14 +75,14 @@ def steady_current(design: Design, results: Any) -> Measure:
     if value <= limit:
         text = (
             f"{b.steady_current:.3g} A holds the rotor at {z0 * 1e3:.3g} mm; the current stays within "
-            f"+-{limit:.3g} A for set-points {lo * 1e3:.4g}-{hi * 1e3:.4g} mm"
+            f"+-{limit:.3g} A for set-points {lo * 1e3:.4g}-{hi * 1e3:.4g} mm (nonlinear eq. 6)."
         )
     else:
         target = hi if b.steady_current > 0 else lo
         text = (
             f"{b.steady_current:.3g} A holds the rotor at {z0 * 1e3:.3g} mm; moving the set-point by "
             f"{(target - z0) * 1e6:+.3g} um to {target * 1e3:.4g} mm brings it to {limit:.3g} A "
-            f"(zero current at {b.zero_current_gap * 1e3:.4g} mm)"
+            f"(zero current at {b.zero_current_gap * 1e3:.4g} mm; paper sec. 5: below 0.1 A)."
         )
     return Measure(value, limit, text)
 
@@ -93,7 +93,7 @@ def coil_power(design: Design, results: Any) -> Measure:
     b = results["budget"]
     text = (
         f"{b.steady_current:.3g} A through {b.coil_resistance:.3g} ohm dissipates "
-        f"{b.coil_power:.3g} W while levitating"
+        f"{b.coil_power:.3g} W while levitating."
     )
     return Measure(b.coil_power, COIL_POWER_LIMIT, text)
 
@@ -104,7 +104,7 @@ def current_headroom(design: Design, results: Any) -> Measure:
     b = results["budget"]
     text = (
         f"{b.current_headroom:.3g} A of the {b.current_limit:.3g} A limit is left for control "
-        f"after the steady {b.steady_current:.3g} A"
+        f"after the steady {b.steady_current:.3g} A."
     )
     return Measure(b.headroom_fraction, HEADROOM_FRACTION_LIMIT, text)
 
@@ -120,7 +120,7 @@ def zero_current_gap(design: Design, results: Any) -> Measure:
     """Gap where the static forces balance with no current, as a fraction of z0 (> 0: it exists)."""
     b = results["budget"]
     text = (
-        f"with no current the forces balance at {b.zero_current_gap * 1e3:.4g} mm, "
+        f"With no current the forces balance at {b.zero_current_gap * 1e3:.4g} mm, "
         f"{b.zero_current_shift * 1e6:+.3g} um from the nominal {b.gap * 1e3:.3g} mm "
         "(the passive forces following the rotor)."
     )
