@@ -422,25 +422,41 @@ def bisect_bandwidth(
             tried.append(one)
             lo, hi = (mid, hi) if one.passed[0] else (lo, mid)
         largest = lo
-    b = np.concatenate([t.bandwidths for t in tried])
-    order = np.argsort(b)
+    return concatenate(tried, method="bisect", largest_passing=largest)
+
+
+def concatenate(
+    parts: list[Sweep], *, method: str = "step", largest_passing: float | str | None = "contiguous"
+) -> Sweep:
+    """One sweep from several (same error and safety factor), sorted by bandwidth.
+
+    ``largest_passing="contiguous"`` recomputes it from the passing run from the lowest bandwidth.
+    """
+    b = np.concatenate([t.bandwidths for t in parts])
+    order = np.argsort(b, kind="stable")
 
     def cat(name: str) -> Any:
-        return np.concatenate([getattr(t, name) for t in tried])[order]
+        return np.concatenate([getattr(t, name) for t in parts])[order]
 
+    passed = cat("passed")
+    if largest_passing == "contiguous":
+        run = np.cumprod(passed).astype(bool)
+        largest: float | None = float(b[order][run][-1]) if run.any() else None
+    else:
+        largest = None if largest_passing is None else float(largest_passing)
     return Sweep(
         bandwidths=b[order],
         recovery=cat("recovery"),
         stable=cat("stable"),
         ratio=cat("ratio"),
         worst_frequency=cat("worst_frequency"),
-        passed=cat("passed"),
-        safety_factor=safety_factor,
-        frequency=ends.frequency,
-        error_magnitude=ends.error_magnitude,
-        inverse_ks=np.concatenate([t.inverse_ks for t in tried])[order],
+        passed=passed,
+        safety_factor=parts[0].safety_factor,
+        frequency=parts[0].frequency,
+        error_magnitude=parts[0].error_magnitude,
+        inverse_ks=np.concatenate([t.inverse_ks for t in parts])[order],
         largest_passing=largest,
-        method="bisect",
+        method=method,
     )
 
 

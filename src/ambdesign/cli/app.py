@@ -22,6 +22,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "ambdesign.cli.check",
     "ambdesign.cli.rotor",
     "ambdesign.cli.axial",
+    "ambdesign.cli.control",
     "ambdesign.cli.simulate",
     "ambdesign.cli.simulate",
     "ambdesign.cli.report",

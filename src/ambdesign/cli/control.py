@@ -1,0 +1,413 @@
+"""``ambdesign ltr`` (LQG/LTR design and export), ``sweep`` (Figure 9) and ``fit`` (Figure 8)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import typer
+
+from ambdesign.cli.common import (
+    STATE,
+    console,
+    display,
+    fmt,
+    info,
+    load_design,
+    margin_text,
+    spec_label,
+    stdout_is_tty,
+    warn,
+)
+
+if TYPE_CHECKING:
+    from ambdesign.gates import Gate
+    from ambdesign.ltr import LtrDesign
+    from ambdesign.model import Design
+    from ambdesign.robust import Sweep
+
+#: gate ids of ambdesign.gates.control, in table order.
+CONTROL_GATES = (
+    "closed-loop-stable",
+    "gain-margin",
+    "phase-margin",
+    "peak-sensitivity",
+    "recovery-error",
+    "robust-stability",
+)
+
+#: designs evaluated per progress-bar step of a step sweep.
+CHUNK = 16
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``ltr``, ``sweep`` and ``fit`` to the app."""
+    app.command("ltr")(ltr)
+    app.command("sweep")(sweep)
+    app.command("fit")(fit)
+
+
+def _with_controller(design: Design, **changes: Any) -> Design:
+    import dataclasses
+
+    changes = {k: v for k, v in changes.items() if v is not None}
+    return dataclasses.replace(design, controller=dataclasses.replace(design.controller, **changes))
+
+
+def _gates_table(gates: list[Gate], title: str) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+
+    t = Table(title=title, title_justify="left")
+    for col, kw in (
+        ("result", {"no_wrap": True}),
+        ("gate", {"no_wrap": True}),
+        ("value", {"justify": "right", "no_wrap": True}),
+        ("limit", {"justify": "right", "no_wrap": True}),
+        ("margin", {"justify": "right", "no_wrap": True}),
+    ):
+        t.add_column(col, **kw)
+    for g in gates:
+        mark = (
+            "[green]pass[/green]"
+            if g.passed
+            else ("[bold red]FAIL[/bold red]" if g.severity == "error" else "[yellow]warn[/yellow]")
+        )
+        sense = ">=" if g.sense == "min" else "<="
+        t.add_row(
+            mark,
+            escape(g.id),
+            display(g.value, g.unit),
+            f"{sense} {display(g.limit, g.unit)}",
+            margin_text(g.margin),
+        )
+    con = console()
+    con.print(t)
+    for g in gates:
+        con.print(f"[dim]{escape(g.id)}:[/dim] {escape(g.explanation)}", soft_wrap=True)
+
+
+def _poly_text(coeffs: Any) -> str:
+    n = len(coeffs) - 1
+    terms = []
+    for k, c in enumerate(coeffs):
+        p = n - k
+        if c == 0:
+            continue
+        power = "" if p == 0 else ("s" if p == 1 else f"s^{p}")
+        mag = f"{abs(c):.4g}" if (abs(c) != 1 or p == 0) else ""
+        body = f"{mag} {power}".strip()
+        terms.append(("- " if c < 0 else "+ ") + body)
+    text = " ".join(terms)
+    return text[2:] if text.startswith("+ ") else "-" + text[1:]
+
+
+def _roots_text(roots: Any) -> str:
+    out = []
+    for r in sorted(roots, key=lambda z: (abs(z), z.imag)):
+        if r.imag < 0:
+            continue
+        out.append(f"{r.real:.4g}" if r.imag == 0 else f"{r.real:.4g} ± {r.imag:.4g}j")
+    return ", ".join(out) or "-"
+
+
+def _print_design(d: LtrDesign) -> None:
+    from rich.table import Table
+
+    t = Table(title=f"LQG/LTR design at a designated {d.bandwidth:g} Hz", title_justify="left")
+    t.add_column("quantity")
+    t.add_column("value", justify="right")
+    how = "automatic" if d.recovery_automatic else "given"
+    p = ", ".join(f"{z.real:.4g}" for z in d.unstable_poles) or "none"
+    rows = [
+        ("designated bandwidth f_b (mu = 1/(2 pi f_b)^2)", f"{fmt(d.bandwidth)} Hz"),
+        ("unstable plant pole p", f"{p} rad/s"),
+        ("target crossover (Kalman loop G_KF)", f"{fmt(d.target_crossover)} Hz"),
+        ("estimate (1/sqrt(mu) + 2p) / 2 pi", f"{fmt(d.crossover_estimate)} Hz"),
+        ("achieved crossover (L = G K)", f"{fmt(d.crossover)} Hz"),
+        (f"recovery weight q ({how})", f"{d.recovery:.4g}"),
+        ("recovery error at target crossover", f"{fmt(d.recovery_error)}"),
+        (
+            "gain margins (stable for gain factors)",
+            f"x{fmt(d.gain_margin_lower)} .. x{fmt(d.gain_margin_upper)}  "
+            f"({d.gain_margin_lower_db:+.1f} / {d.gain_margin_upper_db:+.1f} dB)",
+        ),
+        ("phase margin", f"{d.phase_margin_deg:.1f} deg"),
+        (
+            "peak sensitivity max|S| (ISO 14839-3)",
+            f"{fmt(d.peak_sensitivity)} ({20 * math.log10(d.peak_sensitivity):.1f} dB) zone "
+            f"{d.sensitivity_zone} at {fmt(d.peak_sensitivity_frequency)} Hz",
+        ),
+        ("peak complementary sensitivity max|T|", f"{fmt(d.peak_complementary_sensitivity)}"),
+        ("closed-loop stable", "yes" if d.closed_loop_stable else "[bold red]NO[/bold red]"),
+        ("closed-loop poles \\[rad/s]", _roots_text(d.closed_loop_poles)),
+        ("controller zeros \\[rad/s]", _roots_text(d.controller_zeros)),
+        ("controller poles \\[rad/s]", _roots_text(d.controller_poles)),
+        ("controller gain (zpk)", f"{d.controller_gain:.4g}"),
+        (
+            "discrete",
+            f"{d.discretisation} at {fmt(d.sample_rate)} Hz"
+            + (f", prewarped at {fmt(d.prewarp_frequency)} Hz" if d.prewarp_frequency else ""),
+        ),
+    ]
+    for a, b in rows:
+        t.add_row(a, b)
+    con = console()
+    con.print(t)
+    con.print("K(s) = (" + _poly_text(d.controller_num) + ")", soft_wrap=True)
+    con.print("       / (" + _poly_text(d.controller_den) + ")", soft_wrap=True)
+    con.print("[dim]coil current u = -K(s) y, y = rotor position \\[m] (like the paper's eq. 12)[/dim]")
+
+
+def ltr(
+    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    *,
+    bandwidth: float = typer.Option(
+        None, "--bandwidth", metavar="HZ", help="Designated bandwidth f_b [Hz] (default: the spec's)."
+    ),
+    recovery: float = typer.Option(
+        None, "--recovery", metavar="Q", help="LTR recovery weight q (default: the spec's or automatic)."
+    ),
+    frf: Path = typer.Option(None, "--frf", metavar="CSV", help="Measured plant FRF overriding the spec's."),
+    export: Path = typer.Option(
+        None, "--export", metavar="FILE", help="Write the controller: FILE.json or a C header FILE.h."
+    ),
+    json_out: str = typer.Option(
+        None, "--json", metavar="FILE", help="Write gates and results as JSON ('-' = stdout)."
+    ),
+    plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Loop Bode plot (.png/.svg/.pdf)."),
+    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+) -> None:
+    """Design the LQG/LTR axial controller; print margins and the controller; export it."""
+    from ambdesign.errors import AmbDesignError
+    from ambdesign.io import save_figure, write_json, write_text
+    from ambdesign.verdict import run_check
+
+    if export is not None and export.suffix.lower() not in (".json", ".h"):
+        raise AmbDesignError(
+            f"--export: expected a file ending in .json or .h, instead received {str(export)!r}"
+        )
+    design = _with_controller(load_design(spec, frf=frf), bandwidth=bandwidth, recovery=recovery)
+    outcome = run_check(design, spec_label=spec_label(spec), only=set(CONTROL_GATES))
+    from ambdesign.analyses import Results
+
+    results = Results(design)
+    d = results["controller"]
+    for w in d.warnings:
+        warn(w)
+    rob = results["robust"]
+    if rob.error is not None:
+        for w in rob.error.warnings:
+            warn(w)
+    if json_out != "-":
+        _print_design(d)
+        _gates_table(list(outcome.gates), f"controller gates ({outcome.spec})")
+        if not rob.available:
+            info("robust-stability: no measured FRF and no structural modes: not tested")
+    if json_out is not None:
+        write_json(json_out, outcome.to_dict(), force=force)
+    if export is not None:
+        from ambdesign import export as exp
+
+        if export.suffix.lower() == ".json":
+            write_json(export, exp.controller_export(d), force=force)
+        else:
+            write_text(export, exp.c_header(d, name=export.stem, source=outcome.spec), force=force)
+        info(f"wrote {export}")
+    if plot is not None:
+        from ambdesign.plots.control import plot_loop
+
+        save_figure(plot_loop(d), plot, force=force)
+        info(f"wrote {plot}")
+    raise typer.Exit(0 if outcome.passed else 1)
+
+
+def _run_sweep(
+    design: Design, *, low: float, high: float, step: float | None, bisect: bool, safety: float
+) -> Sweep:
+    """The sweep with a progress bar (tty only, not --quiet)."""
+    import numpy as np
+
+    from ambdesign import ltr as ltr_mod
+    from ambdesign import robust
+    from ambdesign.analyses import Results
+    from ambdesign.errors import AmbDesignError
+
+    results = Results(design)
+    plant = ltr_mod.nominal_plant(design, results)
+    error = robust.modelling_error(design, plant, results["frf"])
+    if error is None:
+        raise AmbDesignError(
+            "expected a modelling error for the sweep (measured.frf, --frf or "
+            "plant.structural_modes), instead received neither"
+        )
+    for w in error.warnings:
+        warn(w)
+    c = design.controller
+    kw: dict[str, Any] = {
+        "grid": ltr_mod.design_frequencies(design),
+        "recovery": c.recovery,
+        "recovery_error": c.recovery_error,
+        "safety_factor": safety,
+    }
+    show = stdout_is_tty() and not STATE.quiet
+    if bisect:
+        if not show:
+            return robust.bisect_bandwidth(plant, error, low, high, **kw)
+        from rich.progress import Progress
+
+        with Progress(transient=True) as bar:
+            task = bar.add_task("bisecting", total=None)
+            out = robust.bisect_bandwidth(plant, error, low, high, **kw)
+            bar.update(task, completed=1, total=1)
+        return out
+    bands = robust.sweep_bandwidths(low, high, step=step)
+    chunks = [bands[i : i + CHUNK] for i in range(0, bands.size, CHUNK)]
+    parts: list[Sweep] = []
+    if show:
+        from rich.progress import Progress
+
+        with Progress(transient=True) as bar:
+            task = bar.add_task(f"{bands.size} designs", total=bands.size)
+            for ch in chunks:
+                parts.append(robust.evaluate_bandwidths(plant, error, ch, **kw))
+                bar.advance(task, ch.size)
+    else:
+        parts = [robust.evaluate_bandwidths(plant, error, np.asarray(ch), **kw) for ch in chunks]
+    return robust.concatenate(parts, method="step")
+
+
+def _print_sweep(s: Sweep, chosen: float) -> None:
+    import numpy as np
+    from rich.table import Table
+
+    n = s.bandwidths.size
+    keep = set(range(n)) if n <= 25 else set(np.linspace(0, n - 1, 12).round().astype(int).tolist())
+    flips = np.flatnonzero(np.diff(s.passed.astype(int)) != 0)
+    keep |= set(flips.tolist()) | set((flips + 1).tolist())
+    keep.add(int(np.argmin(np.abs(s.bandwidths - chosen))))
+    t = Table(
+        title=f"small-gain sweep (eq. 11), safety factor {s.safety_factor:g}, {s.method}, {n} designs",
+        title_justify="left",
+    )
+    for col in ("f_b [Hz]", "q", "stable", "min 1/(|dG||KS|)", "at [Hz]", "verdict"):
+        t.add_column(col, justify="right")
+    for i in sorted(keep):
+        verdict = "[green]pass[/green]" if s.passed[i] else "[red]fail[/red]"
+        t.add_row(
+            fmt(s.bandwidths[i]),
+            f"{s.recovery[i]:.3g}",
+            "yes" if s.stable[i] else "[red]no[/red]",
+            fmt(s.ratio[i]),
+            fmt(s.worst_frequency[i]),
+            verdict,
+        )
+    con = console()
+    con.print(t)
+    if s.largest_passing is None:
+        con.print("[bold red]no swept bandwidth passes the small-gain test[/bold red]")
+    else:
+        con.print(f"largest passing designated bandwidth: [bold]{fmt(s.largest_passing)} Hz[/bold]")
+
+
+def sweep(
+    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    *,
+    low: float = typer.Option(
+        None, "--from", metavar="HZ", help="Lowest bandwidth [Hz] (default: the spec's)."
+    ),
+    high: float = typer.Option(
+        None, "--to", metavar="HZ", help="Highest bandwidth [Hz] (default: the spec's)."
+    ),
+    step: float = typer.Option(None, "--step", metavar="HZ", help="Step of the sweep [Hz] (default 1)."),
+    bisect: bool = typer.Option(False, "--bisect", help="Bisect for the largest passing bandwidth instead."),
+    safety_factor: float = typer.Option(
+        None, "--safety-factor", metavar="X", help="Factor >= 1 on |dG| (default: the spec's)."
+    ),
+    frf: Path = typer.Option(None, "--frf", metavar="CSV", help="Measured plant FRF overriding the spec's."),
+    json_out: str = typer.Option(
+        None, "--json", metavar="FILE", help="Write gates and results as JSON ('-' = stdout)."
+    ),
+    plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Figure 9 plot (.png/.svg/.pdf)."),
+    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+) -> None:
+    """Largest designated bandwidth passing the small-gain test (the paper's Figure 9)."""
+    from ambdesign.errors import AmbDesignError
+    from ambdesign.io import save_figure, write_json
+    from ambdesign.verdict import run_check
+
+    if bisect and step is not None:
+        raise AmbDesignError("expected either --step or --bisect, instead received both")
+    design = _with_controller(load_design(spec, frf=frf), safety_factor=safety_factor)
+    c = design.controller
+    lo = c.sweep_from if low is None else low
+    hi = c.sweep_to if high is None else high
+    result = _run_sweep(design, low=lo, high=hi, step=step, bisect=bisect, safety=c.safety_factor)
+    outcome = run_check(design, spec_label=spec_label(spec), only={"robust-stability"})
+    passed = outcome.passed and result.largest_passing is not None
+    if json_out != "-":
+        _print_sweep(result, c.bandwidth)
+        _gates_table(list(outcome.gates), f"chosen bandwidth {c.bandwidth:g} Hz")
+    if json_out is not None:
+        doc = outcome.to_dict()
+        doc["passed"] = passed
+        doc["results"]["bandwidth_sweep"] = {"sweep": result.to_dict()}
+        write_json(json_out, doc, force=force)
+    if plot is not None:
+        from ambdesign.plots.control import plot_robust
+
+        save_figure(plot_robust(result, chosen=c.bandwidth), plot, force=force)
+        info(f"wrote {plot}")
+    raise typer.Exit(0 if passed else 1)
+
+
+def fit(
+    frf: Path = typer.Argument(..., metavar="FRF.csv", help="Measured frequency response (CSV)."),
+    *,
+    order: int = typer.Option(
+        None, "--order", metavar="N", help="Rational model with N poles (vector fitting)."
+    ),
+    form: str = typer.Option(
+        None, "--form", metavar="FORM", help="'paper': the structure of eq. 10 (default without --order)."
+    ),
+    json_out: str = typer.Option(
+        None, "--json", metavar="FILE", help="Write the fit as JSON ('-' = stdout)."
+    ),
+    plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Figure 8 plot (.png/.svg/.pdf)."),
+    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+) -> None:
+    """Fit a model to a measured response; print it in the spec's plant syntax."""
+    from ambdesign import fitting
+    from ambdesign.errors import AmbDesignError
+    from ambdesign.frf_io import read_frf
+    from ambdesign.io import save_figure, write_json
+
+    if form is not None and form != "paper":
+        raise AmbDesignError(f"--form: expected 'paper', instead received {form!r}")
+    if form is not None and order is not None:
+        raise AmbDesignError("expected either --order or --form paper, instead received both")
+    data = read_frf(frf)
+    result = fitting.fit(
+        data.frequency, data.response, form="rational" if order is not None else "paper", order=order
+    )
+    if json_out != "-":
+        con = console()
+        con.print(result.spec_yaml(), markup=False, highlight=False, end="")
+        con.print(
+            f"[dim]median relative error {result.median_relative_error:.2%}, "
+            f"RMS {result.rms_relative_error:.2%} over {data.frequency.size} points[/dim]"
+        )
+        if result.form == "paper":
+            p = result.parameters
+            con.print(
+                f"[dim]G(0) = {p['dc_gain']:.4g} m/A, unstable pole {p['unstable_pole']:.4g} rad/s, "
+                f"zero {p['zero']:.4g} rad/s, pole {p['pole']:.4g} rad/s[/dim]"
+            )
+    if json_out is not None:
+        write_json(json_out, {"fit": result.to_dict(), "frf": data.to_dict()}, force=force)
+    if plot is not None:
+        from ambdesign.plots.control import plot_fit
+
+        save_figure(plot_fit(result), plot, force=force)
+        info(f"wrote {plot}")
