@@ -52,6 +52,8 @@ def test_help_path_is_light() -> None:
 def test_check_path_avoids_heavy_libraries() -> None:
     mods = _modules_after(
         "from ambdesign.cli.app import main\n"
-        "try:\n    main(['check', '--json', '-'])\nexcept SystemExit:\n    pass"
+        "import contextlib, io\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    try:\n        main(['check'])\n    except SystemExit:\n        pass"
     )
     assert not mods & {"matplotlib", "control", "magpylib"}

@@ -15,6 +15,7 @@ from ambdesign.spec import json_schema, load_spec, load_spec_text
 from ambdesign.spec.yamlload import MAX_BYTES
 from ambdesign.units import to_si
 
+CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 LOCATED = re.compile(r"^[^:]+:\d+:\d+ \S+: expected .*instead received .*$")
 
 
@@ -24,7 +25,7 @@ def fan_text(fan_path: Path) -> str:
 
 def problems_of(text: str, file: str = "fan.yaml") -> list[str]:
     with pytest.raises(SpecError) as info:
-        load_spec_text(text, file=file)
+        load_spec_text(text, file=file, base=CONFIGS)
     return [str(p) for p in info.value.problems]
 
 
@@ -168,7 +169,7 @@ def test_relaxed_gate_needs_reason(fan_path: Path) -> None:
 
 def test_gate_limit_parsed_in_gate_unit(fan_path: Path) -> None:
     text = fan_text(fan_path) + "  tilt-stability: {limit: 1 N*m/deg}\n"
-    d = load_spec_text(text)
+    d = load_spec_text(text, base=CONFIGS)
     assert d.gates["tilt-stability"].limit == pytest.approx(180 / math.pi)
     bad = fan_text(fan_path) + "  tilt-stability: {limit: 3 mm}\n"
     (line,) = problems_of(bad)
@@ -188,7 +189,7 @@ def test_bandwidth_above_nyquist(fan_path: Path) -> None:
 
 
 def test_missing_data_file(fan_path: Path, tmp_path: Path) -> None:
-    text = fan_text(fan_path).replace("gates:\n", "measured:\n  frf: nowhere.csv\n\ngates:\n", 1)
+    text = fan_text(fan_path).replace("measured:", "measured:\n  frf: nowhere.csv", 1)
     spec = tmp_path / "s.yaml"
     spec.write_text(text)
     with pytest.raises(SpecError, match=r"measured\.frf: expected an existing data file"):
@@ -197,7 +198,7 @@ def test_missing_data_file(fan_path: Path, tmp_path: Path) -> None:
 
 def test_balance_grade_gives_eccentricity(fan_path: Path) -> None:
     text = fan_text(fan_path).replace("eccentricity: 85 um", "balance_grade: 6.3 mm/s")
-    d = load_spec_text(text)
+    d = load_spec_text(text, base=CONFIGS)
     assert d.rotor.eccentricity == pytest.approx(6.3e-3 / d.rotor.rated_speed)  # ISO 21940-11
 
 
@@ -211,7 +212,7 @@ def test_stack_shorthand(fan_path: Path) -> None:
     text = fan_text(fan_path).replace(
         "      axial_force: -21.2 N         # downward\n", "      axial_force: -21.2 N\n" + stack
     )
-    d = load_spec_text(text)
+    d = load_spec_text(text, base=CONFIGS)
     b = d.passive_bearings[1]
     assert len(b.rotor_rings) == 4
     assert len(b.stator_rings) == 3

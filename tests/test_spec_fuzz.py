@@ -14,7 +14,8 @@ from ambdesign.errors import SpecError
 from ambdesign.model import Design
 from ambdesign.spec import load_spec_text
 
-FAN_TEXT = (Path(__file__).resolve().parents[1] / "configs" / "fan.yaml").read_text(encoding="utf-8")
+CONFIGS = Path(__file__).resolve().parents[1] / "configs"
+FAN_TEXT = (CONFIGS / "fan.yaml").read_text(encoding="utf-8")
 FAN = yaml.safe_load(FAN_TEXT)
 
 scalars = st.one_of(
@@ -70,7 +71,7 @@ def mutated(draw: st.DrawFn) -> dict[str, Any]:
 def _check(text: str) -> None:
     problems: tuple[object, ...] = ()
     try:
-        result = load_spec_text(text, file="fuzz.yaml")
+        result = load_spec_text(text, file="fuzz.yaml", base=CONFIGS)
     except SpecError as exc:
         problems = exc.problems
         result = None

@@ -59,6 +59,9 @@ plant:
     num: [[10], [1.98926e-4, 1]]   # factors; 1/5027 = 1.98926e-4
     den: [[0.21, 0, -1.0e5], [1.061571e-3, 1]]   # 1/942 = 1.061571e-3
 
+measured:                          # relative to this file; both synthetic, see their headers
+  actuator_force: actuator-force.csv   # Figure 7 style force against gap (eq. 6, eta 0.946, 1 % noise)
+
 controller:                        # sec. 4.2
   bandwidth: 50 Hz                 # the designated bandwidth adopted (60 Hz fails, Fig. 9)
   recovery: null                   # automatic: smallest q meeting recovery_error

@@ -189,6 +189,7 @@ def to_design(spec: s.Spec, located: Located, *, base: Path, problems: list[Prob
         magnet_thickness=a.magnet_thickness,
         magnet_mu_r=a.magnet_mu_r,
         leakage_factor=a.leakage_factor,
+        current_factor=a.current_factor,
         nominal_gap=a.nominal_gap,
         coil_resistance=a.coil_resistance,
         current_limit=a.current_limit,

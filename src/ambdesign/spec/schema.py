@@ -184,14 +184,23 @@ class RingSpec(_Section):
 
 
 class StackSpec(_Section):
-    """A stack of identical rings: ``count`` rings centred on ``z`` at ``pitch``."""
+    """A stack of identical rings: ``count`` rings centred on ``z`` at ``pitch``.
+
+    ``bottom`` (the lowest ring's lower face) may be given instead of ``z``:
+    the stack then keeps its foot when ``count`` changes, as in the paper's
+    ring-count study where the housing stack faces the lower rotor rings.
+    """
 
     count: Annotated[StrictInt, Field(ge=1, le=50)]
     inner_radius: LengthGe0
     outer_radius: LengthGt0
     height: LengthGt0
     pitch: LengthGt0 | None = Field(None, description="Centre-to-centre spacing (default: height).")
-    z: Length = Field(description="Axial position of the stack's centre.")
+    # None until validated when ``bottom`` is given; always a float afterwards
+    z: Length = Field(None, description="Axial position of the stack's centre (or give bottom).")  # type: ignore[assignment]
+    bottom: Length | None = Field(
+        None, description="Axial position of the lowest ring's lower face, instead of z."
+    )
     first: Magnetization = Field("up", description="Magnetisation of the lowest ring.")
     alternating: StrictBool = True
     remanence: FluxDensityGt0 | None = None
@@ -208,6 +217,17 @@ class StackSpec(_Section):
             raise ValueError(
                 f"expected pitch >= height ({self.height:g} m) so rings do not overlap, "
                 f"instead received {self.pitch:g} m"
+            )
+        if (self.z is None) == (self.bottom is None):
+            raise ValueError(
+                "expected exactly one of z (the stack's centre) or bottom (its lower face), "
+                "instead received " + ("neither" if self.z is None else "both")
+            )
+        if self.bottom is not None:
+            pitch = self.pitch if self.pitch is not None else self.height
+            # frozen model: fill the derived centre once, at validation
+            object.__setattr__(
+                self, "z", self.bottom + self.height / 2 + pitch * (self.count - 1) / 2
             )
         return self
 
@@ -251,6 +271,9 @@ class ActiveBearingSpec(_Section):
     magnet_thickness: LengthGt0 = Field(description="Magnet thickness l.")
     magnet_mu_r: NumGe1Le100 = Field(description="Magnet relative permeability.")
     leakage_factor: NumGt0Le2 = Field(1.0, description="eta: l -> eta l (1 = no correction).")
+    current_factor: NumGt0Le2 = Field(
+        1.0, description="kappa: N i -> kappa N i, an optional second fit correction (1 = none)."
+    )
     nominal_gap: LengthGt0 = Field(description="Nominal air gap z0.")
     coil_resistance: ResistanceGt0
     coil_inductance: InductanceGe0 = 0.0
