@@ -260,9 +260,7 @@ def test_tustin_equals_python_control(design50: ltr.LtrDesign, prewarp: float | 
     assert np.allclose(ours.freqresp(f), ref_resp, rtol=1e-8)
     if prewarp is not None:
         f0 = prewarp / (2 * math.pi)
-        assert ours.freqresp(np.array([f0]))[0] == pytest.approx(
-            K.freqresp(np.array([f0]))[0], rel=1e-9
-        )
+        assert ours.freqresp(np.array([f0]))[0] == pytest.approx(K.freqresp(np.array([f0]))[0], rel=1e-9)
 
 
 def test_prewarp_above_nyquist_rejected(design50: ltr.LtrDesign) -> None:
@@ -298,9 +296,7 @@ def test_fan_analysis(fan_design) -> None:  # type: ignore[no-untyped-def]
     d = c.to_dict()
     assert d["controller"]["A"]
     assert d["discrete"]["method"] == "tustin"
-    pre = dataclasses.replace(
-        fan_design, controller=dataclasses.replace(fan_design.controller, prewarp=True)
-    )
+    pre = dataclasses.replace(fan_design, controller=dataclasses.replace(fan_design.controller, prewarp=True))
     cp = Results(pre)["controller"]
     assert cp.discretisation == "tustin-prewarp"
     assert cp.prewarp_frequency == pytest.approx(cp.crossover)

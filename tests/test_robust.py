@@ -75,9 +75,7 @@ def test_paper_story_50_hz_passes_60_hz_fails(error: robust.ModellingError) -> N
     assert s.worst_frequency == pytest.approx([200.0, 200.0], rel=0.02)
 
 
-def test_sweep_largest_passing_and_bisection_agree(
-    error: robust.ModellingError, sweep: robust.Sweep
-) -> None:
+def test_sweep_largest_passing_and_bisection_agree(error: robust.ModellingError, sweep: robust.Sweep) -> None:
     assert sweep.largest_passing is not None
     assert 50.0 <= sweep.largest_passing < 60.0
     b = robust.bisect_bandwidth(nominal(), error, 10.0, 100.0, grid=GRID, tolerance=0.05)
@@ -100,9 +98,7 @@ def test_vectorised_sweep_equals_one_design_at_a_time(
     error: robust.ModellingError, sweep: robust.Sweep
 ) -> None:
     for i in (0, 20, 45):
-        d = ltr.ltr_design(
-            nominal(), bandwidth=float(sweep.bandwidths[i]), sample_rate=10e3, frequency=GRID
-        )
+        d = ltr.ltr_design(nominal(), bandwidth=float(sweep.bandwidths[i]), sample_rate=10e3, frequency=GRID)
         assert d.recovery == pytest.approx(sweep.recovery[i], rel=1e-9)
         K = d.controller.freqresp(error.frequency)
         inv_ks = np.abs(1 + error.nominal * K) / np.abs(K)
