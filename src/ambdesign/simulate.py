@@ -1093,7 +1093,8 @@ class SampleRateStudy:
     settled : ndarray of bool, shape (k,)
         The nonlinear lift-off settled.
     settling_time, peak_current, final_error : ndarray, shape (k,)
-        [s], [A], and the RMS gap error over the last 10 % of the record [m].
+        [s], [A], and the RMS tracking error (gap - reference) over the last
+        10 % of the record [m].
     """
 
     sample_rate: FloatArray
@@ -1160,6 +1161,6 @@ def sample_rate_study(design: Design, results: Any, sample_rates: FloatArray, *,
         peak.append(r.peak_current)
         n = r.gap.size
         tail = slice(n - max(1, round(_STEADY_FRACTION * n)), n)
-        err.append(float(np.sqrt(np.mean((r.gap[tail] - r.nominal_gap) ** 2))))
+        err.append(float(np.sqrt(np.mean((r.gap[tail] - r.gap_reference[tail]) ** 2))))
     return SampleRateStudy(rates, np.array(radius), np.array(settled, dtype=bool),
                            np.array(t_s), np.array(peak), np.array(err))

@@ -40,8 +40,7 @@ def _quantity(value: str | None, kind: str, option: str) -> float | None:
     try:
         return to_si(value, kind)
     except (AmbDesignError, ValueError) as exc:
-        raise SpecError(f"{option}: expected a {kind} such as '5 kHz', instead received {value!r} "
-                        f"({exc})") from exc
+        raise SpecError(f"{option}: {exc}") from exc
 
 
 SPEC_ARG = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False)
@@ -144,7 +143,7 @@ def sample_rates(
         t = Table(title=f"lift-off against sample rate  [dim]({escape(spec_label(spec))})[/dim]",
                   title_justify="left")
         for col in ("sample rate", "sampled-loop radius", "linear verdict", "settled",
-                    "settling time", "peak current", "final RMS error"):
+                    "settling time", "peak current", "final RMS tracking error"):
             t.add_column(col, justify="right")
         for k in range(study.sample_rate.size):
             rho = float(study.loop_radius[k])
