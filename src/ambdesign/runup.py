@@ -50,7 +50,7 @@ FloatArray = NDArray[Any]
 ComplexArray = NDArray[Any]
 
 #: speed steps of the ramp (accuracy: see tests/test_runup.py against an RK45 reference)
-RAMP_STEPS = 600
+RAMP_STEPS = 400
 #: bracket of the minimum-acceleration search [rad/s^2]
 SEARCH_RANGE = (1e-1, 1e6)
 
@@ -404,8 +404,8 @@ def minimum_acceleration(
     *,
     rated_speed: float | None = None,
     rtol: float = 5e-3,
-    batch: int = 8,
-    grid_points: int = 16,
+    batch: int = 3,
+    grid_points: int = 12,
     steps: int = RAMP_STEPS,
     search_range: tuple[float, float] = SEARCH_RANGE,
 ) -> MinimumAcceleration:
