@@ -49,7 +49,8 @@ def _median_ms(fn: Callable[[], object], runs: int) -> float:
 def _import_ms(runs: int) -> float:
     code = (
         "import time, numpy; import ambdesign.bearings; t = time.perf_counter(); "
-        "import ambdesign.rotor, ambdesign.campbell, ambdesign.unbalance, ambdesign.runup, ambdesign.gates.rotor; "
+        "import ambdesign.rotor, ambdesign.campbell, ambdesign.unbalance, ambdesign.runup; "
+        "import ambdesign.gates.rotor; "
         "print(time.perf_counter() - t)"
     )
     out = [
