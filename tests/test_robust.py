@@ -249,3 +249,72 @@ def test_header_comments_kept() -> None:
     assert frf.header[0].startswith("SYNTHETIC")
     assert frf.to_dict()["points"] == 601
     assert math.isclose(frf.to_dict()["frequency_max"], 1e4)
+
+
+# ----------------------------------------------------------------- the sweep command and Figure 9
+
+
+def test_sweep_command_step_and_bisect(tmp_path: Path) -> None:
+    import json
+
+    from typer.testing import CliRunner
+
+    from ambdesign.cli.app import app
+
+    runner = CliRunner()
+    png = tmp_path / "fig9.png"
+    res = runner.invoke(
+        app,
+        [
+            "sweep",
+            "--frf",
+            str(CSV),
+            "--from",
+            "40",
+            "--to",
+            "70",
+            "--step",
+            "5",
+            "--json",
+            "-",
+            "--plot",
+            str(png),
+        ],
+    )
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    sw = doc["results"]["bandwidth_sweep"]["sweep"]
+    assert sw["bandwidths"] == [40.0, 45.0, 50.0, 55.0, 60.0, 65.0, 70.0]
+    assert sw["largest_passing"] == 55.0
+    assert [g["id"] for g in doc["gates"]] == ["robust-stability"]
+    assert png.stat().st_size > 10_000
+    res = runner.invoke(app, ["sweep", "--frf", str(CSV), "--bisect"])
+    assert res.exit_code == 0, res.output
+    assert "largest passing designated bandwidth: 55" in res.output
+    res = runner.invoke(app, ["sweep", "--frf", str(CSV), "--safety-factor", "1.2"])
+    assert res.exit_code == 1  # nothing passes with 20 % on the error
+    assert "no swept bandwidth passes" in res.output
+
+
+def test_sweep_without_error_model_is_an_input_error(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from ambdesign.cli.app import app
+
+    res = CliRunner().invoke(app, ["sweep"])
+    assert res.exception is not None
+    assert "modelling error" in str(res.exception)
+    assert getattr(res.exception, "exit_code", None) == 2
+
+
+def test_plot_robust_draws_the_curves(sweep: robust.Sweep) -> None:
+    from ambdesign.plots.control import plot_robust
+
+    fig = plot_robust(sweep, chosen=50.0)
+    ax = fig.axes[0]
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    assert np.allclose(lines["|dG|"].get_ydata(), sweep.error_magnitude)
+    i = int(np.flatnonzero(sweep.bandwidths == 50.0)[0])
+    assert np.allclose(lines["1/|K S|, f_b = 50 Hz (passes)"].get_ydata(), sweep.inverse_ks[i])
+    assert ax.get_xlabel() == "frequency [Hz]"
+    assert ax.get_ylabel() == "magnitude [m/A]"
