@@ -113,6 +113,8 @@ _DI = 1.0e-3  # [A]
 _DG = 1.0e-7  # [m]
 #: Fraction of the record at its end over which the steady current is averaged.
 _STEADY_FRACTION = 0.1
+#: Steady peak-to-peak current, as a fraction of the limit, reported as a limit cycle.
+_RIPPLE_FRACTION = 0.05
 
 
 @dataclass(frozen=True)
@@ -695,6 +697,9 @@ class LiftOffResult:
         Largest |command| [A] (above ``peak_current`` when the limit clipped it).
     steady_current : float
         Mean current over the last 10 % of the record [A].
+    current_ripple : float
+        Peak-to-peak current over the last 10 % [A]; large when the loop
+        limit-cycles (a sampled loop unstable at this rate, held by the limit).
     current_limit : float
         The amplifier's effective limit [A].
     saturated_time : float
@@ -729,6 +734,7 @@ class LiftOffResult:
     peak_current: float
     peak_command: float
     steady_current: float
+    current_ripple: float
     current_limit: float
     saturated_time: float
     final_gap: float
@@ -760,6 +766,7 @@ class LiftOffResult:
             "peak_current": self.peak_current,
             "peak_command": self.peak_command,
             "steady_current": self.steady_current,
+            "current_ripple": self.current_ripple,
             "current_limit": self.current_limit,
             "saturated_time": self.saturated_time,
             "final_gap": self.final_gap,
@@ -974,8 +981,9 @@ def liftoff(
     dt = float(resp.time[1] - resp.time[0]) if n > 1 else resp.step
     saturated = float(np.count_nonzero(np.abs(resp.current_command) > ilim) * dt)
     settle = settling_time(resp.time, resp.gap, start=gt, target=g0, band=lo.settling_band)
+    ripple = float(np.ptp(resp.current[tail]))
     notes = _notes(design, results, rests=rests, rest_force=rest_force, side=side,
-                   saturated=saturated, settled=math.isfinite(settle), amp=amp)
+                   saturated=saturated, settled=math.isfinite(settle), amp=amp, ripple=ripple)
     return LiftOffResult(
         mode=run_mode,
         sample_rate=1.0 / K.dt if K.dt > 0 else None,
@@ -997,6 +1005,7 @@ def liftoff(
         peak_current=float(np.max(np.abs(resp.current))),
         peak_command=float(np.max(np.abs(resp.current_command))),
         steady_current=float(np.mean(resp.current[tail])),
+        current_ripple=ripple,
         current_limit=ilim,
         saturated_time=saturated,
         final_gap=float(np.mean(resp.gap[tail])),
@@ -1007,8 +1016,14 @@ def liftoff(
 
 
 def _notes(design: Design, results: Any, *, rests: bool, rest_force: float, side: str,
-           saturated: float, settled: bool, amp: Amplifier) -> tuple[str, ...]:
+           saturated: float, settled: bool, amp: Amplifier, ripple: float) -> tuple[str, ...]:
     notes: list[str] = []
+    if ripple > _RIPPLE_FRACTION * amp.effective_current_limit:
+        notes.append(
+            f"The current still swings {ripple:.3g} A peak-to-peak at the end: the loop limit-cycles, "
+            "held only by the current limit (a sampled loop unstable at this rate: "
+            "`ambdesign simulate sample-rates`)."
+        )
     if not rests:
         notes.append(
             f"At zero current the net force at the touchdown gap is {rest_force:+.3g} N: it pulls "

@@ -22,7 +22,7 @@ PAPER_PEAK_CURRENT = 2.5
 
 @gate("liftoff-settling", title="Lift-off settles in time", unit="s", sense="max")
 def liftoff_settling(design: Design, results: Any) -> Measure | None:
-    """Settling time of the simulated lift-off (paper: within 0.3 s)."""
+    """Settling time of the simulated lift-off into the settling band (paper: within 0.3 s)."""
     if design.liftoff is None:
         return None
     r = results["liftoff"]
@@ -37,7 +37,7 @@ def liftoff_settling(design: Design, results: Any) -> Measure | None:
 
 @gate("liftoff-peak-current", title="Lift-off peak coil current", unit="A", sense="max")
 def liftoff_peak_current(design: Design, results: Any) -> Measure | None:
-    """Peak current of the lift-off; when the amplifier clipped, the peak command."""
+    """Peak coil current of the lift-off (paper: below 2.5 A); when clipped, the peak command."""
     if design.liftoff is None:
         return None
     r = results["liftoff"]
@@ -56,7 +56,7 @@ def liftoff_peak_current(design: Design, results: Any) -> Measure | None:
 @gate("liftoff-steady-current", title="Steady coil current after lift-off", unit="A", sense="max",
       severity="warning")
 def liftoff_steady_current(design: Design, results: Any) -> Measure | None:
-    """|mean current| at the end of the simulated lift-off (the integrator's steady current)."""
+    """Mean current over the last 10 % of the simulated lift-off: the steady current the integrator finds."""
     from ambdesign.budget import PAPER_STEADY_CURRENT
 
     if design.liftoff is None:
@@ -72,7 +72,7 @@ def liftoff_steady_current(design: Design, results: Any) -> Measure | None:
 @gate("static-stiffness", title="Axial stiffness at the stated low frequency", unit="N/m",
       sense="min", severity="warning")
 def static_stiffness(design: Design, results: Any) -> Measure:
-    """|k| at :data:`ambdesign.disturbance.STATIC_FREQUENCY` (unbounded at DC with the integrator)."""
+    """Dynamic stiffness at a stated 1 Hz: with the integrator it is unbounded at DC."""
     r = results["disturbance"]
     if r.static_unbounded:
         where = (f"; it exceeds 1e7 N/m below {r.paper_stiffness_frequency:.3g} Hz"
