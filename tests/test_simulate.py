@@ -182,6 +182,7 @@ def test_too_slow_a_sample_rate_destabilises(fan_lag: Design, lag_results: Resul
     assert np.array_equal(study.settled, ~unstable)
     assert np.all(study.final_error[unstable] > 100 * study.final_error[~unstable].max())
     assert study.lowest_stable_rate == pytest.approx(3e3)
+    assert np.array_equal(study.current_ripple > 0.15, unstable)
 
 
 def test_identified_design_limit_cycles_at_10khz_without_the_coil_lag(fan_no_lag: Design) -> None:
@@ -193,6 +194,8 @@ def test_identified_design_limit_cycles_at_10khz_without_the_coil_lag(fan_no_lag
     r = simulate.liftoff(fan_no_lag, results)
     assert r.saturated_time > 0.01
     assert r.peak_current == pytest.approx(r.current_limit)
+    assert r.current_ripple > 1.0
+    assert any("limit-cycles" in n for n in r.notes)
     assert any("designed on the identified plant" in n for n in r.notes)
     # the continuous controller lifts it fine
     c = simulate.liftoff(fan_no_lag, results, mode="continuous", duration=0.35)

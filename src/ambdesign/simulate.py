@@ -1110,6 +1110,9 @@ class SampleRateStudy:
     settling_time, peak_current, final_error : ndarray, shape (k,)
         [s], [A], and the RMS tracking error (gap - reference) over the last
         10 % of the record [m].
+    current_ripple : ndarray, shape (k,)
+        Peak-to-peak current over the last 10 % [A] (a limit cycle shows here
+        even when the gap stays inside the settling band).
     """
 
     sample_rate: FloatArray
@@ -1118,6 +1121,7 @@ class SampleRateStudy:
     settling_time: FloatArray
     peak_current: FloatArray
     final_error: FloatArray
+    current_ripple: FloatArray
 
     @property
     def lowest_stable_rate(self) -> float | None:
@@ -1140,6 +1144,7 @@ class SampleRateStudy:
             "settling_time": self.settling_time.tolist(),
             "peak_current": self.peak_current.tolist(),
             "final_error": self.final_error.tolist(),
+            "current_ripple": self.current_ripple.tolist(),
             "lowest_stable_rate": self.lowest_stable_rate,
         }
 
@@ -1165,7 +1170,7 @@ def sample_rate_study(design: Design, results: Any, sample_rates: FloatArray, *,
     """
     rates = np.asarray(sample_rates, dtype=np.float64)
     plant = simulated_plant(design, results, amplifier(design, current_loop_bandwidth=current_loop_bandwidth))
-    radius, settled, t_s, peak, err = [], [], [], [], []
+    radius, settled, t_s, peak, err, ripple = [], [], [], [], [], []
     for fs in rates:
         K = controller_for(design, results, mode="discrete", sample_rate=float(fs))
         radius.append(sampled_loop_radius(plant, K))
@@ -1177,5 +1182,6 @@ def sample_rate_study(design: Design, results: Any, sample_rates: FloatArray, *,
         n = r.gap.size
         tail = slice(n - max(1, round(_STEADY_FRACTION * n)), n)
         err.append(float(np.sqrt(np.mean((r.gap[tail] - r.gap_reference[tail]) ** 2))))
+        ripple.append(r.current_ripple)
     return SampleRateStudy(rates, np.array(radius), np.array(settled, dtype=bool),
-                           np.array(t_s), np.array(peak), np.array(err))
+                           np.array(t_s), np.array(peak), np.array(err), np.array(ripple))

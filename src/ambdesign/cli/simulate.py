@@ -142,8 +142,8 @@ def sample_rates(
 
         t = Table(title=f"lift-off against sample rate  [dim]({escape(spec_label(spec))})[/dim]",
                   title_justify="left")
-        for col in ("sample rate", "sampled-loop radius", "linear verdict", "settled",
-                    "settling time", "peak current", "final RMS tracking error"):
+        for col in ("sample rate", "sampled-loop radius", "linear verdict", "gap settled",
+                    "settling time", "peak current", "steady ripple", "final RMS tracking error"):
             t.add_column(col, justify="right")
         for k in range(study.sample_rate.size):
             rho = float(study.loop_radius[k])
@@ -151,8 +151,9 @@ def sample_rates(
                 f"{fmt(study.sample_rate[k] / 1e3)} kHz", f"{rho:.4f}",
                 "stable" if rho < 1 else "[red]unstable[/red]",
                 "yes" if study.settled[k] else "[red]no[/red]",
-                display(float(study.settling_time[k]), "s"),
+                display(float(study.settling_time[k]), "s") if study.settled[k] else "never",
                 f"{fmt(study.peak_current[k])} A",
+                f"{fmt(study.current_ripple[k])} A",
                 display(float(study.final_error[k]), "m"),
             )
         console().print(t)
