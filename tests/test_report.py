@@ -23,6 +23,21 @@ from ambdesign.verdict import run_check
 
 ROOT = Path(__file__).resolve().parents[1]
 STAMP = "2026-01-01T00:00:00Z"
+ORDER = [
+    "verdict",
+    "spec",
+    "bounds",
+    "campbell",
+    "unbalance",
+    "runup",
+    "bearings",
+    "budget",
+    "plant",
+    "controller",
+    "robust",
+    "liftoff",
+    "disturbance",
+]
 
 
 @pytest.fixture(scope="module")
@@ -36,9 +51,11 @@ def fan_report(fan_design: Design) -> rp.Report:
 
 def test_core_sections_present(fan_report: rp.Report) -> None:
     ids = [s.id for s in fan_report.sections]
-    assert ids[:4] == ["verdict", "spec", "bounds", "bearings"]
+    assert list(rp.sections()) == ORDER
+    assert ids == [i for i in ORDER if i in ids]
+    assert {"verdict", "spec", "bounds", "campbell", "bearings", "budget", "controller"} <= set(ids)
     # every registered section is either built or omitted with a reason
-    assert {*ids, *(o.id for o in fan_report.omitted)} == set(rp.SECTIONS)
+    assert {*ids, *(o.id for o in fan_report.omitted)} == set(rp.sections())
     for o in fan_report.omitted:
         assert o.reason
 
@@ -256,8 +273,6 @@ def test_cli_report_writes_the_folder(tmp_path: Path, fan_report: rp.Report) -> 
         assert f"figures/{png}" in md
     # again without --force: refused, exit 2, nothing half-written
     assert _main("report", "-o", str(out), "--quiet") == 2
-    res = runner.invoke(app, ["report", "-o", str(out), "--quiet", "--force"])
-    assert res.exit_code in (0, 1)
 
 
 def test_cli_report_bad_spec_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

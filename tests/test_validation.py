@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PAGE = ROOT / "docs" / "validation.md"
 
 ROWS = va.validation_rows()
-MIN_ROWS = 14
+MIN_ROWS = 20
 
 
 def _id(row: va.Row) -> str:

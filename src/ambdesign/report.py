@@ -15,7 +15,7 @@ recomputed here (one formula, one place). A section whose analysis is not
 part of this build, or does not apply to the design (the analysis raises
 :class:`~ambdesign.errors.DesignError`), is left out with a note saying why.
 
-Adding a section is one function::
+Adding a section is one function in a module of :data:`SECTION_MODULES`::
 
     @section("campbell", title="Campbell diagram and critical speeds", analyses=("campbell",))
     def _campbell(ctx: Context) -> Body | Omit:
@@ -289,12 +289,11 @@ class Context:
         """The evaluated gate ``gate_id`` (None when disabled or not applicable)."""
         return next((g for g in self.outcome.gates if g.id == gate_id), None)
 
-    def gate_table(self, prefixes: Sequence[str], *, caption: str = "") -> Table | None:
-        """A table of the gates whose id starts with one of ``prefixes`` (None if none)."""
-        gates = [g for g in self.outcome.gates if any(g.id.startswith(p) for p in prefixes)]
-        if not gates:
-            return None
-        return gates_table(gates, caption=caption or "Gates of this section")
+    def gate_table(self, ids: Sequence[str], *, caption: str = "Gates of this section") -> Table | None:
+        """A table of the evaluated gates among ``ids`` (None when none was evaluated)."""
+        wanted = set(ids)
+        gates = [g for g in self.outcome.gates if g.id in wanted]
+        return gates_table(gates, caption=caption) if gates else None
 
 
 def _optional_attr(module: str, attr: str) -> Any | None:
@@ -353,8 +352,22 @@ class SectionDef:
     analyses: tuple[str, ...] = ()
 
 
+SECTION_MODULES: tuple[str, ...] = (
+    "ambdesign.report_overview",
+    "ambdesign.report_rotor",
+    "ambdesign.report_axial",
+)
+"""Modules holding section functions, in report order (within one: order of definition)."""
+
 SECTIONS: dict[str, SectionDef] = {}
 """Section id -> definition, in report order (the order of registration)."""
+
+
+def sections() -> dict[str, SectionDef]:
+    """Every registered section, in report order (imports :data:`SECTION_MODULES`)."""
+    for module in SECTION_MODULES:
+        importlib.import_module(module)
+    return SECTIONS
 
 
 def section(id: str, *, title: str, analyses: Iterable[str] = ()) -> Callable[[SectionFn], SectionFn]:
@@ -419,17 +432,17 @@ def build_report(
     outcome = evaluate_gates(design, results, spec_label=spec_label)
     ctx = Context(design=design, results=results, outcome=outcome)
     wanted = None if only is None else set(only)
-    sections: list[Section] = []
+    built: list[Section] = []
     omitted: list[Omitted] = []
-    for sid, sdef in SECTIONS.items():
+    for sid, sdef in sections().items():
         if wanted is not None and sid not in wanted:
             continue
         step(sdef.title)
-        built = build_section(sdef, ctx)
-        if isinstance(built, Section):
-            sections.append(built)
+        one = build_section(sdef, ctx)
+        if isinstance(one, Section):
+            built.append(one)
         else:
-            omitted.append(built)
+            omitted.append(one)
     return Report(
         title=f"Design report: {design.name}",
         design_name=design.name,
@@ -437,7 +450,7 @@ def build_report(
         version=__version__,
         generated=generated,
         passed=outcome.passed,
-        sections=tuple(sections),
+        sections=tuple(built),
         omitted=tuple(omitted),
         check=outcome.to_dict(),
     )
@@ -634,322 +647,10 @@ def dataclass_rows(obj: Any, *, skip: Iterable[str] = ()) -> tuple[tuple[str, st
         value = getattr(obj, f.name)
         if is_dataclass(value) or (isinstance(value, tuple) and value and is_dataclass(value[0])):
             continue  # nested parts get their own tables
-        if isinstance(value, Mapping):
-            continue
+        if isinstance(value, Mapping) or (isinstance(value, tuple) and not value):
+            continue  # maps (gate settings) have their own table; empty parts are not shown
         rows.append((f.name, field_value(f.name, value)))
     return tuple(rows)
-
-
-def _rings_table(title: str, rings: Sequence[Any]) -> Table:
-    cols = ("ring", "inner radius", "outer radius", "height", "z (mid-plane)", "polarisation", "µr")
-    rows = tuple(
-        (
-            str(i + 1),
-            field_value("inner_radius", r.inner_radius),
-            field_value("outer_radius", r.outer_radius),
-            field_value("height", r.height),
-            field_value("z", r.z),
-            field_value("polarization", r.polarization),
-            field_value("mu_r", r.mu_r),
-        )
-        for i, r in enumerate(rings)
-    )
-    return Table(columns=cols, rows=rows, caption=title)
-
-
-# --------------------------------------------------------------------------- sections
-# Each one is thin: numbers from results, figures from the owners' plot functions.
-
-
-@section("verdict", title="Verdict and gates")
-def _verdict(ctx: Context) -> Body:
-    o = ctx.outcome
-    n_err = sum(1 for g in o.gates if g.blocking)
-    warned = [g for g in o.gates if not g.passed and g.severity == "warning"]
-    verdict = "PASS" if o.passed else f"FAIL ({n_err} error gate{'s' if n_err != 1 else ''})"
-    blocks: list[Block] = [
-        Paragraph(
-            f"Verdict: {verdict}. {len(o.gates)} gates evaluated, "
-            f"{sum(g.passed for g in o.gates)} pass, {len(warned)} fail at warning severity. "
-            "A design passes when no gate of error severity fails; warning gates are "
-            "relaxed in the spec, each with the designer's reason shown beside it."
-        ),
-        gates_table(o.gates, caption="Every enabled gate (the same list as ambdesign check)"),
-    ]
-    for g in warned:
-        if g.reason:
-            text = f"{g.id} fails but is relaxed to a warning in the spec: {g.reason}"
-        else:
-            text = f"{g.id} fails at its default warning severity: {g.explanation}"
-        blocks.append(Note(text, "warning"))
-    return Body(
-        blocks=tuple(blocks),
-        summary=f"{verdict}: {len(o.gates)} gates.",
-        assumptions=(
-            "Margins are relative: (value - limit) / |limit| for lower limits, "
-            "(limit - value) / |limit| for upper limits; positive when passing.",
-        ),
-        equations=("Gate definitions: ambdesign.gates (one function per gate, its equation cited there).",),
-    )
-
-
-@section("spec", title="The design spec")
-def _spec(ctx: Context) -> Body:
-    d = ctx.design
-    blocks: list[Block] = [
-        Paragraph(
-            f"Spec: {ctx.outcome.spec}. Every value below is the spec's, converted to SI "
-            "on loading and shown here in the unit an engineer reads."
-        ),
-        Table(("rotor", "value"), dataclass_rows(d.rotor), caption="Rotor"),
-    ]
-    for b in d.passive_bearings:
-        rows = dataclass_rows(b, skip=("name",))
-        if b.stated is not None:
-            rows = rows + tuple((f"stated {k}", v) for k, v in dataclass_rows(b.stated))
-        blocks.append(
-            Table((f"passive bearing {b.name}", "value"), rows, caption=f"Passive bearing {b.name}")
-        )
-        if b.rotor_rings:
-            blocks.append(_rings_table(f"Bearing {b.name}: rotor rings", b.rotor_rings))
-        if b.stator_rings:
-            blocks.append(_rings_table(f"Bearing {b.name}: stator rings", b.stator_rings))
-    blocks.append(
-        Table(("active bearing", "value"), dataclass_rows(d.active_bearing), caption="Active axial bearing")
-    )
-    plant_rows: list[tuple[str, str]] = [("source", d.plant.source)]
-    if d.plant.identified is not None:
-        plant_rows += [
-            ("identified numerator", ", ".join(f"{c:.6g}" for c in d.plant.identified.num)),
-            ("identified denominator", ", ".join(f"{c:.6g}" for c in d.plant.identified.den)),
-        ]
-    plant_rows += [
-        (
-            f"structural mode {i + 1}",
-            f"{fmt(m.frequency)} Hz, ζ = {fmt(m.damping_ratio)}, gain {m.gain:.3g} m/A",
-        )
-        for i, m in enumerate(d.plant.structural_modes)
-    ]
-    blocks.append(
-        Table(("plant", "value"), tuple(plant_rows), caption="Axial plant (coefficients in s, SI, m/A)")
-    )
-    blocks.append(Table(("controller", "value"), dataclass_rows(d.controller), caption="Controller"))
-    if d.liftoff is not None:
-        blocks.append(Table(("lift-off", "value"), dataclass_rows(d.liftoff), caption="Lift-off"))
-    if d.runup is not None:
-        blocks.append(Table(("run-up", "value"), dataclass_rows(d.runup), caption="Run-up"))
-    measured = dataclass_rows(d.measured)
-    if any(v != "-" for _, v in measured):
-        blocks.append(Table(("measured data", "file"), measured, caption="Measured data files"))
-    blocks.append(Table(("analysis option", "value"), dataclass_rows(d.analysis), caption="Analysis options"))
-    if d.gates:
-        blocks.append(
-            Table(
-                ("gate", "enabled", "severity", "limit (SI)", "reason"),
-                tuple(
-                    (
-                        gid,
-                        "yes" if c.enabled else "no",
-                        c.severity or "default",
-                        "default" if c.limit is None else f"{c.limit:.6g}",
-                        c.reason or "-",
-                    )
-                    for gid, c in d.gates.items()
-                ),
-                caption="Gate settings of the spec",
-                numeric=(False, False, False, True, False),
-            )
-        )
-    return Body(
-        blocks=tuple(blocks),
-        summary="Every input with its unit.",
-        assumptions=("Values the paper does not print are marked 'assumed' in the spec file itself.",),
-        equations=("Units: pint at the spec's edge, SI inside (ambdesign.units).",),
-    )
-
-
-@section("bounds", title="Stiffness bounds", analyses=("bounds",))
-def _bounds(ctx: Context) -> Body:
-    b = ctx.results["bounds"]
-    r = ctx.design.rotor
-    rows = (
-        ("radial, resonance-free", "m Ω_r²", q(b.radial_resonance_free, "N/m"), q(b.radial_stiffness, "N/m")),
-        (
-            "radial, unbalance amplitude",
-            "m Ω_r² (1 + e/X)",
-            q(b.radial_unbalance, "N/m"),
-            q(b.radial_stiffness, "N/m"),
-        ),
-        ("tilt, static stability", "m g L", q(b.tilt_stability, "N m/rad"), q(b.tilt_stiffness, "N m/rad")),
-        (
-            "tilt, crossing-free (forward)",
-            "m g L + Ω_r² (I_t - I_a)",
-            q(b.tilt_crossing_free_forward, "N m/rad"),
-            q(b.tilt_stiffness, "N m/rad"),
-        ),
-        (
-            "tilt, crossing-free (backward)",
-            "m g L + Ω_r² (I_t + I_a)",
-            q(b.tilt_crossing_free_backward, "N m/rad"),
-            q(b.tilt_stiffness, "N m/rad"),
-        ),
-    )
-    key = (
-        ("radial critical speed", "√(k_r / m)", rpm(b.radial_resonance)),
-        ("tilt crossing, forward whirl", "√(K / (I_t - I_a))", rpm(b.crossing_forward)),
-        ("tilt crossing, backward whirl", "√(K / (I_t + I_a))", rpm(b.crossing_backward)),
-        (
-            "radial unbalance amplitude at rated speed (undamped)",
-            "m e Ω² / |k_r - m Ω²|",
-            q(b.unbalance_amplitude, "µm", scale=1e6),
-        ),
-    )
-    blocks: list[Block] = [
-        Paragraph(
-            f"The rotor ({fmt(r.mass)} kg, rated {rpm(r.rated_speed)}) needs its radial and tilting "
-            "stiffness above these bounds; the design's totals are the sums over the passive "
-            "bearings and the active bearing."
-        ),
-        Table(("bound", "formula", "bound value", "design total"), rows, caption="Bounds against the design"),
-        Table(
-            ("quantity", "formula", "design"),
-            key,
-            caption="Critical speeds of the design's stiffness (K = k_t - m g L)",
-        ),
-    ]
-    gt = ctx.gate_table(("radial-", "tilt-"), caption="Stiffness gates")
-    if gt is not None:
-        blocks.append(gt)
-    return Body(
-        blocks=tuple(blocks),
-        summary="Radial and tilting stiffness against the resonance, unbalance and crossing bounds.",
-        assumptions=(
-            "Rigid rotor spinning about the fixed point O (the active bearing's axial stiffness is taken "
-            "as infinite, paper sec. 2).",
-            "Radial and tilt motions decoupled; bounds undamped.",
-            "Unbalance as an eccentricity e at the CG; vibration limit X = half the bearing gap unless set.",
-            "Gyroscopic coupling I_a Ω with the polar inertia as given in the spec.",
-        ),
-        equations=(
-            "Yeh (2015) eq. 1-2: m x'' + k_r x = m e Ω² sin Ωt (radial).",
-            "Yeh (2015) eq. 3-4: I_t θx'' + I_a Ω θy' + (k_θ - m g L) θx = m e Ω² L sin Ωt (tilt).",
-            "Yeh (2015) eq. 5: whirl frequencies ω = (±I_a Ω + √(I_a² Ω² + 4 I_t K)) / (2 I_t).",
-        ),
-    )
-
-
-@section("bearings", title="Passive bearings", analyses=("bearings",))
-def _bearings(ctx: Context) -> Body:
-    t = ctx.results["bearings"]
-    rows = [
-        (
-            p.name,
-            p.source,
-            q(p.radial_stiffness, "N/m"),
-            q(p.tilt_stiffness, "N m/rad"),
-            q(p.axial_instability, "N/m"),
-            q(p.axial_force, "N"),
-        )
-        for p in t.passive
-    ]
-    rows.append(
-        (
-            "active (radial/tilt only)",
-            "stated",
-            q(t.active_radial_stiffness, "N/m"),
-            q(t.active_tilt_stiffness, "N m/rad"),
-            "-",
-            "-",
-        )
-    )
-    rows.append(
-        (
-            "total",
-            "",
-            q(t.radial_stiffness, "N/m"),
-            q(t.tilt_stiffness, "N m/rad"),
-            q(t.axial_instability, "N/m"),
-            q(t.axial_force, "N"),
-        )
-    )
-    blocks: list[Block] = [
-        Table(
-            (
-                "bearing",
-                "source",
-                "radial stiffness",
-                "tilting stiffness",
-                "axial instability",
-                "axial force (+ up)",
-            ),
-            tuple(rows),
-            caption="Bearing properties at the nominal pose (the paper's Table 1 layout)",
-            numeric=(False, False, True, True, True, True),
-        )
-    ]
-    diffs = []
-    for p in t.passive:
-        if p.source == "geometry" and p.stated:
-            for key, label in (
-                ("radial_stiffness", "radial"),
-                ("tilt_stiffness", "tilt"),
-                ("axial_instability", "axial instability"),
-                ("axial_force", "axial force"),
-            ):
-                stated = p.stated.get(key)
-                computed = getattr(p, key)
-                if stated:
-                    diffs.append(
-                        (
-                            p.name,
-                            label,
-                            f"{stated:,.6g}",
-                            f"{computed:,.6g}",
-                            f"{(computed - stated) / abs(stated):+.1%}",
-                        )
-                    )
-    if diffs:
-        blocks.append(
-            Table(
-                ("bearing", "property", "stated", "from geometry", "difference"),
-                tuple(diffs),
-                caption="Geometry-computed against stated values (SI units)",
-                numeric=(False, False, True, True, True),
-            )
-        )
-    for p in t.passive:
-        if p.radial_stiffness > 0:
-            ratio = p.axial_instability / (2.0 * p.radial_stiffness)
-            if abs(ratio - 1.0) > 0.05:
-                blocks.append(
-                    Note(
-                        f"Bearing {p.name}: axial instability {p.axial_instability:,.0f} N/m is "
-                        f"{ratio - 1:+.0%} from twice its radial stiffness "
-                        f"({2 * p.radial_stiffness:,.0f} N/m); "
-                        "Earnshaw's theorem makes them equal for rigid magnets without iron.",
-                        "warning",
-                    )
-                )
-    blocks.extend(_passive_extras(ctx))
-    return Body(
-        blocks=tuple(blocks),
-        summary="Radial, tilting and axial properties per bearing and in total.",
-        assumptions=(
-            "Bearings act in parallel on the rigid rotor: totals are sums (paper sec. 3).",
-            "Stated values are the paper's finite-element Table 1; geometry, when given, is computed "
-            "with the coaxial rigid-magnet model (µr = 1, no iron).",
-            "Tilting stiffness about the pivot O.",
-        ),
-        equations=(
-            "Yeh (2015) Table 1 (finite elements) and sec. 4.1 (active bearing 1,000 N/m, 0.01 N m/rad).",
-            "Earnshaw: k_z = -2 k_r for a coaxial rigid-magnet pair (physics notes sec. 3).",
-        ),
-    )
-
-
-def _passive_extras(ctx: Context) -> list[Block]:
-    """Figures of the passive-bearing module, when it provides them."""
-    return []
 
 
 # --------------------------------------------------------------------------- writing

@@ -33,6 +33,8 @@ p.summary { color: var(--muted); font-style: italic; margin-top: 0; }
 nav.toc ol { columns: 2; column-gap: 32px; padding-left: 22px; margin: 6px 0; }
 nav.toc a { color: var(--accent); text-decoration: none; }
 table { border-collapse: collapse; margin: 6px 0 14px; font-size: 0.86rem; width: 100%; }
+table.kv { width: auto; min-width: 48%; max-width: 100%; display: inline-table; margin-right: 1.5%;
+           vertical-align: top; }
 caption { caption-side: top; text-align: left; font-weight: bold; padding: 4px 0; font-size: 0.9rem; }
 th, td { border: 1px solid var(--line); padding: 3px 7px; vertical-align: top; }
 th { background: #f0f3f6; text-align: left; }
@@ -160,7 +162,8 @@ def _is_token(cell: str) -> bool:
 
 
 def _table(t: Table) -> str:
-    out = ["<table>"]
+    # two-column (quantity, value) tables sit side by side instead of spanning the page
+    out = ['<table class="kv">' if len(t.columns) == 2 else "<table>"]
     if t.caption:
         out.append(f"<caption>{escape(t.caption)}</caption>")
     head = "".join(

@@ -584,6 +584,569 @@ def _crossing_rows(design: Design, results: Any) -> list[Row]:
     return rows
 
 
+# --------------------------------------------------------------------------- passive bearings
+
+
+_TABLE1 = (
+    ("radial_stiffness", "radial stiffness", "N/m"),
+    ("tilt_stiffness", "tilting stiffness", "N m/rad"),
+    ("axial_instability", "axial instability", "N/m"),
+    ("axial_force", "axial force", "N"),
+)
+
+
+@provider("passive", title="Passive bearings (Table 1, sec. 3)", modules=("ambdesign.bearings",))
+def _passive_rows(design: Design, results: Any) -> list[Row]:
+    t = "passive"
+    rows: list[Row] = []
+    for p in results["bearings"].passive:
+        if p.source != "geometry" or not p.stated:
+            continue
+        for key, label, unit in _TABLE1:
+            stated = p.stated[key]
+            rows.append(
+                equal(
+                    t,
+                    f"Bearing {p.name} {label} from the ring geometry",
+                    "Table 1",
+                    paper=stated,
+                    value=getattr(p, key),
+                    unit=unit,
+                    tolerance=0.05,
+                    expect=None,
+                    reason="Modelling choice: the paper gives no ring dimensions; the spec's rings are "
+                    "chosen to come near Table 1 with the coaxial rigid-magnet model (µr = 1, no iron), "
+                    "which cannot match finite elements with iron exactly (tolerance 5 %).",
+                    digits=4,
+                )
+            )
+    stated = stated_design(design)
+    for b in stated.passive_bearings:
+        s = b.stated
+        assert s is not None
+        rows.append(
+            equal(
+                t,
+                f"Bearing {b.name}: axial instability against Earnshaw's 2 k_r",
+                "Table 1",
+                paper=s.axial_instability,
+                value=2.0 * s.radial_stiffness,
+                unit="N/m",
+                tolerance=0.05,
+                expect="agrees" if b.name == "II" else "differs",
+                printed=f"{s.axial_instability:,.0f} N/m",
+                reason="Earnshaw's theorem, exact for rigid magnets without iron, makes a coaxial pair's "
+                "axial instability twice its radial stiffness. Bearing II obeys it within 2 %; bearing I "
+                "breaks it by 39 %: the finite-element model has iron or µr > 1, or Table 1 is "
+                "inconsistent. The report warns on it.",
+                digits=5,
+            )
+        )
+    return rows
+
+
+# --------------------------------------------------------------------------- actuator and budget
+
+_F_B_PRINTED = 21.385
+
+
+@provider(
+    "actuator",
+    title="Active bearing force law (eq. 6-7, 9)",
+    modules=("ambdesign.actuator:linearise",),
+)
+def _actuator_rows(design: Design, results: Any) -> list[Row]:
+    from ambdesign.actuator import linearise
+
+    ab = design.active_bearing
+    eta1 = dataclasses.replace(ab, leakage_factor=1.0, current_factor=1.0)
+    lin = results["actuator"]
+    lin1 = linearise(eta1)
+    far = linearise(eta1, gap=design.rotor.bearing_gap)
+    k_p = results["bearings"].axial_instability
+    t = "actuator"
+    return [
+        equal(
+            t,
+            "Magnet bias force F_b at z0 = 0.2 mm, η = 1",
+            "sec. 4.1",
+            paper=_F_B_PRINTED,
+            value=lin1.bias_force,
+            unit="N",
+            tolerance=5e-5,
+            expect="agrees",
+            reason="The printed 21.385 N follows from eq. 7 without the leakage correction.",
+            digits=5,
+        ),
+        equal(
+            t,
+            f"Magnet bias force F_b at z0 = 0.2 mm, η = {ab.leakage_factor:g}",
+            "sec. 4.1",
+            paper=_F_B_PRINTED,
+            value=lin.bias_force,
+            unit="N",
+            tolerance=5e-5,
+            expect="differs",
+            reason="Inconsistent printed parameter: the paper applies η = 0.946 to eq. 7 but prints F_b "
+            "for η = 1; ambdesign uses η = 0.946 throughout (a modelling choice, the paper's stated one).",
+            digits=5,
+        ),
+        equal(
+            t,
+            "Current gain k_i at z0 = 0.2 mm (eq. 9 numerator)",
+            "eq. 9",
+            paper=11.9,
+            value=lin.current_gain,
+            unit="N/A",
+            tolerance=0.0042,
+            expect="differs",
+            reason="Inconsistent printed parameter: eq. 7 with the printed Table 2 values gives "
+            f"{lin.current_gain:.3g} N/A (η = {ab.leakage_factor:g}) or {lin1.current_gain:.3g} (η = 1) "
+            "at 0.2 mm; the leakage factor does not account for 30 %. Eq. 9 follows from a 0.5 mm gap "
+            "(next rows).",
+            digits=3,
+        ),
+        equal(
+            t,
+            "Axial instability k_s + k_p at z0 = 0.2 mm (eq. 9 denominator)",
+            "eq. 9",
+            paper=114_000.0,
+            value=lin.negative_stiffness + k_p,
+            unit="N/m",
+            tolerance=0.0044,
+            expect="differs",
+            reason=f"k_s = {lin.negative_stiffness:,.0f} N/m at 0.2 mm plus Table 1's k_p = {k_p:,.0f} N/m; "
+            "no choice of k_p or η brings both eq. 9 coefficients back at the nominal gap.",
+            digits=4,
+        ),
+        equal(
+            t,
+            "Current gain k_i at a 0.5 mm gap, η = 1",
+            "eq. 9",
+            paper=11.9,
+            value=far.current_gain,
+            unit="N/A",
+            tolerance=0.0042,
+            expect="agrees",
+            reason="Eq. 7 evaluated at 0.5 mm (the printed bearing gap, and the touchdown gap) with η = 1 "
+            "reproduces eq. 9's gain: the paper's eq. 9 was most likely linearised there, not at z0 "
+            "(printed to 3 significant figures).",
+            digits=3,
+        ),
+        equal(
+            t,
+            "Axial instability k_s + k_p at a 0.5 mm gap, η = 1",
+            "eq. 9",
+            paper=114_000.0,
+            value=far.negative_stiffness + k_p,
+            unit="N/m",
+            tolerance=0.0044,
+            expect="agrees",
+            reason="The same reading reproduces eq. 9's stiffness: two printed numbers from one round gap.",
+            digits=4,
+        ),
+    ]
+
+
+@provider("budget", title="Axial budget (sec. 4.1, 5)", modules=("ambdesign.budget",))
+def _budget_rows(design: Design, results: Any) -> list[Row]:
+    b = results["budget"]
+    lo, hi = b.target_gap_range
+    lin = b.linearisation
+    up = results["bearings"].axial_force  # net passive force, positive up
+    cancelled = (lin.bias_force + design.rotor.mass * _g()) / up if up > 0 else math.nan
+    t = "budget"
+    return [
+        claim(
+            t,
+            "Bias force and weight cancel most of the passive upward force",
+            "sec. 4.1",
+            printed="'cancel most of the upward force'",
+            holds=cancelled > 0.5,
+            value_text=f"{cancelled:.0%} of the {up:,.2f} N net upward passive force",
+            expect="agrees",
+            reason="F_b plus the weight against the passive bearings' upward force at z0 (Table 1 forces).",
+        ),
+        inequality(
+            t,
+            "Steady coil current holding the rotor at z0",
+            "sec. 5, Fig. 12",
+            limit=0.1,
+            value=abs(b.steady_current),
+            sense="below",
+            unit="A",
+            expect="differs",
+            printed="< 0.1 A (measured)",
+            reason=f"Modelling choice: with Table 1's forces the actuator must pull {b.required_pull:.2f} N, "
+            f"{b.net_force_zero_current:.2f} N more than its magnet bias, which needs "
+            f"{abs(b.steady_current):.3f} A at 0.2 mm. A few newtons of error in Table 1's finite-element "
+            "forces (or the set-point the paper actually used) account for it; the paper says the "
+            "current can be reduced by moving the gap (next row).",
+        ),
+        claim(
+            t,
+            "A slightly different nominal gap brings the steady current below 0.1 A",
+            "sec. 5",
+            printed="'can be further reduced by slightly modifying the nominal air gap'",
+            holds=math.isfinite(lo) and math.isfinite(hi),
+            value_text=f"|i| <= {b.target_current:g} A for z0 from {lo * 1e3:.3f} to {hi * 1e3:.3f} mm "
+            f"({b.target_gap_shift * 1e6:+.1f} um)",
+            expect="agrees",
+            reason="The budget solved on the nonlinear force law, the passive forces moving with the gap.",
+        ),
+    ]
+
+
+def _g() -> float:
+    from scipy import constants
+
+    return float(constants.g)
+
+
+# --------------------------------------------------------------------------- plant
+
+
+@provider("plant", title="Axial plant (eq. 8-10)", modules=("ambdesign.plant",))
+def _plant_rows(design: Design, results: Any) -> list[Row]:
+    p = results["plant"]
+    t = "plant"
+    rows = [
+        equal(
+            t,
+            "Static gain |G(0)| of the physics plant at z0",
+            "eq. 9",
+            paper=11.9 / 114_000.0,
+            value=abs(p.physics_dcgain),
+            unit="m/A",
+            tolerance=0.006,
+            expect="differs",
+            printed="11.9 / 114,000 = 1.044e-4 m/A",
+            reason="Follows from the k_i and k_s + k_p rows: eq. 9 was linearised at 0.5 mm, ambdesign "
+            "linearises at the nominal 0.2 mm.",
+        ),
+        equal(
+            t,
+            "Unstable pole of the physics plant at z0",
+            "eq. 9",
+            paper=math.sqrt(114_000.0 / 0.2),
+            value=p.physics_unstable_pole,
+            unit="rad/s",
+            tolerance=0.003,
+            expect="differs",
+            printed="√(114,000 / 0.2) = 755 rad/s",
+            reason="As above (k_s at 0.2 mm is larger than at 0.5 mm).",
+        ),
+    ]
+    if p.identified_dcgain is not None:
+        rows += [
+            equal(
+                t,
+                "Static gain |G(0)| of the identified model",
+                "eq. 10",
+                paper=10.0 / 100_000.0,
+                value=abs(p.identified_dcgain),
+                unit="m/A",
+                tolerance=1e-6,
+                expect="agrees",
+                printed="10 / 100,000 = 1e-4 m/A (sign lost in extraction)",
+                reason="The spec's eq. 10 as factors; the printed sign is lost, the plant module flips it "
+                "to the physics convention (G(0) < 0) and says so.",
+            ),
+            equal(
+                t,
+                "Unstable pole of the identified model",
+                "eq. 10",
+                paper=math.sqrt(100_000.0 / 0.21),
+                value=p.identified_unstable_pole,
+                unit="rad/s",
+                tolerance=1e-6,
+                expect="agrees",
+                printed="√(100,000 / 0.21) = 690 rad/s",
+                reason="Reproduces eq. 10's factors.",
+            ),
+            claim(
+                t,
+                "The identified model differs only slightly from the physics model",
+                "sec. 4.1",
+                printed="'only differs slightly from the theoretical model'",
+                holds=abs(p.gain_ratio - 1.0) < 0.1 and abs(p.pole_ratio - 1.0) < 0.1,
+                value_text=f"gain ratio {p.gain_ratio:.3f}, pole ratio {p.pole_ratio:.3f} (physics at z0)",
+                expect="differs",
+                reason="True against the paper's own eq. 9 (gain 0.96, pole 0.91), not against eq. 8 at "
+                "the nominal gap with the printed parameters (25 % in gain): see the eq. 9 rows.",
+            ),
+        ]
+    return rows
+
+
+# --------------------------------------------------------------------------- controller
+
+_EQ12_NUM = (8.23e9, 1.358e13, 5.635e15, 1.602e17)
+_EQ12_DEN = (1.0, 9224.0, 4.157e7, 1.147e11, 1.621e14, 0.0)
+
+
+@provider("controller", title="LQG/LTR controller (eq. 12)", modules=("ambdesign.ltr",))
+def _controller_rows(design: Design, results: Any) -> list[Row]:
+    import numpy as np
+
+    c = results["controller"]
+    paper_zeros = np.sort(np.roots(_EQ12_NUM).real)
+    paper_poles = np.roots(_EQ12_DEN)
+    ours_zeros = np.sort(np.asarray(c.controller_zeros).real)
+    ours_poles = np.asarray(c.controller_poles)
+    t = "controller"
+
+    def nearest(target: float, zeros: Any) -> float:
+        return float(zeros[np.argmin(np.abs(zeros - target))])
+
+    stable_pole = _stable_plant_pole(c)
+    unstable = float(np.max(c.unstable_poles)) if len(c.unstable_poles) else math.nan
+    has_int_paper = bool(np.any(np.abs(paper_poles) < 1e-9))
+    has_int_ours = bool(np.any(np.abs(ours_poles) < 1e-6 * np.max(np.abs(ours_poles))))
+    w = 2 * math.pi * c.crossover
+    paper_k = abs(np.polyval(_EQ12_NUM, 1j * w) / np.polyval(_EQ12_DEN, 1j * w))
+    ours_k = float(np.abs(np.interp(c.crossover, c.frequency, np.abs(c.controller_response))))
+    return [
+        claim(
+            t,
+            "Controller structure: integrator, 4 more poles, 3 zeros",
+            "eq. 12",
+            printed="s (4th order) in the denominator, 3rd-order numerator",
+            holds=has_int_paper == has_int_ours and len(ours_poles) == 5 and len(ours_zeros) == 3,
+            value_text=f"{len(ours_poles)} poles ({'one' if has_int_ours else 'none'} at s = 0), "
+            f"{len(ours_zeros)} zeros",
+            expect="agrees",
+            reason="Integrator-augmented LQG/LTR on the third-order eq. 10 gives a fifth-order controller.",
+        ),
+        equal(
+            t,
+            "Controller zero at the plant's stable pole (LTR cancellation)",
+            "eq. 12, eq. 10",
+            paper=nearest(-stable_pole, paper_zeros),
+            value=nearest(-stable_pole, ours_zeros),
+            unit="rad/s",
+            tolerance=0.05,
+            expect="agrees",
+            reason=f"LTR cancels the stable plant pole (-{stable_pole:.0f} rad/s, eq. 10); eq. 12's zero is "
+            "a root of its printed 4-digit numerator and the paper's recovery weight is not printed "
+            "(tolerance 5 %).",
+        ),
+        equal(
+            t,
+            "Controller zero at the mirrored unstable plant pole",
+            "eq. 12, eq. 10",
+            paper=nearest(-unstable, paper_zeros),
+            value=nearest(-unstable, ours_zeros),
+            unit="rad/s",
+            tolerance=0.05,
+            expect="agrees",
+            reason=f"Cheap-control LQR places a zero at the mirror image of the unstable pole "
+            f"(-{unstable:.0f} rad/s) as the recovery weight grows; the paper's finite q leaves it 3.5 % "
+            "away (tolerance 5 %).",
+        ),
+        equal(
+            t,
+            "Third controller zero (sets the low-frequency loop shape)",
+            "eq. 12",
+            paper=float(paper_zeros[np.argmax(paper_zeros)]),
+            value=float(ours_zeros[np.argmax(ours_zeros)]),
+            unit="rad/s",
+            tolerance=0.05,
+            expect="differs",
+            reason="Modelling choice: this zero depends on the fictitious-noise intensity and the recovery "
+            "weight; the paper prints neither in SI, and ambdesign's recovery weight is the smallest "
+            "meeting its recovery-error limit.",
+        ),
+        equal(
+            t,
+            "Fastest controller pole |s|",
+            "eq. 12",
+            paper=float(np.max(np.abs(paper_poles))),
+            value=float(np.max(np.abs(ours_poles))),
+            unit="rad/s",
+            tolerance=0.05,
+            expect="differs",
+            reason="Modelling choice: the regulator poles move out as the recovery weight q grows; "
+            f"ambdesign's automatic q = {c.recovery:.2g} is not the paper's (unprinted) one.",
+        ),
+        equal(
+            t,
+            f"Controller gain |K| at the achieved crossover ({c.crossover:.0f} Hz)",
+            "eq. 12",
+            paper=float(paper_k),
+            value=ours_k,
+            unit="A/m",
+            tolerance=0.05,
+            expect="differs",
+            reason="Unstated units: eq. 12 has a small fraction of the gain that stabilises eq. 10 in SI "
+            "(A per m), presumably a sensor or amplifier gain the paper does not state; a structural "
+            "reference only.",
+        ),
+    ]
+
+
+def _stable_plant_pole(c: Any) -> float:
+    """Magnitude of the stable real pole of the design plant [rad/s] (eq. 10's s/942 + 1)."""
+    import numpy as np
+
+    poles = np.linalg.eigvals(c.plant.A)
+    stable = poles[(poles.real < 0) & (np.abs(poles.imag) < 1e-9)]
+    return float(np.abs(stable).max()) if stable.size else math.nan
+
+
+# --------------------------------------------------------------------------- robust stability
+
+
+@provider("robust", title="Robust stability (eq. 11, Fig. 9)", modules=("ambdesign.robust",))
+def _robust_rows(design: Design, results: Any) -> list[Row]:
+    t = "robust"
+    sweep = results["bandwidth_sweep"].sweep
+    if sweep is None:
+        return [
+            Row(
+                topic=t,
+                quantity="Small-gain bandwidth story (50 Hz passes, 60 Hz fails)",
+                source="sec. 4.2, Fig. 9",
+                paper_text="50 Hz adopted, 60 Hz touches at 200 Hz",
+                value_text="-",
+                status="not computed",
+                expect=None,
+                reason="The spec names no measured frequency response and no structural modes.",
+                kind="claim",
+            )
+        ]
+    import numpy as np
+
+    bw = np.asarray(sweep.bandwidths)
+
+    def at(f: float) -> int:
+        return int(np.argmin(np.abs(bw - f)))
+
+    i50, i60 = at(50.0), at(60.0)
+    return [
+        claim(
+            t,
+            "Designated 50 Hz passes the small-gain test",
+            "sec. 4.2, Fig. 9",
+            printed="50 Hz adopted",
+            holds=bool(sweep.passed[i50]),
+            value_text=f"ratio {sweep.ratio[i50]:.3g} at {bw[i50]:g} Hz",
+            expect="agrees",
+            reason="On the spec's measured response (synthetic, made to reproduce the paper's Figure 8: "
+            "a consistency check of the tool, not independent evidence).",
+        ),
+        claim(
+            t,
+            "Designated 60 Hz fails the small-gain test",
+            "sec. 4.2, Fig. 9",
+            printed="the two curves intersect at 60 Hz",
+            holds=not bool(sweep.passed[i60]),
+            value_text=f"ratio {sweep.ratio[i60]:.3g} at {bw[i60]:g} Hz",
+            expect="agrees",
+            reason="Same data; the ratio falls through 1 between the two bandwidths.",
+        ),
+        equal(
+            t,
+            "Frequency where the 60 Hz design touches the error",
+            "sec. 4.2, Fig. 9",
+            paper=200.0,
+            value=float(sweep.worst_frequency[i60]),
+            unit="Hz",
+            tolerance=0.1,
+            expect="agrees",
+            printed="the first structural mode, about 200 Hz",
+            reason="The synthetic response carries its first structural mode near 200 Hz ('about').",
+        ),
+    ]
+
+
+# --------------------------------------------------------------------------- lift-off and stiffness
+
+
+@provider("liftoff", title="Lift-off (sec. 5, Fig. 11-12)", modules=("ambdesign.simulate",))
+def _liftoff_rows(design: Design, results: Any) -> list[Row]:
+    lo = results["liftoff"]
+    t = "liftoff"
+    if lo is None:
+        return []
+    return [
+        inequality(
+            t,
+            "Lift-off settling time",
+            "sec. 5, Fig. 11",
+            limit=0.3,
+            value=lo.settling_time,
+            sense="below",
+            unit="s",
+            expect=None,
+            printed="within 0.3 s",
+            reason="Modelling choice: the reference trajectory's time constant and the settling band are "
+            "assumed in the spec (the paper gives neither).",
+        ),
+        inequality(
+            t,
+            "Lift-off peak coil current",
+            "sec. 5, Fig. 12",
+            limit=2.5,
+            value=lo.peak_current,
+            sense="below",
+            unit="A",
+            expect=None,
+            printed="< 2.5 A",
+            reason="Modelling choice: depends on the assumed time constant, touchdown gap and amplifier "
+            "limit, and on the controller's gain in SI (eq. 12's units are not stated).",
+        ),
+        inequality(
+            t,
+            "Steady current after lift-off",
+            "sec. 5, Fig. 12",
+            limit=0.1,
+            value=abs(lo.steady_current),
+            sense="below",
+            unit="A",
+            expect=None,
+            printed="< 0.1 A",
+            reason="Set by the static axial budget (Table 1 forces), see the budget rows.",
+        ),
+    ]
+
+
+@provider("disturbance", title="Disturbance rejection (sec. 5, Fig. 13)", modules=("ambdesign.disturbance",))
+def _disturbance_rows(design: Design, results: Any) -> list[Row]:
+    d = results["disturbance"]
+    t = "disturbance"
+    return [
+        claim(
+            t,
+            "Static axial stiffness above 1e7 N/m",
+            "sec. 5, Fig. 13",
+            printed="> 1e7 N/m",
+            holds=d.static_unbounded or d.static_stiffness > 1e7,
+            value_text=("unbounded at DC (integrator); " if d.static_unbounded else "")
+            + f"{d.static_stiffness:.3g} N/m at {d.static_frequency:g} Hz"
+            + (
+                f", > 1e7 below {d.paper_stiffness_frequency:.3g} Hz"
+                if d.paper_stiffness_frequency is not None
+                else ""
+            ),
+            expect="agrees",
+            reason="The integrator makes the static (DC) stiffness unbounded; the paper's measured value "
+            "is a low-frequency reading of Figure 13.",
+        ),
+        claim(
+            t,
+            "Disturbance rejection nearly independent of speed (0, 2,000, 4,000 rpm)",
+            "sec. 5, Fig. 13",
+            printed="'fairly consistent' at the three speeds",
+            holds=not d.speed_dependent,
+            value_text="identical at every speed" if not d.speed_dependent else "speed-dependent",
+            expect="agrees",
+            reason="Modelling choice: the axial loop has no gyroscopic coupling, so the model predicts "
+            "exactly the same curve; the measured small differences are outside the model.",
+        ),
+    ]
+
+
 # --------------------------------------------------------------------------- rendering
 
 
