@@ -404,19 +404,28 @@ def modal_response(
     -------
     ndarray, shape (k, f)
     """
+    # Balance first: companion-form matrices have Vandermonde-like eigenvectors whose
+    # condition number reflects scaling, not closeness to a defective matrix.
+    d = _balance(A)
+    A = A / d[..., :, None] * d[..., None, :]
+    B = B / d[..., :, None]
+    C = np.broadcast_to(C, (A.shape[0], *np.shape(C)[-2:])) * d[..., None, :]
     lam, V = np.linalg.eig(A)
     cond = np.linalg.cond(V)
     out = np.empty((A.shape[0], s.size), dtype=complex)
     good = cond < 1e8
     if np.any(good):
         Vg = V[good]
-        left = (np.broadcast_to(C, (A.shape[0], *np.shape(C)[-2:]))[good] @ Vg)[:, 0, :]
+        left = (C[good] @ Vg)[:, 0, :]
         right = np.linalg.solve(Vg, B[good].astype(complex))[:, :, 0]
         res = left * right  # (kg, n)
-        out[good] = np.einsum("kn,kfn->kf", res, 1.0 / (s[None, :, None] - lam[good][:, None, :]))
+        lam_g = lam[good]
+        acc = np.zeros((lam_g.shape[0], s.size), dtype=complex)
+        for j in range(lam_g.shape[1]):  # n terms of shape (k, f): cheaper than one (k, f, n) array
+            acc += res[:, j : j + 1] / (s[None, :] - lam_g[:, j : j + 1])
+        out[good] = acc
     for i in np.flatnonzero(~good):
-        Ci = np.broadcast_to(C, (A.shape[0], *np.shape(C)[-2:]))[i]
-        out[i] = StateSpace(A[i], B[i], Ci, np.zeros((1, 1))).evaluate(s)
+        out[i] = StateSpace(A[i], B[i], C[i], np.zeros((1, 1))).evaluate(s)
     return out
 
 
@@ -528,31 +537,45 @@ def loop_metrics(frequency: FloatArray, loop: ComplexArray) -> LoopMetrics:
 def target_crossover(aug: Augmented, H: FloatArray, frequency: FloatArray) -> FloatArray:
     """Gain-crossover frequency of the Kalman-filter loop ``G_KF`` [Hz].
 
+    The highest crossing of ``|G_KF| = 1`` on (every fourth point of) the grid,
+    refined by bisection in log frequency on the exact response.
+
     Parameters
     ----------
     aug : Augmented
     H : ndarray, shape (k, n + 1, 1)
     frequency : ndarray, shape (f,)
-        Search grid [Hz] (the highest crossing on it, refined in log f).
+        Search grid [Hz].
 
     Returns
     -------
     ndarray, shape (k,)
     """
-    s = 2j * np.pi * frequency
+    coarse = frequency[::4] if frequency.size > 64 else frequency
+    s = 2j * np.pi * coarse
     A = np.broadcast_to(aug.A, (H.shape[0], *aug.A.shape))
     g = np.log(np.abs(modal_response(A, H, aug.C, s)))
     crosses = np.sign(g[:, :-1]) * np.sign(g[:, 1:]) < 0
-    last = np.where(crosses.any(axis=1), crosses.shape[1] - 1 - np.argmax(crosses[:, ::-1], axis=1), -1)
+    last = np.where(
+        crosses.any(axis=1), crosses.shape[1] - 1 - np.argmax(crosses[:, ::-1], axis=1), -1
+    )
     if np.any(last < 0):
         raise DesignError(
             "expected the Kalman-filter loop to cross 0 dB inside the analysis frequency range, "
             "instead received no crossing: widen analysis.frequency_range"
         )
-    rows = np.arange(H.shape[0])
-    lf = np.log(frequency)
-    t = g[rows, last] / (g[rows, last] - g[rows, last + 1])
-    out: FloatArray = np.exp(lf[last] + t * (lf[last + 1] - lf[last]))
+    lo = np.log(coarse[last])
+    hi = np.log(coarse[last + 1])
+    eye = np.eye(aug.A.shape[0])
+    Hc = H.astype(complex)
+    for _ in range(30):  # bracket / 2^30: far below any use
+        mid = 0.5 * (lo + hi)
+        sm = (2j * np.pi * np.exp(mid)).reshape(-1, 1, 1)
+        gm = np.abs((aug.C @ np.linalg.solve(sm * eye - aug.A, Hc))[:, 0, 0])
+        above = gm > 1.0  # |G_KF| falls through 1 at the highest crossing
+        lo = np.where(above, mid, lo)
+        hi = np.where(above, hi, mid)
+    out: FloatArray = np.exp(0.5 * (lo + hi))
     return out
 
 
@@ -600,11 +623,15 @@ def smallest_recovery(
 ) -> tuple[FloatArray, FloatArray]:
     """Smallest recovery weights ``q`` meeting a recovery error at the target crossover.
 
-    Bisection in ``log10 q`` over ``[log10 q_0, log10 q_0 + LOG_Q_SPAN]``
-    with ``q_0 = G(0)^-2``, all designs at once. The error is not monotone
-    for small ``q`` (it first grows) but falls steadily once recovery
-    starts, so the bracket ``err(q_lo) > target >= err(q_hi)`` converges to
-    the first ``q`` meeting the target from above.
+    Root of ``h(x) = log(err(10^x) / target)`` in ``x = log10 q`` over
+    ``[log10 q_0, log10 q_0 + LOG_Q_SPAN]`` with ``q_0 = G(0)^-2``, all
+    designs at once, by the Illinois variant of regula falsi (Dowell and
+    Jarratt 1971): the bracket ``h(lo) > 0 >= h(hi)`` is kept, so the
+    answer always meets the target. Once recovery starts ``h`` falls
+    almost linearly in ``x`` (the error decays like a power of q), which
+    the secant step exploits; for small q the error first grows a little,
+    which only moves ``lo``. Stops when the error is within 0.5 % below the
+    target or the bracket is narrower than ``resolution``.
 
     Parameters
     ----------
@@ -615,7 +642,7 @@ def smallest_recovery(
     recovery_error : float
         Allowed relative recovery error.
     resolution : float
-        Bracket width at which bisection stops [decades].
+        Bracket width at which the search stops [decades].
 
     Returns
     -------
@@ -625,21 +652,45 @@ def smallest_recovery(
         The recovery error reached.
     """
     k = H.shape[0]
+    target = math.log(recovery_error)
+
+    def h(x: FloatArray, idx: NDArray[np.intp]) -> FloatArray:
+        err = recovery_errors(aug, regulator_gain(aug, 10.0**x), H[idx], crossover[idx])
+        out: FloatArray = np.log(err) - target
+        return out
+
+    every = np.arange(k)
     lo = np.full(k, -2.0 * math.log10(abs(aug.dc_gain)))
     hi = lo + LOG_Q_SPAN
-    err_hi = recovery_errors(aug, regulator_gain(aug, 10.0**hi), H, crossover)
-    reachable = err_hi <= recovery_error
-    top = hi.copy()
-    while np.max(hi - lo) > resolution:
-        mid = 0.5 * (lo + hi)
-        err = recovery_errors(aug, regulator_gain(aug, 10.0**mid), H, crossover)
-        ok = err <= recovery_error
-        hi = np.where(ok, mid, hi)
-        err_hi = np.where(ok, err, err_hi)
-        lo = np.where(ok, lo, mid)
-    hi = np.where(reachable, hi, top)
+    both = h(np.concatenate([lo, hi]), np.concatenate([every, every]))
+    h_lo, h_hi = both[:k], both[k:]
+    active = np.flatnonzero((h_hi <= 0) & (h_lo > 0))
+    side = np.zeros(k, dtype=int)  # Illinois: which end was kept last time (+1 lo, -1 hi)
+    for _ in range(60):
+        if active.size == 0:
+            break
+        a, b, fa, fb = lo[active], hi[active], h_lo[active], h_hi[active]
+        x = b - fb * (b - a) / (fb - fa)
+        # keep the step inside the bracket and away from its ends
+        x = np.clip(x, a + 0.01 * (b - a), b - 0.01 * (b - a))
+        fx = h(x, active)
+        meets = fx <= 0
+        hi[active] = np.where(meets, x, b)
+        h_hi[active] = np.where(meets, fx, fb)
+        lo[active] = np.where(meets, a, x)
+        h_lo[active] = np.where(meets, fa, fx)
+        # Illinois: halve the value at an end kept twice in a row
+        keep = np.where(meets, 1, -1)
+        twice = keep == side[active]
+        h_lo[active] = np.where(twice & meets, 0.5 * h_lo[active], h_lo[active])
+        h_hi[active] = np.where(twice & ~meets, 0.5 * h_hi[active], h_hi[active])
+        side[active] = keep
+        done = (hi[active] - lo[active] < resolution) | (meets & (fx > math.log(0.995)))
+        active = active[~done]
+    hi = np.where(h_lo <= 0, lo, hi)  # already recovered at q_0
     q: FloatArray = 10.0**hi
-    return q, err_hi
+    error = recovery_errors(aug, regulator_gain(aug, q), H, crossover)
+    return q, error
 
 
 # --------------------------------------------------------------------------- discretisation
