@@ -89,6 +89,8 @@ class UnbalanceResponse:
         [rad/s].
     at_rated : float
         Largest plane amplitude at rated speed [m].
+    rated_displacement : ndarray, shape (p,)
+        Amplitude at each plane at rated speed [m].
     excluded : tuple of (float, float)
         Speed bands excluded as transient resonances [rad/s].
     worst : float
@@ -108,6 +110,7 @@ class UnbalanceResponse:
     limit: float
     rated_speed: float
     at_rated: float
+    rated_displacement: FloatArray
     excluded: tuple[tuple[float, float], ...]
     worst: float
     worst_speed: float
@@ -124,6 +127,7 @@ class UnbalanceResponse:
             "limit": self.limit,
             "rated_speed": self.rated_speed,
             "at_rated": self.at_rated,
+            "rated_displacement": self.rated_displacement.tolist(),
             "excluded": [list(b) for b in self.excluded],
             "worst": self.worst,
             "worst_speed": self.worst_speed,
@@ -206,6 +210,7 @@ def unbalance_response(
         limit=limit,
         rated_speed=rated_speed,
         at_rated=float(rated.max()),
+        rated_displacement=rated,
         excluded=tuple(excluded),
         worst=worst,
         worst_speed=worst_speed,

@@ -34,7 +34,7 @@ def _speed(text: str | None, option: str) -> float | None:
     if text is None:
         return None
     from ambdesign.errors import SpecError
-    from ambdesign.units import to_si
+    from ambdesign.units import UnitError, to_si
 
     try:
         return float(text) / _RPM
@@ -42,10 +42,8 @@ def _speed(text: str | None, option: str) -> float | None:
         pass
     try:
         return to_si(text, "speed")
-    except SpecError as exc:
-        raise SpecError(
-            f"{option}: expected a speed such as 5000 or '5000 rpm', instead received {text!r}"
-        ) from exc
+    except UnitError as exc:
+        raise SpecError(f"{option}: {exc}") from None
 
 
 def _floats(text: str | None, option: str) -> tuple[float, ...]:
@@ -230,16 +228,15 @@ def _print_unbalance(u: Any, spec: Path | None) -> None:
     t.add_column("plane")
     t.add_column("z", justify="right")
     t.add_column("at rated", justify="right")
-    t.add_column("largest (operating range)", justify="right")
+    t.add_column(f"largest {u.speed[0] * _RPM:,.0f}-{u.speed[-1] * _RPM:,.0f} rpm", justify="right")
     t.add_column("at", justify="right")
-    rated_k = int(np.argmin(np.abs(u.speed - u.rated_speed)))
     for i, name in enumerate(u.plane_names):
         col = u.displacement[:, i]
         k = int(np.argmax(np.where(np.isfinite(col), col, -1.0)))
         t.add_row(
             name,
             f"{u.plane_z[i] * 1e3:.3g} mm",
-            f"{col[rated_k] * 1e6:,.1f} um",
+            f"{u.rated_displacement[i] * 1e6:,.1f} um",
             f"{col[k] * 1e6:,.1f} um",
             f"{u.speed[k] * _RPM:,.0f} rpm",
         )
@@ -275,12 +272,15 @@ def runup(
     design = load_design(spec)
     if acceleration is not None:
         from ambdesign.errors import SpecError
-        from ambdesign.units import to_si
+        from ambdesign.units import UnitError, to_si
 
         try:
             alpha = float(acceleration)
         except ValueError:
-            alpha = to_si(acceleration, "angular_acceleration")
+            try:
+                alpha = to_si(acceleration, "angular_acceleration")
+            except UnitError as exc:
+                raise SpecError(f"--acceleration: {exc}") from None
         if not alpha > 0:
             raise SpecError(
                 f"--acceleration: expected a positive acceleration, instead received {acceleration!r}"
