@@ -581,7 +581,31 @@ def _crossing_rows(design: Design, results: Any) -> list[Row]:
             "the rated 4,000 rpm, as the paper designs it (the number itself is not printed).",
         )
     )
+    rows.extend(_unbalance_rows(design, results))
     return rows
+
+
+def _unbalance_rows(design: Design, results: Any) -> list[Row]:
+    from ambdesign.analyses import ANALYSES
+
+    if "unbalance" not in ANALYSES:
+        return []
+    u = results["unbalance"]
+    return [
+        inequality(
+            "crossings",
+            "Steady radial vibration at rated speed within half the bearing gap",
+            "sec. 2, 5, Fig. 15",
+            limit=design.rotor.bearing_gap / 2 * 1e6,
+            value=u.at_rated * 1e6,
+            sense="below",
+            unit="um",
+            expect="agrees",
+            printed="< 250 um (half the 0.5 mm gap)",
+            reason=f"Damped steady response (modal damping {design.rotor.damping_ratio:g}, assumed) with "
+            "47,000 N/m: just inside, as the paper's 'just enough' says.",
+        )
+    ]
 
 
 # --------------------------------------------------------------------------- passive bearings
@@ -744,6 +768,44 @@ def _actuator_rows(design: Design, results: Any) -> list[Row]:
             expect="agrees",
             reason="The same reading reproduces eq. 9's stiffness: two printed numbers from one round gap.",
             digits=4,
+        ),
+        *_fit_rows(design, results),
+    ]
+
+
+def _fit_rows(design: Design, results: Any) -> list[Row]:
+    from ambdesign.analyses import ANALYSES
+
+    if "actuator_fit" not in ANALYSES:
+        return []
+    fit = results["actuator_fit"].fit
+    if fit is None:
+        return []
+    t = "actuator"
+    return [
+        equal(
+            t,
+            "Leakage factor η fitted to the force data",
+            "sec. 4, Fig. 7",
+            paper=0.946,
+            value=fit.leakage_factor,
+            unit="",
+            tolerance=0.005,
+            expect="agrees",
+            reason="On the spec's force data, which are synthetic (eq. 6 with η = 0.946 and 1 % noise, "
+            "the paper's FEM points are not published): a check of the fit, not independent evidence.",
+        ),
+        inequality(
+            t,
+            "Largest relative error of the fitted force law",
+            "sec. 4, Fig. 7",
+            limit=0.03,
+            value=fit.max_error,
+            sense="below",
+            unit="",
+            expect="agrees",
+            printed="< 3 %",
+            reason="Same synthetic data; the 1 % noise sets the residual.",
         ),
     ]
 
@@ -1204,7 +1266,23 @@ def render_markdown(rows: list[Row]) -> str:
                 + " |"
             )
         lines.append("")
+    lines += ["## Numbers of the paper ambdesign does not compute", ""]
+    lines += [f"- {item}" for item in NOT_COMPUTED]
     return "\n".join(lines).rstrip() + "\n"
+
+
+NOT_COMPUTED = (
+    "Power at rated speed 14.7 % below the ball-bearing fan and 12 % below the passive-plus-thrust "
+    "variant (sec. 5, Fig. 17): needs motor, windage and friction models.",
+    "Axial vibration within a tenth of the gap while spinning (Fig. 14): the axial loop is modelled "
+    "without a speed-dependent disturbance source.",
+    "Radial vibration of the three systems compared (Fig. 16): measurements of other machines.",
+    "Ring-count study 3+3 rings: 33,450 N/m, 4+4: 44,510 N/m (sec. 3 footnote): computed by "
+    "`ambdesign passive --study` on chosen geometry when the spec gives rings (the paper gives no "
+    "dimensions).",
+    "The 750 rpm critical speed of the cited semi-active system (sec. 1): another machine.",
+)
+"""Paper numbers outside the tool's models, listed on the page so that its coverage is explicit."""
 
 
 def _cell(text: str) -> str:
