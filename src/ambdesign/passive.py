@@ -465,3 +465,94 @@ def result_from_moments(
         tilt_stiffness_centre=tilt_centre,
         earnshaw_residual=residual,
     )
+
+
+# --------------------------------------------------------------------------
+# Parameter studies
+# --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class StudyPoint:
+    """One variant of a parameter study.
+
+    Attributes
+    ----------
+    label : str
+        Short label, e.g. ``"3+4"`` or ``"count=4"``.
+    values : dict of str to str
+        The parameter values of this variant, as the user gave them.
+    bearings : tuple of PassiveBearingResult
+        Every geometry-based passive bearing of the variant.
+    """
+
+    label: str
+    values: dict[str, str]
+    bearings: tuple[PassiveBearingResult, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            "label": self.label,
+            "values": dict(self.values),
+            "bearings": [b.to_dict() for b in self.bearings],
+        }
+
+
+@dataclass(frozen=True)
+class PassiveStudy:
+    """A parameter study of passive bearings (trade-off radial stiffness vs axial instability).
+
+    Attributes
+    ----------
+    parameters : tuple of str
+        Parameter paths varied (e.g. ``"II.rotor_stack.count"``).
+    studied : tuple of str
+        Names of the bearings the parameters belong to.
+    points : tuple of StudyPoint
+        The variants, in the order given.
+    """
+
+    parameters: tuple[str, ...]
+    studied: tuple[str, ...]
+    points: tuple[StudyPoint, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            "parameters": list(self.parameters),
+            "studied": list(self.studied),
+            "points": [p.to_dict() for p in self.points],
+        }
+
+
+def study(
+    variants: list[tuple[str, dict[str, str], tuple[PassiveBearing, ...]]],
+    *,
+    parameters: tuple[str, ...],
+    studied: tuple[str, ...],
+    method: Method = "fast",
+    pivot: float = 0.0,
+) -> PassiveStudy:
+    """Compute every geometry-based bearing of every variant.
+
+    Parameters
+    ----------
+    variants : list of (label, values, bearings)
+        Built by the caller (the CLI edits the spec and converts it).
+    parameters, studied : tuple of str
+        For the record: what was varied and which bearings it belongs to.
+    method, pivot
+        As :func:`compute_bearing`.
+    """
+    points = tuple(
+        StudyPoint(
+            label,
+            values,
+            tuple(
+                compute_bearing(b, method=method, pivot=pivot) for b in bearings if b.has_geometry
+            ),
+        )
+        for label, values, bearings in variants
+    )
+    return PassiveStudy(parameters=parameters, studied=studied, points=points)

@@ -20,6 +20,7 @@ from ambdesign.cli.common import STATE, err_console
 #: command modules, in --help order.
 COMMAND_MODULES: tuple[str, ...] = (
     "ambdesign.cli.check",
+    "ambdesign.cli.passive",
     "ambdesign.cli.rotor",
     "ambdesign.cli.axial",
     "ambdesign.cli.control",

@@ -27,6 +27,7 @@ Sense = Literal["min", "max"]
 #: topic modules holding gate definitions, in report order.
 GATE_MODULES: tuple[str, ...] = (
     "ambdesign.gates.stiffness",
+    "ambdesign.gates.passive",
     "ambdesign.gates.rotor",
     "ambdesign.gates.axial",
     "ambdesign.gates.control",

@@ -1,0 +1,122 @@
+# The 127 mm fan of Yeh (2015) with ring geometry for its passive bearings (chosen, see
+# benchmarks/design_fan_passive.py and docs/passive.md). Identical to fan.yaml except for the
+# passive_bearings section (a test checks); the analyses use the geometry here, so totals differ
+# from Table 1 where a rigid-magnet model cannot reach it (bearing I axial instability, II force).
+# yaml-language-server: $schema=https://ambdesign.invalid/spec.schema.json
+# ambdesign spec: the magnetically levitated 127 mm axial fan of
+#   T.-J. Yeh, "Design, Analysis and Control of a Semi-active Magnetic Bearing
+#   System for Rotating Machine Applications", ICINCO 2015, pp. 503-510.
+# Every value says where it comes from. "assumed" marks values the paper does
+# not print; they are chosen as stated and can be changed by the designer.
+# Run `ambdesign schema > spec.schema.json` for the editor schema (see README).
+name: Yeh (2015) 127 mm semi-active magnetically levitated axial fan
+
+rotor:
+  mass: 0.2 kg                     # sec. 2, "m = 0.2 kg"
+  inertia_transverse: 3e-4 kg*m^2  # sec. 2 / Fig. 4 caption, about the fixed point O
+  inertia_polar: 1.4e-4 kg*m^2     # sec. 2 / Fig. 4 caption as printed; the paper's own
+                                   # 55 N m/rad and 2,200 rpm follow from 1.4e-5 (docs/validation.md)
+  cg_to_pivot: 22 mm               # sec. 2, "L = 0.022 m", CG above O (the - m g L term of eq. 3-4)
+  unbalance:
+    eccentricity: 85 um            # sec. 2, "mass unbalance specification of 85 um"
+  rated_speed: 4000 rpm            # abstract and sec. 2
+  bearing_gap: 0.5 mm              # sec. 2, "0.25 mm (which equals half of the bearing gap)"
+  vibration_limit: 0.25 mm         # sec. 2, half of the bearing gap
+  damping_ratio: 0.02              # assumed: the paper gives no damping (air-borne rotor, eddy
+                                   # currents in the magnets); needed for finite resonance amplitudes
+
+runup:
+  acceleration: 100 rad/s^2        # assumed (about 4.2 s from 0 to 4000 rpm); the paper says only
+                                   # "as long as the rotor accelerates fast enough" (sec. 3)
+
+passive_bearings:
+  # Ring geometry: the paper gives no dimensions. These are CHOSEN (benchmarks/design_fan_passive.py,
+  # docs/passive.md) so that the coaxial rigid-magnet model (NdFeB Br 1.23 T, no iron) comes as close
+  # to Table 1 as it can; the analyses use the geometry, the stated values stay for comparison.
+  - name: I                        # sec. 3, Fig. 5: two axially polarised rings in attraction
+    stated:                        # Table 1 (finite elements)
+      radial_stiffness: 8000 N/m
+      tilt_stiffness: 16.62 N*m/rad
+      axial_instability: 26300 N/m
+      axial_force: 49.44 N         # upward
+    remanence: 1.23 T              # NdFeB, sec. 3
+    # radii solved for 49.44 N and 8,000 N/m (5 mm rings, 2 mm axial gap), gap plane 45.88 mm above O
+    # for 16.62 N*m/rad; axial instability then 16,000 N/m (Earnshaw), not Table 1's 26,300
+    rotor_rings:                   # on top of the rotor
+      - {inner_radius: 5.468 mm, outer_radius: 12.941 mm, height: 5 mm, z: 43.38 mm, magnetization: up}
+    stator_rings:                  # on the structural member above (attracting: same direction)
+      - {inner_radius: 5.468 mm, outer_radius: 12.941 mm, height: 5 mm, z: 50.38 mm, magnetization: up}
+  - name: II                       # sec. 3, Fig. 6: rotor stack of 4 rings, housing stack of 3,
+    stated:                        # repelling, poles offset 0.2 mm downward; Table 1
+      radial_stiffness: 38000 N/m
+      tilt_stiffness: 1.4 N*m/rad
+      axial_instability: 74400 N/m
+      axial_force: -21.2 N         # downward
+    remanence: 1.23 T
+    # 3 mm x 3 mm rings on a 20 mm hub; radial gap 1.883 mm solved for 38,000 N/m, stack foot 25.72 mm
+    # above O for 1.4 N*m/rad. The housing faces the lower three rotor rings with its poles 0.2 mm
+    # higher (rotor below: downward force); the force comes out -33.3 N, not -21.2 N (the extra
+    # rotor ring's end pole adds to the offset force; no rigid-magnet geometry met both, see docs)
+    rotor_stack: {count: 4, inner_radius: 17 mm, outer_radius: 20 mm, height: 3 mm, bottom: 25.72 mm,
+                  first: up, alternating: true}
+    stator_stack: {count: 3, inner_radius: 21.883 mm, outer_radius: 24.883 mm, height: 3 mm,
+                   bottom: 25.92 mm, first: up, alternating: true}
+
+active_bearing:                    # sec. 4, eq. 6, Table 2
+  pole_area_inner: 3.14e-4 m^2     # A1, Table 2
+  pole_area_outer: 7.06e-4 m^2     # A2, Table 2
+  turns: 300                       # N, Table 2
+  remanence: 0.55 T                # Br of the thrust-disk magnet, Table 2
+  magnet_thickness: 2 mm           # l, Table 2
+  magnet_mu_r: 1.06                # mu_r, Table 2
+  leakage_factor: 0.946            # eta, sec. 4 (fit to FEM, max error < 3 %)
+  nominal_gap: 0.2 mm              # z0, sec. 4.1
+  coil_resistance: 2.0 ohm         # assumed (not printed)
+  current_limit: 3 A               # assumed amplifier limit (Fig. 12 peaks below 2.5 A)
+  radial_stiffness: 1000 N/m       # sec. 4.1, finite elements
+  tilt_stiffness: 0.01 N*m/rad     # sec. 4.1, finite elements
+
+plant:
+  source: identified               # sec. 4.1: eq. 10 is the nominal model of the design
+  identified:                      # eq. 10: 10 (s/5027 + 1) / ((0.21 s^2 - 100,000)(s/942 + 1)) [m/A]
+    num: [[10], [1.98926e-4, 1]]   # factors; 1/5027 = 1.98926e-4
+    den: [[0.21, 0, -1.0e5], [1.061571e-3, 1]]   # 1/942 = 1.061571e-3
+
+measured:                          # relative to this file; both synthetic, see their headers
+  actuator_force: actuator-force.csv   # Figure 7 style force against gap (eq. 6, eta 0.946, 1 % noise)
+
+controller:                        # sec. 4.2
+  bandwidth: 50 Hz                 # the designated bandwidth adopted (60 Hz fails, Fig. 9)
+  recovery: null                   # automatic: smallest q meeting recovery_error
+  recovery_error: 0.1
+  sample_rate: 10 kHz              # assumed DSP rate (not printed)
+  sweep: {from: 10 Hz, to: 100 Hz}
+
+liftoff:                           # sec. 5, Fig. 11-12
+  touchdown_gap: 0.5 mm            # assumed touchdown clearance
+  time_constant: 40 ms             # assumed; the paper's trajectory settles within 0.3 s
+  duration: 0.5 s
+
+analysis:
+  speed_range: [0 rpm, 5000 rpm]   # 1.25 x rated
+  speed_points: 400
+  operating_range: [0 rpm, 4000 rpm]
+  harmonics: [1]
+  frequency_range: [1 Hz, 10 kHz]  # identification range of sec. 4.1 is 10 Hz - 10 kHz
+  frequency_points: 2000
+  disturbance_speeds: [0 rpm, 2000 rpm, 4000 rpm]   # Fig. 13
+
+gates:
+  radial-unbalance:
+    severity: warning
+    reason: >-
+      Table 1 plus the active bearing total 47,000 N/m against an exact bound of 47,023 N/m,
+      which the paper rounds to 47,000 ("just enough"); the 0.05 % shortfall (250.5 vs 250 um,
+      undamped) is below the accuracy of finite-element stiffnesses. The damped
+      unbalance-response gate checks the actual amplitude.
+  tilt-crossing-free:
+    severity: warning
+    reason: >-
+      The paper accepts the gyroscopic tilt resonance during run-up (sec. 3: "as long as the
+      rotor accelerates fast enough, it will not collide with the stator"); the run-up
+      amplitude gate checks that claim instead.

@@ -1,0 +1,408 @@
+"""``ambdesign passive``: passive ring bearings from their geometry, and parameter studies.
+
+Prints a table like the paper's Table 1 for every passive bearing and their
+total (computed from the ring geometry when the spec gives one, the stated
+values otherwise, and their difference when both are given).
+
+``--study PARAM=VALUES`` varies spec fields and prints and plots the
+trade-off between radial stiffness and axial instability:
+
+- ``PARAM`` is a dotted path into the spec; its first part may name a passive
+  bearing (``II.rotor_stack.count``), otherwise it starts at the spec's root
+  (``passive_bearings[1].stator_stack.inner_radius``). List items are ``[i]``.
+- ``VALUES`` are comma-separated; each is a number (SI) or a quantity with
+  units (``0.2 mm``).
+- Several parameters varied together (zipped, not crossed) are joined by
+  ``+`` on both sides: ``II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4``
+  is the paper's footnote study (outer + inner rings) in one call.
+- Several ``--study`` options span the grid of all their combinations.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import re
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import typer
+
+from ambdesign.cli.common import console, fmt, info, load_design, spec_label
+
+if TYPE_CHECKING:
+    from ambdesign.model import Design, PassiveBearing
+    from ambdesign.passive import PassiveBearingResult, PassiveStudy
+
+#: properties of Table 1, in its order: (field, label, display unit, factor from SI)
+ROWS: tuple[tuple[str, str, str, float], ...] = (
+    ("radial_stiffness", "radial stiffness", "N/m", 1.0),
+    ("tilt_stiffness", "tilting stiffness about O", "N m/rad", 1.0),
+    ("axial_instability", "axial instability", "N/m", 1.0),
+    ("axial_force", "axial force (+ up)", "N", 1.0),
+)
+EXTRA_ROWS: tuple[tuple[str, str, str, float], ...] = (
+    ("coupling", "force-tilt coupling", "N/rad", 1.0),
+    ("tilt_centre", "coupling-free point e", "mm", 1e3),
+    ("tilt_stiffness_centre", "tilting stiffness about e", "N m/rad", 1.0),
+)
+
+_SPLIT_PLUS = re.compile(r"(?<![eE])\+")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``passive`` to the app."""
+    app.command("passive")(passive)
+
+
+def passive(
+    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    *,
+    method: str = typer.Option(
+        "fast", "--method", help="fast (closed forms, ms) or reference (magpylib meshing, seconds)."
+    ),
+    pivot: str = typer.Option(
+        "0 mm", "--pivot", help="Axial position of the tilt pivot in the rotor frame (O = 0)."
+    ),
+    studies: list[str] = typer.Option(
+        None,
+        "--study",
+        metavar="PARAM=VALUES",
+        help=(
+            "Vary spec fields: 'II.rotor_stack.count=3,4'; zipped with '+': "
+            "'II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4'; repeat for a grid."
+        ),
+    ),
+    json_out: str = typer.Option(
+        None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout)."
+    ),
+    plot: Path = typer.Option(
+        None, "--plot", metavar="FILE", help="Trade-off figure (.png, .svg, .pdf)."
+    ),
+    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+) -> None:
+    """Passive bearings from their ring geometry (Table 1) and ring-count / geometry studies."""
+    from ambdesign.errors import SpecError
+    from ambdesign.passive import study as run_study
+    from ambdesign.units import UnitError, to_si
+
+    if method not in ("fast", "reference"):
+        raise SpecError(f"--method: expected 'fast' or 'reference', instead received {method!r}")
+    try:
+        pivot_m = float(pivot) if _is_number(pivot) else to_si(pivot, "length")
+    except UnitError as exc:
+        raise SpecError(f"--pivot: {exc}") from None
+
+    design = load_design(spec)
+    rows = _bearing_rows(design, method, pivot_m)
+    study_result = None
+    if studies:
+        params, variants = _variants(spec, studies)
+        studied = tuple(sorted({p.split(".")[0] for p in params}))
+        study_result = run_study(
+            variants,
+            parameters=tuple(params),
+            studied=studied,
+            method=method,  # type: ignore[arg-type]
+            pivot=pivot_m,
+        )
+
+    if json_out != "-":
+        _print_table(design, rows, spec, method, pivot_m)
+        if study_result is not None:
+            _print_study(study_result)
+    if json_out is not None:
+        from ambdesign.io import write_json
+
+        doc: dict[str, Any] = {
+            "spec": spec_label(spec),
+            "design": design.name,
+            "method": method,
+            "pivot": pivot_m,
+            "bearings": [r for r, _ in rows],
+            "total": _total(rows),
+        }
+        if study_result is not None:
+            doc["study"] = study_result.to_dict()
+        write_json(json_out, doc, force=force)
+    if plot is not None:
+        from ambdesign.io import save_figure
+        from ambdesign.plots.passive import plot_tradeoff
+
+        fig = plot_tradeoff(study_result if study_result is not None else _nominal_study(rows))
+        save_figure(fig, plot, force=force)
+        info(f"wrote {plot}")
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _bearing_rows(
+    design: Design, method: str, pivot: float
+) -> list[tuple[dict[str, Any], PassiveBearingResult | None]]:
+    """Per bearing: a JSON-ready dict (values, source, stated, difference) and the result."""
+    from dataclasses import asdict
+
+    from ambdesign.passive import compute_bearing
+
+    rows: list[tuple[dict[str, Any], PassiveBearingResult | None]] = []
+    for b in design.passive_bearings:
+        stated = asdict(b.stated) if b.stated is not None else None
+        if b.has_geometry:
+            r = compute_bearing(b, method=method, pivot=pivot)  # type: ignore[arg-type]
+            values = r.to_dict()
+            diff = (
+                {k: (values[k] - v) / abs(v) if v else None for k, v in stated.items()}
+                if stated is not None
+                else None
+            )
+            rows.append(
+                ({"name": b.name, "source": "geometry", "values": values, "stated": stated,
+                  "difference": diff, "rings": _ring_count(b)}, r)
+            )
+        else:
+            assert stated is not None  # the spec requires geometry or stated values
+            rows.append(
+                ({"name": b.name, "source": "stated", "values": stated, "stated": stated,
+                  "difference": None, "rings": None}, None)
+            )
+    return rows
+
+
+def _ring_count(b: PassiveBearing) -> dict[str, int]:
+    return {"rotor": len(b.rotor_rings), "stator": len(b.stator_rings)}
+
+
+def _total(rows: list[tuple[dict[str, Any], Any]]) -> dict[str, float]:
+    """Sums of the Table 1 properties over the passive bearings (tilt about the pivot)."""
+    return {k: float(sum(r["values"][k] for r, _ in rows)) for k, *_ in ROWS}
+
+
+def _print_table(
+    design: Design,
+    rows: list[tuple[dict[str, Any], Any]],
+    spec: Path | None,
+    method: str,
+    pivot: float,
+) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+
+    t = Table(
+        title=(
+            f"passive bearings of {escape(design.name)}  [dim]({escape(spec_label(spec))}, "
+            f"method {method}, tilt about z = {fmt(pivot * 1e3)} mm)[/dim]"
+        ),
+        title_justify="left",
+    )
+    t.add_column("property")
+    t.add_column("unit")
+    for r, _ in rows:
+        label = f"{r['name']}"
+        if r["source"] == "geometry":
+            n = r["rings"]
+            t.add_column(
+                f"{escape(label)}\ncomputed\n(rings: rotor {n['rotor']}, stator {n['stator']})",
+                justify="right",
+            )
+            if r["stated"] is not None:
+                t.add_column(f"{escape(label)}\nstated", justify="right")
+                t.add_column(f"{escape(label)}\ndifference", justify="right")
+        else:
+            t.add_column(f"{escape(label)}\nstated", justify="right")
+    t.add_column("total", justify="right")
+    total = _total(rows)
+    for key, name, unit, factor in ROWS + EXTRA_ROWS:
+        cells = [name, unit]
+        for r, _ in rows:
+            v = r["values"].get(key)
+            cells.append(fmt(None if v is None else v * factor))
+            if r["source"] == "geometry" and r["stated"] is not None:
+                s = r["stated"].get(key)
+                d = r["difference"].get(key) if s is not None else None
+                cells.append(fmt(s))
+                cells.append("-" if d is None else f"{100 * d:+.1f} %")
+        cells.append(fmt(total[key]) if key in total else "")
+        t.add_row(*cells)
+    console().print(t)
+    for r, _ in rows:
+        s = r["stated"]
+        if s is not None and s["radial_stiffness"]:
+            res = (s["axial_instability"] - 2 * s["radial_stiffness"]) / s["axial_instability"]
+            if abs(res) > 0.05:
+                console().print(
+                    f"[yellow]{escape(r['name'])}[/yellow]: stated axial instability "
+                    f"{fmt(s['axial_instability'])} N/m breaks Earnshaw's 2 k_r = "
+                    f"{fmt(2 * s['radial_stiffness'])} N/m by {100 * abs(res):.0f} % "
+                    "(rigid magnets without iron obey it exactly)",
+                    soft_wrap=True,
+                )
+
+
+def _print_study(st: PassiveStudy) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+
+    t = Table(
+        title=f"study of {escape(', '.join(st.parameters))}", title_justify="left"
+    )
+    t.add_column("variant")
+    t.add_column("bearing")
+    for _, name, unit, _f in ROWS:
+        t.add_column(f"{name}\n[{unit}]", justify="right")
+    for p in st.points:
+        for b in p.bearings:
+            if st.studied and b.name not in st.studied and len(p.bearings) > 1:
+                continue
+            t.add_row(
+                escape(p.label),
+                escape(b.name),
+                *(fmt(getattr(b, k) * f) for k, _, _, f in ROWS),
+            )
+    console().print(t)
+
+
+def _nominal_study(rows: list[tuple[dict[str, Any], Any]]) -> PassiveStudy:
+    """The design's own bearings as a one-point 'study' (for the plot without --study)."""
+    from ambdesign.passive import PassiveStudy, StudyPoint
+
+    results = tuple(r for _, r in rows if r is not None)
+    return PassiveStudy(
+        parameters=(), studied=tuple(b.name for b in results),
+        points=(StudyPoint("nominal", {}, results),),
+    )
+
+
+# --------------------------------------------------------------------------
+# Study variants: edit the spec's YAML data, validate, convert
+# --------------------------------------------------------------------------
+
+
+def parse_study(text: str) -> tuple[list[str], list[list[str]]]:
+    """``"A+B=1+2,3+4"`` -> (["A", "B"], [["1", "2"], ["3", "4"]]).
+
+    Raises
+    ------
+    SpecError
+        Malformed option (no ``=``, empty values, mismatched ``+`` counts).
+    """
+    from ambdesign.errors import SpecError
+
+    if "=" not in text:
+        raise SpecError(
+            f"--study: expected PARAM=VALUES such as 'II.rotor_stack.count=3,4', instead received {text!r}"
+        )
+    lhs, rhs = text.split("=", 1)
+    params = [p.strip() for p in _SPLIT_PLUS.split(lhs)]
+    if not all(params):
+        raise SpecError(f"--study: expected parameter paths joined by '+', instead received {lhs!r}")
+    points = []
+    for item in rhs.split(","):
+        if not item.strip():
+            continue
+        values = [v.strip() for v in _SPLIT_PLUS.split(item.strip())]
+        if len(values) != len(params) or not all(values):
+            raise SpecError(
+                f"--study: expected {len(params)} value{'s' if len(params) > 1 else ''} joined by "
+                f"'+' per point for {'+'.join(params)}, instead received {item.strip()!r}"
+            )
+        points.append(values)
+    if not points:
+        raise SpecError(f"--study: expected at least one value, instead received {rhs!r}")
+    return params, points
+
+
+def _variants(
+    spec: Path | None, studies: list[str]
+) -> tuple[list[str], list[tuple[str, dict[str, str], tuple[PassiveBearing, ...]]]]:
+    import yaml
+
+    from ambdesign.cli.common import default_spec_path
+    from ambdesign.spec import load_spec_text
+
+    path = spec if spec is not None else default_spec_path()
+    data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    parsed = [parse_study(s) for s in studies]
+    params = [p for ps, _ in parsed for p in ps]
+    out = []
+    for combo in itertools.product(*(pts for _, pts in parsed)):
+        variant = copy.deepcopy(data)
+        values: dict[str, str] = {}
+        for (ps, _), vals in zip(parsed, combo, strict=True):
+            for p, v in zip(ps, vals, strict=True):
+                set_path(variant, p, _value(v))
+                values[p] = v
+        label = " / ".join("+".join(vals) for vals in combo)
+        design = load_spec_text(
+            yaml.safe_dump(variant, sort_keys=False), file=f"{spec_label(spec)} [{label}]",
+            base=path.resolve().parent,
+        )
+        out.append((label, values, design.passive_bearings))
+    return params, out
+
+
+def _value(text: str) -> Any:
+    """A study value as YAML would read it: int, float, or the string (a quantity)."""
+    for conv in (int, float):
+        try:
+            return conv(text)
+        except ValueError:
+            continue
+    return text
+
+
+_INDEX = re.compile(r"^([^\[\]]+)((?:\[\d+\])*)$")
+
+
+def set_path(data: dict[str, Any], path: str, value: Any) -> None:
+    """Set ``value`` at a dotted path; the first part may be a passive bearing's name.
+
+    Raises
+    ------
+    SpecError
+        Unknown bearing, missing list item, or a path through a non-mapping.
+    """
+    from ambdesign.errors import SpecError
+
+    parts = path.split(".")
+    node: Any = data
+    bearings = data.get("passive_bearings") or []
+    names = [b.get("name") for b in bearings if isinstance(b, dict)]
+    if parts[0] in names and parts[0] not in data:
+        node = bearings[names.index(parts[0])]
+        parts = parts[1:]
+    if not parts:
+        raise SpecError(f"--study: expected a field after the bearing name, instead received {path!r}")
+    for i, part in enumerate(parts):
+        m = _INDEX.match(part)
+        if m is None:
+            raise SpecError(
+                f"--study: expected a field name or name[i], instead received {part!r} in {path!r}"
+            )
+        key, idx = m.group(1), [int(k) for k in re.findall(r"\d+", m.group(2))]
+        last = i == len(parts) - 1 and not idx
+        if not isinstance(node, dict):
+            raise SpecError(f"--study: expected a mapping at {key!r} in {path!r}, instead received {node!r}")
+        if last:
+            node[key] = value
+            return
+        if key not in node:
+            if i == 0 and node is data:
+                raise SpecError(
+                    f"--study: expected a passive bearing name ({', '.join(map(str, names))}) or a "
+                    f"spec section, instead received {key!r} in {path!r}"
+                )
+            node[key] = {}
+        node = node[key]
+        for j, k in enumerate(idx):
+            if not isinstance(node, list) or k >= len(node):
+                raise SpecError(f"--study: expected item [{k}] of a list at {key!r} in {path!r}")
+            if i == len(parts) - 1 and j == len(idx) - 1:
+                node[k] = value
+                return
+            node = node[k]
