@@ -412,3 +412,14 @@ def test_cli_sample_rates(fan_path) -> None:  # type: ignore[no-untyped-def]
     out = json.loads(res.stdout)["sample_rates"]
     assert out["sample_rate"] == [2000.0, 20000.0]
     assert out["loop_radius"][0] > 1.0 > out["loop_radius"][1]
+
+
+def test_current_loop_bandwidth_comes_from_the_model(fan_lag: Design) -> None:
+    """ActiveBearing.current_loop_bandwidth sets the coil rate w_a + R/L; the keyword overrides it."""
+    design = _with_active(fan_lag, current_loop_bandwidth=1000.0)
+    amp = simulate.amplifier(design)
+    assert amp.rate == pytest.approx(2 * math.pi * 1000.0 + 942.0)
+    assert simulate.amplifier(design, current_loop_bandwidth=0.0).rate == pytest.approx(942.0)
+    coil = simulate.coil_model(amp)
+    assert coil.dcgain() == pytest.approx(1.0)
+    assert coil.poles()[0].real == pytest.approx(-amp.rate)

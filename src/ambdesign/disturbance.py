@@ -189,7 +189,8 @@ def has_integrator(controller: StateSpace, *, tol: float = 1e-9) -> bool:
     return bool(np.any(np.abs(poles) <= tol * scale))
 
 
-def operating_point_plant(design: Design, results: Any, *, current_loop_bandwidth: float = 0.0) -> StateSpace:
+def operating_point_plant(design: Design, results: Any, *,
+                          current_loop_bandwidth: float | None = None) -> StateSpace:
     """The simulated plant linearised where the rotor hovers: steady current, nominal gap.
 
     The plant analysis linearises eq. 6 at i = 0 (paper eq. 7); the rotor
@@ -336,7 +337,7 @@ def sine_dwell(
     amplitude: float = 0.01,
     periods: int = 4,
     settle: float = 0.06,
-    current_loop_bandwidth: float = 0.0,
+    current_loop_bandwidth: float | None = None,
 ) -> SineDwellResult:
     """Sine-dwell check of the dynamic stiffness by the nonlinear time simulation.
 
@@ -357,7 +358,7 @@ def sine_dwell(
         Periods fitted.
     settle : float
         Transient allowed before the fit [s].
-    current_loop_bandwidth : float
+    current_loop_bandwidth : float, optional
         [Hz] (:func:`ambdesign.simulate.amplifier`).
 
     Returns

@@ -194,6 +194,10 @@ class ActiveBearing:
         kappa: the coil's effective ampere-turns are kappa N i (1 = no
         correction); the optional second correction of the force fit
         (``ambdesign.actuator.fit_force``), for coil flux leakage.
+    current_loop_bandwidth : float
+        Amplifier current-loop bandwidth [Hz] when ``coil_inductance > 0``;
+        0 = voltage-mode drive, the current lags the command with the coil's
+        L/R (``ambdesign.simulate``).
     """
 
     pole_area_inner: float
@@ -212,6 +216,7 @@ class ActiveBearing:
     supply_voltage: float | None = None
     position: float | None = 0.0
     current_factor: float = 1.0
+    current_loop_bandwidth: float = 0.0
 
 
 @dataclass(frozen=True)

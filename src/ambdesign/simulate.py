@@ -795,22 +795,24 @@ def axial_dynamics(design: Design, results: Any) -> AxialDynamics:
     )
 
 
-def amplifier(design: Design, *, current_loop_bandwidth: float = 0.0) -> Amplifier:
+def amplifier(design: Design, *, current_loop_bandwidth: float | None = None) -> Amplifier:
     """The amplifier and coil of ``design``'s active bearing.
 
     Parameters
     ----------
     design : Design
-    current_loop_bandwidth : float
-        [Hz]; 0 = voltage-mode drive (module docstring).
+    current_loop_bandwidth : float, optional
+        [Hz]; ``ActiveBearing.current_loop_bandwidth`` when omitted
+        (0 = voltage-mode drive, module docstring).
     """
     a = design.active_bearing
+    bw = a.current_loop_bandwidth if current_loop_bandwidth is None else current_loop_bandwidth
     return Amplifier(
         current_limit=a.current_limit,
         coil_resistance=a.coil_resistance,
         coil_inductance=a.coil_inductance,
         supply_voltage=a.supply_voltage,
-        current_loop_bandwidth=current_loop_bandwidth,
+        current_loop_bandwidth=bw,
     )
 
 
@@ -912,7 +914,7 @@ def liftoff(
     force_law: ForceLaw = "nonlinear",
     sensor_noise: float | None = None,
     seed: int = 0,
-    current_loop_bandwidth: float = 0.0,
+    current_loop_bandwidth: float | None = None,
     controller: StateSpace | None = None,
 ) -> LiftOffResult:
     """Simulate the lift-off of ``design`` (paper sec. 5, Figures 11-12).
@@ -935,9 +937,9 @@ def liftoff(
         Override of ``liftoff.sensor_noise`` [m].
     seed : int
         Seed of the sensor noise.
-    current_loop_bandwidth : float
-        Amplifier current-loop bandwidth [Hz] when the coil has inductance
-        (0 = voltage-mode drive).
+    current_loop_bandwidth : float, optional
+        Override of ``active_bearing.current_loop_bandwidth`` [Hz] (0 =
+        voltage-mode drive).
     controller : StateSpace, optional
         Simulate this controller instead of the LTR design's.
 
@@ -1151,7 +1153,7 @@ class SampleRateStudy:
 
 def sample_rate_study(design: Design, results: Any, sample_rates: FloatArray, *,
                       duration: float | None = None,
-                      current_loop_bandwidth: float = 0.0) -> SampleRateStudy:
+                      current_loop_bandwidth: float | None = None) -> SampleRateStudy:
     """Simulate the lift-off at several sample rates and compare with the sampled loop's stability.
 
     Parameters
@@ -1161,7 +1163,7 @@ def sample_rate_study(design: Design, results: Any, sample_rates: FloatArray, *,
         [Hz].
     duration : float, optional
         Override of ``liftoff.duration`` [s].
-    current_loop_bandwidth : float
+    current_loop_bandwidth : float, optional
         [Hz] (:func:`amplifier`).
 
     Returns

@@ -47,9 +47,9 @@ SPEC_ARG = typer.Argument(None, help="Spec file (default: the bundled fan).", sh
 JSON_OPT = typer.Option(None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout).")
 FORCE_OPT = typer.Option(False, "--force", help="Overwrite existing output files.")
 BANDWIDTH_OPT = typer.Option(
-    "0 Hz", "--current-loop-bandwidth", metavar="FREQ",
-    help="Amplifier current-loop bandwidth when the coil has inductance (0 = voltage-mode drive: "
-         "the current lags with L/R).",
+    None, "--current-loop-bandwidth", metavar="FREQ",
+    help="Override the amplifier's current-loop bandwidth when the coil has inductance "
+         "(0 = voltage-mode drive: the current lags with L/R).",
 )
 
 
@@ -82,7 +82,7 @@ def liftoff(
     design = load_design(spec)
     fs = _quantity(sample_rate, "frequency", "--sample-rate")
     t_end = _quantity(duration, "time", "--duration")
-    bw = _quantity(current_loop_bandwidth, "frequency", "--current-loop-bandwidth") or 0.0
+    bw = _quantity(current_loop_bandwidth, "frequency", "--current-loop-bandwidth")
     results = Results(design)
     kw: dict[str, Any] = {"sample_rate": fs, "duration": t_end, "seed": seed, "current_loop_bandwidth": bw}
     main = run_liftoff(design, results, mode="discrete" if discrete else "continuous", **kw)
@@ -132,7 +132,7 @@ def sample_rates(
 
     design = load_design(spec)
     values = [_quantity(r.strip(), "frequency", "--rates") for r in rates.split(",") if r.strip()]
-    bw = _quantity(current_loop_bandwidth, "frequency", "--current-loop-bandwidth") or 0.0
+    bw = _quantity(current_loop_bandwidth, "frequency", "--current-loop-bandwidth")
     study = sample_rate_study(design, Results(design), np.array(values, dtype=float),
                               duration=_quantity(duration, "time", "--duration"),
                               current_loop_bandwidth=bw)
@@ -206,7 +206,8 @@ def disturbance(
         raise typer.Exit(1)
 
 
-def _loop_radii(design: Any, results: Any, runs: list[LiftOffResult], bw: float) -> dict[int, str]:
+def _loop_radii(design: Any, results: Any, runs: list[LiftOffResult],
+                bw: float | None) -> dict[int, str]:
     """Spectral radius of the linearised sampled loop of each discrete run (by id)."""
     from ambdesign.simulate import amplifier, controller_for, sampled_loop_radius, simulated_plant
 
