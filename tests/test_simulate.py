@@ -326,7 +326,9 @@ def test_liftoff_result_is_json_ready(lag_liftoff: simulate.LiftOffResult) -> No
 
     d = json.loads(dumps_json(lag_liftoff.to_dict()))
     assert d["settled"] is True
-    assert len(d["time"]) == len(d["gap"]) == len(d["current"]) == 5000
+    assert d["series_stride"] == 3
+    assert len(d["time"]) == len(d["gap"]) == len(d["current"]) == 1667
+    assert d["time"][1] == pytest.approx(3e-4)
 
 
 def test_check_path_stays_light() -> None:

@@ -115,6 +115,8 @@ _DG = 1.0e-7  # [m]
 _STEADY_FRACTION = 0.1
 #: Steady peak-to-peak current, as a fraction of the limit, reported as a limit cycle.
 _RIPPLE_FRACTION = 0.05
+#: Largest number of points per time series in ``LiftOffResult.to_dict``.
+JSON_SERIES_POINTS = 2000
 
 
 @dataclass(frozen=True)
@@ -748,7 +750,12 @@ class LiftOffResult:
         return math.isfinite(self.settling_time)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (SI)."""
+        """JSON-ready dict (SI); the time series every ``series_stride``-th sample.
+
+        The series are thinned to at most :data:`JSON_SERIES_POINTS` points
+        (the metrics are computed on every sample).
+        """
+        stride = max(1, math.ceil(self.time.size / JSON_SERIES_POINTS))
         return {
             "mode": self.mode,
             "sample_rate": self.sample_rate,
@@ -773,11 +780,12 @@ class LiftOffResult:
             "sensor_noise": self.sensor_noise,
             "step": self.step,
             "notes": list(self.notes),
-            "time": self.time.tolist(),
-            "gap": self.gap.tolist(),
-            "gap_reference": self.gap_reference.tolist(),
-            "current": self.current.tolist(),
-            "current_command": self.current_command.tolist(),
+            "series_stride": stride,
+            "time": self.time[::stride].tolist(),
+            "gap": self.gap[::stride].tolist(),
+            "gap_reference": self.gap_reference[::stride].tolist(),
+            "current": self.current[::stride].tolist(),
+            "current_command": self.current_command[::stride].tolist(),
         }
 
 
