@@ -209,12 +209,33 @@ def eigensolve(model: RotorModel, speed: FloatArray) -> tuple[ComplexArray, Comp
     lam : ndarray, shape (n, 4)
         Eigenvalues [1/s].
     disp : ndarray, shape (n, 2, 4)
-        Displacement part (u) of each eigenvector (column j for lam[:, j]).
+        Displacement part (u) of each eigenvector (column j for lam[:, j]),
+        not normalised.
+
+    Notes
+    -----
+    Coupled models solve only the eigenvalues (``numpy.linalg.eigvals``, a
+    third cheaper than ``eig``) and take each mode shape from the 2x2
+    quadratic pencil ``Q = lam^2 Mc + lam (Dc + W Gc) + Kc``, singular at an
+    eigenvalue: ``u`` is orthogonal to the larger of its rows,
+    ``u = [-Q_i1, Q_i0]``.
     """
     from ambdesign.rotor import eig_blocks
 
-    lam, vec = eig_blocks(model.state_matrices(speed), decoupled=model.decoupled)
-    return lam, vec[:, 0:2, :]
+    w = np.asarray(speed, dtype=float)
+    a = model.state_matrices(w)
+    if model.decoupled:
+        lam, vec = eig_blocks(a, decoupled=True)
+        return lam, vec[:, 0:2, :]
+    lam = np.linalg.eigvals(a)
+    damp = model.damping_matrix[None, None] + w[:, None, None, None] * model.gyroscopic_matrix()[None, None]
+    lam4 = lam[..., None, None]
+    q = lam4**2 * model.mass_matrix + lam4 * damp + model.stiffness_matrix  # (n, 4, 2, 2)
+    row0 = np.stack([-q[..., 0, 1], q[..., 0, 0]], axis=-1)
+    row1 = np.stack([-q[..., 1, 1], q[..., 1, 0]], axis=-1)
+    use0 = (np.abs(q[..., 0, :]).sum(-1) >= np.abs(q[..., 1, :]).sum(-1))[..., None]
+    u = np.where(use0, row0, row1)  # (n, 4, 2)
+    return lam, np.moveaxis(u, -1, 1)
 
 
 def _tilt_fraction(model: RotorModel, disp: ComplexArray) -> FloatArray:
