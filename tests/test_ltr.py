@@ -300,3 +300,50 @@ def test_fan_analysis(fan_design) -> None:  # type: ignore[no-untyped-def]
     cp = Results(pre)["controller"]
     assert cp.discretisation == "tustin-prewarp"
     assert cp.prewarp_frequency == pytest.approx(cp.crossover)
+
+
+def test_sensitivity_zones_settable_in_the_spec(tmp_path, fan_path) -> None:  # type: ignore[no-untyped-def]
+    from ambdesign import gates
+    from ambdesign.analyses import Results
+    from ambdesign.errors import SpecError
+    from ambdesign.spec import load_spec
+
+    import shutil
+
+    text = fan_path.read_text()
+    for data in fan_path.parent.glob("*.csv"):  # files the spec names, relative to it
+        shutil.copy(data, tmp_path / data.name)
+    spec = tmp_path / "zones.yaml"
+    spec.write_text(
+        text.replace(
+            "  recovery_error: 0.1\n", "  recovery_error: 0.1\n  sensitivity_zones: [1.05, 1.5, 2.0]\n"
+        )
+    )
+    design = load_spec(spec)
+    assert design.controller.sensitivity_zones == (1.05, 1.5, 2.0)
+    r = Results(design)
+    assert r["controller"].sensitivity_zone == "B"  # max|S| = 1.105
+    (g,) = gates.evaluate(design, r, only={"peak-sensitivity"})
+    assert g.limit == 1.05
+    assert not g.passed
+    spec.write_text(
+        text.replace("  recovery_error: 0.1\n", "  recovery_error: 0.1\n  sensitivity_zones: [4, 3, 5]\n")
+    )
+    with pytest.raises(SpecError, match="increasing sensitivity_zones"):
+        load_spec(spec)
+
+
+def test_design_modules_stay_light() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\nimport ambdesign.ltr, ambdesign.robust, ambdesign.frf_io, ambdesign.gates.control\n"
+        "print(' '.join(sorted({m.split('.')[0] for m in sys.modules})))"
+    )
+    mods = set(
+        subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        ).stdout.split()
+    )
+    assert not mods & {"scipy", "control", "matplotlib", "pint", "pydantic"}

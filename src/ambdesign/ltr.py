@@ -1139,4 +1139,5 @@ def analyse(design: Design, results: Any) -> LtrDesign:
         recovery=c.recovery,
         recovery_error=c.recovery_error,
         prewarp=c.prewarp,
+        zone_limits=c.sensitivity_zones,
     )

@@ -312,6 +312,8 @@ class Controller:
         Factor (>= 1) on the modelling error in the small-gain test.
     sweep_from, sweep_to : float
         Bandwidth sweep range [Hz].
+    sensitivity_zones : tuple of float
+        ISO 14839-3 peak-sensitivity zone limits A/B, B/C, C/D (ratios).
     """
 
     bandwidth: float
@@ -322,6 +324,7 @@ class Controller:
     safety_factor: float = 1.0
     sweep_from: float = 10.0
     sweep_to: float = 100.0
+    sensitivity_zones: tuple[float, float, float] = (3.0, 4.0, 5.0)
 
 
 @dataclass(frozen=True)

@@ -17,8 +17,6 @@ from ambdesign.model import Design
 GAIN_MARGIN = 2.0
 #: Default smallest phase margin [rad] (30 deg).
 PHASE_MARGIN = math.radians(30.0)
-#: ISO 14839-3 A/B zone limit of the peak sensitivity (newly commissioned machines).
-PEAK_SENSITIVITY = 3.0
 
 
 @gate("closed-loop-stable", title="Nominal closed loop stable", unit="1/s", sense="max")
@@ -71,7 +69,8 @@ def peak_sensitivity(design: Design, results: Any) -> Measure:
     ab, bc, cd = c.sensitivity_zone_limits
     return Measure(
         c.peak_sensitivity,
-        PEAK_SENSITIVITY,
+        ab,  # ISO 14839-3 A/B: newly commissioned machines
+
         f"max |S| = {c.peak_sensitivity:.3g} ({db:.1f} dB) at {c.peak_sensitivity_frequency:.0f} Hz: "
         f"ISO 14839-3 zone {c.sensitivity_zone} (A/B {ab:g}, B/C {bc:g}, C/D {cd:g}).",
     )

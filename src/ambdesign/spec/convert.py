@@ -234,6 +234,11 @@ def to_design(spec: s.Spec, located: Located, *, base: Path, problems: list[Prob
         safety_factor=c.safety_factor,
         sweep_from=c.sweep.from_,
         sweep_to=c.sweep.to,
+        sensitivity_zones=(
+            c.sensitivity_zones[0],
+            c.sensitivity_zones[1],
+            c.sensitivity_zones[2],
+        ),
     )
     if c.bandwidth >= c.sample_rate / 2:
         ctx.problem(

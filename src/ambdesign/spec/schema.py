@@ -364,6 +364,19 @@ class ControllerSpec(_Section):
     prewarp: StrictBool = False
     safety_factor: NumGe1 = 1.0
     sweep: SweepSpec = Field(default_factory=SweepSpec)
+    sensitivity_zones: Annotated[list[NumGt0], Field(min_length=3, max_length=3)] = Field(
+        default_factory=lambda: [3.0, 4.0, 5.0],
+        description="ISO 14839-3 peak-sensitivity zone limits A/B, B/C, C/D.",
+    )
+
+    @model_validator(mode="after")
+    def _zones(self) -> ControllerSpec:
+        z = self.sensitivity_zones
+        if not z[0] < z[1] < z[2]:
+            raise ValueError(
+                f"expected increasing sensitivity_zones (A/B < B/C < C/D), instead received {z}"
+            )
+        return self
 
 
 class LiftOffSpec(_Section):
