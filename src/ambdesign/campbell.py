@@ -225,9 +225,9 @@ def eigensolve(model: RotorModel, speed: FloatArray) -> tuple[ComplexArray, Comp
     w = np.asarray(speed, dtype=float)
     a = model.state_matrices(w)
     if model.decoupled:
-        lam, vec = eig_blocks(a, decoupled=True)
-        return lam, vec[:, 0:2, :]
-    lam = np.linalg.eigvals(a)
+        lam_b, vec = eig_blocks(a, decoupled=True)
+        return lam_b, vec[:, 0:2, :]
+    lam = np.asarray(np.linalg.eigvals(a), dtype=complex)
     damp = model.damping_matrix[None, None] + w[:, None, None, None] * model.gyroscopic_matrix()[None, None]
     lam4 = lam[..., None, None]
     q = lam4**2 * model.mass_matrix + lam4 * damp + model.stiffness_matrix  # (n, 4, 2, 2)
