@@ -22,10 +22,12 @@ from ambdesign.cli.common import (
 )
 
 if TYPE_CHECKING:
+    from ambdesign.analyses import Results
     from ambdesign.gates import Gate
     from ambdesign.ltr import LtrDesign
     from ambdesign.model import Design
     from ambdesign.robust import Sweep
+    from ambdesign.verdict import CheckOutcome
 
 #: gate ids of ambdesign.gates.control, in table order.
 CONTROL_GATES = (
@@ -46,6 +48,23 @@ def register(app: typer.Typer) -> None:
     app.command("ltr")(ltr)
     app.command("sweep")(sweep)
     app.command("fit")(fit)
+
+
+def _outcome(design: Design, label: str, only: set[str]) -> tuple[CheckOutcome, Results]:
+    """Gates ``only`` and the analyses they used, as ``check`` reports them (one Results)."""
+    from ambdesign.analyses import Results
+    from ambdesign.gates import evaluate
+    from ambdesign.verdict import CheckOutcome
+
+    results = Results(design)
+    gates = evaluate(design, results, only=only)
+    outcome = CheckOutcome(
+        spec=label,
+        name=design.name,
+        gates=tuple(gates),
+        results={k: v.to_dict() for k, v in results.computed().items()},
+    )
+    return outcome, results
 
 
 def _with_controller(design: Design, **changes: Any) -> Design:
@@ -182,17 +201,13 @@ def ltr(
     """Design the LQG/LTR axial controller; print margins and the controller; export it."""
     from ambdesign.errors import AmbDesignError
     from ambdesign.io import save_figure, write_json, write_text
-    from ambdesign.verdict import run_check
 
     if export is not None and export.suffix.lower() not in (".json", ".h"):
         raise AmbDesignError(
             f"--export: expected a file ending in .json or .h, instead received {str(export)!r}"
         )
     design = _with_controller(load_design(spec, frf=frf), bandwidth=bandwidth, recovery=recovery)
-    outcome = run_check(design, spec_label=spec_label(spec), only=set(CONTROL_GATES))
-    from ambdesign.analyses import Results
-
-    results = Results(design)
+    outcome, results = _outcome(design, spec_label(spec), set(CONTROL_GATES))
     d = results["controller"]
     for w in d.warnings:
         warn(w)
@@ -335,7 +350,6 @@ def sweep(
     """Largest designated bandwidth passing the small-gain test (the paper's Figure 9)."""
     from ambdesign.errors import AmbDesignError
     from ambdesign.io import save_figure, write_json
-    from ambdesign.verdict import run_check
 
     if bisect and step is not None:
         raise AmbDesignError("expected either --step or --bisect, instead received both")
@@ -344,7 +358,7 @@ def sweep(
     lo = c.sweep_from if low is None else low
     hi = c.sweep_to if high is None else high
     result = _run_sweep(design, low=lo, high=hi, step=step, bisect=bisect, safety=c.safety_factor)
-    outcome = run_check(design, spec_label=spec_label(spec), only={"robust-stability"})
+    outcome, _ = _outcome(design, spec_label(spec), {"robust-stability"})
     passed = outcome.passed and result.largest_passing is not None
     if json_out != "-":
         _print_sweep(result, c.bandwidth)
