@@ -83,10 +83,10 @@ from ambdesign.model import PassiveBearing, Ring
 FloatArray = NDArray[np.float64]
 Method = Literal["fast", "reference"]
 
-#: vacuum permeability [H/m] (CODATA 2018, as scipy.constants.mu_0; not imported
+#: vacuum permeability [H/m] (CODATA 2022, as scipy.constants.mu_0; not imported
 #: from scipy here because ``import scipy.constants`` costs ~0.2 s on the
 #: ``ambdesign check`` path: tests assert equality with scipy.constants.mu_0).
-MU_0 = 1.25663706212e-6
+MU_0 = 1.25663706127e-6
 
 #: Gauss-Legendre nodes per face sub-interval for the tilt integrals; the
 #: quadrature converges geometrically (tests: 1e-9 relative at this count for

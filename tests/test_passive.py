@@ -1,0 +1,352 @@
+"""Passive ring bearings: closed forms, limits, invariants, the fan geometry, CLI, plot, gate.
+
+The magpylib cross-checks are in tests/test_passive_reference.py.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.special as sp
+import yaml
+from scipy.integrate import quad
+from typer.testing import CliRunner
+
+from ambdesign import elliptic, passive
+from ambdesign.errors import DesignError, OutputExistsError, SpecError
+from ambdesign.model import PassiveBearing, Ring
+from ambdesign.spec import load_spec, load_spec_text
+
+ROOT = Path(__file__).resolve().parents[1]
+FAN_GEOMETRY = ROOT / "configs" / "fan-geometry.yaml"
+BR = 1.23
+
+
+def pair(*, gap: float = 2e-3, j2: float = BR, r_in: float = 4e-3, r_out: float = 10e-3,
+         h: float = 4e-3, z: float = 0.0) -> PassiveBearing:
+    """Rotor ring at z, an equal stator ring above it."""
+    return PassiveBearing(
+        "pair",
+        rotor_rings=(Ring(r_in, r_out, h, z, BR),),
+        stator_rings=(Ring(r_in, r_out, h, z + h + gap, j2),),
+    )
+
+
+def concentric(offset: float) -> PassiveBearing:
+    """Rotor ring inside an equal-height stator ring, same polarization (repelling)."""
+    return PassiveBearing(
+        "conc",
+        rotor_rings=(Ring(6e-3, 10e-3, 3e-3, offset, BR),),
+        stator_rings=(Ring(11e-3, 15e-3, 3e-3, 0.0, BR),),
+    )
+
+
+def shifted(b: PassiveBearing, dz: float) -> PassiveBearing:
+    return dataclasses.replace(
+        b, rotor_rings=tuple(dataclasses.replace(r, z=r.z + dz) for r in b.rotor_rings)
+    )
+
+
+# --- elliptic integrals (Carlson 1995, DLMF 19) against scipy.special ---------------------------
+
+
+def test_elliptic_integrals_match_scipy() -> None:
+    m = np.concatenate([np.linspace(0.0, 0.999, 400), 1.0 - np.logspace(-14, -2, 40)])
+    k, e = elliptic.ellipkm_e(m)
+    np.testing.assert_allclose(k, sp.ellipk(m), rtol=2e-14)
+    np.testing.assert_allclose(e, sp.ellipe(m), rtol=2e-14)
+    np.testing.assert_allclose(elliptic.ellipk(m), sp.ellipk(m), rtol=2e-14)
+    rng = np.random.default_rng(1)
+    x, y, z = rng.random(300), rng.random(300), rng.random(300) + 0.1
+    p = 3 * rng.random(300) + 1e-6
+    np.testing.assert_allclose(elliptic.elliprf(x, y, z), sp.elliprf(x, y, z), rtol=4e-15)
+    np.testing.assert_allclose(elliptic.elliprd(x, y, z), sp.elliprd(x, y, z), rtol=4e-15)
+    np.testing.assert_allclose(elliptic.elliprj(x, y, z, p), sp.elliprj(x, y, z, p), rtol=1e-14)
+    n = np.linspace(-3.0, 0.99, 50)
+    mm = np.linspace(0.0, 0.99, 50)
+    pi_ref = sp.ellipk(mm) + n / 3 * sp.elliprj(0.0, 1 - mm, 1.0, 1 - n)
+    np.testing.assert_allclose(elliptic.ellippi(n, mm), pi_ref, rtol=1e-14)
+    # Pi(0 | m) = K(m) and Pi(n | 0) = pi / (2 sqrt(1 - n)) (DLMF 19.6.1, 19.6.3)
+    np.testing.assert_allclose(elliptic.ellippi(0.0, mm), sp.ellipk(mm), rtol=1e-15)
+    np.testing.assert_allclose(elliptic.ellippi(n, 0.0), np.pi / (2 * np.sqrt(1 - n)), rtol=1e-14)
+
+
+def test_mu_0_is_codata() -> None:
+    import scipy.constants
+
+    assert passive.MU_0 == scipy.constants.mu_0
+
+
+# --- loop kernels --------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("a", "b"), [(0.01, 0.01), (0.01, 0.015), (0.02, 0.005)])
+def test_loop_kernels_are_derivative_and_integral_of_the_mutual_inductance(a: float, b: float) -> None:
+    u = np.array([-0.01, 0.0005, 0.003, 0.02])
+    aa, bb = np.full_like(u, a), np.full_like(u, b)
+    h = 1e-7
+    num = (passive.loop_mutual(aa, bb, u + h) - passive.loop_mutual(aa, bb, u - h)) / (2 * h)
+    np.testing.assert_allclose(passive.loop_mutual_du(aa, bb, u), num, rtol=1e-6)
+    def n_of(x: float) -> float:
+        return float(passive.loop_mutual_integral(np.array([a]), np.array([b]), np.array([x]))[0])
+
+    u0 = 0.0005  # away from the log singularity of M at u = 0 when a = b
+    for ui in u[u > 0]:
+        ref, _ = quad(lambda s: float(passive.loop_mutual(np.array(a), np.array(b), np.array(s))),
+                      u0, ui, epsabs=0, epsrel=1e-12, limit=200)
+        assert n_of(ui) - n_of(u0) == pytest.approx(ref, rel=1e-9, abs=1e-18)
+        assert n_of(-ui) == pytest.approx(-n_of(ui), rel=1e-14)  # odd
+    assert n_of(0.0) == 0.0
+
+
+def test_loop_mutual_far_field_is_dipole_dipole() -> None:
+    # M -> mu_0 pi a^2 b^2 / (2 z^3) for z >> a, b (two coaxial magnetic dipoles)
+    a, b, z = 1e-3, 2e-3, 0.5
+    m = float(passive.loop_mutual(np.array(a), np.array(b), np.array(z)))
+    assert m == pytest.approx(math.pi * a**2 * b**2 / (2 * z**3), rel=1e-4)
+
+
+# --- bearing properties: limits and invariants ---------------------------------------------------
+
+
+def test_far_field_force_is_dipole_dipole() -> None:
+    # coaxial dipoles m = J V / mu_0: F = -3 mu_0 m1 m2 / (2 pi z^4) (attracting when aligned)
+    r, h, z = 2e-3, 2e-3, 0.2
+    b = PassiveBearing("d", rotor_rings=(Ring(0.0, r, h, 0.0, BR),),
+                       stator_rings=(Ring(0.0, r, h, z, BR),))
+    m = BR * math.pi * r**2 * h / passive.MU_0
+    f = passive.compute_bearing(b).axial_force
+    assert f == pytest.approx(3 * passive.MU_0 * m * m / (2 * math.pi * z**4), rel=1e-3)  # finite size: O((r/z)^2)
+
+
+@pytest.mark.parametrize("b", [pair(), pair(j2=-BR), concentric(0.4e-3), concentric(-1e-3)])
+def test_axial_stiffness_is_the_derivative_of_the_force_and_obeys_earnshaw(b: PassiveBearing) -> None:
+    r = passive.compute_bearing(b)
+    h = 1e-7
+    fd = (passive.compute_bearing(shifted(b, h)).axial_force
+          - passive.compute_bearing(shifted(b, -h)).axial_force) / (2 * h)
+    assert r.axial_instability == pytest.approx(fd, rel=1e-6)
+    # Earnshaw for rigid coaxial magnets: dF_z/dz = 2 k_r
+    assert abs(r.earnshaw_residual) < 1e-12
+    assert r.axial_instability == pytest.approx(2 * r.radial_stiffness, rel=1e-12)
+
+
+def test_signs_attraction_and_repulsion() -> None:
+    att = passive.compute_bearing(pair())
+    assert att.axial_force > 0  # the stator above pulls the rotor up
+    assert att.radial_stiffness > 0 and att.axial_instability > 0
+    rep = passive.compute_bearing(pair(j2=-BR))
+    assert rep.axial_force < 0 and rep.radial_stiffness < 0
+    conc = passive.compute_bearing(concentric(-0.2e-3))
+    assert conc.radial_stiffness > 0  # concentric repelling rings centre radially
+    assert conc.axial_force < 0  # rotor below: pushed further down
+
+
+def test_force_is_odd_in_offset_for_identical_heights() -> None:
+    for d in (0.1e-3, 0.5e-3, 2e-3):
+        fp = passive.compute_bearing(concentric(d)).axial_force
+        fm = passive.compute_bearing(concentric(-d)).axial_force
+        assert fp == pytest.approx(-fm, rel=1e-12)
+    assert abs(passive.compute_bearing(concentric(0.0)).axial_force) < 1e-12
+
+
+def test_scaling_with_size_and_polarization() -> None:
+    # all lengths x s: F x s^2, k x s, k_t x s^3; F bilinear in J1 J2
+    b, s = concentric(0.3e-3), 1.7
+    r1 = passive.compute_bearing(b, pivot=-0.01)
+
+    def scale(ring: Ring) -> Ring:
+        return Ring(ring.inner_radius * s, ring.outer_radius * s, ring.height * s, ring.z * s,
+                    ring.polarization)
+
+    big = PassiveBearing("s", rotor_rings=tuple(map(scale, b.rotor_rings)),
+                         stator_rings=tuple(map(scale, b.stator_rings)))
+    r2 = passive.compute_bearing(big, pivot=-0.01 * s)
+    assert r2.axial_force == pytest.approx(r1.axial_force * s**2, rel=1e-10)
+    assert r2.radial_stiffness == pytest.approx(r1.radial_stiffness * s, rel=1e-10)
+    assert r2.tilt_stiffness == pytest.approx(r1.tilt_stiffness * s**3, rel=1e-9)
+    assert r2.coupling == pytest.approx(r1.coupling * s**2, rel=1e-9)
+    half = dataclasses.replace(
+        b, stator_rings=tuple(dataclasses.replace(r, polarization=r.polarization / 2)
+                              for r in b.stator_rings))
+    r3 = passive.compute_bearing(half, pivot=-0.01)
+    assert r3.axial_force == pytest.approx(r1.axial_force / 2, rel=1e-12)
+    assert r3.tilt_stiffness == pytest.approx(r1.tilt_stiffness / 2, rel=1e-12)
+
+
+def test_parallel_axis_rule_for_the_pivot() -> None:
+    # k_t(p) = k_t(e) + (e - p) F_z + (e - p)^2 k_r, e and k_t(e) independent of the pivot
+    b = pair(z=0.03)
+    rs = [passive.compute_bearing(b, pivot=p) for p in (-0.02, 0.0, 0.025, 0.05)]
+    for r in rs:
+        assert r.tilt_centre == pytest.approx(rs[0].tilt_centre, rel=1e-9)
+        assert r.tilt_stiffness_centre == pytest.approx(rs[0].tilt_stiffness_centre, rel=1e-7, abs=1e-9)
+        d = r.tilt_centre - r.pivot
+        assert r.tilt_stiffness == pytest.approx(
+            r.tilt_stiffness_centre + d * r.axial_force + d * d * r.radial_stiffness, rel=1e-9)
+        assert r.coupling == pytest.approx(d * r.radial_stiffness, rel=1e-9)
+
+
+def test_quadrature_has_converged() -> None:
+    design = load_spec(FAN_GEOMETRY)
+    for b in design.passive_bearings:
+        m1 = passive._moments(b, 0.0, passive.QUADRATURE_NODES)
+        m2 = passive._moments(b, 0.0, 4 * passive.QUADRATURE_NODES)
+        assert m1.tilt == pytest.approx(m2.tilt, rel=1e-9)
+        assert m1.coupling == pytest.approx(m2.coupling, rel=1e-9)
+
+
+def test_overlapping_rings_and_missing_geometry_are_rejected() -> None:
+    b = pair(gap=-1e-3)
+    with pytest.raises(DesignError, match="overlapping"):
+        passive.compute_bearing(b)
+    with pytest.raises(DesignError, match="expected rotor and stator ring geometry"):
+        passive.compute_bearing(PassiveBearing("x"))
+
+
+def test_calculator_import_stays_light() -> None:
+    code = ("import sys, ambdesign.passive; "
+            "print(any(m in sys.modules for m in ('scipy', 'scipy.special', 'magpylib', 'matplotlib')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+# --- the fan geometry (configs/fan-geometry.yaml): Table 1 as close as rigid magnets allow ------
+
+
+def test_fan_geometry_reproduces_table_1_where_rigid_magnets_can() -> None:
+    d = load_spec(FAN_GEOMETRY)
+    r1, r2 = (passive.compute_bearing(b) for b in d.passive_bearings)
+    # Table 1, bearing I: 8,000 N/m, 16.62 N m/rad, 49.44 N reached; 26,300 N/m cannot (Earnshaw)
+    assert r1.axial_force == pytest.approx(49.44, rel=1e-3)
+    assert r1.radial_stiffness == pytest.approx(8000, rel=1e-3)
+    assert r1.tilt_stiffness == pytest.approx(16.62, rel=1e-3)
+    assert r1.axial_instability == pytest.approx(16000, rel=1e-3)
+    # bearing II: 38,000 N/m and 1.4 N m/rad; 74,400 N/m within 2.1 %; force downward
+    assert r2.radial_stiffness == pytest.approx(38000, rel=1e-3)
+    assert r2.tilt_stiffness == pytest.approx(1.4, rel=2e-3)
+    assert r2.axial_instability == pytest.approx(74400, rel=0.025)
+    assert r2.axial_force < 0
+
+
+def test_fan_geometry_differs_from_the_bundled_fan_only_in_its_passive_bearings() -> None:
+    geo = yaml.safe_load(FAN_GEOMETRY.read_text())
+    fan = yaml.safe_load((ROOT / "configs" / "fan.yaml").read_text())
+    pg, pf = geo.pop("passive_bearings"), fan.pop("passive_bearings")
+    assert geo == fan
+    assert [b["stated"] for b in pg] == [b["stated"] for b in pf]
+
+
+def test_ring_count_study_has_the_papers_ordering() -> None:
+    # paper footnote 1: 3+3 33,450 < 3+4 38,000 < 4+4 44,510 N/m, 4+4 excessive axial instability
+    from ambdesign.cli.passive import _variants
+
+    params, variants = _variants(
+        FAN_GEOMETRY, ["II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4"])
+    st = passive.study(variants, parameters=tuple(params), studied=("II",))
+    k = {p.label: next(b for b in p.bearings if b.name == "II") for p in st.points}
+    assert k["3+3"].radial_stiffness < k["3+4"].radial_stiffness < k["4+4"].radial_stiffness
+    assert k["4+4"].axial_instability > 1.25 * k["3+4"].axial_instability
+
+
+# --- spec: the stack's `bottom` ------------------------------------------------------------------
+
+
+def _stack_spec(stack: str) -> str:
+    text = (ROOT / "configs" / "fan.yaml").read_text()
+    return text.replace(
+        "      axial_force: -21.2 N         # downward\n",
+        "      axial_force: -21.2 N\n    remanence: 1.23 T\n"
+        "    rotor_stack: {count: 3, inner_radius: 10 mm, outer_radius: 14 mm, height: 3 mm,"
+        " z: 0 mm}\n    stator_stack: " + stack + "\n",
+    )
+
+
+def test_stack_bottom_sets_the_centre() -> None:
+    d = load_spec_text(
+        _stack_spec("{count: 4, inner_radius: 15 mm, outer_radius: 20 mm, height: 3 mm, bottom: -4.5 mm}"),
+        base=ROOT / "configs")
+    zs = [r.z for r in d.passive_bearings[1].stator_rings]
+    np.testing.assert_allclose(zs, [-3e-3, 0.0, 3e-3, 6e-3], atol=1e-15)
+    pol = [r.polarization for r in d.passive_bearings[1].stator_rings]
+    assert pol == [BR, -BR, BR, -BR]
+
+
+@pytest.mark.parametrize("extra", ["", ", z: 0 mm, bottom: 1 mm"])
+def test_stack_needs_exactly_one_of_z_and_bottom(extra: str) -> None:
+    with pytest.raises(SpecError, match="exactly one of z"):
+        load_spec_text(
+            _stack_spec("{count: 2, inner_radius: 15 mm, outer_radius: 20 mm, height: 3 mm" + extra + "}"),
+            base=ROOT / "configs")
+
+
+# --- gate, CLI, plot ------------------------------------------------------------------------------
+
+
+def test_earnshaw_gate_on_the_papers_stated_values() -> None:
+    from ambdesign.analyses import Results
+    from ambdesign.gates.passive import earnshaw_consistency
+
+    d = load_spec(ROOT / "configs" / "fan.yaml")
+    m = earnshaw_consistency(d, Results(d))
+    assert m is not None
+    assert m.value == pytest.approx((26300 - 16000) / 26300, rel=1e-12)  # bearing I, 39 %
+    assert "bearing I" in m.explanation
+    stripped = dataclasses.replace(
+        d, passive_bearings=tuple(dataclasses.replace(b, stated=None) for b in d.passive_bearings))
+    assert earnshaw_consistency(stripped, Results(stripped)) is None
+
+
+def test_cli_passive_table_study_json_and_plot(tmp_path: Path) -> None:
+    from ambdesign.cli.app import app
+
+    runner = CliRunner()
+    res = runner.invoke(app, ["passive"])
+    assert res.exit_code == 0, res.output
+    assert "breaks Earnshaw" in res.output
+    out, fig = tmp_path / "p.json", tmp_path / "p.png"
+    res = runner.invoke(app, [
+        "passive", str(FAN_GEOMETRY), "--study", "II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4",
+        "--json", str(out), "--plot", str(fig)])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(out.read_text())
+    assert [p["label"] for p in doc["study"]["points"]] == ["3+3", "3+4", "4+4"]
+    b1 = doc["bearings"][0]
+    assert b1["source"] == "geometry"
+    assert b1["difference"]["axial_instability"] == pytest.approx(16000 / 26300 - 1, abs=2e-3)
+    assert doc["total"]["tilt_stiffness"] == pytest.approx(18.02, rel=2e-3)
+    assert fig.stat().st_size > 0
+    res = runner.invoke(app, ["passive", str(FAN_GEOMETRY), "--json", str(out)])
+    assert isinstance(res.exception, OutputExistsError)  # exists, no --force
+
+
+@pytest.mark.parametrize("bad", ["II.rotor_stack.count", "II.rotor_stack.count+II.z=3", "XX.a=1",
+                                 "II.rotor_stack.count=2.5"])
+def test_cli_study_bad_input_exits_2(bad: str) -> None:
+    from ambdesign.cli.app import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["passive", str(FAN_GEOMETRY), "--study", bad])
+    assert exc.value.code == 2
+
+
+def test_plot_tradeoff_data() -> None:
+    from ambdesign.cli.passive import _variants
+    from ambdesign.plots.passive import plot_tradeoff
+
+    params, variants = _variants(FAN_GEOMETRY, ["II.rotor_stack.count=3,4"])
+    st = passive.study(variants, parameters=tuple(params), studied=("II",))
+    fig = plot_tradeoff(st)
+    ax = fig.axes[0]
+    line = ax.lines[0]
+    ks = [next(b for b in p.bearings if b.name == "II") for p in st.points]
+    np.testing.assert_allclose(line.get_xdata(), [b.axial_instability for b in ks])
+    np.testing.assert_allclose(line.get_ydata(), [b.radial_stiffness for b in ks])
+    assert "N/m" in ax.get_xlabel() and "N/m" in ax.get_ylabel()
