@@ -304,3 +304,39 @@ def test_report_renders_in_headless_chromium(tmp_path: Path, fan_report: rp.Repo
     problems = mod.render(tmp_path / "r", tmp_path / "shots")  # type: ignore[attr-defined]
     assert problems == []
     assert (tmp_path / "shots" / "full.png").stat().st_size > 10_000
+
+
+# --------------------------------------------------------------------------- other designs
+
+
+@pytest.fixture(scope="module")
+def geometry_frf_report() -> rp.Report:
+    """The fan with ring geometry and the synthetic measured response: every optional section."""
+    from ambdesign.cli.common import load_design
+
+    design = load_design(ROOT / "configs" / "fan-geometry.yaml", frf=ROOT / "configs" / "fan-frf.csv")
+    return rp.build_report(design, spec_label="configs/fan-geometry.yaml", generated=STAMP)
+
+
+def test_optional_sections_appear_when_the_spec_allows(geometry_frf_report: rp.Report) -> None:
+    ids = [s.id for s in geometry_frf_report.sections]
+    assert ids == ORDER
+    assert geometry_frf_report.omitted == ()
+    names = {f.name for f in geometry_frf_report.figures}
+    assert {"robust-small-gain", "bearings-tradeoff", "campbell-campbell", "liftoff-liftoff"} <= names
+    bearings = next(s for s in geometry_frf_report.sections if s.id == "bearings")
+    diff = next(b for b in bearings.blocks if isinstance(b, rp.Table) and b.caption.startswith("Geometry"))
+    assert {row[0] for row in diff.rows} == {"I", "II"}
+
+
+def test_missing_measured_response_omits_robust_with_reason(fan_design: Design) -> None:
+    import dataclasses
+
+    bare = dataclasses.replace(
+        fan_design,
+        measured=dataclasses.replace(fan_design.measured, frf=None),
+        plant=dataclasses.replace(fan_design.plant, structural_modes=()),
+    )
+    r = rp.build_report(bare, spec_label="x", generated=STAMP, only={"robust"})
+    assert r.sections == ()
+    assert "modelling error" in r.omitted[0].reason

@@ -366,19 +366,9 @@ def _bearings(ctx: Context) -> Body:
                 numeric=(False, False, True, True, True),
             )
         )
-    for p in t.passive:
-        if p.radial_stiffness > 0:
-            ratio = p.axial_instability / (2.0 * p.radial_stiffness)
-            if abs(ratio - 1.0) > 0.05:
-                blocks.append(
-                    Note(
-                        f"Bearing {p.name}: axial instability {p.axial_instability:,.0f} N/m is "
-                        f"{ratio - 1:+.0%} from twice its radial stiffness "
-                        f"({2 * p.radial_stiffness:,.0f} N/m); "
-                        "Earnshaw's theorem makes them equal for rigid magnets without iron.",
-                        "warning",
-                    )
-                )
+    gt = ctx.gate_table(("earnshaw-consistency",), caption="Passive-bearing gate")
+    if gt is not None:
+        blocks.append(gt)
     blocks.extend(_passive_extras(ctx))
     return Body(
         blocks=tuple(blocks),
@@ -397,5 +387,19 @@ def _bearings(ctx: Context) -> Body:
 
 
 def _passive_extras(ctx: Context) -> list[Block]:
-    """Figures of the passive-bearing module, when it provides them."""
-    return []
+    """The radial-stiffness / axial-instability trade-off of geometry-based bearings."""
+    bearings = tuple(b for b in ctx.design.passive_bearings if b.has_geometry)
+    if not bearings:
+        return []
+    from ambdesign.passive import study
+
+    nominal = study([("design", {}, bearings)], parameters=(), studied=())
+    return [
+        ctx.plot(
+            "ambdesign.plots.passive:plot_tradeoff",
+            nominal,
+            name="tradeoff",
+            caption="Radial stiffness against axial instability of the geometry-based bearings, with "
+            "Earnshaw's line k_z = 2 k_r (the price of radial stiffness).",
+        )
+    ]

@@ -27,6 +27,7 @@ import importlib
 import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
 from ambdesign.cli.common import fmt
@@ -411,6 +412,7 @@ def _bounds_rows(design: Design, results: Any) -> list[Row]:
             "Crossing-free tilt bound, backward whirl, printed I_a",
             "sec. 2, eq. 5, Fig. 4",
             paper=55.0,
+            printed="55 N m/rad",
             value=bwd,
             unit="N m/rad",
             tolerance=0.01,
@@ -423,6 +425,7 @@ def _bounds_rows(design: Design, results: Any) -> list[Row]:
             "Crossing-free tilt bound, forward whirl, printed I_a",
             "sec. 2, eq. 5, Fig. 4",
             paper=55.0,
+            printed="55 N m/rad",
             value=fwd,
             unit="N m/rad",
             tolerance=0.01,
@@ -435,6 +438,7 @@ def _bounds_rows(design: Design, results: Any) -> list[Row]:
             "Crossing-free tilt bound (backward binds), I_a = 1.4e-5",
             "sec. 2, eq. 5",
             paper=55.0,
+            printed="55 N m/rad",
             value=max(fwd5, bwd5),
             unit="N m/rad",
             tolerance=0.01,
@@ -619,54 +623,143 @@ _TABLE1 = (
 )
 
 
-@provider("passive", title="Passive bearings (Table 1, sec. 3)", modules=("ambdesign.bearings",))
+PACKAGED_FRF = Path(__file__).resolve().parent / "data" / "fan-frf.csv"
+"""The synthetic measured response of the fan shipped with the package (configs/make_fan_frf.py)."""
+
+GEOMETRY_SPEC = Path(__file__).resolve().parents[2] / "configs" / "fan-geometry.yaml"
+"""The fan with chosen ring geometry for its passive bearings (a repository file, not package data)."""
+
+_RING_STUDY = "II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4"
+_FOOTNOTE = {"3+3": 33_450.0, "3+4": 38_000.0, "4+4": 44_510.0}
+
+
+@provider("passive", title="Passive bearings (Table 1, sec. 3)", modules=("ambdesign.passive",))
 def _passive_rows(design: Design, results: Any) -> list[Row]:
     t = "passive"
     rows: list[Row] = []
-    for p in results["bearings"].passive:
-        if p.source != "geometry" or not p.stated:
-            continue
-        for key, label, unit in _TABLE1:
-            stated = p.stated[key]
-            rows.append(
-                equal(
-                    t,
-                    f"Bearing {p.name} {label} from the ring geometry",
-                    "Table 1",
-                    paper=stated,
-                    value=getattr(p, key),
-                    unit=unit,
-                    tolerance=0.05,
-                    expect=None,
-                    reason="Modelling choice: the paper gives no ring dimensions; the spec's rings are "
-                    "chosen to come near Table 1 with the coaxial rigid-magnet model (µr = 1, no iron), "
-                    "which cannot match finite elements with iron exactly (tolerance 5 %).",
-                    digits=4,
-                )
-            )
-    stated = stated_design(design)
-    for b in stated.passive_bearings:
-        s = b.stated
-        assert s is not None
+    for b in stated_design(design).passive_bearings:
+        st = b.stated
+        assert st is not None
         rows.append(
             equal(
                 t,
                 f"Bearing {b.name}: axial instability against Earnshaw's 2 k_r",
                 "Table 1",
-                paper=s.axial_instability,
-                value=2.0 * s.radial_stiffness,
+                paper=st.axial_instability,
+                value=2.0 * st.radial_stiffness,
                 unit="N/m",
                 tolerance=0.05,
                 expect="agrees" if b.name == "II" else "differs",
-                printed=f"{s.axial_instability:,.0f} N/m",
+                printed=f"{st.axial_instability:,.0f} N/m",
                 reason="Earnshaw's theorem, exact for rigid magnets without iron, makes a coaxial pair's "
-                "axial instability twice its radial stiffness. Bearing II obeys it within 2 %; bearing I "
-                "breaks it by 39 %: the finite-element model has iron or µr > 1, or Table 1 is "
-                "inconsistent. The report warns on it.",
+                "axial instability twice its radial stiffness (gate earnshaw-consistency). Bearing II "
+                "obeys it within 2 %; bearing I breaks it by 39 %: the finite-element model has iron or "
+                "µr > 1, or Table 1 is inconsistent.",
                 digits=5,
             )
         )
+    if not GEOMETRY_SPEC.exists():
+        rows.append(_not_computed(t, "Table 1 from ring geometry", f"{GEOMETRY_SPEC} is not present."))
+        return rows
+    from ambdesign.analyses import Results
+    from ambdesign.spec import load_spec
+
+    geometry = Results(load_spec(GEOMETRY_SPEC, display="configs/fan-geometry.yaml"))["bearings"]
+    for p in geometry.passive:
+        if p.source != "geometry" or not p.stated:
+            continue
+        for key, label, unit in _TABLE1:
+            forced = p.name == "I" and key == "axial_instability"
+            rows.append(
+                equal(
+                    t,
+                    f"Bearing {p.name} {label} from the chosen ring geometry",
+                    "Table 1",
+                    paper=p.stated[key],
+                    value=getattr(p, key),
+                    unit=unit,
+                    tolerance=0.05,
+                    expect="differs" if forced else None,
+                    reason=(
+                        "Earnshaw: rigid magnets give exactly 2 k_r, so no geometry reaches Table 1's "
+                        "26,300 N/m with 8,000 N/m radial."
+                        if forced
+                        else "Modelling choice: the paper gives no dimensions; configs/fan-geometry.yaml's "
+                        "rings are chosen so the coaxial rigid-magnet model (no iron) comes near Table 1 "
+                        "(tolerance 5 %); finite elements with iron need not be reachable."
+                    ),
+                    digits=4,
+                )
+            )
+    rows.extend(_ring_count_rows())
     return rows
+
+
+def _ring_count_rows() -> list[Row]:
+    """The sec. 3 footnote study (3+3, 3+4, 4+4 rings) through ``ambdesign passive --study``."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from ambdesign.cli.app import app
+
+    res = CliRunner().invoke(
+        app, ["passive", str(GEOMETRY_SPEC), "--study", _RING_STUDY, "--json", "-"], catch_exceptions=False
+    )
+    if res.exit_code not in (0, 1):
+        raise RuntimeError(f"ambdesign passive --study exited {res.exit_code}: {res.output[-500:]}")
+    points = json.loads(res.stdout)["study"]["points"]
+    radial = {}
+    for point in points:
+        label = str(point["label"])
+        radial[label] = next(b["radial_stiffness"] for b in point["bearings"] if b["name"] == "II")
+    t = "passive"
+    rows = [
+        equal(
+            t,
+            f"Bearing II radial stiffness with {label} rings (outer + inner)",
+            "sec. 3 footnote",
+            paper=_FOOTNOTE[label],
+            value=radial[label],
+            unit="N/m",
+            tolerance=0.05,
+            expect=None,
+            reason="Modelling choice: the study varies the ring counts of the chosen geometry (rigid "
+            "magnets, no iron); the paper's finite-element geometry is not published.",
+            digits=5,
+        )
+        for label in ("3+3", "4+4")
+        if label in radial
+    ]
+    order = [radial.get(k, math.nan) for k in ("3+3", "3+4", "4+4")]
+    rows.append(
+        claim(
+            t,
+            "Ring-count ordering: 3+3 < 3+4 < 4+4 in radial stiffness",
+            "sec. 3 footnote",
+            printed="33,450 < 38,000 < 44,510 N/m",
+            holds=order[0] < order[1] < order[2],
+            value_text=" < ".join(f"{x:,.0f}" for x in order) + " N/m",
+            expect="agrees",
+            reason="`ambdesign passive configs/fan-geometry.yaml --study "
+            f"'{_RING_STUDY}'`: the paper's ordering, which motivates its 3 + 4 compromise.",
+        )
+    )
+    return rows
+
+
+def _not_computed(topic: str, quantity: str, reason: str) -> Row:
+    return Row(
+        topic=topic,
+        quantity=quantity,
+        source="-",
+        paper_text="-",
+        value_text="-",
+        status="not computed",
+        expect=None,
+        reason=reason,
+        kind="claim",
+    )
 
 
 # --------------------------------------------------------------------------- actuator and budget
@@ -1062,6 +1155,16 @@ def _stable_plant_pole(c: Any) -> float:
 @provider("robust", title="Robust stability (eq. 11, Fig. 9)", modules=("ambdesign.robust",))
 def _robust_rows(design: Design, results: Any) -> list[Row]:
     t = "robust"
+    data_note = ""
+    if design.measured.frf is None and design.plant.structural_modes == () and PACKAGED_FRF.exists():
+        from ambdesign.analyses import Results
+
+        # as `--frf`: the spec names no response, the packaged synthetic one stands in
+        design = dataclasses.replace(
+            design, measured=dataclasses.replace(design.measured, frf=str(PACKAGED_FRF))
+        )
+        results = Results(design)
+        data_note = " (run with --frf on the packaged fan-frf.csv: the spec names no response)"
     sweep = results["bandwidth_sweep"].sweep
     if sweep is None:
         return [
@@ -1094,8 +1197,9 @@ def _robust_rows(design: Design, results: Any) -> list[Row]:
             holds=bool(sweep.passed[i50]),
             value_text=f"ratio {sweep.ratio[i50]:.3g} at {bw[i50]:g} Hz",
             expect="agrees",
-            reason="On the spec's measured response (synthetic, made to reproduce the paper's Figure 8: "
-            "a consistency check of the tool, not independent evidence).",
+            reason="On the synthetic measured response configs/fan-frf.csv (eq. 10 plus structural modes, "
+            "its 200 Hz mode tuned to tell the paper's story: a consistency check of the tool, not "
+            f"independent evidence){data_note}.",
         ),
         claim(
             t,
@@ -1277,9 +1381,6 @@ NOT_COMPUTED = (
     "Axial vibration within a tenth of the gap while spinning (Fig. 14): the axial loop is modelled "
     "without a speed-dependent disturbance source.",
     "Radial vibration of the three systems compared (Fig. 16): measurements of other machines.",
-    "Ring-count study 3+3 rings: 33,450 N/m, 4+4: 44,510 N/m (sec. 3 footnote): computed by "
-    "`ambdesign passive --study` on chosen geometry when the spec gives rings (the paper gives no "
-    "dimensions).",
     "The 750 rpm critical speed of the cited semi-active system (sec. 1): another machine.",
 )
 """Paper numbers outside the tool's models, listed on the page so that its coverage is explicit."""

@@ -20,6 +20,7 @@ def report(
     output: Path = typer.Option(
         ..., "--output", "-o", metavar="DIR", help="Folder for report.html, report.md, figures/, check.json."
     ),
+    frf: Path = typer.Option(None, "--frf", metavar="CSV", help="Measured plant FRF overriding the spec's."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing report in DIR."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress display (for CI)."),
 ) -> None:
@@ -34,7 +35,7 @@ def report(
 
     if quiet:
         STATE.quiet = True
-    design = load_design(spec)
+    design = load_design(spec, frf=frf)
     stamp = datetime.datetime.now(datetime.UTC).replace(microsecond=0).isoformat()
     stamp = stamp.replace("+00:00", "Z")
     label = spec_label(spec)
