@@ -425,3 +425,14 @@ def test_current_loop_bandwidth_comes_from_the_model(fan_lag: Design) -> None:
     coil = simulate.coil_model(amp)
     assert coil.dcgain() == pytest.approx(1.0)
     assert coil.poles()[0].real == pytest.approx(-amp.rate)
+
+
+def test_cli_liftoff_compare_continuous(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    out = tmp_path / "lo.json"
+    res = runner.invoke(app, ["simulate", "liftoff", "--continuous", "--compare", "--duration", "0.03 s",
+                              "--json", str(out)])
+    assert res.exit_code == 1  # not settled in 30 ms: the settling gate fails
+    data = json.loads(out.read_text(encoding="utf-8"))
+    assert data["liftoff"]["mode"] == "continuous"
+    assert [c["mode"] for c in data["compare"]] == ["discrete"]
+    assert "continuous" in res.output
