@@ -150,11 +150,24 @@ def ellipe(m: ArrayLike) -> FloatArray:
 
 
 def ellipkm_e(m: ArrayLike) -> tuple[FloatArray, FloatArray]:
-    """K(m) and E(m) together, sharing R_F (DLMF 19.25.1)."""
+    """K(m) and E(m) together by the arithmetic-geometric mean (DLMF 19.8.1, 19.8.6).
+
+    K = pi / (2 AGM(1, sqrt(1 - m))), E = K (1 - sum_n 2^(n-1) c_n^2) with
+    c_0^2 = m, c_(n+1) = (a_n - b_n) / 2; quadratic convergence: 9 steps reach
+    double precision for 1 - m down to 1e-16 (tests compare with scipy.special).
+    """
     m = np.asarray(m, dtype=float)
-    y = 1.0 - m
-    k = elliprf(0.0, y, 1.0)
-    return k, np.asarray(k - m / 3.0 * elliprd(0.0, y, 1.0), dtype=float)
+    a = np.ones_like(m)
+    b = np.sqrt(1.0 - m)
+    s = 0.5 * m
+    f = 0.5
+    for _ in range(9):
+        c = 0.5 * (a - b)
+        a, b = 0.5 * (a + b), np.sqrt(a * b)
+        f *= 2.0
+        s = s + f * c * c
+    k = np.pi / (2.0 * a)
+    return k, np.asarray(k * (1.0 - s), dtype=float)
 
 
 def ellippi(n: ArrayLike, m: ArrayLike) -> FloatArray:

@@ -185,6 +185,15 @@ def loop_mutual_du(a: FloatArray, b: FloatArray, u: FloatArray) -> FloatArray:
     return np.asarray(u / np.sqrt(s2) * (k - (2.0 - m) * e / (2.0 * (1.0 - m))), dtype=float)
 
 
+def loop_mutual_and_du(a: FloatArray, b: FloatArray, u: FloatArray) -> FloatArray:
+    """M / mu_0 and dM/du / mu_0 from one evaluation of K and E, stacked on a new first axis."""
+    s2 = (a + b) ** 2 + u * u
+    m = 4.0 * a * b / s2
+    k, e = ellipkm_e(m)
+    s = np.sqrt(s2)
+    return np.stack([s * ((1.0 - 0.5 * m) * k - e), u / s * (k - (2.0 - m) * e / (2.0 * (1.0 - m)))])
+
+
 def loop_mutual_integral(a: FloatArray, b: FloatArray, u: FloatArray) -> FloatArray:
     """N(u) = int_0^u M(a, b, s) ds per mu_0 [m^2] (odd in u).
 
@@ -292,12 +301,16 @@ def _rho_h_rho(src: _Sheets, rho: FloatArray, z: FloatArray, kernel: Any) -> Flo
     With ``kernel = loop_mutual`` this is 2 pi mu_0 rho H_rho (H of the source
     at (rho, z)); with ``loop_mutual_du`` its z-derivative; with
     ``loop_mutual_integral`` and the sign flipped, 2 pi mu_0 Q = the flux of the
-    source through the disc of radius rho at height z.
+    source through the disc of radius rho at height z. Kernels returning a
+    stack (:func:`loop_mutual_and_du`) give a stack of results. Both sheet ends
+    go through one kernel call (the per-call overhead dominates at these sizes).
     """
     r = rho[..., None]
     zz = z[..., None]
-    val = kernel(src.radius, r, zz - src.lo) - kernel(src.radius, r, zz - src.hi)
-    return np.asarray(-(val * src.j).sum(axis=-1), dtype=float)
+    u = np.stack(np.broadcast_arrays(zz - src.lo, zz - src.hi))
+    val = kernel(src.radius, r, u)
+    diff = np.take(val, 0, axis=-u.ndim) - np.take(val, 1, axis=-u.ndim)
+    return np.asarray(-(diff * src.j).sum(axis=-1), dtype=float)
 
 
 def _quadrature(faces: _Faces, breaks: FloatArray, nodes: int) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -349,8 +362,7 @@ def _moments(bearing: PassiveBearing, pivot: float, nodes: int) -> _Moments:
     # G = int rho^2 H_rho d rho and dG/dz by quadrature over each face
     fi, rho, wt = _quadrature(tgt, src.radius, nodes)
     zq = tgt.z[fi]
-    p_q = _rho_h_rho(src, rho, zq, loop_mutual) / two_pi_mu0
-    dp_q = _rho_h_rho(src, rho, zq, loop_mutual_du) / two_pi_mu0
+    p_q, dp_q = _rho_h_rho(src, rho, zq, loop_mutual_and_du) / two_pi_mu0
     g = np.bincount(fi, weights=wt * rho * p_q, minlength=tgt.z.size)
     dg = np.bincount(fi, weights=wt * rho * dp_q, minlength=tgt.z.size)
 
