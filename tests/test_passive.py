@@ -81,7 +81,7 @@ def test_elliptic_integrals_match_scipy() -> None:
 def test_mu_0_is_codata() -> None:
     import scipy.constants
 
-    assert passive.MU_0 == scipy.constants.mu_0
+    assert scipy.constants.mu_0 == passive.MU_0
 
 
 # --- loop kernels --------------------------------------------------------------------------------
@@ -123,7 +123,8 @@ def test_far_field_force_is_dipole_dipole() -> None:
                        stator_rings=(Ring(0.0, r, h, z, BR),))
     m = BR * math.pi * r**2 * h / passive.MU_0
     f = passive.compute_bearing(b).axial_force
-    assert f == pytest.approx(3 * passive.MU_0 * m * m / (2 * math.pi * z**4), rel=1e-3)  # finite size: O((r/z)^2)
+    # finite size of the cylinders: O((r/z)^2)
+    assert f == pytest.approx(3 * passive.MU_0 * m * m / (2 * math.pi * z**4), rel=1e-3)
 
 
 @pytest.mark.parametrize("b", [pair(), pair(j2=-BR), concentric(0.4e-3), concentric(-1e-3)])
@@ -141,9 +142,11 @@ def test_axial_stiffness_is_the_derivative_of_the_force_and_obeys_earnshaw(b: Pa
 def test_signs_attraction_and_repulsion() -> None:
     att = passive.compute_bearing(pair())
     assert att.axial_force > 0  # the stator above pulls the rotor up
-    assert att.radial_stiffness > 0 and att.axial_instability > 0
+    assert att.radial_stiffness > 0
+    assert att.axial_instability > 0
     rep = passive.compute_bearing(pair(j2=-BR))
-    assert rep.axial_force < 0 and rep.radial_stiffness < 0
+    assert rep.axial_force < 0
+    assert rep.radial_stiffness < 0
     conc = passive.compute_bearing(concentric(-0.2e-3))
     assert conc.radial_stiffness > 0  # concentric repelling rings centre radially
     assert conc.axial_force < 0  # rotor below: pushed further down
@@ -349,4 +352,5 @@ def test_plot_tradeoff_data() -> None:
     ks = [next(b for b in p.bearings if b.name == "II") for p in st.points]
     np.testing.assert_allclose(line.get_xdata(), [b.axial_instability for b in ks])
     np.testing.assert_allclose(line.get_ydata(), [b.radial_stiffness for b in ks])
-    assert "N/m" in ax.get_xlabel() and "N/m" in ax.get_ylabel()
+    assert "N/m" in ax.get_xlabel()
+    assert "N/m" in ax.get_ylabel()

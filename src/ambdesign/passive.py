@@ -69,6 +69,7 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import asdict, dataclass
 from typing import Any, Literal
@@ -313,12 +314,19 @@ def _rho_h_rho(src: _Sheets, rho: FloatArray, z: FloatArray, kernel: Any) -> Flo
     return np.asarray(-(diff * src.j).sum(axis=-1), dtype=float)
 
 
+@functools.lru_cache(maxsize=8)
+def _gauss_legendre(nodes: int) -> tuple[FloatArray, FloatArray]:
+    """Gauss-Legendre nodes and weights on [-1, 1] (computed once per count)."""
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    return np.asarray(x, dtype=float), np.asarray(w, dtype=float)
+
+
 def _quadrature(faces: _Faces, breaks: FloatArray, nodes: int) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Gauss-Legendre nodes over every face, split at source radii inside the face.
 
     Returns (face index, rho, weight), flat arrays.
     """
-    x, w = np.polynomial.legendre.leggauss(nodes)
+    x, w = _gauss_legendre(nodes)
     idx, rho, wt = [], [], []
     for f in range(faces.z.size):
         lo, hi = faces.r_in[f], faces.r_out[f]
