@@ -26,8 +26,12 @@ rotor:
                                    # currents in the magnets); needed for finite resonance amplitudes
 
 runup:
-  acceleration: 100 rad/s^2        # assumed (about 4.2 s from 0 to 4000 rpm); the paper says only
-                                   # "as long as the rotor accelerates fast enough" (sec. 3)
+  acceleration: 700 rad/s^2        # assumed, 0.6 s to rated. The paper says only "as long as the
+                                   # rotor accelerates fast enough" (sec. 3) and reports a successful
+                                   # run-up; with the printed I_a and 2 % damping that needs at least
+                                   # 607 rad/s^2 (`ambdesign runup`), about 0.1 N m of net motor torque,
+                                   # a lot for a 127 mm fan. With I_a = 1.4e-5 (which the paper's
+                                   # 55 N m/rad and 2,200 rpm imply) 102 rad/s^2 suffice.
 
 passive_bearings:
   # Ring geometry: the paper gives no dimensions. These are CHOSEN (benchmarks/design_fan_passive.py,
@@ -107,6 +111,14 @@ analysis:
   disturbance_speeds: [0 rpm, 2000 rpm, 4000 rpm]   # Fig. 13
 
 gates:
+  critical-speed-separation:
+    severity: warning
+    reason: >-
+      The paper sizes the radial stiffness only to put the radial critical speed above rated
+      (sec. 2, k_r > m W_r^2): 4,630 rpm is 15.7 % above 4,000 rpm, where API 684 asks 26 % for
+      the amplification factor of the assumed 2 % damping; and it accepts the tilt crossings
+      inside the operating range as transient resonances (sec. 3), which the run-up amplitude
+      gate checks.
   radial-unbalance:
     severity: warning
     reason: >-
