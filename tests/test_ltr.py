@@ -303,12 +303,12 @@ def test_fan_analysis(fan_design) -> None:  # type: ignore[no-untyped-def]
 
 
 def test_sensitivity_zones_settable_in_the_spec(tmp_path, fan_path) -> None:  # type: ignore[no-untyped-def]
+    import shutil
+
     from ambdesign import gates
     from ambdesign.analyses import Results
     from ambdesign.errors import SpecError
     from ambdesign.spec import load_spec
-
-    import shutil
 
     text = fan_path.read_text()
     for data in fan_path.parent.glob("*.csv"):  # files the spec names, relative to it
