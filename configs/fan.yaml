@@ -53,6 +53,9 @@ active_bearing:                    # sec. 4, eq. 6, Table 2
   leakage_factor: 0.946            # eta, sec. 4 (fit to FEM, max error < 3 %)
   nominal_gap: 0.2 mm              # z0, sec. 4.1
   coil_resistance: 2.0 ohm         # assumed (not printed)
+  coil_inductance: 2.12 mH         # assumed: reads the extra pole of eq. 10 at 942 rad/s as the
+                                   # coil's R/L with R = 2 ohm (the paper: it "accounts for the
+                                   # additional phase lag"); without it the 10 kHz loop rings
   current_limit: 3 A               # assumed amplifier limit (Fig. 12 peaks below 2.5 A)
   radial_stiffness: 1000 N/m       # sec. 4.1, finite elements
   tilt_stiffness: 0.01 N*m/rad     # sec. 4.1, finite elements

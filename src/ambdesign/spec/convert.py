@@ -190,6 +190,7 @@ def to_design(spec: s.Spec, located: Located, *, base: Path, problems: list[Prob
         magnet_mu_r=a.magnet_mu_r,
         leakage_factor=a.leakage_factor,
         current_factor=a.current_factor,
+        current_loop_bandwidth=a.current_loop_bandwidth,
         nominal_gap=a.nominal_gap,
         coil_resistance=a.coil_resistance,
         current_limit=a.current_limit,

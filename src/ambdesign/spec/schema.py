@@ -28,6 +28,7 @@ if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
     DampingGe0 = float
     FluxDensityGt0 = float
     Force = float
+    FrequencyGe0 = float
     FrequencyGt0 = float
     InductanceGe0 = float
     InertiaGt0 = float
@@ -60,6 +61,7 @@ else:
     DampingGe0 = Quantity("damping", ge=0)
     FluxDensityGt0 = Quantity("flux_density", gt=0)
     Force = Quantity("force")
+    FrequencyGe0 = Quantity("frequency", ge=0)
     FrequencyGt0 = Quantity("frequency", gt=0)
     InductanceGe0 = Quantity("inductance", ge=0)
     InertiaGt0 = Quantity("inertia", gt=0)
@@ -278,6 +280,11 @@ class ActiveBearingSpec(_Section):
     coil_resistance: ResistanceGt0
     coil_inductance: InductanceGe0 = 0.0
     current_limit: CurrentGt0 = Field(description="Amplifier current limit.")
+    current_loop_bandwidth: FrequencyGe0 = Field(
+        0.0,
+        description="Amplifier current-loop bandwidth when coil_inductance > 0 "
+        "(0: the current lags the command with the coil's L/R).",
+    )
     supply_voltage: VoltageGt0 | None = None
     radial_stiffness: Stiffness = 0.0
     tilt_stiffness: TiltStiffness = 0.0
