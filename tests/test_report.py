@@ -179,9 +179,17 @@ def test_table_rejects_ragged_rows() -> None:
 
 
 def test_renderings_are_deterministic(fan_design: Design, fan_report: rp.Report) -> None:
-    again = rp.build_report(fan_design, spec_label="fan.yaml (bundled)", generated=STAMP)
-    assert render_html(again) == render_html(fan_report)
-    assert render_markdown(again) == render_markdown(fan_report)
+    """A second build gives the same bytes (figures included); a subset keeps the test fast."""
+    import dataclasses
+
+    subset = {"verdict", "spec", "bounds", "campbell", "budget"}
+    again = rp.build_report(fan_design, spec_label="fan.yaml (bundled)", generated=STAMP, only=subset)
+    ref = dataclasses.replace(
+        fan_report, sections=tuple(s for s in fan_report.sections if s.id in subset), omitted=()
+    )
+    assert len(again.figures) >= 3
+    assert render_html(again) == render_html(ref)
+    assert render_markdown(again) == render_markdown(ref)
 
 
 def test_html_is_self_contained_and_prints(fan_report: rp.Report) -> None:

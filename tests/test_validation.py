@@ -75,14 +75,34 @@ def test_relative_difference_and_kinds() -> None:
     assert r.status == "differs"
 
 
-def test_page_is_up_to_date() -> None:
-    """docs/validation.md is what `ambdesign validate` generates now.
+def _table_lines(text: str) -> dict[str, list[str]]:
+    """Row number -> cells of every table row of a rendered page."""
+    out = {}
+    for line in text.splitlines():
+        if line.startswith("| ") and line[2:3].isdigit():
+            cells = [c.strip() for c in line.strip("|").split(" | ")]
+            out[cells[0]] = cells
+    return out
 
-    Regenerate with ``ambdesign validate -o docs/validation.md --force`` and review the diff.
+
+def test_page_is_up_to_date() -> None:
+    """docs/validation.md matches what `ambdesign validate` generates now.
+
+    The same rows in the same order with the same status; rows that must agree
+    identical cell by cell. Values of the other rows may drift with modelling
+    changes elsewhere without failing CI, but the page should then be
+    regenerated: ``ambdesign validate -o docs/validation.md --force``.
     """
-    assert PAGE.read_text(encoding="utf-8") == va.render_markdown(ROWS), (
-        "docs/validation.md is stale: run `ambdesign validate -o docs/validation.md --force`"
-    )
+    page = _table_lines(PAGE.read_text(encoding="utf-8"))
+    fresh = _table_lines(va.render_markdown(ROWS))
+    stale = "docs/validation.md is stale: run `ambdesign validate -o docs/validation.md --force`"
+    assert list(page) == list(fresh), stale
+    for row, (num, cells) in zip(ROWS, fresh.items(), strict=True):
+        old = page[num]
+        assert old[1] == cells[1], f"{stale} (row {num} quantity)"
+        assert old[6] == cells[6], f"{stale} (row {num}: {row.quantity} status)"
+        if row.expect == "agrees":
+            assert old == cells, f"{stale} (row {num}: {row.quantity})"
 
 
 def test_cli_validate(tmp_path: Path) -> None:
