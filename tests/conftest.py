@@ -32,3 +32,14 @@ def fan_design_ia_1p4e5(fan_design: Design) -> Design:
     return dataclasses.replace(
         fan_design, rotor=dataclasses.replace(fan_design.rotor, inertia_polar=1.4e-5)
     )
+
+
+def write_spec(folder: Path, text: str, name: str = "spec.yaml") -> Path:
+    """Write a spec into ``folder`` beside copies of the fan's data files (paths are relative)."""
+    import shutil
+
+    for data in FAN.parent.glob("*.csv"):
+        shutil.copy(data, folder / data.name)
+    path = folder / name
+    path.write_text(text, encoding="utf-8")
+    return path

@@ -12,6 +12,7 @@ import pytest
 from typer.testing import CliRunner
 
 from ambdesign.cli.app import app, main
+from tests.conftest import write_spec
 
 runner = CliRunner()
 
@@ -63,10 +64,8 @@ def test_outputs_not_overwritten_without_force(tmp_path: Path) -> None:
 
 
 def test_failing_gate_exits_1_with_junit(tmp_path: Path, fan_path: Path) -> None:
-    spec = tmp_path / "weak.yaml"
-    spec.write_text(
-        fan_path.read_text().replace("radial_stiffness: 38000 N/m", "radial_stiffness: 20000 N/m")
-    )
+    weak = fan_path.read_text().replace("rated_speed: 4000 rpm", "rated_speed: 6000 rpm")
+    spec = write_spec(tmp_path, weak, "weak.yaml")
     junit = tmp_path / "gates.xml"
     result = runner.invoke(app, ["check", str(spec), "--junit", str(junit)])
     assert result.exit_code == 1, result.output
@@ -81,8 +80,7 @@ def test_failing_gate_exits_1_with_junit(tmp_path: Path, fan_path: Path) -> None
 
 
 def test_several_specs_worst_exit_code(tmp_path: Path, fan_path: Path) -> None:
-    bad = tmp_path / "bad.yaml"
-    bad.write_text(fan_path.read_text().replace("mass: 0.2 kg", "mass: 0.2 rpm"))
+    bad = write_spec(tmp_path, fan_path.read_text().replace("mass: 0.2 kg", "mass: 0.2 rpm"), "bad.yaml")
     out = tmp_path / "all.json"
     code, _, err = run("check", str(fan_path), str(bad), "--json", str(out))
     assert code == 2
@@ -94,8 +92,7 @@ def test_several_specs_worst_exit_code(tmp_path: Path, fan_path: Path) -> None:
 
 
 def test_invalid_spec_no_traceback(tmp_path: Path, fan_path: Path) -> None:
-    bad = tmp_path / "bad.yaml"
-    bad.write_text(fan_path.read_text().replace("turns: 300", "turns: three hundred"))
+    bad = write_spec(tmp_path, fan_path.read_text().replace("turns: 300", "turns: three hundred"), "bad.yaml")
     code, _, err = run("check", str(bad))
     assert code == 2
     assert "Traceback" not in err
