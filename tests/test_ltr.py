@@ -347,3 +347,9 @@ def test_design_modules_stay_light() -> None:
         ).stdout.split()
     )
     assert not mods & {"scipy", "control", "matplotlib", "pint", "pydantic"}
+
+
+def test_modal_frequency_response_equals_solves(design50: ltr.LtrDesign) -> None:
+    for system in (eq10(), design50.controller, eq10(-1.0)):
+        # 1e-9 near the integrator at low frequency: both are rounding-limited there
+        assert np.allclose(ltr.freqresp(system, F), system.freqresp(F), rtol=1e-7)

@@ -429,6 +429,21 @@ def modal_response(
     return out
 
 
+def freqresp(system: StateSpace, frequency: FloatArray) -> ComplexArray:
+    """SISO continuous frequency response by :func:`modal_response` (``O(n f)``).
+
+    Equals ``system.freqresp`` (batched solves, ``O(n^3 f)``) to rounding; used on
+    the start-up path of ``ambdesign check``.
+    """
+    s = 2j * np.pi * np.asarray(frequency, dtype=float)
+    if system.order == 0:
+        return np.full(s.shape, system.D[0, 0], dtype=complex)
+    out: ComplexArray = (
+        modal_response(system.A[None], system.B[None, :, :1], system.C[:1], s)[0] + system.D[0, 0]
+    )
+    return out
+
+
 # --------------------------------------------------------------------------- loop properties
 
 
@@ -1051,11 +1066,11 @@ def ltr_design(
     stable = bool(np.all(cl_poles.real < 0))
     if not stable:
         warnings.append("the nominal closed loop is unstable")
-    g_resp = plant.freqresp(frequency)
-    k_resp = K.freqresp(frequency)
+    g_resp = freqresp(plant, frequency)
+    k_resp = freqresp(K, frequency)
     loop = g_resp * k_resp
     metrics = loop_metrics(frequency, loop)
-    target = StateSpace(aug.A, H[0], aug.C, np.zeros((1, 1))).freqresp(frequency)
+    target = freqresp(StateSpace(aug.A, H[0], aug.C, np.zeros((1, 1))), frequency)
     p_sum = float(np.sum(aug.unstable_poles.real))
     prewarp_hz = metrics.crossover if prewarp else None
     dt = 1.0 / sample_rate

@@ -150,7 +150,7 @@ def error_from_measured(
     ModellingError
     """
     f = np.asarray(frequency, dtype=float)
-    g = nominal.freqresp(f)
+    g = ltr.freqresp(nominal, f)
     low = f <= f[0] * 10
     agreement = np.real(np.sum(measured[low] * np.conj(g[low])))
     warnings: list[str] = []
@@ -180,7 +180,7 @@ def error_from_modes(
     """
     extra = [m.frequency * (1 + k * m.damping_ratio) for m in modes for k in (-1.0, 0.0, 1.0)]
     f = np.unique(np.concatenate([np.asarray(frequency, dtype=float), np.asarray(extra, float)]))
-    g = nominal.freqresp(f)
+    g = ltr.freqresp(nominal, f)
     dg = mode_response(modes, f)
     return ModellingError("structural_modes", f, g, g + dg, dg)
 
