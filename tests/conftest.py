@@ -29,12 +29,16 @@ def fan_design() -> Design:
 @pytest.fixture(scope="session")
 def fan_design_ia_1p4e5(fan_design: Design) -> Design:
     """The fan with I_a = 1.4e-5 kg m^2, the value the paper's own 55 N m/rad follows from."""
-    return dataclasses.replace(
-        fan_design, rotor=dataclasses.replace(fan_design.rotor, inertia_polar=1.4e-5)
-    )
+    return dataclasses.replace(fan_design, rotor=dataclasses.replace(fan_design.rotor, inertia_polar=1.4e-5))
 
 
-def write_spec(folder: Path, text: str, name: str = "spec.yaml") -> Path:
+@pytest.fixture
+def write_spec() -> object:
+    """``write_spec(folder, text, name)``: a spec beside copies of the fan's data files."""
+    return _write_spec
+
+
+def _write_spec(folder: Path, text: str, name: str = "spec.yaml") -> Path:
     """Write a spec into ``folder`` beside copies of the fan's data files (paths are relative)."""
     import shutil
 

@@ -6,13 +6,13 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 from xml.etree import ElementTree as ET
 
 import pytest
 from typer.testing import CliRunner
 
 from ambdesign.cli.app import app, main
-from tests.conftest import write_spec
 
 runner = CliRunner()
 
@@ -63,7 +63,7 @@ def test_outputs_not_overwritten_without_force(tmp_path: Path) -> None:
     assert json.loads(out.read_text())["passed"] is True
 
 
-def test_failing_gate_exits_1_with_junit(tmp_path: Path, fan_path: Path) -> None:
+def test_failing_gate_exits_1_with_junit(tmp_path: Path, fan_path: Path, write_spec: Any) -> None:
     weak = fan_path.read_text().replace("rated_speed: 4000 rpm", "rated_speed: 6000 rpm")
     spec = write_spec(tmp_path, weak, "weak.yaml")
     junit = tmp_path / "gates.xml"
@@ -79,7 +79,7 @@ def test_failing_gate_exits_1_with_junit(tmp_path: Path, fan_path: Path) -> None
     assert int(root.get("failures", "0")) >= 1
 
 
-def test_several_specs_worst_exit_code(tmp_path: Path, fan_path: Path) -> None:
+def test_several_specs_worst_exit_code(tmp_path: Path, fan_path: Path, write_spec: Any) -> None:
     bad = write_spec(tmp_path, fan_path.read_text().replace("mass: 0.2 kg", "mass: 0.2 rpm"), "bad.yaml")
     out = tmp_path / "all.json"
     code, _, err = run("check", str(fan_path), str(bad), "--json", str(out))
@@ -91,7 +91,7 @@ def test_several_specs_worst_exit_code(tmp_path: Path, fan_path: Path) -> None:
     assert len(docs) == 1
 
 
-def test_invalid_spec_no_traceback(tmp_path: Path, fan_path: Path) -> None:
+def test_invalid_spec_no_traceback(tmp_path: Path, fan_path: Path, write_spec: Any) -> None:
     bad = write_spec(tmp_path, fan_path.read_text().replace("turns: 300", "turns: three hundred"), "bad.yaml")
     code, _, err = run("check", str(bad))
     assert code == 2
