@@ -163,7 +163,7 @@ def _plant(ctx: Context) -> Body:
     if p.identified_num is not None:
         rows.append(
             (
-                "identified (spec)",
+                "identified (spec, as written)",
                 _poly(p.identified_num),
                 _poly(p.identified_den),
                 q(p.identified_dcgain, "m/A"),
@@ -209,9 +209,11 @@ def _plant(ctx: Context) -> Body:
         summary=f"{p.source} plant; unstable pole {q(pole, 'rad/s')}.",
         assumptions=(
             "Linearised about i = 0 at the nominal gap; rigid rotor, axial motion only.",
-            "Sign convention: z is the actuator gap; a positive current pulls the rotor towards the "
-            "magnet, closing the gap (G(0) < 0 in this convention); an identified model printed "
-            "with the other sign is flipped and said so.",
+            "Sign convention (ambdesign.plant): z is the rotor's displacement up from the nominal pose, "
+            "which opens the actuator gap; i is the coil current, positive when it increases the "
+            "downward pull; then G(0) = k_i / (k_s + k_p) > 0. An identified model with the other "
+            "sign (eq. 10's minus sign is lost in extraction) is negated for the design, and the "
+            "table says so.",
         ),
         equations=(
             "Yeh (2015) eq. 8: m z'' = (k_s + k_p) z - k_i i, so G(s) = -k_i / (m s² - (k_s + k_p)).",
@@ -461,11 +463,16 @@ def _disturbance(ctx: Context) -> Body:
         summary=f"|k| = {q(d.static_stiffness, 'N/m')} at {q(d.static_frequency, 'Hz')}, "
         f"minimum {q(d.minimum_stiffness, 'N/m')}.",
         assumptions=(
-            "Linear closed loop on the design plant; the force disturbance enters at the rotor.",
+            "Linear closed loop on the design plant; the disturbance is a sinusoid injected at the "
+            "coil-current command, as in the paper's measurement.",
+            "With the integrator the DC stiffness is unbounded: a 'static' value is stated at a low "
+            "frequency.",
             "The axial loop has no gyroscopic coupling: the same curve at every spin speed.",
         ),
         equations=(
-            "Dynamic stiffness k(jω) = (1 + K G) / G referred to force (k_i); Yeh (2015) sec. 5, "
-            "Figure 13 (static stiffness > 1e7 N/m).",
+            "Dynamic stiffness k(jω) = -k_i / T_d(jω), T_d = G / (1 + K G), the disturbance injected "
+            "at the coil current and referred to a force by k_i (ambdesign.disturbance).",
+            "Yeh (2015) sec. 5, Figure 13 (static stiffness > 1e7 N/m); Schweitzer and Maslen, "
+            "Magnetic Bearings (2009), sec. 7.3.",
         ),
     )
