@@ -13,22 +13,27 @@ Bearing I (two rings in attraction, rotor ring below the stationary one):
   rigid magnets without iron.
 
 Bearing II (rotor stack of 4 rings inside a housing stack of 3, alternating,
-repelling): ring height 3 mm, radial width 3 mm, rotor stack outer radius
-20 mm (the hub); the housing stack faces the lower three rotor rings, its
+repelling): rings 2 mm x 2 mm, rotor stack outer radius 15 mm (the hub);
+the housing stack faces the lower three rotor rings, its
 poles 0.2 mm above the rotor's (so the force on the rotor is downward). The
 radial gap is solved for k_r = 38,000 N/m and the stack's height above O for
 a tilting stiffness of 1.4 N m/rad. The downward force then comes out larger
 than Table 1's 21.2 N: with one extra rotor ring the unbalanced end pole adds
-to the offset force (a search over heights, widths and gaps, see
+to the offset force (a search over heights, widths, gaps and hub radii, see
 docs/passive.md, found no rigid-magnet geometry meeting both 38,000 N/m and
-21.2 N with the stated 0.2 mm offset).
+21.2 N with the stated 0.2 mm offset; among those keeping the paper's
+ring-count ordering, small 2 mm x 2 mm rings on a 15 mm hub come closest).
 
-Run: python benchmarks/design_fan_passive.py   (about 1 s; prints the YAML)
+Run: python benchmarks/design_fan_passive.py [--write]   (about 1 s)
+``--write`` regenerates configs/fan-geometry.yaml: configs/fan.yaml with this
+passive_bearings section (run it after editing fan.yaml; a test checks).
 """
 
 from __future__ import annotations
 
 import math
+import sys
+from pathlib import Path
 
 from scipy.optimize import brentq, least_squares
 
@@ -60,8 +65,8 @@ def stack(count: int, r_in: float, r_out: float, height: float, bottom: float) -
     )
 
 
-def bearing_ii(gap: float, *, rotor_count: int = 4, housing_count: int = 3, height: float = 3e-3,
-               width: float = 3e-3, hub: float = 20e-3, offset: float = 0.2e-3,
+def bearing_ii(gap: float, *, rotor_count: int = 4, housing_count: int = 3, height: float = 2e-3,
+               width: float = 2e-3, hub: float = 15e-3, offset: float = 0.2e-3,
                bottom: float = 0.0) -> PassiveBearing:
     """Rotor stack inside, housing stack outside, housing poles ``offset`` above the rotor's."""
     rotor = stack(rotor_count, hub - width, hub, height, bottom)
@@ -83,7 +88,7 @@ def design() -> dict[str, PassiveBearing]:
         lambda z: compute_bearing(bearing_i(r_in, r_out, z_gap=z)).tilt_stiffness - t1["tilt_stiffness"],
         0.01, 0.1,
     )
-    b1 = bearing_i(r_in, r_out, z_gap=round(z_gap, 5))
+    b1 = bearing_i(r_in, r_out, z_gap=round(z_gap, 6))
 
     t2 = TABLE_1["II"]
     gap = brentq(lambda g: compute_bearing(bearing_ii(g)).radial_stiffness - t2["radial_stiffness"],
@@ -93,12 +98,95 @@ def design() -> dict[str, PassiveBearing]:
         lambda zb: compute_bearing(bearing_ii(gap, bottom=zb)).tilt_stiffness - t2["tilt_stiffness"],
         0.0, 0.05,
     )
-    b2 = bearing_ii(gap, bottom=round(bottom, 5))
+    b2 = bearing_ii(gap, bottom=round(bottom, 6))
     return {"I": b1, "II": b2}
+
+
+def _mm(x: float) -> str:
+    return f"{x * 1e3:.6g} mm"
+
+
+def yaml_section(bearings: dict[str, PassiveBearing]) -> str:
+    """The passive_bearings section of configs/fan-geometry.yaml."""
+    b1, b2 = bearings["I"], bearings["II"]
+    r, s = b1.rotor_rings[0], b1.stator_rings[0]
+    z_gap = (r.z + r.height / 2 + s.z - s.height / 2) / 2
+    gap = s.z - s.height / 2 - (r.z + r.height / 2)
+    q, h = b2.rotor_rings[0], b2.stator_rings[0]
+    t1, t2 = TABLE_1["I"], TABLE_1["II"]
+
+    def ring(x: Ring) -> str:
+        return (f"{{inner_radius: {_mm(x.inner_radius)}, outer_radius: {_mm(x.outer_radius)}, "
+                f"height: {_mm(x.height)}, z: {_mm(x.z)}, magnetization: up}}")
+
+    def stack_(rings: tuple[Ring, ...]) -> str:
+        x = rings[0]
+        return (f"{{count: {len(rings)}, inner_radius: {_mm(x.inner_radius)}, "
+                f"outer_radius: {_mm(x.outer_radius)}, height: {_mm(x.height)},\n"
+                f"                  bottom: {_mm(x.z - x.height / 2)}, first: up, alternating: true}}")
+
+    c1, c2 = compute_bearing(b1), compute_bearing(b2)
+    return f"""passive_bearings:
+  # Ring geometry: the paper gives no dimensions. These are CHOSEN (benchmarks/design_fan_passive.py,
+  # docs/passive.md) so that the coaxial rigid-magnet model (NdFeB Br 1.23 T, no iron) comes as close
+  # to Table 1 as it can; the analyses use the geometry, the stated values stay for comparison.
+  - name: I                        # sec. 3, Fig. 5: two axially polarised rings in attraction
+    stated:                        # Table 1 (finite elements)
+      radial_stiffness: 8000 N/m
+      tilt_stiffness: 16.62 N*m/rad
+      axial_instability: 26300 N/m
+      axial_force: 49.44 N         # upward
+    remanence: 1.23 T              # NdFeB, sec. 3
+    # radii solved for {t1['axial_force']} N and {t1['radial_stiffness']:,.0f} N/m ({_mm(r.height)} rings, \
+{_mm(gap)} axial gap), gap plane
+    # {_mm(z_gap)} above O for {t1['tilt_stiffness']} N*m/rad; axial instability then \
+{c1.axial_instability:,.0f} N/m (Earnshaw: 2 k_r), not 26,300
+    rotor_rings:                   # on top of the rotor
+      - {ring(r)}
+    stator_rings:                  # on the structural member above (attracting: same direction)
+      - {ring(s)}
+  - name: II                       # sec. 3, Fig. 6: rotor stack of 4 rings, housing stack of 3,
+    stated:                        # repelling, poles offset 0.2 mm downward; Table 1
+      radial_stiffness: 38000 N/m
+      tilt_stiffness: 1.4 N*m/rad
+      axial_instability: 74400 N/m
+      axial_force: -21.2 N         # downward
+    remanence: 1.23 T
+    # {_mm(q.height)} x {_mm(q.outer_radius - q.inner_radius)} rings on a {_mm(q.outer_radius)} hub; \
+radial gap {_mm(h.inner_radius - q.outer_radius)} solved for {t2['radial_stiffness']:,.0f} N/m, stack foot
+    # {_mm(q.z - q.height / 2)} above O for {t2['tilt_stiffness']} N*m/rad. The housing faces the lower \
+three rotor rings with its poles
+    # 0.2 mm higher (rotor below: downward force); the force comes out {c2.axial_force:.1f} N, not -21.2 N \
+(the
+    # extra rotor ring's end pole adds to the offset force; no rigid-magnet geometry met both, see docs)
+    rotor_stack: {stack_(b2.rotor_rings)}
+    stator_stack: {stack_(b2.stator_rings)}
+
+"""
+
+
+HEADER = """# The 127 mm fan of Yeh (2015) with ring geometry for its passive bearings (chosen, see
+# benchmarks/design_fan_passive.py and docs/passive.md). Identical to fan.yaml except for the
+# passive_bearings section (a test checks; regenerate: python benchmarks/design_fan_passive.py
+# --write); the analyses use the geometry, so totals differ from Table 1 where a rigid-magnet
+# model cannot reach it (bearing I axial instability, bearing II force).
+"""
+
+
+def write_spec(bearings: dict[str, PassiveBearing]) -> Path:
+    """configs/fan-geometry.yaml = HEADER + configs/fan.yaml with the section replaced."""
+    root = Path(__file__).resolve().parents[1]
+    fan = (root / "configs" / "fan.yaml").read_text(encoding="utf-8")
+    start, end = fan.index("passive_bearings:"), fan.index("active_bearing:")
+    out = root / "configs" / "fan-geometry.yaml"
+    out.write_text(HEADER + fan[:start] + yaml_section(bearings) + fan[end:], encoding="utf-8")
+    return out
 
 
 def main() -> None:
     bearings = design()
+    if "--write" in sys.argv[1:]:
+        print(f"wrote {write_spec(bearings)}")
     for name, b in bearings.items():
         r = compute_bearing(b)
         print(f"bearing {name}:")

@@ -1,7 +1,8 @@
 # The 127 mm fan of Yeh (2015) with ring geometry for its passive bearings (chosen, see
 # benchmarks/design_fan_passive.py and docs/passive.md). Identical to fan.yaml except for the
-# passive_bearings section (a test checks); the analyses use the geometry here, so totals differ
-# from Table 1 where a rigid-magnet model cannot reach it (bearing I axial instability, II force).
+# passive_bearings section (a test checks; regenerate: python benchmarks/design_fan_passive.py
+# --write); the analyses use the geometry, so totals differ from Table 1 where a rigid-magnet
+# model cannot reach it (bearing I axial instability, bearing II force).
 # yaml-language-server: $schema=https://ambdesign.invalid/spec.schema.json
 # ambdesign spec: the magnetically levitated 127 mm axial fan of
 #   T.-J. Yeh, "Design, Analysis and Control of a Semi-active Magnetic Bearing
@@ -44,12 +45,12 @@ passive_bearings:
       axial_instability: 26300 N/m
       axial_force: 49.44 N         # upward
     remanence: 1.23 T              # NdFeB, sec. 3
-    # radii solved for 49.44 N and 8,000 N/m (5 mm rings, 2 mm axial gap), gap plane 45.88 mm above O
-    # for 16.62 N*m/rad; axial instability then 16,000 N/m (Earnshaw), not Table 1's 26,300
+    # radii solved for 49.44 N and 8,000 N/m (5 mm rings, 2 mm axial gap), gap plane
+    # 46.877 mm above O for 16.62 N*m/rad; axial instability then 16,001 N/m (Earnshaw: 2 k_r), not 26,300
     rotor_rings:                   # on top of the rotor
-      - {inner_radius: 5.468 mm, outer_radius: 12.941 mm, height: 5 mm, z: 43.38 mm, magnetization: up}
+      - {inner_radius: 5.468 mm, outer_radius: 12.941 mm, height: 5 mm, z: 43.377 mm, magnetization: up}
     stator_rings:                  # on the structural member above (attracting: same direction)
-      - {inner_radius: 5.468 mm, outer_radius: 12.941 mm, height: 5 mm, z: 50.38 mm, magnetization: up}
+      - {inner_radius: 5.468 mm, outer_radius: 12.941 mm, height: 5 mm, z: 50.377 mm, magnetization: up}
   - name: II                       # sec. 3, Fig. 6: rotor stack of 4 rings, housing stack of 3,
     stated:                        # repelling, poles offset 0.2 mm downward; Table 1
       radial_stiffness: 38000 N/m
@@ -57,14 +58,14 @@ passive_bearings:
       axial_instability: 74400 N/m
       axial_force: -21.2 N         # downward
     remanence: 1.23 T
-    # 3 mm x 3 mm rings on a 20 mm hub; radial gap 1.883 mm solved for 38,000 N/m, stack foot 25.72 mm
-    # above O for 1.4 N*m/rad. The housing faces the lower three rotor rings with its poles 0.2 mm
-    # higher (rotor below: downward force); the force comes out -33.3 N, not -21.2 N (the extra
-    # rotor ring's end pole adds to the offset force; no rigid-magnet geometry met both, see docs)
-    rotor_stack: {count: 4, inner_radius: 17 mm, outer_radius: 20 mm, height: 3 mm, bottom: 25.72 mm,
-                  first: up, alternating: true}
-    stator_stack: {count: 3, inner_radius: 21.883 mm, outer_radius: 24.883 mm, height: 3 mm,
-                   bottom: 25.92 mm, first: up, alternating: true}
+    # 2 mm x 2 mm rings on a 15 mm hub; radial gap 1.031 mm solved for 38,000 N/m, stack foot
+    # 21.865 mm above O for 1.4 N*m/rad. The housing faces the lower three rotor rings with its poles
+    # 0.2 mm higher (rotor below: downward force); the force comes out -26.6 N, not -21.2 N (the
+    # extra rotor ring's end pole adds to the offset force; no rigid-magnet geometry met both, see docs)
+    rotor_stack: {count: 4, inner_radius: 13 mm, outer_radius: 15 mm, height: 2 mm,
+                  bottom: 21.865 mm, first: up, alternating: true}
+    stator_stack: {count: 3, inner_radius: 16.031 mm, outer_radius: 18.031 mm, height: 2 mm,
+                  bottom: 22.065 mm, first: up, alternating: true}
 
 active_bearing:                    # sec. 4, eq. 6, Table 2
   pole_area_inner: 3.14e-4 m^2     # A1, Table 2
@@ -76,6 +77,9 @@ active_bearing:                    # sec. 4, eq. 6, Table 2
   leakage_factor: 0.946            # eta, sec. 4 (fit to FEM, max error < 3 %)
   nominal_gap: 0.2 mm              # z0, sec. 4.1
   coil_resistance: 2.0 ohm         # assumed (not printed)
+  coil_inductance: 2.12 mH         # assumed: reads the extra pole of eq. 10 at 942 rad/s as the
+                                   # coil's R/L with R = 2 ohm (the paper: it "accounts for the
+                                   # additional phase lag"); without it the 10 kHz loop rings
   current_limit: 3 A               # assumed amplifier limit (Fig. 12 peaks below 2.5 A)
   radial_stiffness: 1000 N/m       # sec. 4.1, finite elements
   tilt_stiffness: 0.01 N*m/rad     # sec. 4.1, finite elements

@@ -9,7 +9,9 @@ through the pivot) and the stiffnesses are central differences of force and
 torque over those poses.
 
 The mesh of every rotor ring is near-cubic annular-sector cells of edge c;
-c is halved until every property changes by less than ``rtol``
+c is halved until every property changes by less than ``rtol`` (default
+1e-3: the dipole-cell error falls about as c^4, 16-fold per level, so the
+finer of two levels that differ by 1e-3 is good to about 1e-4)
 between two levels (convergence is not monotonic, so two consecutive levels
 must agree), and the finest level is returned.
 
@@ -174,7 +176,7 @@ def refine(
     bearing: PassiveBearing,
     *,
     pivot: float = 0.0,
-    rtol: float = 2e-4,
+    rtol: float = 1e-3,
     cell: float | None = None,
     max_level: int = 4,
     eps: float = 1e-7,
@@ -232,7 +234,7 @@ def _agree(old: dict[str, float], new: dict[str, float], rtol: float, bearing: P
 
 
 def compute_reference(
-    bearing: PassiveBearing, *, pivot: float = 0.0, rtol: float = 2e-4
+    bearing: PassiveBearing, *, pivot: float = 0.0, rtol: float = 1e-3
 ) -> PassiveBearingResult:
     """Bearing properties by magpylib with mesh refinement (the ``--method reference``).
 
