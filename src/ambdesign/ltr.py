@@ -161,19 +161,25 @@ def solve_care(
     d = _balance(ham)
     Z = ham / d[..., :, None] * d[..., None, :]
     two_n = 2 * n
+    scaled = True
     for _ in range(100):
-        sign, logdet = np.linalg.slogdet(Z)
-        if np.any(sign == 0) or not np.all(np.isfinite(logdet)):
-            raise DesignError(
-                "expected a Hamiltonian without imaginary-axis eigenvalues (a stabilisable and "
-                "detectable design), instead received a singular sign iteration"
-            )
-        c = np.exp(logdet / two_n)[..., None, None]
-        Z_next = 0.5 * (Z / c + c * np.linalg.inv(Z))
+        if scaled:
+            sign, logdet = np.linalg.slogdet(Z)
+            if np.any(sign == 0) or not np.all(np.isfinite(logdet)):
+                raise DesignError(
+                    "expected a Hamiltonian without imaginary-axis eigenvalues (a stabilisable "
+                    "and detectable design), instead received a singular sign iteration"
+                )
+            c = np.exp(logdet / two_n)[..., None, None]
+            Z_next = 0.5 * (Z / c + c * np.linalg.inv(Z))
+        else:
+            Z_next = 0.5 * (Z + np.linalg.inv(Z))
         step = np.linalg.norm(Z_next - Z, axis=(-2, -1)) / np.linalg.norm(Z_next, axis=(-2, -1))
         Z = Z_next
         if np.all(step < tol):
             break
+        # near convergence the scaling factor is 1 to rounding: plain Newton steps (Byers 1987)
+        scaled = bool(np.max(step) > 1e-2)
     eye = np.eye(n)
     M = np.concatenate([Z[..., :n, n:], Z[..., n:, n:] + eye], axis=-2)
     rhs = -np.concatenate([Z[..., :n, :n] + eye, Z[..., n:, :n]], axis=-2)
@@ -679,6 +685,7 @@ def smallest_recovery(
     hi = lo + LOG_Q_SPAN
     both = h(np.concatenate([lo, hi]), np.concatenate([every, every]))
     h_lo, h_hi = both[:k], both[k:]
+    true_hi = h_hi.copy()  # h at hi without the Illinois halving
     active = np.flatnonzero((h_hi <= 0) & (h_lo > 0))
     side = np.zeros(k, dtype=int)  # Illinois: which end was kept last time (+1 lo, -1 hi)
     for _ in range(60):
@@ -692,6 +699,7 @@ def smallest_recovery(
         meets = fx <= 0
         hi[active] = np.where(meets, x, b)
         h_hi[active] = np.where(meets, fx, fb)
+        true_hi[active] = np.where(meets, fx, true_hi[active])
         lo[active] = np.where(meets, a, x)
         h_lo[active] = np.where(meets, fa, fx)
         # Illinois: halve the value at an end kept twice in a row
@@ -702,9 +710,10 @@ def smallest_recovery(
         side[active] = keep
         done = (hi[active] - lo[active] < resolution) | (meets & (fx > math.log(0.995)))
         active = active[~done]
-    hi = np.where(h_lo <= 0, lo, hi)  # already recovered at q_0
+    q0 = h_lo <= 0  # already recovered at q_0 (h_lo is then the true value)
+    hi = np.where(q0, lo, hi)
     q: FloatArray = 10.0**hi
-    error = recovery_errors(aug, regulator_gain(aug, q), H, crossover)
+    error: FloatArray = np.exp(np.where(q0, h_lo, true_hi) + target)
     return q, error
 
 
