@@ -354,3 +354,17 @@ def test_plot_tradeoff_data() -> None:
     np.testing.assert_allclose(line.get_ydata(), [b.radial_stiffness for b in ks])
     assert "N/m" in ax.get_xlabel()
     assert "N/m" in ax.get_ylabel()
+
+
+def test_cli_pivot_moves_the_tilt_and_drops_its_difference() -> None:
+    from ambdesign.cli.app import app
+
+    res = CliRunner().invoke(app, ["passive", str(FAN_GEOMETRY), "--pivot", "10 mm", "--json", "-"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.output)
+    assert doc["pivot"] == pytest.approx(0.01)
+    b = doc["bearings"][0]
+    assert b["difference"]["tilt_stiffness"] is None
+    d = load_spec(FAN_GEOMETRY).passive_bearings[0]
+    assert b["values"]["tilt_stiffness"] == pytest.approx(
+        passive.compute_bearing(d, pivot=0.01).tilt_stiffness, rel=1e-12)

@@ -37,7 +37,7 @@ if TYPE_CHECKING:
 #: properties of Table 1, in its order: (field, label, display unit, factor from SI)
 ROWS: tuple[tuple[str, str, str, float], ...] = (
     ("radial_stiffness", "radial stiffness", "N/m", 1.0),
-    ("tilt_stiffness", "tilting stiffness about O", "N m/rad", 1.0),
+    ("tilt_stiffness", "tilting stiffness about pivot", "N m/rad", 1.0),
     ("axial_instability", "axial instability", "N/m", 1.0),
     ("axial_force", "axial force (+ up)", "N", 1.0),
 )
@@ -94,6 +94,8 @@ def passive(
         raise SpecError(f"--pivot: {exc}") from None
 
     design = load_design(spec)
+    if method == "reference":
+        info("magpylib reference: meshes are refined until two levels agree (seconds to minutes)")
     rows = _bearing_rows(design, method, pivot_m)
     study_result = None
     if studies:
@@ -161,6 +163,8 @@ def _bearing_rows(
                 if stated is not None
                 else None
             )
+            if diff is not None and pivot != 0.0:
+                diff["tilt_stiffness"] = None  # stated tilting stiffness is about O
             rows.append(
                 ({"name": b.name, "source": "geometry", "values": values, "stated": stated,
                   "difference": diff, "rings": _ring_count(b)}, r)
@@ -200,8 +204,8 @@ def _print_table(
         ),
         title_justify="left",
     )
-    t.add_column("property")
-    t.add_column("unit")
+    t.add_column("property", no_wrap=True)
+    t.add_column("unit", no_wrap=True)
     for r, _ in rows:
         label = f"{r['name']}"
         if r["source"] == "geometry":
@@ -225,6 +229,8 @@ def _print_table(
             if r["source"] == "geometry" and r["stated"] is not None:
                 s = r["stated"].get(key)
                 d = r["difference"].get(key) if s is not None else None
+                if key == "tilt_stiffness" and pivot != 0.0:
+                    d = None  # stated values are about O
                 cells.append(fmt(s))
                 cells.append("-" if d is None else f"{100 * d:+.1f} %")
         cells.append(fmt(total[key]) if key in total else "")
