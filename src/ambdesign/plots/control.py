@@ -62,7 +62,7 @@ def plot_loop(design: LtrDesign, *, ax: Any = None) -> Figure:
     ph.axvline(design.crossover, color="0.5", lw=0.8, ls=":", label=f"crossover {design.crossover:.0f} Hz")
     ph.set_xlabel("frequency [Hz]")
     ph.set_ylabel("phase [deg]")
-    ph.legend(loc="upper right")
+    ph.legend(loc="lower center")
     return fig
 
 
