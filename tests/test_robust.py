@@ -318,3 +318,18 @@ def test_plot_robust_draws_the_curves(sweep: robust.Sweep) -> None:
     assert np.allclose(lines["1/|K S|, f_b = 50 Hz (passes)"].get_ydata(), sweep.inverse_ks[i])
     assert ax.get_xlabel() == "frequency [Hz]"
     assert ax.get_ylabel() == "magnitude [m/A]"
+
+
+def test_check_with_frf_override_runs_the_robust_gate() -> None:
+    import json
+
+    from typer.testing import CliRunner
+
+    from ambdesign.cli.app import app
+
+    res = CliRunner().invoke(app, ["check", "--frf", str(CSV), "--json", "-"])
+    doc = json.loads(res.stdout)
+    (g,) = [g for g in doc["gates"] if g["id"] == "robust-stability"]
+    assert g["passed"]
+    assert g["value"] == pytest.approx(1.014, abs=0.003)
+    assert doc["results"]["frf"]["points"] == 601
