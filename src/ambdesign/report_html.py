@@ -42,6 +42,7 @@ td.num, th.num { text-align: right; white-space: nowrap; font-variant-numeric: t
 td.pass { color: var(--pass); font-weight: bold; } td.fail { color: var(--fail); font-weight: bold; }
 td.warn { color: var(--warn); font-weight: bold; }
 td.tok { white-space: nowrap; }
+th.prose { width: 45%; }
 figure { margin: 10px 0 18px; text-align: center; }
 figure img { max-width: 100%; height: auto; border: 1px solid var(--line); }
 figcaption { font-size: 0.85rem; color: var(--muted); margin-top: 4px; text-align: left; }
@@ -62,7 +63,12 @@ footer { margin-top: 40px; color: var(--muted); font-size: 0.8rem; border-top: 1
   section.report.first { break-before: auto; }
   h2 { border-top: none; margin-top: 0; }
   h2, h3, caption { break-after: avoid; }
-  figure, table, div.note, div.basis { break-inside: avoid; }
+  figure, div.note, div.basis, tr { break-inside: avoid; }
+  table.kv { break-inside: avoid; }
+  thead { display: table-header-group; }
+  table { font-size: 7.5pt; }
+  td.tok { white-space: normal; }
+  th, td { padding: 2px 4px; }
   figure img { border: none; max-height: 120mm; width: auto; }
   .badge { -webkit-print-color-adjust: exact; print-color-adjust: exact; }
   th { -webkit-print-color-adjust: exact; print-color-adjust: exact; }
@@ -166,9 +172,13 @@ def _table(t: Table) -> str:
     out = ['<table class="kv">' if len(t.columns) == 2 else "<table>"]
     if t.caption:
         out.append(f"<caption>{escape(t.caption)}</caption>")
+    # prose columns (explanations, reasons) get the room; numbers and ids stay on one line
+    prose = [not n and max((len(row[k]) for row in t.rows), default=0) > 60 for k, n in enumerate(t.numeric)]
     head = "".join(
-        f'<th class="num">{escape(c)}</th>' if n else f"<th>{escape(c)}</th>"
-        for c, n in zip(t.columns, t.numeric, strict=True)
+        f'<th class="num">{escape(c)}</th>'
+        if n
+        else (f'<th class="prose">{escape(c)}</th>' if w else f"<th>{escape(c)}</th>")
+        for c, n, w in zip(t.columns, t.numeric, prose, strict=True)
     )
     out.append(f"<thead><tr>{head}</tr></thead><tbody>")
     for row in t.rows:
