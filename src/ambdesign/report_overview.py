@@ -51,8 +51,9 @@ def _verdict(ctx: Context) -> Body:
         Paragraph(
             f"Verdict: {verdict}. {len(o.gates)} gates evaluated, "
             f"{sum(g.passed for g in o.gates)} pass, {len(warned)} fail at warning severity. "
-            "A design passes when no gate of error severity fails; warning gates are "
-            "relaxed in the spec, each with the designer's reason shown beside it."
+            "A design passes when no gate of error severity fails; a failing warning gate "
+            "is reported without failing the design, and a gate the spec relaxed shows the "
+            "designer's reason beside it."
         ),
         gates_table(o.gates, caption="Every enabled gate (the same list as ambdesign check)"),
     ]
