@@ -768,10 +768,9 @@ def tustin(system: StateSpace, dt: float, *, prewarp_frequency: float | None = N
 def zpk(system: StateSpace) -> tuple[ComplexArray, ComplexArray, float]:
     """Zeros, poles and high-frequency gain of a SISO system (display only).
 
-    Zeros are the finite generalised eigenvalues of the Rosenbrock pencil,
-    computed here as the eigenvalues of ``A - B C / (C B)`` restricted
-    through the transfer-function numerator (ss2tf) for the small orders of
-    these controllers.
+    Roots of the coefficients of :func:`tf_coefficients`: adequate for the
+    order-5 controllers shown in tables (the export uses the Rosenbrock
+    pencil instead, :func:`ambdesign.export.zeros_poles_gain`).
 
     Returns
     -------
