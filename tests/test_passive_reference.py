@@ -19,7 +19,7 @@ BR = 1.23
 PROPS = ("axial_force", "radial_stiffness", "axial_instability", "tilt_stiffness", "coupling")
 
 
-def _stack(n: int, r_in: float, r_out: float, h: float, zc: float, first: float) -> tuple[Ring, ...]:
+def _stack(n: int, r_in: float, r_out: float, h: float, *, zc: float, first: float) -> tuple[Ring, ...]:
     z0 = zc - (n - 1) * h / 2
     return tuple(Ring(r_in, r_out, h, z0 + i * h, BR * first * (-1) ** i) for i in range(n))
 
@@ -32,8 +32,8 @@ GEOMETRIES = {
         "r", rotor_rings=(Ring(6e-3, 10e-3, 3e-3, -0.5e-3, BR),),
         stator_rings=(Ring(12e-3, 16e-3, 3e-3, 0.0, BR),)),
     "3+4 stack with offset": PassiveBearing(
-        "s", rotor_rings=_stack(4, 4e-3, 8e-3, 3e-3, 0.0, 1.0),
-        stator_rings=_stack(3, 10e-3, 14e-3, 3e-3, 1e-3, -1.0)),
+        "s", rotor_rings=_stack(4, 4e-3, 8e-3, 3e-3, zc=0.0, first=1.0),
+        stator_rings=_stack(3, 10e-3, 14e-3, 3e-3, zc=1e-3, first=-1.0)),
 }
 
 
