@@ -339,11 +339,11 @@ def _bearings(ctx: Context) -> Body:
     diffs = []
     for p in t.passive:
         if p.source == "geometry" and p.stated:
-            for key, label in (
-                ("radial_stiffness", "radial"),
-                ("tilt_stiffness", "tilt"),
-                ("axial_instability", "axial instability"),
-                ("axial_force", "axial force"),
+            for key, label, unit in (
+                ("radial_stiffness", "radial stiffness", "N/m"),
+                ("tilt_stiffness", "tilting stiffness", "N m/rad"),
+                ("axial_instability", "axial instability", "N/m"),
+                ("axial_force", "axial force", "N"),
             ):
                 stated = p.stated.get(key)
                 computed = getattr(p, key)
@@ -352,8 +352,8 @@ def _bearings(ctx: Context) -> Body:
                         (
                             p.name,
                             label,
-                            f"{stated:,.6g}",
-                            f"{computed:,.6g}",
+                            q(stated, unit),
+                            q(computed, unit),
                             f"{(computed - stated) / abs(stated):+.1%}",
                         )
                     )
@@ -362,7 +362,7 @@ def _bearings(ctx: Context) -> Body:
             Table(
                 ("bearing", "property", "stated", "from geometry", "difference"),
                 tuple(diffs),
-                caption="Geometry-computed against stated values (SI units)",
+                caption="Geometry-computed against stated values",
                 numeric=(False, False, True, True, True),
             )
         )
