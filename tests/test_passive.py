@@ -368,3 +368,32 @@ def test_cli_pivot_moves_the_tilt_and_drops_its_difference() -> None:
     d = load_spec(FAN_GEOMETRY).passive_bearings[0]
     assert b["values"]["tilt_stiffness"] == pytest.approx(
         passive.compute_bearing(d, pivot=0.01).tilt_stiffness, rel=1e-12)
+
+
+def _swap(b: PassiveBearing) -> PassiveBearing:
+    return PassiveBearing(b.name, rotor_rings=b.stator_rings, stator_rings=b.rotor_rings)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_newtons_third_law_couples_the_charge_and_current_models(seed: int) -> None:
+    # the rotor is a target of face charges, the stator a source of current sheets: swapping
+    # them evaluates the same interaction through the other model, so F must change sign and
+    # k_r, dF_z/dz must stay (relative displacement)
+    rng = np.random.default_rng(seed)
+    r_in = rng.uniform(0.0, 8e-3, 2)
+    r_out = r_in + rng.uniform(1e-3, 8e-3, 2)
+    h = rng.uniform(1e-3, 6e-3, 2)
+    dz = (h.sum() / 2 + rng.uniform(0.3e-3, 5e-3)) * rng.choice([-1.0, 1.0])
+    if seed % 2:  # concentric: the stator ring outside the rotor ring, axially overlapping
+        r_in[1] = r_out[0] + rng.uniform(0.3e-3, 3e-3)
+        r_out[1] = r_in[1] + rng.uniform(1e-3, 8e-3)
+        dz = rng.uniform(-2e-3, 2e-3)
+    b = PassiveBearing(
+        "rnd",
+        rotor_rings=(Ring(r_in[0], r_out[0], h[0], 0.0, BR),),
+        stator_rings=(Ring(r_in[1], r_out[1], h[1], dz, BR * rng.choice([-1.0, 1.0])),),
+    )
+    r, s = passive.compute_bearing(b), passive.compute_bearing(_swap(b))
+    assert s.axial_force == pytest.approx(-r.axial_force, rel=1e-10)
+    assert s.radial_stiffness == pytest.approx(r.radial_stiffness, rel=1e-10)
+    assert s.axial_instability == pytest.approx(r.axial_instability, rel=1e-10)
