@@ -340,6 +340,15 @@ def test_cli_study_bad_input_exits_2(bad: str) -> None:
     assert exc.value.code == 2
 
 
+def test_cli_study_of_stated_only_bearings_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    from ambdesign.cli.app import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["passive", "--study", "rotor.bearing_gap=0.5 mm,0.6 mm"])
+    assert exc.value.code == 2
+    assert "fan-geometry.yaml" in capsys.readouterr().err
+
+
 def test_plot_tradeoff_data() -> None:
     from ambdesign.cli.passive import _variants
     from ambdesign.plots.passive import plot_tradeoff

@@ -101,6 +101,12 @@ def passive(
     if studies:
         params, variants = _variants(spec, studies)
         studied = tuple(sorted({p.split(".")[0] for p in params}))
+        with_geometry = {b.name for _, _, bs in variants for b in bs if b.has_geometry}
+        if not with_geometry:
+            raise SpecError(
+                "--study: expected passive bearings with ring geometry, instead received only "
+                "stated values (the bundled fan has none; try configs/fan-geometry.yaml)"
+            )
         study_result = run_study(
             variants,
             parameters=tuple(params),
