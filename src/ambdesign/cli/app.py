@@ -25,7 +25,6 @@ COMMAND_MODULES: tuple[str, ...] = (
     "ambdesign.cli.axial",
     "ambdesign.cli.control",
     "ambdesign.cli.simulate",
-    "ambdesign.cli.simulate",
     "ambdesign.cli.report",
 )
 
