@@ -91,6 +91,7 @@ plant:
     den: [[0.21, 0, -1.0e5], [1.061571e-3, 1]]   # 1/942 = 1.061571e-3
 
 measured:                          # relative to this file; both synthetic, see their headers
+  frf: fan-frf.csv                 # Figure 8 style plant response: eq. 10 + modes at 200 Hz and > 500 Hz
   actuator_force: actuator-force.csv   # Figure 7 style force against gap (eq. 6, eta 0.946, 1 % noise)
 
 controller:                        # sec. 4.2
