@@ -26,7 +26,7 @@ ring-count ordering, small 2 mm x 2 mm rings on a 15 mm hub come closest).
 
 Run: python benchmarks/design_fan_passive.py [--write]   (about 1 s)
 ``--write`` regenerates configs/fan-geometry.yaml: configs/fan.yaml with this
-passive_bearings section (run it after editing fan.yaml; a test checks).
+passive_bearings section (run it after editing fan.yaml).
 """
 
 from __future__ import annotations
@@ -166,10 +166,11 @@ three rotor rings with its poles
 
 
 HEADER = """# The 127 mm fan of Yeh (2015) with ring geometry for its passive bearings (chosen, see
-# benchmarks/design_fan_passive.py and docs/passive.md). Identical to fan.yaml except for the
-# passive_bearings section (a test checks; regenerate: python benchmarks/design_fan_passive.py
-# --write); the analyses use the geometry, so totals differ from Table 1 where a rigid-magnet
-# model cannot reach it (bearing I axial instability, bearing II force).
+# benchmarks/design_fan_passive.py and docs/passive.md). Generated from fan.yaml, whose
+# passive_bearings section it replaces: regenerate after editing fan.yaml with
+#   python benchmarks/design_fan_passive.py --write
+# The analyses use the geometry, so totals differ from Table 1 where a rigid-magnet model cannot
+# reach it (bearing I axial instability, bearing II force).
 """
 
 

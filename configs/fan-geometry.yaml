@@ -1,8 +1,9 @@
 # The 127 mm fan of Yeh (2015) with ring geometry for its passive bearings (chosen, see
-# benchmarks/design_fan_passive.py and docs/passive.md). Identical to fan.yaml except for the
-# passive_bearings section (a test checks; regenerate: python benchmarks/design_fan_passive.py
-# --write); the analyses use the geometry, so totals differ from Table 1 where a rigid-magnet
-# model cannot reach it (bearing I axial instability, bearing II force).
+# benchmarks/design_fan_passive.py and docs/passive.md). Generated from fan.yaml, whose
+# passive_bearings section it replaces: regenerate after editing fan.yaml with
+#   python benchmarks/design_fan_passive.py --write
+# The analyses use the geometry, so totals differ from Table 1 where a rigid-magnet model cannot
+# reach it (bearing I axial instability, bearing II force).
 # yaml-language-server: $schema=https://ambdesign.invalid/spec.schema.json
 # ambdesign spec: the magnetically levitated 127 mm axial fan of
 #   T.-J. Yeh, "Design, Analysis and Control of a Semi-active Magnetic Bearing
