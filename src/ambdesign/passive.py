@@ -3,7 +3,8 @@
 The fast exact method for the nominal coaxial pose. Every ring is a rigid
 magnet (mu_r = 1, the model magpylib uses too) with uniform axial polarization
 J [T]; a ring's ``mu_r`` is not used (for NdFeB, mu_r ~ 1.05, the self- and
-mutual demagnetisation it neglects changes forces by a few per cent). It is represented twice, each time exactly:
+mutual demagnetisation it neglects changes forces by a few per cent).
+It is represented twice, each time exactly:
 
 - as a **source**, by its two azimuthal surface-current sheets (the outer
   cylinder carrying K = J / mu_0, the inner one -J / mu_0), whose field is a
