@@ -14,7 +14,6 @@ import dataclasses
 import importlib
 import inspect
 import sys
-import typing
 from pathlib import Path
 from typing import Any
 
@@ -176,8 +175,9 @@ def json_page() -> str:
         fn = getattr(module, fn_name, None)
         if fn is None:
             continue
-        hints = typing.get_type_hints(fn)
-        ret = hints.get("return")
+        ret = fn.__annotations__.get("return")
+        if isinstance(ret, str):  # postponed annotations: the result class lives in the module
+            ret = getattr(module, ret.strip("'\""), None)
         out.extend([f"### `results.{name}`", "", f"From `{module_name}.{fn_name}`.", ""])
         if isinstance(ret, type) and dataclasses.is_dataclass(ret):
             out.extend([f"`{ret.__name__}`:", "", "```text", _attributes(ret), "```", ""])

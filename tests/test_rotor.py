@@ -12,9 +12,10 @@ from scipy.constants import g as scipy_g
 
 from ambdesign.analyses import Results
 from ambdesign.bearings import totals
+from ambdesign.constants import GRAVITY
 from ambdesign.errors import DesignError
 from ambdesign.model import Design
-from ambdesign.rotor import GRAVITY, assemble, modal_damping, uses_free_rotor
+from ambdesign.rotor import assemble, modal_damping, uses_free_rotor
 
 RPM = 60 / (2 * np.pi)
 

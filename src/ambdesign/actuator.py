@@ -44,8 +44,8 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.constants import mu_0
 
+from ambdesign.constants import MU_0
 from ambdesign.errors import DataError
 from ambdesign.model import ActiveBearing, Design
 
@@ -243,8 +243,8 @@ def law_constants(
     eta = active.leakage_factor if leakage_factor is None else leakage_factor
     kappa = active.current_factor if current_factor is None else current_factor
     a = eta * active.magnet_thickness / active.magnet_mu_r
-    c = active.pole_area_outer / (2.0 * mu_0 * (1.0 + active.pole_area_outer / active.pole_area_inner))
-    return c, a, active.remanence * a, mu_0 * kappa * active.turns
+    c = active.pole_area_outer / (2.0 * MU_0 * (1.0 + active.pole_area_outer / active.pole_area_inner))
+    return c, a, active.remanence * a, MU_0 * kappa * active.turns
 
 
 def force(

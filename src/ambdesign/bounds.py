@@ -31,8 +31,7 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from scipy import constants
-
+from ambdesign.constants import GRAVITY
 from ambdesign.model import Design, Rotor
 
 
@@ -110,7 +109,7 @@ def tilt_stability_bound(rotor: Rotor) -> float:
     ----------
     Yeh (2015), eq. 3-4 and sec. 2 ("if k_theta > m g L, the rotor is stable").
     """
-    return rotor.mass * constants.g * rotor.cg_to_pivot
+    return rotor.mass * GRAVITY * rotor.cg_to_pivot
 
 
 def tilt_crossing_free_bounds(rotor: Rotor) -> tuple[float, float]:

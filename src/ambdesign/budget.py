@@ -35,7 +35,6 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.constants import g
 
 from ambdesign.actuator import (
     ActuatorLinearisation,
@@ -45,6 +44,7 @@ from ambdesign.actuator import (
     linearise,
 )
 from ambdesign.bearings import BearingTotals
+from ambdesign.constants import GRAVITY
 from ambdesign.model import ActiveBearing, Design
 
 FloatArray = NDArray[np.float64]
@@ -272,7 +272,7 @@ def axial_budget(
     ab = design.active_bearing
     z0 = ab.nominal_gap
     lin = linearise(ab) if linearisation is None else linearisation
-    weight = -design.rotor.mass * g
+    weight = -design.rotor.mass * GRAVITY
     forces = [
         AxialForce(f"passive {p.name}", p.axial_force, _direction(p.axial_force), p.source)
         for p in bearings.passive

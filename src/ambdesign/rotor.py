@@ -77,16 +77,13 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from ambdesign.constants import GRAVITY
 from ambdesign.model import Design
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 Assembly = Literal["fixed-point", "free"]
 
-#: standard gravity [m/s^2] (scipy.constants.g; typed here because importing
-#: scipy.constants costs 0.2 s on the start-up path of ``check``; a test
-#: asserts the two agree).
-GRAVITY = 9.80665
 
 
 @dataclass(frozen=True)

@@ -791,12 +791,12 @@ class LiftOffResult:
 
 def axial_dynamics(design: Design, results: Any) -> AxialDynamics:
     """The axial equation of motion of ``design`` (passive totals from ``results["bearings"]``)."""
-    from scipy.constants import g as standard_gravity
+    from ambdesign.constants import GRAVITY
 
     b = results["bearings"]
     return AxialDynamics(
         mass=design.rotor.mass,
-        weight=design.rotor.mass * standard_gravity,
+        weight=design.rotor.mass * GRAVITY,
         passive_force=b.axial_force,
         passive_instability=b.axial_instability,
         nominal_gap=design.active_bearing.nominal_gap,

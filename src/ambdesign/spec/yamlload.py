@@ -90,7 +90,13 @@ class _Builder:
                 )
             )
         self.positions.setdefault(loc, self._pos(node))
-        expected_tag = {yaml.MappingNode: "map", yaml.SequenceNode: "seq"}.get(type(node))
+        expected_tag = (
+            "map"
+            if isinstance(node, yaml.MappingNode)
+            else "seq"
+            if isinstance(node, yaml.SequenceNode)
+            else None
+        )
         if expected_tag and node.tag != f"tag:yaml.org,2002:{expected_tag}":
             self._problem(node, loc, f"expected plain YAML values, instead received the tag {node.tag!r}")
             return None
@@ -106,9 +112,7 @@ class _Builder:
                 if key in out:
                     first = self.key_positions.get(sub)
                     at = f" (first at line {first[0]})" if first else ""
-                    self._problem(
-                        knode, sub, f"expected each key once, instead received {key!r} again{at}"
-                    )
+                    self._problem(knode, sub, f"expected each key once, instead received {key!r} again{at}")
                     continue
                 self.key_positions[sub] = self._pos(knode)
                 out[key] = self.build(vnode, sub)
@@ -138,8 +142,7 @@ def load_yaml_text(text: str, file: str) -> Located:
                 None,
                 None,
                 "",
-                f"expected a spec of at most {MAX_BYTES:,} bytes, "
-                f"instead received {len(text):,} characters",
+                f"expected a spec of at most {MAX_BYTES:,} bytes, instead received {len(text):,} characters",
             )
         )
     try:
@@ -232,9 +235,7 @@ def load_yaml_file(path: Path, *, display: str | None = None) -> Located:
             )
         ) from None
     if path.is_dir():
-        raise SpecError(
-            Problem(name, None, None, "", "expected a spec file, instead received a folder")
-        )
+        raise SpecError(Problem(name, None, None, "", "expected a spec file, instead received a folder"))
     if size > MAX_BYTES:
         raise SpecError(
             Problem(
