@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -225,15 +226,16 @@ def test_cli_budget_plot(tmp_path: Path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_cli_budget_exits_1_when_the_actuator_would_have_to_push(tmp_path: Path, fan_path: Path) -> None:
+def test_cli_budget_exits_1_when_the_actuator_would_have_to_push(
+    tmp_path: Path, fan_path: Path, write_spec: Any
+) -> None:
     from typer.testing import CliRunner
 
     from ambdesign.cli.app import app
 
     text = fan_path.read_text().replace("axial_force: 49.44 N", "axial_force: 10 N")
     assert "axial_force: 10 N" in text
-    spec = tmp_path / "push.yaml"
-    spec.write_text(text)
+    spec = write_spec(tmp_path, text, "push.yaml")
     result = CliRunner().invoke(app, ["budget", str(spec)])
     assert result.exit_code == 1, result.output
     assert "FAIL" in result.output

@@ -2,7 +2,9 @@
 
 Each passive bearing's radial, tilting and axial stiffness and axial force
 come from its ring geometry when the spec gives one (``ambdesign.passive``,
-coaxial rigid-magnet model), from its stated values otherwise. The active
+coaxial rigid-magnet model), from its stated values otherwise, unless the
+spec says ``use: stated`` (the bundled fan: Table 1 drives the analyses and
+the chosen geometry is shown beside it). The active
 bearing adds its own radial and tilting stiffness (the paper, sec. 4.1:
 1,000 N/m and 0.01 N m/rad); its axial behaviour belongs to the budget.
 
@@ -38,7 +40,7 @@ class BearingProperties:
     axial_force : float
         [N], positive up.
     stated : dict or None
-        The stated values when geometry overrides them (for the report's difference).
+        The stated values when the geometry is used (for the report's difference).
     """
 
     name: str
@@ -89,35 +91,38 @@ class BearingTotals:
         return d
 
 
-def bearing_properties(bearing: PassiveBearing) -> BearingProperties:
-    """Properties of one passive bearing: from geometry when given, else stated."""
-    stated = None
-    if bearing.stated is not None:
-        stated = asdict(bearing.stated)
-    if bearing.has_geometry:
-        from ambdesign.passive import compute_bearing
+def uses_geometry(bearing: PassiveBearing) -> bool:
+    """Whether the analyses take this bearing's properties from its ring geometry."""
+    if bearing.use == "stated":
+        return False
+    return bearing.has_geometry
 
-        r = compute_bearing(bearing)
+
+def geometry_properties(bearing: PassiveBearing) -> dict[str, float]:
+    """Properties computed from the ring geometry (``ambdesign.passive``, coaxial rigid magnets)."""
+    from ambdesign.passive import compute_bearing
+
+    r = compute_bearing(bearing)
+    return {
+        "radial_stiffness": r.radial_stiffness,
+        "tilt_stiffness": r.tilt_stiffness,
+        "axial_instability": r.axial_instability,
+        "axial_force": r.axial_force,
+    }
+
+
+def bearing_properties(bearing: PassiveBearing) -> BearingProperties:
+    """Properties of one passive bearing: geometry or stated (``bearing.use``), the other for comparison."""
+    stated = asdict(bearing.stated) if bearing.stated is not None else None
+    if uses_geometry(bearing):
         return BearingProperties(
-            name=bearing.name,
-            source="geometry",
-            radial_stiffness=r.radial_stiffness,
-            tilt_stiffness=r.tilt_stiffness,
-            axial_instability=r.axial_instability,
-            axial_force=r.axial_force,
-            stated=stated,
+            name=bearing.name, source="geometry", stated=stated, **geometry_properties(bearing)
         )
-    if bearing.stated is None:  # the spec layer forbids this; keep calculators honest
+    if stated is None:  # the spec layer forbids this; keep calculators honest
         raise ValueError(f"passive bearing {bearing.name!r} has neither geometry nor stated values")
-    s = bearing.stated
-    return BearingProperties(
-        name=bearing.name,
-        source="stated",
-        radial_stiffness=s.radial_stiffness,
-        tilt_stiffness=s.tilt_stiffness,
-        axial_instability=s.axial_instability,
-        axial_force=s.axial_force,
-    )
+    # With `use: stated` the geometry is not computed here: `ambdesign passive` and the report
+    # show the two side by side; the gates only need the properties in use.
+    return BearingProperties(name=bearing.name, source="stated", **stated)
 
 
 def totals(design: Design) -> BearingTotals:

@@ -137,6 +137,10 @@ class PassiveBearing:
         is assembled.
     radial_damping : float
         Radial damping [N s/m] (0 when not given).
+    use : {"auto", "stated", "geometry"}
+        Which properties the analyses use: ``auto`` takes the geometry when
+        given, else the stated values; ``stated`` keeps the stated values even
+        with geometry given (the geometry is then computed for comparison only).
     """
 
     name: str
@@ -145,6 +149,7 @@ class PassiveBearing:
     stator_rings: tuple[Ring, ...] = ()
     position: float | None = None
     radial_damping: float = 0.0
+    use: Literal["auto", "stated", "geometry"] = "auto"
 
     @property
     def has_geometry(self) -> bool:

@@ -30,18 +30,40 @@ runup:
                                    # 55 N m/rad and 2,200 rpm imply) 102 rad/s^2 suffice.
 
 passive_bearings:
+  # Ring geometry: the paper gives no dimensions. These are CHOSEN (benchmarks/design_fan_passive.py,
+  # docs/passive.md) so that the coaxial rigid-magnet model (NdFeB Br 1.23 T, no iron) comes as close
+  # to Table 1 as it can. `use: stated` keeps the paper's Table 1 in the analyses and shows the
+  # geometry beside it; delete those lines to design from the rings.
   - name: I                        # sec. 3, Fig. 5: two axially polarised rings in attraction
     stated:                        # Table 1 (finite elements)
       radial_stiffness: 8000 N/m
       tilt_stiffness: 16.62 N*m/rad
       axial_instability: 26300 N/m
       axial_force: 49.44 N         # upward
+    use: stated                    # Table 1 drives the analyses; the rings are shown beside it
+    remanence: 1.23 T              # NdFeB, sec. 3
+    # radii solved for 49.44 N and 8,000 N/m (5 mm rings, 2 mm axial gap), gap plane
+    # 46.877 mm above O for 16.62 N*m/rad; axial instability then 16,001 N/m (Earnshaw: 2 k_r), not 26,300
+    rotor_rings:                   # on top of the rotor
+      - {inner_radius: 5.468 mm, outer_radius: 12.941 mm, height: 5 mm, z: 43.377 mm, magnetization: up}
+    stator_rings:                  # on the structural member above (attracting: same direction)
+      - {inner_radius: 5.468 mm, outer_radius: 12.941 mm, height: 5 mm, z: 50.377 mm, magnetization: up}
   - name: II                       # sec. 3, Fig. 6: rotor stack of 4 rings, housing stack of 3,
     stated:                        # repelling, poles offset 0.2 mm downward; Table 1
       radial_stiffness: 38000 N/m
       tilt_stiffness: 1.4 N*m/rad
       axial_instability: 74400 N/m
       axial_force: -21.2 N         # downward
+    use: stated
+    remanence: 1.23 T
+    # 2 mm x 2 mm rings on a 15 mm hub; radial gap 1.031 mm solved for 38,000 N/m, stack foot
+    # 21.865 mm above O for 1.4 N*m/rad. The housing faces the lower three rotor rings with its poles
+    # 0.2 mm higher (rotor below: downward force); the force comes out -26.6 N, not -21.2 N (the
+    # extra rotor ring's end pole adds to the offset force; no rigid-magnet geometry met both, see docs)
+    rotor_stack: {count: 4, inner_radius: 13 mm, outer_radius: 15 mm, height: 2 mm,
+                  bottom: 21.865 mm, first: up, alternating: true}
+    stator_stack: {count: 3, inner_radius: 16.031 mm, outer_radius: 18.031 mm, height: 2 mm,
+                  bottom: 22.065 mm, first: up, alternating: true}
 
 active_bearing:                    # sec. 4, eq. 6, Table 2
   pole_area_inner: 3.14e-4 m^2     # A1, Table 2

@@ -178,6 +178,7 @@ def to_design(spec: s.Spec, located: Located, *, base: Path, problems: list[Prob
                 ),
                 position=b.position,
                 radial_damping=b.radial_damping,
+                use=b.use or "auto",
             )
         )
     a = spec.active_bearing

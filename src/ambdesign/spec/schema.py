@@ -248,6 +248,11 @@ class PassiveBearingSpec(_Section):
         None, description="Axial position of its radial force (free-rotor model)."
     )
     radial_damping: DampingGe0 = 0.0
+    use: Literal["stated", "geometry"] | None = Field(
+        None,
+        description="Properties the analyses use (default: geometry when given, else stated); "
+        "the other set is shown beside them.",
+    )
 
     @model_validator(mode="after")
     def _content(self) -> PassiveBearingSpec:
@@ -260,6 +265,10 @@ class PassiveBearingSpec(_Section):
             )
         if not rotor and self.stated is None:
             raise ValueError("expected stated properties or ring geometry, instead received neither")
+        if self.use == "geometry" and not rotor:
+            raise ValueError("expected ring geometry with use: geometry, instead received none")
+        if self.use == "stated" and self.stated is None:
+            raise ValueError("expected stated properties with use: stated, instead received none")
         return self
 
 
