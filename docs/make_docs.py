@@ -43,7 +43,7 @@ def _type_text(prop: dict[str, Any], defs: dict[str, Any]) -> str:
 def _unit(prop: dict[str, Any]) -> str:
     if "x-unit" in prop:
         return f"{prop['x-unit']} (e.g. `{prop['examples'][0]}`)"
-    for sub in prop.get("anyOf", []) + [prop.get("items", {})]:
+    for sub in [*prop.get("anyOf", []), prop.get("items", {})]:
         if isinstance(sub, dict) and sub.get("x-unit"):
             return _unit(sub)
     return ""

@@ -189,7 +189,8 @@ def test_bandwidth_above_nyquist(fan_path: Path) -> None:
 
 
 def test_missing_data_file(fan_path: Path, tmp_path: Path) -> None:
-    text = fan_text(fan_path).replace("measured:", "measured:\n  frf: nowhere.csv", 1)
+    text = fan_text(fan_path).replace("  frf: fan-frf.csv", "  frf: nowhere.csv", 1)
+    assert "nowhere.csv" in text
     spec = tmp_path / "s.yaml"
     spec.write_text(text)
     with pytest.raises(SpecError, match=r"measured\.frf: expected an existing data file"):
