@@ -48,7 +48,7 @@ def actuator(
     ),
     force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
 ) -> None:
-    """The active bearing: eq. 6-7 linearisation, eq. 8 plant against the identified one, force fit."""
+    """The active bearing: force law, linearisation, plant and force fit (paper eq. 6-8)."""
     import dataclasses
 
     from ambdesign import actuator as act

@@ -20,7 +20,7 @@ STIFFNESS_GATES = ("static-stiffness",)
 DEFAULT_RATES = "1 kHz, 2 kHz, 3 kHz, 5 kHz, 10 kHz, 20 kHz"
 
 sim_app = typer.Typer(
-    help="Time-domain simulation: lift-off (paper Fig. 11-12) and disturbance rejection (Fig. 13).",
+    help="Time-domain simulation: lift-off (paper Figures 11-12) and disturbance rejection (Figure 13).",
     no_args_is_help=True,
 )
 
