@@ -5,6 +5,9 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import re
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -242,7 +245,8 @@ def test_separation_gate_fails_for_the_fan_and_names_the_worst(fan_design: Desig
 
     (g,) = evaluate(fan_design, Results(fan_design), only={"critical-speed-separation"})
     assert not g.passed
-    assert g.severity == "error"
+    assert g.severity == "warning"  # relaxed in the bundled spec, with the paper's reasons
+    assert g.reason is not None
     assert g.value == pytest.approx(-(4000 - 1930.4) / 4000, abs=1e-3)
     assert "tilt backward" in g.explanation
 
@@ -262,10 +266,20 @@ def test_separation_gate_limit_override(fan_design: Design) -> None:
     assert g.value == pytest.approx((1930.4 - 1000) / 1000, rel=1e-3)
 
 
-def test_cli_campbell_table_json_and_plot(tmp_path) -> None:
+def without_gate_override(text: str, gate_id: str) -> str:
+    """Spec text with the ``gates:`` entry of ``gate_id`` removed (the gate at its default severity)."""
+    out, n = re.subn(rf"^  {re.escape(gate_id)}:\n(?:    .*\n)+", "", text, flags=re.MULTILINE)
+    assert n == 1, f"no gates entry {gate_id!r} in the spec text"
+    return out
+
+
+def test_cli_campbell_table_json_and_plot(tmp_path: Path, fan_path: Path, write_spec: Any) -> None:
     runner = CliRunner()
     res = runner.invoke(app, ["campbell", "--tilt-stiffness", "1,8,18.02", "--plot", str(tmp_path / "c.png")])
-    assert res.exit_code == 1, res.output  # the fan's separation gate is an error
+    # the bundled fan relaxes the separation gate to a warning, with the paper's reasons: it fails, warns
+    assert res.exit_code == 0, res.output
+    assert "warn" in res.output
+    assert "relaxed: The paper sizes the radial stiffness" in res.output
     assert "3,201 rpm" in res.output
     assert "1,930 rpm" in res.output
     assert "4,628 rpm" in res.output
@@ -274,7 +288,16 @@ def test_cli_campbell_table_json_and_plot(tmp_path) -> None:
     data = json.loads(res.stdout)
     assert data["campbell"]["speed"][-1] == pytest.approx(6000 / RPM)
     assert len(data["campbell"]["speed"]) == 50
-    assert data["gates"][0]["id"] == "critical-speed-separation"
+    gate = data["gates"][0]
+    assert gate["id"] == "critical-speed-separation"
+    assert (gate["passed"], gate["severity"]) == (False, "warning")
+    assert gate["reason"]
+    # without the relaxation the separation gate is an error: exit 1
+    strict = write_spec(tmp_path, without_gate_override(fan_path.read_text(), "critical-speed-separation"))
+    res = runner.invoke(app, ["campbell", str(strict)])
+    assert res.exit_code == 1, res.output
+    assert "FAIL" in res.output
+    assert "relaxed:" not in res.output
 
 
 @pytest.mark.parametrize(
