@@ -225,11 +225,24 @@ def test_runup_analysis_and_gate_for_the_fan(fan_design: Design) -> None:
     assert r.acceleration == fan_design.runup.acceleration
     assert r.limit == fan_design.rotor.bearing_gap
     assert r.peak_plane == "CG"
-    assert 2900 < r.peak_speed * RPM < 3500  # passing the 3,201 rpm forward tilt resonance
+    # past the 3,201 rpm forward tilt resonance: the peak lags the crossing in a fast sweep
+    assert 3201 < r.peak_speed * RPM < 4000
     (g,) = evaluate(fan_design, res, only={"runup-amplitude"})
     assert g.value == r.peak_displacement
     assert g.passed == (r.acceleration >= r.minimum.acceleration)
+    assert g.passed  # the bundled 700 rad/s^2 is above the ~607 rad/s^2 minimum
     json.dumps(r.to_dict())
+    # a slow run-up (100 rad/s^2) peaks closer to the resonance, higher, and fails the gate
+    slow = dataclasses.replace(fan_design, runup=RunUp(acceleration=100.0))
+    res_slow = Results(slow)
+    rs = res_slow["runup"]
+    assert 2900 < rs.peak_speed * RPM < 3500
+    assert rs.peak_speed < r.peak_speed
+    assert rs.peak_displacement > r.peak_displacement
+    (gs,) = evaluate(slow, res_slow, only={"runup-amplitude"})
+    assert gs.value == rs.peak_displacement
+    assert not gs.passed
+    assert gs.severity == "error"
 
 
 def test_motor_torque_gives_the_acceleration(fan_design: Design) -> None:
@@ -256,9 +269,14 @@ def test_no_runup_section_fails_the_gate_when_a_resonance_is_passed(fan_design: 
 def test_cli_runup(tmp_path) -> None:
     runner = CliRunner()
     res = runner.invoke(app, ["runup", "--plot", str(tmp_path / "r.png")])
-    assert res.exit_code == 1, res.output
+    assert res.exit_code == 0, res.output  # the bundled fan's run-up rate clears the minimum
     assert "minimum acceleration" in res.output
     assert (tmp_path / "r.png").stat().st_size > 10_000
+    res = runner.invoke(app, ["runup", "--acceleration", "100", "--json", "-"])
+    assert res.exit_code == 1, res.output  # too slow: the run-up amplitude gate fails
+    data = json.loads(res.stdout)
+    assert data["runup"]["acceleration"] == 100.0
+    assert not data["gates"][0]["passed"]
     res = runner.invoke(app, ["runup", "--acceleration", "20000 rpm/s", "--json", "-"])
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
