@@ -10,8 +10,10 @@ from __future__ import annotations
 import dataclasses
 import importlib.util
 import math
+import re
 from pathlib import Path
 from types import ModuleType
+from typing import Any
 
 import numpy as np
 import pytest
@@ -296,12 +298,19 @@ def test_sweep_command_step_and_bisect(tmp_path: Path) -> None:
     assert "no swept bandwidth passes" in res.output
 
 
-def test_sweep_without_error_model_is_an_input_error(tmp_path: Path) -> None:
+def test_sweep_without_error_model_is_an_input_error(
+    tmp_path: Path, fan_path: Path, write_spec: Any
+) -> None:
     from typer.testing import CliRunner
 
     from ambdesign.cli.app import app
 
-    res = CliRunner().invoke(app, ["sweep"])
+    # the bundled fan names a measured FRF: drop it (and it has no structural modes)
+    text, n = re.subn(r"^  frf: .*\n", "", fan_path.read_text(), flags=re.MULTILINE)
+    assert n == 1
+    assert "structural_modes" not in text
+    spec = write_spec(tmp_path, text, "no-frf.yaml")
+    res = CliRunner().invoke(app, ["sweep", str(spec)])
     assert res.exception is not None
     assert "modelling error" in str(res.exception)
     assert getattr(res.exception, "exit_code", None) == 2

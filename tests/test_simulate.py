@@ -375,16 +375,13 @@ def _main_exit(args: list[str]) -> int:
     return int(exc.value.code or 0)
 
 
-def test_cli_liftoff_json_and_exit_codes(tmp_path, fan_path) -> None:  # type: ignore[no-untyped-def]
-    spec = tmp_path / "fan.yaml"
-    text = fan_path.read_text(encoding="utf-8")
-    spec.write_text(text.replace("  coil_resistance: 2.0 ohm",
-                                 "  coil_resistance: 2.0 ohm\n  coil_inductance: 2.123 mH", 1),
-                    encoding="utf-8")
-    for name in ("fan-frf.csv", "actuator-force.csv"):
-        if (fan_path.parent / name).exists():
-            data = (fan_path.parent / name).read_text(encoding="utf-8")
-            (tmp_path / name).write_text(data, encoding="utf-8")
+def test_cli_liftoff_json_and_exit_codes(tmp_path, fan_path, write_spec) -> None:  # type: ignore[no-untyped-def]
+    # a spec file of its own (beside copies of its data files); the fan's coil has an inductance,
+    # so the lift-off simulates the current loop
+    from ambdesign.spec import load_spec
+
+    spec = write_spec(tmp_path, fan_path.read_text(encoding="utf-8"), "fan.yaml")
+    assert load_spec(spec).active_bearing.coil_inductance == pytest.approx(2.12e-3)
     res = runner.invoke(app, ["simulate", "liftoff", str(spec), "--json", "-", "--duration", "0.4 s"])
     assert res.exit_code == 0, res.output
     out = json.loads(res.stdout)
