@@ -210,9 +210,12 @@ def test_stack_shorthand(fan_path: Path) -> None:
         "    stator_stack: {count: 3, inner_radius: 15 mm, outer_radius: 20 mm, height: 3 mm,"
         " pitch: 3 mm, z: 5.2 mm, first: down, remanence: 1.23 T}\n"
     )
-    text = fan_text(fan_path).replace(
-        "      axial_force: -21.2 N         # downward\n", "      axial_force: -21.2 N\n" + stack
+    # the fan's bearing II gives its stacks by their foot (``bottom``); replace them by the ``z`` form
+    text, n = re.subn(
+        r"^    rotor_stack: \{[^}]*\}\n    stator_stack: \{[^}]*\}\n", lambda _: stack, fan_text(fan_path),
+        flags=re.MULTILINE,
     )
+    assert n == 1
     d = load_spec_text(text, base=CONFIGS)
     b = d.passive_bearings[1]
     assert len(b.rotor_rings) == 4
