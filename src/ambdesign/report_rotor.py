@@ -336,34 +336,14 @@ def _bearings(ctx: Context) -> Body:
             numeric=(False, False, True, True, True, True),
         )
     ]
-    diffs = []
-    for p in t.passive:
-        if p.source == "geometry" and p.stated:
-            for key, label, unit in (
-                ("radial_stiffness", "radial stiffness", "N/m"),
-                ("tilt_stiffness", "tilting stiffness", "N m/rad"),
-                ("axial_instability", "axial instability", "N/m"),
-                ("axial_force", "axial force", "N"),
-            ):
-                stated = p.stated.get(key)
-                computed = getattr(p, key)
-                if stated:
-                    diffs.append(
-                        (
-                            p.name,
-                            label,
-                            q(stated, unit),
-                            q(computed, unit),
-                            f"{(computed - stated) / abs(stated):+.1%}",
-                        )
-                    )
+    diffs = _geometry_against_stated(ctx)
     if diffs:
         blocks.append(
             Table(
-                ("bearing", "property", "stated", "from geometry", "difference"),
+                ("bearing", "analyses use", "property", "stated", "from geometry", "difference"),
                 tuple(diffs),
-                caption="Geometry-computed against stated values",
-                numeric=(False, False, True, True, True),
+                caption="Ring geometry (coaxial rigid-magnet model) against the stated values",
+                numeric=(False, False, False, True, True, True),
             )
         )
     gt = ctx.gate_table(("earnshaw-consistency",), caption="Passive-bearing gate")
@@ -386,8 +366,37 @@ def _bearings(ctx: Context) -> Body:
     )
 
 
+def _geometry_against_stated(ctx: Context) -> list[tuple[str, ...]]:
+    """Rows of stated against geometry-computed properties, for bearings that give both.
+
+    With ``use: stated`` the analyses take the stated values and the geometry
+    is only shown here; with ``use: geometry`` (or ``auto``) the geometry drives
+    them. Either way the geometry comes from :func:`ambdesign.passive.compute_bearing`.
+    """
+    both = [b for b in ctx.design.passive_bearings if b.has_geometry and b.stated is not None]
+    if not both:
+        return []
+    from ambdesign.passive import compute_bearing
+
+    rows: list[tuple[str, ...]] = []
+    for b in both:
+        g = compute_bearing(b)
+        st = b.stated
+        assert st is not None
+        for key, label, unit in (
+            ("radial_stiffness", "radial stiffness", "N/m"),
+            ("tilt_stiffness", "tilting stiffness", "N m/rad"),
+            ("axial_instability", "axial instability", "N/m"),
+            ("axial_force", "axial force", "N"),
+        ):
+            stated, computed = getattr(st, key), getattr(g, key)
+            diff = f"{(computed - stated) / abs(stated):+.1%}" if stated else "-"
+            rows.append((b.name, str(b.use), label, q(stated, unit), q(computed, unit), diff))
+    return rows
+
+
 def _passive_extras(ctx: Context) -> list[Block]:
-    """The radial-stiffness / axial-instability trade-off of geometry-based bearings."""
+    """The radial-stiffness / axial-instability trade-off of the bearings that give ring geometry."""
     bearings = tuple(b for b in ctx.design.passive_bearings if b.has_geometry)
     if not bearings:
         return []
@@ -399,7 +408,7 @@ def _passive_extras(ctx: Context) -> list[Block]:
             "ambdesign.plots.passive:plot_tradeoff",
             nominal,
             name="tradeoff",
-            caption="Radial stiffness against axial instability of the geometry-based bearings, with "
-            "Earnshaw's line k_z = 2 k_r (the price of radial stiffness).",
+            caption="Radial stiffness against axial instability computed from the ring geometry, "
+            "with Earnshaw's line k_z = 2 k_r (the price of radial stiffness).",
         )
     ]

@@ -626,9 +626,6 @@ _TABLE1 = (
 PACKAGED_FRF = Path(__file__).resolve().parent / "data" / "fan-frf.csv"
 """The synthetic measured response of the fan shipped with the package (configs/make_fan_frf.py)."""
 
-GEOMETRY_SPEC = Path(__file__).resolve().parents[2] / "configs" / "fan-geometry.yaml"
-"""The fan with chosen ring geometry for its passive bearings (a repository file, not package data)."""
-
 _RING_STUDY = "II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4"
 _FOOTNOTE = {"3+3": 33_450.0, "3+4": 38_000.0, "4+4": 44_510.0}
 
@@ -658,25 +655,25 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
                 digits=5,
             )
         )
-    if not GEOMETRY_SPEC.exists():
-        rows.append(_not_computed(t, "Table 1 from ring geometry", f"{GEOMETRY_SPEC} is not present."))
+    with_rings = [b for b in design.passive_bearings if b.has_geometry and b.stated is not None]
+    if not with_rings:
+        rows.append(_not_computed(t, "Table 1 from ring geometry", "The spec gives no ring geometry."))
         return rows
-    from ambdesign.analyses import Results
-    from ambdesign.spec import load_spec
+    from ambdesign.passive import compute_bearing
 
-    geometry = Results(load_spec(GEOMETRY_SPEC, display="configs/fan-geometry.yaml"))["bearings"]
-    for p in geometry.passive:
-        if p.source != "geometry" or not p.stated:
-            continue
+    for b in with_rings:
+        g = compute_bearing(b)
+        st = b.stated
+        assert st is not None
         for key, label, unit in _TABLE1:
-            forced = p.name == "I" and key == "axial_instability"
+            forced = b.name == "I" and key == "axial_instability"
             rows.append(
                 equal(
                     t,
-                    f"Bearing {p.name} {label} from the chosen ring geometry",
+                    f"Bearing {b.name} {label} from the chosen ring geometry",
                     "Table 1",
-                    paper=p.stated[key],
-                    value=getattr(p, key),
+                    paper=getattr(st, key),
+                    value=getattr(g, key),
                     unit=unit,
                     tolerance=0.05,
                     expect="differs" if forced else None,
@@ -684,9 +681,9 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
                         "Earnshaw: rigid magnets give exactly 2 k_r, so no geometry reaches Table 1's "
                         "26,300 N/m with 8,000 N/m radial."
                         if forced
-                        else "Modelling choice: the paper gives no dimensions; configs/fan-geometry.yaml's "
-                        "rings are chosen so the coaxial rigid-magnet model (no iron) comes near Table 1 "
-                        "(tolerance 5 %); finite elements with iron need not be reachable."
+                        else "Modelling choice: the paper gives no dimensions; the spec's rings are chosen "
+                        "so the coaxial rigid-magnet model (no iron) comes near Table 1 (tolerance 5 %, "
+                        "docs/passive.md); finite elements with iron need not be reachable."
                     ),
                     digits=4,
                 )
@@ -703,9 +700,7 @@ def _ring_count_rows() -> list[Row]:
 
     from ambdesign.cli.app import app
 
-    res = CliRunner().invoke(
-        app, ["passive", str(GEOMETRY_SPEC), "--study", _RING_STUDY, "--json", "-"], catch_exceptions=False
-    )
+    res = CliRunner().invoke(app, ["passive", "--study", _RING_STUDY, "--json", "-"], catch_exceptions=False)
     if res.exit_code not in (0, 1):
         raise RuntimeError(f"ambdesign passive --study exited {res.exit_code}: {res.output[-500:]}")
     points = json.loads(res.stdout)["study"]["points"]
@@ -741,8 +736,8 @@ def _ring_count_rows() -> list[Row]:
             holds=order[0] < order[1] < order[2],
             value_text=" < ".join(f"{x:,.0f}" for x in order) + " N/m",
             expect="agrees",
-            reason="`ambdesign passive configs/fan-geometry.yaml --study "
-            f"'{_RING_STUDY}'`: the paper's ordering, which motivates its 3 + 4 compromise.",
+            reason=f"`ambdesign passive --study '{_RING_STUDY}'` on the bundled fan's chosen rings: the "
+            "paper's ordering, which motivates its 3 + 4 compromise.",
         )
     )
     return rows
