@@ -8,9 +8,11 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -25,7 +27,7 @@ from ambdesign.model import PassiveBearing, Ring
 from ambdesign.spec import load_spec, load_spec_text
 
 ROOT = Path(__file__).resolve().parents[1]
-FAN_GEOMETRY = ROOT / "configs" / "fan-geometry.yaml"
+FAN = ROOT / "configs" / "fan.yaml"  # its passive bearings carry the chosen rings (use: stated)
 BR = 1.23
 
 
@@ -198,7 +200,7 @@ def test_parallel_axis_rule_for_the_pivot() -> None:
 
 
 def test_quadrature_has_converged() -> None:
-    design = load_spec(FAN_GEOMETRY)
+    design = load_spec(FAN)
     for b in design.passive_bearings:
         m1 = passive._moments(b, 0.0, passive.QUADRATURE_NODES)
         m2 = passive._moments(b, 0.0, 4 * passive.QUADRATURE_NODES)
@@ -221,11 +223,11 @@ def test_calculator_import_stays_light() -> None:
     assert out.stdout.strip() == "False"
 
 
-# --- the fan geometry (configs/fan-geometry.yaml): Table 1 as close as rigid magnets allow ------
+# --- the fan geometry (configs/fan.yaml, beside Table 1): Table 1 as close as rigid magnets allow
 
 
 def test_fan_geometry_reproduces_table_1_where_rigid_magnets_can() -> None:
-    d = load_spec(FAN_GEOMETRY)
+    d = load_spec(FAN)
     r1, r2 = (passive.compute_bearing(b) for b in d.passive_bearings)
     # Table 1, bearing I: 8,000 N/m, 16.62 N m/rad, 49.44 N reached; 26,300 N/m cannot (Earnshaw)
     assert r1.axial_force == pytest.approx(49.44, rel=1e-3)
@@ -239,14 +241,22 @@ def test_fan_geometry_reproduces_table_1_where_rigid_magnets_can() -> None:
     assert r2.axial_force < 0
 
 
-def test_fan_geometry_follows_the_bundled_fan() -> None:
-    # configs/fan-geometry.yaml = fan.yaml with geometry in passive_bearings; regenerate it with
-    # `python benchmarks/design_fan_passive.py --write` after editing fan.yaml (the rotor and the
-    # stated Table 1 values must match; other sections may lag between regenerations)
-    geo = yaml.safe_load(FAN_GEOMETRY.read_text())
-    fan = yaml.safe_load((ROOT / "configs" / "fan.yaml").read_text())
-    assert geo["rotor"] == fan["rotor"]
-    assert [b["stated"] for b in geo["passive_bearings"]] == [b["stated"] for b in fan["passive_bearings"]]
+def test_fan_geometry_totals_when_the_analyses_use_the_rings() -> None:
+    # the bundled fan keeps Table 1 in the analyses (use: stated); with use: geometry its rings
+    # give the totals: Figure 4's 18.02 N m/rad tilt (with the active 0.01), Earnshaw's k_p = 2 k_r
+    from ambdesign.bearings import totals
+
+    d = load_spec(FAN)
+    assert [(b.use, b.has_geometry) for b in d.passive_bearings] == [("stated", True)] * 2
+    geo = dataclasses.replace(
+        d, passive_bearings=tuple(dataclasses.replace(b, use="geometry") for b in d.passive_bearings))
+    t = totals(geo)
+    assert [p.source for p in t.passive] == ["geometry", "geometry"]
+    computed = [passive.compute_bearing(b) for b in geo.passive_bearings]
+    assert t.radial_stiffness == pytest.approx(sum(c.radial_stiffness for c in computed) + 1000, rel=1e-12)
+    assert t.tilt_stiffness == pytest.approx(18.02, rel=2e-3)
+    assert t.axial_instability == pytest.approx(2 * (t.radial_stiffness - 1000), rel=1e-6)
+    assert t.axial_force == pytest.approx(sum(c.axial_force for c in computed), rel=1e-12)
 
 
 def test_ring_count_study_has_the_papers_ordering() -> None:
@@ -254,7 +264,7 @@ def test_ring_count_study_has_the_papers_ordering() -> None:
     from ambdesign.cli.passive import _variants
 
     params, variants = _variants(
-        FAN_GEOMETRY, ["II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4"])
+        FAN, ["II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4"])
     st = passive.study(variants, parameters=tuple(params), studied=("II",))
     k = {p.label: next(b for b in p.bearings if b.name == "II") for p in st.points}
     assert k["3+3"].radial_stiffness < k["3+4"].radial_stiffness < k["4+4"].radial_stiffness
@@ -265,13 +275,15 @@ def test_ring_count_study_has_the_papers_ordering() -> None:
 
 
 def _stack_spec(stack: str) -> str:
-    text = (ROOT / "configs" / "fan.yaml").read_text()
-    return text.replace(
-        "      axial_force: -21.2 N         # downward\n",
-        "      axial_force: -21.2 N\n    remanence: 1.23 T\n"
-        "    rotor_stack: {count: 3, inner_radius: 10 mm, outer_radius: 14 mm, height: 3 mm,"
+    """The fan with bearing II's stacks replaced by a 3-ring rotor stack at z = 0 and ``stack``."""
+    text, n = re.subn(
+        r"^    rotor_stack: \{[^}]*\}\n    stator_stack: \{[^}]*\}\n",
+        lambda _: "    rotor_stack: {count: 3, inner_radius: 10 mm, outer_radius: 14 mm, height: 3 mm,"
         " z: 0 mm}\n    stator_stack: " + stack + "\n",
+        FAN.read_text(), flags=re.MULTILINE,
     )
+    assert n == 1
+    return text
 
 
 def test_stack_bottom_sets_the_centre() -> None:
@@ -299,7 +311,7 @@ def test_earnshaw_gate_on_the_papers_stated_values() -> None:
     from ambdesign.analyses import Results
     from ambdesign.gates.passive import earnshaw_consistency
 
-    d = load_spec(ROOT / "configs" / "fan.yaml")
+    d = load_spec(FAN)
     m = earnshaw_consistency(d, Results(d))
     assert m is not None
     assert m.value == pytest.approx((26300 - 16000) / 26300, rel=1e-12)  # bearing I, 39 %
@@ -317,8 +329,8 @@ def test_cli_passive_table_study_json_and_plot(tmp_path: Path) -> None:
     assert res.exit_code == 0, res.output
     assert "breaks Earnshaw" in res.output
     out, fig = tmp_path / "p.json", tmp_path / "p.png"
-    res = runner.invoke(app, [
-        "passive", str(FAN_GEOMETRY), "--study", "II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4",
+    res = runner.invoke(app, [  # the bundled fan carries its rings: studies need no other spec
+        "passive", "--study", "II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4",
         "--json", str(out), "--plot", str(fig)])
     assert res.exit_code == 0, res.output
     doc = json.loads(out.read_text())
@@ -328,7 +340,7 @@ def test_cli_passive_table_study_json_and_plot(tmp_path: Path) -> None:
     assert b1["difference"]["axial_instability"] == pytest.approx(16000 / 26300 - 1, abs=2e-3)
     assert doc["total"]["tilt_stiffness"] == pytest.approx(18.02, rel=2e-3)
     assert fig.stat().st_size > 0
-    res = runner.invoke(app, ["passive", str(FAN_GEOMETRY), "--json", str(out)])
+    res = runner.invoke(app, ["passive", str(FAN), "--json", str(out)])
     assert isinstance(res.exception, OutputExistsError)  # exists, no --force
 
 
@@ -338,24 +350,35 @@ def test_cli_study_bad_input_exits_2(bad: str) -> None:
     from ambdesign.cli.app import main
 
     with pytest.raises(SystemExit) as exc:
-        main(["passive", str(FAN_GEOMETRY), "--study", bad])
+        main(["passive", str(FAN), "--study", bad])
     assert exc.value.code == 2
 
 
-def test_cli_study_of_stated_only_bearings_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+def test_cli_study_of_stated_only_bearings_exits_2(
+    tmp_path: Path, write_spec: Any, capsys: pytest.CaptureFixture[str]
+) -> None:
     from ambdesign.cli.app import main
 
+    data = yaml.safe_load(FAN.read_text())
+    for b in data["passive_bearings"]:  # Table 1 only, as the paper gives it
+        for key in ("use", "remanence", "rotor_rings", "stator_rings", "rotor_stack", "stator_stack"):
+            b.pop(key, None)
+    spec = write_spec(tmp_path, yaml.safe_dump(data, sort_keys=False), "stated-only.yaml")
+    assert not any(b.has_geometry for b in load_spec(spec).passive_bearings)
     with pytest.raises(SystemExit) as exc:
-        main(["passive", "--study", "rotor.bearing_gap=0.5 mm,0.6 mm"])
+        main(["passive", str(spec), "--study", "rotor.bearing_gap=0.5 mm,0.6 mm"])
     assert exc.value.code == 2
-    assert "fan-geometry.yaml" in capsys.readouterr().err
+    err = " ".join(capsys.readouterr().err.split())
+    assert "expected passive bearings with ring geometry" in err
+    assert "only stated values" in err
+    assert "fan-geometry.yaml" not in err
 
 
 def test_plot_tradeoff_data() -> None:
     from ambdesign.cli.passive import _variants
     from ambdesign.plots.passive import plot_tradeoff
 
-    params, variants = _variants(FAN_GEOMETRY, ["II.rotor_stack.count=3,4"])
+    params, variants = _variants(FAN, ["II.rotor_stack.count=3,4"])
     st = passive.study(variants, parameters=tuple(params), studied=("II",))
     fig = plot_tradeoff(st)
     ax = fig.axes[0]
@@ -370,13 +393,13 @@ def test_plot_tradeoff_data() -> None:
 def test_cli_pivot_moves_the_tilt_and_drops_its_difference() -> None:
     from ambdesign.cli.app import app
 
-    res = CliRunner().invoke(app, ["passive", str(FAN_GEOMETRY), "--pivot", "10 mm", "--json", "-"])
+    res = CliRunner().invoke(app, ["passive", str(FAN), "--pivot", "10 mm", "--json", "-"])
     assert res.exit_code == 0, res.output
     doc = json.loads(res.output)
     assert doc["pivot"] == pytest.approx(0.01)
     b = doc["bearings"][0]
     assert b["difference"]["tilt_stiffness"] is None
-    d = load_spec(FAN_GEOMETRY).passive_bearings[0]
+    d = load_spec(FAN).passive_bearings[0]
     assert b["values"]["tilt_stiffness"] == pytest.approx(
         passive.compute_bearing(d, pivot=0.01).tilt_stiffness, rel=1e-12)
 

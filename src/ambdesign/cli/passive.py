@@ -104,8 +104,9 @@ def passive(
         with_geometry = {b.name for _, _, bs in variants for b in bs if b.has_geometry}
         if not with_geometry:
             raise SpecError(
-                "--study: expected passive bearings with ring geometry, instead received only "
-                "stated values (the bundled fan has none; try configs/fan-geometry.yaml)"
+                "--study: expected passive bearings with ring geometry (rotor_rings and "
+                "stator_rings, or rotor_stack and stator_stack, as the bundled fan gives them), "
+                "instead received only stated values"
             )
         study_result = run_study(
             variants,
