@@ -131,3 +131,27 @@ def test_missing_provider_module_is_a_row(monkeypatch: pytest.MonkeyPatch) -> No
     rows = va.validation_rows()
     assert rows[-1].status == "not computed"
     assert "ambdesign.no_such_module" in rows[-1].reason
+
+
+def test_cli_validate_exits_1_on_an_unexpected_row(monkeypatch: pytest.MonkeyPatch) -> None:
+    providers = dict(va.PROVIDERS)
+    monkeypatch.setattr(va, "PROVIDERS", providers)
+
+    @va.provider("broken", title="Broken", modules=())
+    def _broken(design: object, results: object) -> list[va.Row]:
+        return [
+            va.equal(
+                "broken",
+                "q",
+                "s",
+                paper=1.0,
+                value=2.0,
+                unit="",
+                tolerance=0.01,
+                expect="agrees",
+                reason="a row that must agree and does not",
+            )
+        ]
+
+    res = CliRunner().invoke(app, ["validate"])
+    assert res.exit_code == 1
