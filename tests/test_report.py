@@ -333,7 +333,8 @@ def test_optional_sections_appear_when_the_spec_allows(geometry_frf_report: rp.R
     names = {f.name for f in geometry_frf_report.figures}
     assert {"robust-small-gain", "bearings-tradeoff", "campbell-campbell", "liftoff-liftoff"} <= names
     bearings = next(s for s in geometry_frf_report.sections if s.id == "bearings")
-    diff = next(b for b in bearings.blocks if isinstance(b, rp.Table) and b.caption.startswith("Ring geometry"))
+    tables = [b for b in bearings.blocks if isinstance(b, rp.Table)]
+    diff = next(b for b in tables if b.caption.startswith("Ring geometry"))
     assert {row[0] for row in diff.rows} == {"I", "II"}
 
 
