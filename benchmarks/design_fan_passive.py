@@ -25,8 +25,10 @@ docs/passive.md, found no rigid-magnet geometry meeting both 38,000 N/m and
 ring-count ordering, small 2 mm x 2 mm rings on a 15 mm hub come closest).
 
 Run: python benchmarks/design_fan_passive.py [--write]   (about 1 s)
-``--write`` regenerates configs/fan-geometry.yaml: configs/fan.yaml with this
-passive_bearings section (run it after editing fan.yaml).
+``--write`` rewrites the passive_bearings section of configs/fan.yaml and of
+its byte-identical copy src/ambdesign/data/fan.yaml with this geometry, each
+bearing keeping ``use: stated`` (Table 1 drives the analyses, the rings are
+shown beside it); the rest of the spec is left as it is.
 """
 
 from __future__ import annotations
@@ -107,7 +109,7 @@ def _mm(x: float) -> str:
 
 
 def yaml_section(bearings: dict[str, PassiveBearing]) -> str:
-    """The passive_bearings section of configs/fan-geometry.yaml."""
+    """The passive_bearings section of configs/fan.yaml (up to ``active_bearing:``)."""
     b1, b2 = bearings["I"], bearings["II"]
     r, s = b1.rotor_rings[0], b1.stator_rings[0]
     z_gap = (r.z + r.height / 2 + s.z - s.height / 2) / 2
@@ -129,13 +131,15 @@ def yaml_section(bearings: dict[str, PassiveBearing]) -> str:
     return f"""passive_bearings:
   # Ring geometry: the paper gives no dimensions. These are CHOSEN (benchmarks/design_fan_passive.py,
   # docs/passive.md) so that the coaxial rigid-magnet model (NdFeB Br 1.23 T, no iron) comes as close
-  # to Table 1 as it can; the analyses use the geometry, the stated values stay for comparison.
+  # to Table 1 as it can. `use: stated` keeps the paper's Table 1 in the analyses and shows the
+  # geometry beside it; delete those lines to design from the rings.
   - name: I                        # sec. 3, Fig. 5: two axially polarised rings in attraction
     stated:                        # Table 1 (finite elements)
       radial_stiffness: 8000 N/m
       tilt_stiffness: 16.62 N*m/rad
       axial_instability: 26300 N/m
       axial_force: 49.44 N         # upward
+    use: stated                    # Table 1 drives the analyses; the rings are shown beside it
     remanence: 1.23 T              # NdFeB, sec. 3
     # radii solved for {t1['axial_force']} N and {t1['radial_stiffness']:,.0f} N/m ({_mm(r.height)} rings, \
 {_mm(gap)} axial gap), gap plane
@@ -151,6 +155,7 @@ def yaml_section(bearings: dict[str, PassiveBearing]) -> str:
       tilt_stiffness: 1.4 N*m/rad
       axial_instability: 74400 N/m
       axial_force: -21.2 N         # downward
+    use: stated
     remanence: 1.23 T
     # {_mm(q.height)} x {_mm(q.outer_radius - q.inner_radius)} rings on a {_mm(q.outer_radius)} hub; \
 radial gap {_mm(h.inner_radius - q.outer_radius)} solved for {t2['radial_stiffness']:,.0f} N/m, stack foot
@@ -165,29 +170,32 @@ three rotor rings with its poles
 """
 
 
-HEADER = """# The 127 mm fan of Yeh (2015) with ring geometry for its passive bearings (chosen, see
-# benchmarks/design_fan_passive.py and docs/passive.md). Generated from fan.yaml, whose
-# passive_bearings section it replaces: regenerate after editing fan.yaml with
-#   python benchmarks/design_fan_passive.py --write
-# The analyses use the geometry, so totals differ from Table 1 where a rigid-magnet model cannot
-# reach it (bearing I axial instability, bearing II force).
-"""
+ROOT = Path(__file__).resolve().parents[1]
+#: the bundled fan and its byte-identical copy inside the package
+FAN_SPECS = (ROOT / "configs" / "fan.yaml", ROOT / "src" / "ambdesign" / "data" / "fan.yaml")
 
 
-def write_spec(bearings: dict[str, PassiveBearing]) -> Path:
-    """configs/fan-geometry.yaml = HEADER + configs/fan.yaml with the section replaced."""
-    root = Path(__file__).resolve().parents[1]
-    fan = (root / "configs" / "fan.yaml").read_text(encoding="utf-8")
-    start, end = fan.index("passive_bearings:"), fan.index("active_bearing:")
-    out = root / "configs" / "fan-geometry.yaml"
-    out.write_text(HEADER + fan[:start] + yaml_section(bearings) + fan[end:], encoding="utf-8")
-    return out
+def with_section(fan: str, bearings: dict[str, PassiveBearing]) -> str:
+    """Spec text ``fan`` with its passive_bearings section (up to ``active_bearing:``) replaced."""
+    start, end = fan.index("\npassive_bearings:") + 1, fan.index("\nactive_bearing:") + 1
+    return fan[:start] + yaml_section(bearings) + fan[end:]
+
+
+def write_specs(bearings: dict[str, PassiveBearing]) -> tuple[Path, ...]:
+    """Rewrite the passive_bearings section of configs/fan.yaml; the package copy gets the same bytes."""
+    from ambdesign.io import write_text
+
+    text = with_section(FAN_SPECS[0].read_text(encoding="utf-8"), bearings)
+    for path in FAN_SPECS:
+        write_text(path, text, force=True)
+    return FAN_SPECS
 
 
 def main() -> None:
     bearings = design()
     if "--write" in sys.argv[1:]:
-        print(f"wrote {write_spec(bearings)}")
+        for path in write_specs(bearings):
+            print(f"wrote {path.relative_to(ROOT)}")
     for name, b in bearings.items():
         r = compute_bearing(b)
         print(f"bearing {name}:")

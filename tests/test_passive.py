@@ -243,7 +243,7 @@ def test_fan_geometry_reproduces_table_1_where_rigid_magnets_can() -> None:
 
 def test_fan_geometry_totals_when_the_analyses_use_the_rings() -> None:
     # the bundled fan keeps Table 1 in the analyses (use: stated); with use: geometry its rings
-    # give the totals: Figure 4's 18.02 N m/rad tilt (with the active 0.01), Earnshaw's k_p = 2 k_r
+    # give the totals: Figure 4's 18.02 N m/rad passive tilt (+ 0.01 active), Earnshaw's k_p = 2 k_r
     from ambdesign.bearings import totals
 
     d = load_spec(FAN)
@@ -254,9 +254,25 @@ def test_fan_geometry_totals_when_the_analyses_use_the_rings() -> None:
     assert [p.source for p in t.passive] == ["geometry", "geometry"]
     computed = [passive.compute_bearing(b) for b in geo.passive_bearings]
     assert t.radial_stiffness == pytest.approx(sum(c.radial_stiffness for c in computed) + 1000, rel=1e-12)
-    assert t.tilt_stiffness == pytest.approx(18.02, rel=2e-3)
+    assert t.tilt_stiffness - t.active_tilt_stiffness == pytest.approx(18.02, rel=2e-3)
     assert t.axial_instability == pytest.approx(2 * (t.radial_stiffness - 1000), rel=1e-6)
     assert t.axial_force == pytest.approx(sum(c.axial_force for c in computed), rel=1e-12)
+
+
+def test_fan_rings_are_what_design_fan_passive_writes() -> None:
+    # configs/fan.yaml's passive_bearings section is generated: after changing the solver in
+    # benchmarks/design_fan_passive.py run it with --write (rewrites both copies of the fan)
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "design_fan_passive", ROOT / "benchmarks" / "design_fan_passive.py")
+    assert spec is not None
+    assert spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    fan = FAN.read_text(encoding="utf-8")
+    assert mod.with_section(fan, mod.design()) == fan
+    assert mod.FAN_SPECS[0] == FAN
 
 
 def test_ring_count_study_has_the_papers_ordering() -> None:
