@@ -1,12 +1,14 @@
 """Benchmark: all properties of both fan bearings, fast closed forms vs magpylib at equal accuracy.
 
 Properties: axial force, radial, axial and tilting stiffness, force-tilt
-coupling (configs/fan-geometry.yaml). magpylib is timed at the coarsest mesh
+coupling (the ring geometry in configs/fan.yaml). magpylib is timed at the coarsest mesh
 of the halving sequence whose every property is within 1e-3 of the fast
 result (the fast method agrees with the converged reference to ~1e-5, see
 tests/test_passive_reference.py). Also measured: what ``ambdesign check``
-pays for the passive bearings (import of ambdesign.passive + both bearings
-in a fresh interpreter, numpy and the model already imported).
+pays for the passive bearings of a spec whose analyses use the rings (import
+of ambdesign.passive + both bearings in a fresh interpreter, numpy and the
+model already imported); the bundled fan says ``use: stated`` and pays
+nothing for them in ``check``.
 
 Run: python benchmarks/bench_passive.py   (about a minute)
 """
@@ -39,7 +41,7 @@ def _median_time(fn, repeat: int) -> float:  # type: ignore[no-untyped-def]
 def _check_path_cost() -> float:
     base = "import numpy, ambdesign.model, ambdesign.spec"
     extra = (
-        "; from ambdesign.spec import load_spec; d = load_spec('configs/fan-geometry.yaml')"
+        "; from ambdesign.spec import load_spec; d = load_spec('configs/fan.yaml')"
     )
     probe = (
         "import time; t = time.perf_counter(); import ambdesign.passive as p; "
@@ -54,7 +56,7 @@ def _check_path_cost() -> float:
 
 
 def main() -> None:
-    design = load_spec(ROOT / "configs" / "fan-geometry.yaml")
+    design = load_spec(ROOT / "configs" / "fan.yaml")
     bearings = design.passive_bearings
     t_fast = _median_time(lambda: [compute_bearing(b) for b in bearings], 30)
     print(f"{'bearing':8s} {'method':22s} {'time':>10s} {'cells':>8s} {'max rel. diff':>14s}")
