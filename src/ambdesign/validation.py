@@ -603,9 +603,9 @@ def _unbalance_rows(design: Design, results: Any) -> list[Row]:
             limit=design.rotor.bearing_gap / 2 * 1e6,
             value=u.at_rated * 1e6,
             sense="below",
-            unit="um",
+            unit="µm",
             expect="agrees",
-            printed="< 250 um (half the 0.5 mm gap)",
+            printed="< 250 µm (half the 0.5 mm gap)",
             reason=f"Damped steady response (modal damping {design.rotor.damping_ratio:g}, assumed) with "
             "47,000 N/m: just inside, as the paper's 'just enough' says.",
         )
@@ -887,10 +887,10 @@ def _fit_rows(design: Design, results: Any) -> list[Row]:
             t,
             "Largest relative error of the fitted force law",
             "sec. 4, Fig. 7",
-            limit=0.03,
-            value=fit.max_error,
+            limit=3.0,
+            value=fit.max_error * 100.0,
             sense="below",
-            unit="",
+            unit="%",
             expect="agrees",
             printed="< 3 %",
             reason="Same synthetic data; the 1 % noise sets the residual.",
@@ -939,8 +939,8 @@ def _budget_rows(design: Design, results: Any) -> list[Row]:
             "sec. 5",
             printed="'can be further reduced by slightly modifying the nominal air gap'",
             holds=math.isfinite(lo) and math.isfinite(hi),
-            value_text=f"|i| <= {b.target_current:g} A for z0 from {lo * 1e3:.3f} to {hi * 1e3:.3f} mm "
-            f"({b.target_gap_shift * 1e6:+.1f} um)",
+            value_text=f"steady current <= {b.target_current:g} A for z0 from {lo * 1e3:.3f} to "
+            f"{hi * 1e3:.3f} mm ({b.target_gap_shift * 1e6:+.1f} µm)",
             expect="agrees",
             reason="The budget solved on the nonlinear force law, the passive forces moving with the gap.",
         ),
