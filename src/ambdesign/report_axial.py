@@ -105,7 +105,8 @@ def _budget(ctx: Context) -> Body:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"steady current {q(b.steady_current, 'A')}, coil power {q(b.coil_power, 'W')}.",
+        summary=f"steady current {q(b.steady_current, 'A', digits=3)}, "
+        f"coil power {q(b.coil_power, 'W', digits=3)}.",
         assumptions=(
             "The actuator pulls the rotor down only; forces positive up.",
             "Passive forces move with the gap by their axial stiffnesses (linear about the nominal pose).",
@@ -206,7 +207,7 @@ def _plant(ctx: Context) -> Body:
     pole = p.physics_unstable_pole if p.source == "physics" else p.identified_unstable_pole
     return Body(
         blocks=tuple(blocks),
-        summary=f"{p.source} plant; unstable pole {q(pole, 'rad/s')}.",
+        summary=f"{p.source} plant; unstable pole {q(pole, 'rad/s', digits=3)}.",
         assumptions=(
             "Linearised about i = 0 at the nominal gap; rigid rotor, axial motion only.",
             "Sign convention (ambdesign.plant): z is the rotor's displacement up from the nominal pose, "
@@ -291,7 +292,7 @@ def _controller(ctx: Context) -> Body:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"{q(c.bandwidth, 'Hz')} designated, crossover {q(c.crossover, 'Hz')}, "
+        summary=f"{q(c.bandwidth, 'Hz', digits=3)} designated, crossover {q(c.crossover, 'Hz', digits=3)}, "
         f"phase margin {q(c.phase_margin * deg, 'deg', digits=3)}, peak |S| {c.peak_sensitivity:.3g}.",
         assumptions=(
             "Integrator at the plant input; LQG/LTR with the fictitious noise shaped so the target loop "
@@ -362,7 +363,7 @@ def _robust(ctx: Context) -> Body | Omit:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"small-gain ratio {r.ratio:.3g} at {q(r.bandwidth, 'Hz')}: "
+        summary=f"small-gain ratio {r.ratio:.3g} at {q(r.bandwidth, 'Hz', digits=3)}: "
         f"{'passes' if r.passed else 'fails'}.",
         assumptions=(
             "Additive modelling error dG = G_measured - G_nominal (or the spec's structural modes).",
@@ -418,8 +419,8 @@ def _liftoff(ctx: Context) -> Body | Omit:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"settles in {q(lo.settling_time, 's')}, peak {q(lo.peak_current, 'A')}, "
-        f"steady {q(lo.steady_current, 'A')}.",
+        summary=f"settles in {q(lo.settling_time, 's', digits=3)}, peak {q(lo.peak_current, 'A', digits=3)}, "
+        f"steady {q(lo.steady_current, 'A', digits=3)}.",
         assumptions=(
             "Nonlinear axial dynamics: eq. 6 force law with leakage, passive forces moving with the gap "
             "by their stiffnesses, weight, a touchdown stop.",
@@ -460,8 +461,8 @@ def _disturbance(ctx: Context) -> Body:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"|k| = {q(d.static_stiffness, 'N/m')} at {q(d.static_frequency, 'Hz')}, "
-        f"minimum {q(d.minimum_stiffness, 'N/m')}.",
+        summary=f"|k| = {q(d.static_stiffness, 'N/m', digits=3)} at {q(d.static_frequency, 'Hz', digits=3)}, "
+        f"minimum {q(d.minimum_stiffness, 'N/m', digits=3)}.",
         assumptions=(
             "Linear closed loop on the design plant; the disturbance is a sinusoid injected at the "
             "coil-current command, as in the paper's measurement.",

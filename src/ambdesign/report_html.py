@@ -30,7 +30,9 @@ p.meta { color: var(--muted); margin: 2px 0; font-size: 0.9rem; }
          letter-spacing: 0.05em; }
 .badge.pass { background: var(--pass); } .badge.fail { background: var(--fail); }
 p.summary { color: var(--muted); font-style: italic; margin-top: 0; }
-nav.toc ol { columns: 2; column-gap: 32px; padding-left: 22px; margin: 6px 0; }
+nav.toc ol { padding-left: 22px; margin: 6px 0; }
+nav.toc li { margin: 2px 0; }
+span.gist { color: var(--muted); font-size: 0.88rem; }
 nav.toc a { color: var(--accent); text-decoration: none; }
 table { border-collapse: collapse; margin: 6px 0 14px; font-size: 0.86rem; width: 100%; }
 table.kv { width: auto; min-width: 48%; max-width: 100%; display: inline-table; margin-right: 1.5%;
@@ -100,7 +102,12 @@ def render_html(report: Report) -> str:
         "</header>",
         '<nav class="toc"><h3>Contents</h3><ol>',
     ]
-    parts += [f'<li><a href="#{escape(s.id)}">{escape(s.title)}</a></li>' for s in report.sections]
+    parts += [
+        f'<li><a href="#{escape(s.id)}">{escape(s.title)}</a>'
+        + (f' <span class="gist">— {escape(s.summary)}</span>' if s.summary else "")
+        + "</li>"
+        for s in report.sections
+    ]
     parts.append("</ol>")
     if report.omitted:
         parts.append('<h3>Sections left out</h3><ul class="omitted">')

@@ -225,7 +225,8 @@ def _unbalance(ctx: Context) -> Body:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"{q(u.at_rated, 'µm', scale=1e6)} at rated speed against {q(u.limit, 'µm', scale=1e6)}.",
+        summary=f"{q(u.at_rated, 'µm', scale=1e6, digits=3)} at rated speed against "
+        f"{q(u.limit, 'µm', scale=1e6, digits=3)}.",
         assumptions=(
             "Unbalance as a static eccentricity at the CG; the forcing m e Ω² rotates with the rotor.",
             f"Modal damping ratio {r.damping_ratio:g} (the paper gives none; undamped amplitudes are "
@@ -275,8 +276,9 @@ def _runup(ctx: Context) -> Body | Omit:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"peak {q(u.peak_displacement, 'µm', scale=1e6)} against {q(u.limit, 'µm', scale=1e6)}; "
-        f"minimum acceleration {q(m.acceleration, 'rad/s²')}.",
+        summary=f"peak {q(u.peak_displacement, 'µm', scale=1e6, digits=3)} against "
+        f"{q(u.limit, 'µm', scale=1e6, digits=3)}; "
+        f"minimum acceleration {q(m.acceleration, 'rad/s²', digits=3)}.",
         assumptions=(
             "Constant spin acceleration (or motor torque / polar inertia), starting at rest.",
             "The same linear rotor model and modal damping as the Campbell diagram; the spin speed is "
