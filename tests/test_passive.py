@@ -344,6 +344,7 @@ def test_cli_passive_table_study_json_and_plot(tmp_path: Path) -> None:
     res = runner.invoke(app, ["passive"])
     assert res.exit_code == 0, res.output
     assert "breaks Earnshaw" in res.output
+    assert "use the stated values of I, II" in res.output
     out, fig = tmp_path / "p.json", tmp_path / "p.png"
     res = runner.invoke(app, [  # the bundled fan carries its rings: studies need no other spec
         "passive", "--study", "II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4",
@@ -353,6 +354,7 @@ def test_cli_passive_table_study_json_and_plot(tmp_path: Path) -> None:
     assert [p["label"] for p in doc["study"]["points"]] == ["3+3", "3+4", "4+4"]
     b1 = doc["bearings"][0]
     assert b1["source"] == "geometry"
+    assert b1["in_use"] == "stated"  # the bundled fan keeps Table 1 in the analyses
     assert b1["difference"]["axial_instability"] == pytest.approx(16000 / 26300 - 1, abs=2e-3)
     assert doc["total"]["tilt_stiffness"] == pytest.approx(18.02, rel=2e-3)
     assert fig.stat().st_size > 0

@@ -157,6 +157,7 @@ def _bearing_rows(
     """Per bearing: a JSON-ready dict (values, source, stated, difference) and the result."""
     from dataclasses import asdict
 
+    from ambdesign.bearings import uses_geometry
     from ambdesign.passive import compute_bearing
 
     rows: list[tuple[dict[str, Any], PassiveBearingResult | None]] = []
@@ -174,13 +175,14 @@ def _bearing_rows(
                 diff["tilt_stiffness"] = None  # stated tilting stiffness is about O
             rows.append(
                 ({"name": b.name, "source": "geometry", "values": values, "stated": stated,
-                  "difference": diff, "rings": _ring_count(b)}, r)
+                  "difference": diff, "rings": _ring_count(b),
+                  "in_use": "geometry" if uses_geometry(b) else "stated"}, r)
             )
         else:
             assert stated is not None  # the spec requires geometry or stated values
             rows.append(
                 ({"name": b.name, "source": "stated", "values": stated, "stated": stated,
-                  "difference": None, "rings": None}, None)
+                  "difference": None, "rings": None, "in_use": "stated"}, None)
             )
     return rows
 
@@ -243,6 +245,14 @@ def _print_table(
         cells.append(fmt(total[key]) if key in total else "")
         t.add_row(*cells)
     console().print(t)
+    kept = [r["name"] for r, _ in rows if r["source"] == "geometry" and r["in_use"] == "stated"]
+    if kept:
+        console().print(
+            f"[dim]the analyses (check, budget, campbell ...) use the stated values of "
+            f"{escape(', '.join(kept))} (use: stated); the computed columns and their total are "
+            "for comparison[/dim]",
+            soft_wrap=True,
+        )
     for r, _ in rows:
         s = r["stated"]
         if s is not None and s["radial_stiffness"]:
