@@ -322,8 +322,12 @@ def geometry_frf_report() -> rp.Report:
     """The fan with ring geometry and the synthetic measured response: every optional section."""
     from ambdesign.cli.common import load_design
 
-    design = load_design(ROOT / "configs" / "fan-geometry.yaml", frf=ROOT / "configs" / "fan-frf.csv")
-    return rp.build_report(design, spec_label="configs/fan-geometry.yaml", generated=STAMP)
+    import dataclasses
+
+    fan = load_design(ROOT / "configs" / "fan.yaml", frf=ROOT / "configs" / "fan-frf.csv")
+    rings = tuple(dataclasses.replace(b, use="geometry") for b in fan.passive_bearings)
+    design = dataclasses.replace(fan, passive_bearings=rings)
+    return rp.build_report(design, spec_label="configs/fan.yaml (rings in use)", generated=STAMP)
 
 
 def test_optional_sections_appear_when_the_spec_allows(geometry_frf_report: rp.Report) -> None:
