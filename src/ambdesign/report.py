@@ -457,24 +457,10 @@ def build_report(
 
 
 def evaluate_gates(design: Design, results: Results, *, spec_label: str) -> CheckOutcome:
-    """The verdict exactly as ``ambdesign check`` gives it, on a shared ``results``.
+    """The verdict exactly as ``ambdesign check`` gives it, on the report's shared ``results``."""
+    from ambdesign.verdict import run_check
 
-    :func:`ambdesign.verdict.run_check` makes its own results; the report
-    needs the same lazily computed analyses for its sections, so it composes
-    the same steps here. The results recorded in the verdict are those the
-    gates used, as in ``check`` (a test holds the two documents equal).
-    """
-    from ambdesign.gates import evaluate
-    from ambdesign.verdict import CheckOutcome
-
-    results["bounds"]  # always reported, as in run_check
-    gates = evaluate(design, results)
-    return CheckOutcome(
-        spec=spec_label,
-        name=design.name,
-        gates=tuple(gates),
-        results={k: v.to_dict() for k, v in results.computed().items()},
-    )
+    return run_check(design, spec_label=spec_label, results=results)
 
 
 def build_section(sdef: SectionDef, ctx: Context) -> Section | Omitted:

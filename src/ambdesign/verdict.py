@@ -50,12 +50,20 @@ class CheckOutcome:
         }
 
 
-def run_check(design: Any, *, spec_label: str, only: set[str] | None = None) -> CheckOutcome:
-    """Evaluate every enabled gate of a design and collect the analyses they used."""
+def run_check(
+    design: Any, *, spec_label: str, only: set[str] | None = None, results: Any = None
+) -> CheckOutcome:
+    """Evaluate every enabled gate of a design and collect the analyses they used.
+
+    ``results`` (an :class:`~ambdesign.analyses.Results` of ``design``) lets a
+    caller that needs the analyses too (the report) share them; by default a
+    fresh one is made. The verdict records the analyses computed by then.
+    """
     from ambdesign.analyses import Results
     from ambdesign.gates import evaluate
 
-    results = Results(design)
+    if results is None:
+        results = Results(design)
     results["bounds"]  # always reported, even with every gate disabled
     gates = evaluate(design, results, only=only)
     return CheckOutcome(
