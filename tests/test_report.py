@@ -320,9 +320,9 @@ def test_report_renders_in_headless_chromium(tmp_path: Path, fan_report: rp.Repo
 @pytest.fixture(scope="module")
 def geometry_frf_report() -> rp.Report:
     """The fan with ring geometry and the synthetic measured response: every optional section."""
-    from ambdesign.cli.common import load_design
-
     import dataclasses
+
+    from ambdesign.cli.common import load_design
 
     fan = load_design(ROOT / "configs" / "fan.yaml", frf=ROOT / "configs" / "fan-frf.csv")
     rings = tuple(dataclasses.replace(b, use="geometry") for b in fan.passive_bearings)

@@ -7,7 +7,15 @@ from typing import TYPE_CHECKING, Any
 
 import typer
 
-from ambdesign.cli.common import console, display, fmt, info, load_design, margin_text, spec_label
+from ambdesign.cli.common import (
+    console,
+    display,
+    fmt,
+    info,
+    load_design,
+    print_gates,
+    spec_label,
+)
 
 if TYPE_CHECKING:
     from ambdesign.actuator import ForceData
@@ -296,30 +304,4 @@ def _print_budget(design: Design, b: Any, gates: list[Any], spec: Path | None) -
     r.add_row("  same, stator shimmed (rotor fixed)", f"{display(flo, 'm')} - {display(fhi, 'm')}")
     con.print(r)
 
-    g = Table(title="axial gates", title_justify="left")
-    for col, just in (
-        ("result", "left"),
-        ("gate", "left"),
-        ("value", "right"),
-        ("limit", "right"),
-        ("margin", "right"),
-    ):
-        g.add_column(col, justify=just, no_wrap=True)  # type: ignore[arg-type]
-    for gate in gates:
-        if gate.passed:
-            mark = "[green]pass[/green]"
-        elif gate.severity == "error":
-            mark = "[bold red]FAIL[/bold red]"
-        else:
-            mark = "[yellow]warn[/yellow]"
-        sense = ">=" if gate.sense == "min" else "<="
-        g.add_row(
-            mark,
-            escape(gate.id),
-            display(gate.value, gate.unit),
-            f"{sense} {display(gate.limit, gate.unit)}",
-            margin_text(gate.margin),
-        )
-    con.print(g)
-    for gate in gates:
-        con.print(f"[dim]{escape(gate.id)}:[/dim] {escape(gate.explanation)}", soft_wrap=True)
+    print_gates(gates, title="axial gates")

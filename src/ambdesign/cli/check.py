@@ -14,7 +14,7 @@ from ambdesign.cli.common import (
     err_console,
     fmt,
     info,
-    margin_text,
+    print_gates,
     spec_label,
 )
 
@@ -97,41 +97,14 @@ def _error(line: str) -> None:
 
 def _print_outcome(outcome: CheckOutcome) -> None:
     from rich.markup import escape
-    from rich.table import Table
 
     con = console()
-    table = Table(
-        title=f"{escape(outcome.name)}  [dim]({escape(outcome.spec)})[/dim]", title_justify="left"
+    print_gates(
+        outcome.gates,
+        title=f"{escape(outcome.name)}  [dim]({escape(outcome.spec)})[/dim]",
+        titles=True,
+        explain="failed",
     )
-    table.add_column("result", no_wrap=True)
-    table.add_column("gate", no_wrap=True)
-    table.add_column("value", justify="right", no_wrap=True)
-    table.add_column("limit", justify="right", no_wrap=True)
-    table.add_column("margin", justify="right", no_wrap=True)
-    table.add_column("what it checks", overflow="fold", ratio=1, min_width=20)
-    for g in outcome.gates:
-        if g.passed:
-            mark = "[green]pass[/green]"
-        elif g.severity == "error":
-            mark = "[bold red]FAIL[/bold red]"
-        else:
-            mark = "[yellow]warn[/yellow]"
-        sense = ">=" if g.sense == "min" else "<="
-        table.add_row(
-            mark,
-            escape(g.id),
-            display(g.value, g.unit),
-            f"{sense} {display(g.limit, g.unit)}",
-            margin_text(g.margin),
-            f"[dim]{escape(g.title)}[/dim]",
-        )
-    con.print(table)
-    for g in outcome.gates:
-        if not g.passed:
-            style = "red" if g.severity == "error" else "yellow"
-            con.print(f"[{style}]{escape(g.id)}[/{style}]: {escape(g.explanation)}", soft_wrap=True)
-            if g.reason:
-                con.print(f"  [dim]relaxed: {escape(g.reason)}[/dim]", soft_wrap=True)
     _print_key_results(outcome)
     n_err = sum(1 for g in outcome.gates if g.blocking)
     n_warn = sum(1 for g in outcome.gates if not g.passed and g.severity == "warning")

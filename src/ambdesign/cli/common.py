@@ -41,9 +41,7 @@ def console() -> Console:
         from rich.console import Console
 
         # Wide enough for the gate table when piped (CI logs), the terminal's width otherwise.
-        width = (
-            None if sys.stdout.isatty() else max(shutil.get_terminal_size((120, 24)).columns, 120)
-        )
+        width = None if sys.stdout.isatty() else max(shutil.get_terminal_size((120, 24)).columns, 120)
         _console = Console(highlight=False, soft_wrap=False, width=width)
     return _console
 
@@ -93,9 +91,7 @@ def warn(message: str) -> None:
     """Print a yellow warning line on stderr."""
     from rich.markup import escape
 
-    err_console().print(
-        f"[yellow]warning:[/yellow] {escape(message)}", markup=True, highlight=False
-    )
+    err_console().print(f"[yellow]warning:[/yellow] {escape(message)}", markup=True, highlight=False)
 
 
 def info(message: str) -> None:
@@ -163,3 +159,56 @@ def margin_text(margin: float) -> str:
     if pct == 0 or abs(pct) >= 1:
         return f"{pct:+.1f}%"
     return f"{pct:+.2g}%"
+
+
+def gate_mark(passed: bool, severity: str) -> str:
+    """``pass`` / ``FAIL`` / ``warn`` in rich markup."""
+    if passed:
+        return "[green]pass[/green]"
+    return "[bold red]FAIL[/bold red]" if severity == "error" else "[yellow]warn[/yellow]"
+
+
+def print_gates(gates: Any, *, title: str = "gates", titles: bool = False, explain: str = "all") -> None:
+    """Print gates as the one gate table of every command, then their explanations.
+
+    Parameters
+    ----------
+    gates : sequence of ambdesign.gates.Gate
+    title : str
+        Table title.
+    titles : bool
+        Add the gates' titles as a last column (``check``).
+    explain : {"all", "failed", "none"}
+        Which gates' one-sentence explanations (and relaxation reasons) follow the table.
+    """
+    from rich.markup import escape
+    from rich.table import Table
+
+    t = Table(title=title, title_justify="left")
+    t.add_column("result", no_wrap=True)
+    t.add_column("gate", no_wrap=True)
+    for col in ("value", "limit", "margin"):
+        t.add_column(col, justify="right", no_wrap=True)
+    if titles:
+        t.add_column("what it checks", overflow="fold", ratio=1, min_width=20)
+    for g in gates:
+        sense = ">=" if g.sense == "min" else "<="
+        cells = [
+            gate_mark(g.passed, g.severity),
+            escape(g.id),
+            display(g.value, g.unit),
+            f"{sense} {display(g.limit, g.unit)}",
+            margin_text(g.margin),
+        ]
+        if titles:
+            cells.append(f"[dim]{escape(g.title)}[/dim]")
+        t.add_row(*cells)
+    con = console()
+    con.print(t)
+    for g in gates:
+        if explain == "none" or (explain == "failed" and g.passed):
+            continue
+        style = "dim" if g.passed else ("red" if g.severity == "error" else "yellow")
+        con.print(f"[{style}]{escape(g.id)}[/{style}]: {escape(g.explanation)}", soft_wrap=True)
+        if g.reason:
+            con.print(f"  [dim]relaxed: {escape(g.reason)}[/dim]", soft_wrap=True)

@@ -11,11 +11,10 @@ import typer
 from ambdesign.cli.common import (
     STATE,
     console,
-    display,
     fmt,
     info,
     load_design,
-    margin_text,
+    print_gates,
     spec_label,
     stdout_is_tty,
     warn,
@@ -23,7 +22,6 @@ from ambdesign.cli.common import (
 
 if TYPE_CHECKING:
     from ambdesign.analyses import Results
-    from ambdesign.gates import Gate
     from ambdesign.ltr import LtrDesign
     from ambdesign.model import Design
     from ambdesign.robust import Sweep
@@ -72,39 +70,6 @@ def _with_controller(design: Design, **changes: Any) -> Design:
 
     changes = {k: v for k, v in changes.items() if v is not None}
     return dataclasses.replace(design, controller=dataclasses.replace(design.controller, **changes))
-
-
-def _gates_table(gates: list[Gate], title: str) -> None:
-    from rich.markup import escape
-    from rich.table import Table
-
-    t = Table(title=title, title_justify="left")
-    for col, kw in (
-        ("result", {"no_wrap": True}),
-        ("gate", {"no_wrap": True}),
-        ("value", {"justify": "right", "no_wrap": True}),
-        ("limit", {"justify": "right", "no_wrap": True}),
-        ("margin", {"justify": "right", "no_wrap": True}),
-    ):
-        t.add_column(col, **kw)
-    for g in gates:
-        mark = (
-            "[green]pass[/green]"
-            if g.passed
-            else ("[bold red]FAIL[/bold red]" if g.severity == "error" else "[yellow]warn[/yellow]")
-        )
-        sense = ">=" if g.sense == "min" else "<="
-        t.add_row(
-            mark,
-            escape(g.id),
-            display(g.value, g.unit),
-            f"{sense} {display(g.limit, g.unit)}",
-            margin_text(g.margin),
-        )
-    con = console()
-    con.print(t)
-    for g in gates:
-        con.print(f"[dim]{escape(g.id)}:[/dim] {escape(g.explanation)}", soft_wrap=True)
 
 
 def _poly_text(coeffs: Any) -> str:
@@ -217,7 +182,7 @@ def ltr(
             warn(w)
     if json_out != "-":
         _print_design(d)
-        _gates_table(list(outcome.gates), f"controller gates ({outcome.spec})")
+        print_gates(list(outcome.gates), title=f"controller gates ({outcome.spec})")
         if not rob.available:
             info("robust-stability: no measured FRF and no structural modes: not tested")
     if json_out is not None:
@@ -362,7 +327,7 @@ def sweep(
     passed = outcome.passed and result.largest_passing is not None
     if json_out != "-":
         _print_sweep(result, c.bandwidth)
-        _gates_table(list(outcome.gates), f"chosen bandwidth {c.bandwidth:g} Hz")
+        print_gates(list(outcome.gates), title=f"chosen bandwidth {c.bandwidth:g} Hz")
     if json_out is not None:
         doc = outcome.to_dict()
         doc["passed"] = passed

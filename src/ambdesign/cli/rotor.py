@@ -14,10 +14,17 @@ from typing import TYPE_CHECKING, Any
 
 import typer
 
-from ambdesign.cli.common import console, display, fmt, info, load_design, margin_text, spec_label
+from ambdesign.cli.common import (
+    console,
+    fmt,
+    info,
+    load_design,
+    print_gates,
+    spec_label,
+)
 
 if TYPE_CHECKING:
-    from ambdesign.gates import Gate
+    pass
 
 _RPM = 60.0 / (2.0 * math.pi)
 
@@ -60,26 +67,6 @@ def _floats(text: str | None, option: str) -> tuple[float, ...]:
     if not values or any(v <= 0 for v in values):
         raise SpecError(f"{option}: expected positive numbers, instead received {text!r}")
     return values
-
-
-def _gate_table(gates: list[Gate]) -> None:
-    from rich.table import Table
-
-    t = Table(title="gates", title_justify="left")
-    for col in ("result", "gate", "value", "limit", "margin"):
-        t.add_column(col, justify="right" if col in ("value", "limit", "margin") else "left")
-    for g in gates:
-        result = "pass" if g.passed else ("FAIL" if g.severity == "error" else "warn")
-        op = ">=" if g.sense == "min" else "<="
-        t.add_row(
-            result, g.id, display(g.value, g.unit), f"{op} {display(g.limit, g.unit)}", margin_text(g.margin)
-        )
-    con = console()
-    con.print(t)
-    for g in gates:
-        con.print(f"{g.id}: {g.explanation}", markup=False, highlight=False)
-        if g.reason:
-            con.print(f"  relaxed: {g.reason}", markup=False, highlight=False)
 
 
 def _write(json_out: str | None, payload: dict[str, Any], force: bool) -> None:
@@ -139,7 +126,7 @@ def campbell(
     gates = evaluate(design, results, only={"critical-speed-separation"})
     if json_out != "-":
         _print_campbell(result, spec)
-        _gate_table(gates)
+        print_gates(gates)
     _write(
         json_out,
         {"spec": spec_label(spec), "campbell": result.to_dict(), "gates": [g.to_dict() for g in gates]},
@@ -206,7 +193,7 @@ def unbalance(
     gates = evaluate(design, results, only={"unbalance-amplitude"})
     if json_out != "-":
         _print_unbalance(u, spec)
-        _gate_table(gates)
+        print_gates(gates)
     _write(
         json_out,
         {"spec": spec_label(spec), "unbalance": u.to_dict(), "gates": [g.to_dict() for g in gates]},
@@ -291,7 +278,7 @@ def runup(
     gates = evaluate(design, results, only={"runup-amplitude"})
     if json_out != "-":
         _print_runup(r, spec)
-        _gate_table(gates)
+        print_gates(gates)
     _write(
         json_out,
         {"spec": spec_label(spec), "runup": r.to_dict(), "gates": [g.to_dict() for g in gates]},

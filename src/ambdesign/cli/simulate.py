@@ -7,7 +7,15 @@ from typing import TYPE_CHECKING, Any
 
 import typer
 
-from ambdesign.cli.common import console, display, fmt, info, load_design, margin_text, spec_label
+from ambdesign.cli.common import (
+    console,
+    display,
+    fmt,
+    info,
+    load_design,
+    print_gates,
+    spec_label,
+)
 
 if TYPE_CHECKING:
     from ambdesign.gates import Gate
@@ -221,23 +229,6 @@ def _loop_radii(design: Any, results: Any, runs: list[LiftOffResult],
     return out
 
 
-def _gate_table(gates: list[Gate]) -> Any:
-    from rich.markup import escape
-    from rich.table import Table
-
-    t = Table(title="gates", title_justify="left")
-    for col, just in (("result", "left"), ("gate", "left"), ("value", "right"), ("limit", "right"),
-                      ("margin", "right")):
-        t.add_column(col, justify=just)  # type: ignore[arg-type]
-    for g in gates:
-        failed = "[red]FAIL[/red]" if g.severity == "error" else "[yellow]warn[/yellow]"
-        mark = "pass" if g.passed else failed
-        sign = ">=" if g.sense == "min" else "<="
-        t.add_row(mark, escape(g.id), display(g.value, g.unit), f"{sign} {display(g.limit, g.unit)}",
-                  margin_text(g.margin))
-    return t
-
-
 def _print_liftoff(r: LiftOffResult, others: list[LiftOffResult], gates: list[Gate],
                    spec: Path | None, radius: dict[int, str]) -> None:
     from rich.markup import escape
@@ -269,7 +260,7 @@ def _print_liftoff(r: LiftOffResult, others: list[LiftOffResult], gates: list[Ga
     if radius:
         row("sampled-loop radius (linear)", [radius.get(id(x), "-") for x in runs], "< 1 stable")
     con.print(t)
-    con.print(_gate_table(gates))
+    print_gates(gates, explain="none")
     for note in r.notes:
         con.print(f"[dim]note:[/dim] {escape(note)}")
 
@@ -307,6 +298,6 @@ def _print_disturbance(r: Any, check: Any, gates: list[Gate], spec: Path | None)
             d.add_row(f"{fmt(check.frequency[k])} Hz", f"{fmt(check.stiffness_time[k])} N/m",
                       f"{fmt(check.stiffness_frequency[k])} N/m", f"{check.relative_error[k]:+.2e}")
         con.print(d)
-    con.print(_gate_table(gates))
+    print_gates(gates, explain="none")
     for note in r.notes:
         con.print(f"[dim]note:[/dim] {escape(note)}")
