@@ -5,6 +5,7 @@ from __future__ import annotations
 import base64
 import importlib.util
 import io
+import os
 import re
 import shutil
 from pathlib import Path
@@ -304,7 +305,10 @@ def _render_module() -> object:
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(shutil.which("chromium") is None, reason="Debian's chromium is not installed")
+@pytest.mark.skipif(
+    shutil.which("chromium") is None and not os.environ.get("CI"),
+    reason="Debian's chromium is not installed (CI installs it and never skips this test)",
+)
 def test_report_renders_in_headless_chromium(tmp_path: Path, fan_report: rp.Report) -> None:
     """docs/render_report.py: Chromium renders the page, screenshots are not blank, it prints."""
     rp.write_report(fan_report, tmp_path / "r")
