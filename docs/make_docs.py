@@ -186,6 +186,24 @@ def json_page() -> str:
 
 PAGES = {"spec.md": spec_page, "gates.md": gates_page, "json.md": json_page}
 
+README = DOCS.parent / "README.md"
+START, END = "<!-- check-output:start -->", "<!-- check-output:end -->"
+
+
+def readme_text() -> str:
+    """README.md with the block between the markers replaced by today's ``ambdesign check``."""
+    import subprocess
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "ambdesign", "check"],
+        capture_output=True, text=True, check=False, env={**__import__("os").environ, "COLUMNS": "120"},
+    )
+    body = "\n".join(line.rstrip() for line in proc.stdout.splitlines()).strip()
+    text = README.read_text(encoding="utf-8")
+    head, _, rest = text.partition(START)
+    _, _, tail = rest.partition(END)
+    return f"{head}{START}\n```console\n$ ambdesign check\n{body}\n```\n{END}{tail}"
+
 
 def main() -> int:
     check = "--check" in sys.argv
@@ -199,6 +217,13 @@ def main() -> int:
         else:
             path.write_text(text, encoding="utf-8")
             print(f"wrote {path}")
+    readme = readme_text()
+    if check:
+        if README.read_text(encoding="utf-8") != readme:
+            stale.append("README.md (check output)")
+    else:
+        README.write_text(readme, encoding="utf-8")
+        print(f"wrote {README}")
     if stale:
         print("out of date: " + ", ".join(stale) + " (run python docs/make_docs.py)")
         return 1
