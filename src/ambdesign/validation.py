@@ -1000,7 +1000,8 @@ def _plant_rows(design: Design, results: Any) -> list[Row]:
                 expect="agrees",
                 printed="10 / 100,000 = 1e-4 m/A (sign lost in extraction)",
                 reason="The spec's eq. 10 as factors; the printed sign is lost, the plant module flips it "
-                "to the physics convention (G(0) < 0) and says so.",
+                "to the physics convention (G(0) = +k_i / (k_s + k_p) > 0: z up, current adds pull) "
+                "and says so.",
             ),
             equal(
                 t,
