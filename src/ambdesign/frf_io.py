@@ -64,10 +64,13 @@ class MeasuredFrf:
         return self.path is not None and self.frequency.size > 0
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary (the data stay in the file)."""
+        """JSON-ready summary (the data stay in the file; its name only, so the JSON does not
+        depend on where the spec lives)."""
+        from pathlib import Path
+
         f = self.frequency
         return {
-            "path": self.path,
+            "path": None if self.path is None else Path(self.path).name,
             "format": self.format,
             "points": int(f.size),
             "frequency_min": float(f[0]) if f.size else None,

@@ -7,6 +7,7 @@ function (see :mod:`ambdesign.report`).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 from ambdesign.cli.common import fmt
@@ -119,7 +120,8 @@ def _spec(ctx: Context) -> Body:
         blocks.append(Table(("lift-off", "value"), dataclass_rows(d.liftoff), caption="Lift-off"))
     if d.runup is not None:
         blocks.append(Table(("run-up", "value"), dataclass_rows(d.runup), caption="Run-up"))
-    measured = dataclass_rows(d.measured)
+    # file names only: absolute paths would make the report depend on the machine
+    measured = tuple((k, v if v == "-" else Path(v).name) for k, v in dataclass_rows(d.measured))
     if any(v != "-" for _, v in measured):
         blocks.append(Table(("measured data", "file"), measured, caption="Measured data files"))
     blocks.append(Table(("analysis option", "value"), dataclass_rows(d.analysis), caption="Analysis options"))
