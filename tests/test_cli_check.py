@@ -137,3 +137,10 @@ def test_help_and_version() -> None:
     with pytest.raises(SystemExit) as exc:
         main(["--version"])
     assert exc.value.code == 0
+
+
+def test_json_does_not_depend_on_install_location() -> None:
+    text = runner.invoke(app, ["check", "--json", "-"]).stdout
+    root = str(Path(__file__).resolve().parents[1])
+    assert root not in text
+    assert "site-packages" not in text
