@@ -213,60 +213,24 @@ def load_yaml_text(text: str, file: str) -> Located:
 def load_yaml_file(path: Path, *, display: str | None = None) -> Located:
     """Read and parse a spec file."""
     name = display or str(path)
+
+    def fail(message: str) -> SpecError:
+        return SpecError(Problem(name, None, None, "", message))
+
     try:
         size = path.stat().st_size
     except FileNotFoundError:
-        raise SpecError(
-            Problem(
-                name,
-                None,
-                None,
-                "",
-                "expected an existing spec file, instead received a path that does not exist",
-            )
-        ) from None
+        raise fail("expected an existing spec file, instead received a path that does not exist") from None
     except OSError as exc:
-        raise SpecError(
-            Problem(
-                name,
-                None,
-                None,
-                "",
-                f"expected a readable spec file, instead received: {exc.strerror}",
-            )
-        ) from None
+        raise fail(f"expected a readable spec file, instead received: {exc.strerror}") from None
     if path.is_dir():
-        raise SpecError(Problem(name, None, None, "", "expected a spec file, instead received a folder"))
+        raise fail("expected a spec file, instead received a folder")
     if size > MAX_BYTES:
-        raise SpecError(
-            Problem(
-                name,
-                None,
-                None,
-                "",
-                f"expected a spec of at most {MAX_BYTES:,} bytes, instead received {size:,} bytes",
-            )
-        )
+        raise fail(f"expected a spec of at most {MAX_BYTES:,} bytes, instead received {size:,} bytes")
     try:
         text = path.read_text(encoding="utf-8")
     except UnicodeDecodeError as exc:
-        raise SpecError(
-            Problem(
-                name,
-                None,
-                None,
-                "",
-                f"expected UTF-8 text, instead received undecodable bytes at offset {exc.start}",
-            )
-        ) from None
+        raise fail(f"expected UTF-8 text, instead received undecodable bytes at offset {exc.start}") from None
     except OSError as exc:
-        raise SpecError(
-            Problem(
-                name,
-                None,
-                None,
-                "",
-                f"expected a readable spec file, instead received: {exc.strerror}",
-            )
-        ) from None
+        raise fail(f"expected a readable spec file, instead received: {exc.strerror}") from None
     return load_yaml_text(text, name)
