@@ -259,3 +259,12 @@ def test_json_schema_lists_sections_and_gates() -> None:
     assert {"rotor", "active_bearing", "controller", "gates"} <= set(schema["properties"])
     assert "tilt-crossing-free" in schema["properties"]["gates"]["propertyNames"]["enum"]
     yaml.safe_dump(schema)  # serialisable
+
+
+def test_file_level_problems(tmp_path: Path) -> None:
+    with pytest.raises(SpecError, match="instead received a folder"):
+        load_spec(tmp_path)
+    bad = tmp_path / "latin1.yaml"
+    bad.write_bytes("name: caf\xe9\n".encode("latin-1"))
+    with pytest.raises(SpecError, match="expected UTF-8 text"):
+        load_spec(bad)
