@@ -277,9 +277,9 @@ def test_fan_rings_are_what_design_fan_passive_writes() -> None:
 
 def test_ring_count_study_has_the_papers_ordering() -> None:
     # paper footnote 1: 3+3 33,450 < 3+4 38,000 < 4+4 44,510 N/m, 4+4 excessive axial instability
-    from ambdesign.cli.passive import _variants
+    from ambdesign.spec.variants import study_variants
 
-    params, variants = _variants(
+    params, variants = study_variants(
         FAN, ["II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4"])
     st = passive.study(variants, parameters=tuple(params), studied=("II",))
     k = {p.label: next(b for b in p.bearings if b.name == "II") for p in st.points}
@@ -393,10 +393,10 @@ def test_cli_study_of_stated_only_bearings_exits_2(
 
 
 def test_plot_tradeoff_data() -> None:
-    from ambdesign.cli.passive import _variants
     from ambdesign.plots.passive import plot_tradeoff
+    from ambdesign.spec.variants import study_variants
 
-    params, variants = _variants(FAN, ["II.rotor_stack.count=3,4"])
+    params, variants = study_variants(FAN, ["II.rotor_stack.count=3,4"])
     st = passive.study(variants, parameters=tuple(params), studied=("II",))
     fig = plot_tradeoff(st)
     ax = fig.axes[0]

@@ -693,21 +693,16 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
 
 
 def _ring_count_rows() -> list[Row]:
-    """The sec. 3 footnote study (3+3, 3+4, 4+4 rings) through ``ambdesign passive --study``."""
-    import json
+    """The sec. 3 footnote study (3+3, 3+4, 4+4 rings), as ``ambdesign passive --study`` runs it."""
+    from ambdesign.cli.common import default_spec_path
+    from ambdesign.passive import study
+    from ambdesign.spec.variants import study_variants
 
-    from typer.testing import CliRunner
-
-    from ambdesign.cli.app import app
-
-    res = CliRunner().invoke(app, ["passive", "--study", _RING_STUDY, "--json", "-"], catch_exceptions=False)
-    if res.exit_code not in (0, 1):
-        raise RuntimeError(f"ambdesign passive --study exited {res.exit_code}: {res.output[-500:]}")
-    points = json.loads(res.stdout)["study"]["points"]
-    radial = {}
-    for point in points:
-        label = str(point["label"])
-        radial[label] = next(b["radial_stiffness"] for b in point["bearings"] if b["name"] == "II")
+    params, variants = study_variants(default_spec_path(), [_RING_STUDY], label="fan.yaml (bundled)")
+    result = study(variants, parameters=tuple(params), studied=("II",))
+    radial = {
+        p.label: next(b.radial_stiffness for b in p.bearings if b.name == "II") for p in result.points
+    }
     t = "passive"
     rows = [
         equal(

@@ -20,9 +20,6 @@ trade-off between radial stiffness and axial instability:
 
 from __future__ import annotations
 
-import copy
-import itertools
-import re
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -46,9 +43,6 @@ EXTRA_ROWS: tuple[tuple[str, str, str, float], ...] = (
     ("tilt_centre", "coupling-free point e", "mm", 1e3),
     ("tilt_stiffness_centre", "tilting stiffness about e", "N m/rad", 1.0),
 )
-
-_SPLIT_PLUS = re.compile(r"(?<![eE])\+")
-
 
 def register(app: typer.Typer) -> None:
     """Add ``passive`` to the app."""
@@ -99,7 +93,11 @@ def passive(
     rows = _bearing_rows(design, method, pivot_m)
     study_result = None
     if studies:
-        params, variants = _variants(spec, studies)
+        from ambdesign.cli.common import default_spec_path
+        from ambdesign.spec.variants import study_variants
+
+        path = spec if spec is not None else default_spec_path()
+        params, variants = study_variants(path, studies, label=spec_label(spec))
         studied = tuple(sorted({p.split(".")[0] for p in params}))
         with_geometry = {b.name for _, _, bs in variants for b in bs if b.has_geometry}
         if not with_geometry:
@@ -299,133 +297,3 @@ def _nominal_study(rows: list[tuple[dict[str, Any], Any]]) -> PassiveStudy:
         parameters=(), studied=tuple(b.name for b in results),
         points=(StudyPoint("nominal", {}, results),),
     )
-
-
-# --------------------------------------------------------------------------
-# Study variants: edit the spec's YAML data, validate, convert
-# --------------------------------------------------------------------------
-
-
-def parse_study(text: str) -> tuple[list[str], list[list[str]]]:
-    """``"A+B=1+2,3+4"`` -> (["A", "B"], [["1", "2"], ["3", "4"]]).
-
-    Raises
-    ------
-    SpecError
-        Malformed option (no ``=``, empty values, mismatched ``+`` counts).
-    """
-    from ambdesign.errors import SpecError
-
-    if "=" not in text:
-        raise SpecError(
-            f"--study: expected PARAM=VALUES such as 'II.rotor_stack.count=3,4', instead received {text!r}"
-        )
-    lhs, rhs = text.split("=", 1)
-    params = [p.strip() for p in _SPLIT_PLUS.split(lhs)]
-    if not all(params):
-        raise SpecError(f"--study: expected parameter paths joined by '+', instead received {lhs!r}")
-    points = []
-    for item in rhs.split(","):
-        if not item.strip():
-            continue
-        values = [v.strip() for v in _SPLIT_PLUS.split(item.strip())]
-        if len(values) != len(params) or not all(values):
-            raise SpecError(
-                f"--study: expected {len(params)} value{'s' if len(params) > 1 else ''} joined by "
-                f"'+' per point for {'+'.join(params)}, instead received {item.strip()!r}"
-            )
-        points.append(values)
-    if not points:
-        raise SpecError(f"--study: expected at least one value, instead received {rhs!r}")
-    return params, points
-
-
-def _variants(
-    spec: Path | None, studies: list[str]
-) -> tuple[list[str], list[tuple[str, dict[str, str], tuple[PassiveBearing, ...]]]]:
-    import yaml
-
-    from ambdesign.cli.common import default_spec_path
-    from ambdesign.spec import load_spec_text
-
-    path = spec if spec is not None else default_spec_path()
-    data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    parsed = [parse_study(s) for s in studies]
-    params = [p for ps, _ in parsed for p in ps]
-    out = []
-    for combo in itertools.product(*(pts for _, pts in parsed)):
-        variant = copy.deepcopy(data)
-        values: dict[str, str] = {}
-        for (ps, _), vals in zip(parsed, combo, strict=True):
-            for p, v in zip(ps, vals, strict=True):
-                set_path(variant, p, _value(v))
-                values[p] = v
-        label = " / ".join("+".join(vals) for vals in combo)
-        design = load_spec_text(
-            yaml.safe_dump(variant, sort_keys=False), file=f"{spec_label(spec)} [{label}]",
-            base=path.resolve().parent,
-        )
-        out.append((label, values, design.passive_bearings))
-    return params, out
-
-
-def _value(text: str) -> Any:
-    """A study value as YAML would read it: int, float, or the string (a quantity)."""
-    for conv in (int, float):
-        try:
-            return conv(text)
-        except ValueError:
-            continue
-    return text
-
-
-_INDEX = re.compile(r"^([^\[\]]+)((?:\[\d+\])*)$")
-
-
-def set_path(data: dict[str, Any], path: str, value: Any) -> None:
-    """Set ``value`` at a dotted path; the first part may be a passive bearing's name.
-
-    Raises
-    ------
-    SpecError
-        Unknown bearing, missing list item, or a path through a non-mapping.
-    """
-    from ambdesign.errors import SpecError
-
-    parts = path.split(".")
-    node: Any = data
-    bearings = data.get("passive_bearings") or []
-    names = [b.get("name") for b in bearings if isinstance(b, dict)]
-    if parts[0] in names and parts[0] not in data:
-        node = bearings[names.index(parts[0])]
-        parts = parts[1:]
-    if not parts:
-        raise SpecError(f"--study: expected a field after the bearing name, instead received {path!r}")
-    for i, part in enumerate(parts):
-        m = _INDEX.match(part)
-        if m is None:
-            raise SpecError(
-                f"--study: expected a field name or name[i], instead received {part!r} in {path!r}"
-            )
-        key, idx = m.group(1), [int(k) for k in re.findall(r"\d+", m.group(2))]
-        last = i == len(parts) - 1 and not idx
-        if not isinstance(node, dict):
-            raise SpecError(f"--study: expected a mapping at {key!r} in {path!r}, instead received {node!r}")
-        if last:
-            node[key] = value
-            return
-        if key not in node:
-            if i == 0 and node is data:
-                raise SpecError(
-                    f"--study: expected a passive bearing name ({', '.join(map(str, names))}) or a "
-                    f"spec section, instead received {key!r} in {path!r}"
-                )
-            node[key] = {}
-        node = node[key]
-        for j, k in enumerate(idx):
-            if not isinstance(node, list) or k >= len(node):
-                raise SpecError(f"--study: expected item [{k}] of a list at {key!r} in {path!r}")
-            if i == len(parts) - 1 and j == len(idx) - 1:
-                node[k] = value
-                return
-            node = node[k]

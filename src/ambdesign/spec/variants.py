@@ -1,0 +1,163 @@
+"""Spec variants for parameter studies: edit the spec's data at dotted paths, validate, convert.
+
+``ambdesign passive --study PARAM=VALUES`` and the validation page's
+ring-count study both build their variants here, so a variant is validated
+exactly like a spec the user wrote.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import re
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import yaml
+
+if TYPE_CHECKING:
+    from ambdesign.model import PassiveBearing
+
+_SPLIT_PLUS = re.compile(r"(?<![eE])\+")
+
+
+def parse_study(text: str) -> tuple[list[str], list[list[str]]]:
+    """``"A+B=1+2,3+4"`` -> (["A", "B"], [["1", "2"], ["3", "4"]]).
+
+    Raises
+    ------
+    SpecError
+        Malformed option (no ``=``, empty values, mismatched ``+`` counts).
+    """
+    from ambdesign.errors import SpecError
+
+    if "=" not in text:
+        raise SpecError(
+            f"--study: expected PARAM=VALUES such as 'II.rotor_stack.count=3,4', instead received {text!r}"
+        )
+    lhs, rhs = text.split("=", 1)
+    params = [p.strip() for p in _SPLIT_PLUS.split(lhs)]
+    if not all(params):
+        raise SpecError(f"--study: expected parameter paths joined by '+', instead received {lhs!r}")
+    points = []
+    for item in rhs.split(","):
+        if not item.strip():
+            continue
+        values = [v.strip() for v in _SPLIT_PLUS.split(item.strip())]
+        if len(values) != len(params) or not all(values):
+            raise SpecError(
+                f"--study: expected {len(params)} value{'s' if len(params) > 1 else ''} joined by "
+                f"'+' per point for {'+'.join(params)}, instead received {item.strip()!r}"
+            )
+        points.append(values)
+    if not points:
+        raise SpecError(f"--study: expected at least one value, instead received {rhs!r}")
+    return params, points
+
+
+def study_variants(
+    path: Path, studies: list[str], *, label: str | None = None
+) -> tuple[list[str], list[tuple[str, dict[str, str], tuple[PassiveBearing, ...]]]]:
+    """The spec at ``path`` edited for every point of the ``--study`` options.
+
+    Parameters
+    ----------
+    path : Path
+        The spec file (its data files resolve against its folder).
+    studies : list of str
+        ``PARAM=VALUES`` options (module docstring of ``ambdesign.cli.passive``);
+        several options span the grid of their combinations.
+    label : str, optional
+        How the spec is named in messages (default: the path).
+
+    Returns
+    -------
+    params : list of str
+        Every varied parameter path.
+    variants : list of (label, values, passive bearings)
+        One per point, each validated and converted like the spec itself.
+    """
+    from ambdesign.spec import load_spec_text
+    from ambdesign.spec.yamlload import load_yaml_file
+
+    spec_name = label or str(path)
+    data = load_yaml_file(path, display=spec_name).data
+    parsed = [parse_study(s) for s in studies]
+    params = [p for ps, _ in parsed for p in ps]
+    out = []
+    for combo in itertools.product(*(pts for _, pts in parsed)):
+        variant = copy.deepcopy(data)
+        values: dict[str, str] = {}
+        for (ps, _), vals in zip(parsed, combo, strict=True):
+            for p, v in zip(ps, vals, strict=True):
+                set_path(variant, p, _value(v))
+                values[p] = v
+        point = " / ".join("+".join(vals) for vals in combo)
+        design = load_spec_text(
+            yaml.safe_dump(variant, sort_keys=False), file=f"{spec_name} [{point}]",
+            base=path.resolve().parent,
+        )
+        out.append((point, values, design.passive_bearings))
+    return params, out
+
+
+def _value(text: str) -> Any:
+    """A study value as YAML would read it: int, float, or the string (a quantity)."""
+    for conv in (int, float):
+        try:
+            return conv(text)
+        except ValueError:
+            continue
+    return text
+
+
+_INDEX = re.compile(r"^([^\[\]]+)((?:\[\d+\])*)$")
+
+
+def set_path(data: dict[str, Any], path: str, value: Any) -> None:
+    """Set ``value`` at a dotted path; the first part may be a passive bearing's name.
+
+    Raises
+    ------
+    SpecError
+        Unknown bearing, missing list item, or a path through a non-mapping.
+    """
+    from ambdesign.errors import SpecError
+
+    parts = path.split(".")
+    node: Any = data
+    bearings = data.get("passive_bearings") or []
+    names = [b.get("name") for b in bearings if isinstance(b, dict)]
+    if parts[0] in names and parts[0] not in data:
+        node = bearings[names.index(parts[0])]
+        parts = parts[1:]
+    if not parts:
+        raise SpecError(f"--study: expected a field after the bearing name, instead received {path!r}")
+    for i, part in enumerate(parts):
+        m = _INDEX.match(part)
+        if m is None:
+            raise SpecError(
+                f"--study: expected a field name or name[i], instead received {part!r} in {path!r}"
+            )
+        key, idx = m.group(1), [int(k) for k in re.findall(r"\d+", m.group(2))]
+        last = i == len(parts) - 1 and not idx
+        if not isinstance(node, dict):
+            raise SpecError(f"--study: expected a mapping at {key!r} in {path!r}, instead received {node!r}")
+        if last:
+            node[key] = value
+            return
+        if key not in node:
+            if i == 0 and node is data:
+                raise SpecError(
+                    f"--study: expected a passive bearing name ({', '.join(map(str, names))}) or a "
+                    f"spec section, instead received {key!r} in {path!r}"
+                )
+            node[key] = {}
+        node = node[key]
+        for j, k in enumerate(idx):
+            if not isinstance(node, list) or k >= len(node):
+                raise SpecError(f"--study: expected item [{k}] of a list at {key!r} in {path!r}")
+            if i == len(parts) - 1 and j == len(idx) - 1:
+                node[k] = value
+                return
+            node = node[k]
