@@ -40,7 +40,7 @@ from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
-from ambdesign.cli.common import display, fmt, margin_text
+from ambdesign.display import display, fmt, margin_text
 from ambdesign.errors import DesignError
 
 if TYPE_CHECKING:

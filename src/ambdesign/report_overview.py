@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from ambdesign.cli.common import fmt
+from ambdesign.display import fmt
 from ambdesign.report import (
     Block,
     Body,

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from ambdesign.cli.common import fmt
+from ambdesign.display import fmt
 from ambdesign.report import (
     Block,
     Body,

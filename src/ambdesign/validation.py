@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
-from ambdesign.cli.common import fmt
+from ambdesign.display import fmt
 
 if TYPE_CHECKING:
     from ambdesign.model import Design

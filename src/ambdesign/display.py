@@ -1,0 +1,65 @@
+"""Numbers for people: significant digits, thousands separators, display units.
+
+Shared by the CLI tables and the report (both consumers); SI values come in,
+text goes out. The display units are the ones an engineer reads: um, rpm,
+ms, deg.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+
+def fmt(x: Any, digits: int = 4) -> str:
+    """Format a number with ``digits`` significant digits, thousands separated."""
+    if x is None:
+        return "-"
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return str(x)
+    if math.isnan(v):
+        return "nan"
+    if v in (float("inf"), float("-inf")):
+        return "inf" if v > 0 else "-inf"
+    if v == 0:
+        return "0"
+    mag = abs(v)
+    if 1e-3 <= mag < 1e6:
+        decimals = max(0, digits - 1 - int(_floor_log10(mag)))
+        return f"{v:,.{decimals}f}"
+    return f"{v:.{digits - 1}e}"
+
+
+def _floor_log10(x: float) -> int:
+    return math.floor(math.log10(x))
+
+
+_DISPLAY: dict[str, tuple[str, float]] = {
+    "m": ("um", 1e6),
+    "rad/s": ("rpm", 60.0 / (2.0 * 3.141592653589793)),
+    "s": ("ms", 1e3),
+    "rad": ("deg", 180.0 / 3.141592653589793),
+}
+
+
+def display(value: float | None, unit: str) -> str:
+    """A gate value in the unit an engineer reads (um, rpm, ms), with the unit."""
+    if value is None:
+        return "-"
+    shown, factor = _DISPLAY.get(unit, (unit, 1.0))
+    shown = {"1": "", "N*m/rad": "N m/rad"}.get(shown, shown)
+    return f"{fmt(value * factor)} {shown}".rstrip()
+
+
+def margin_text(margin: float) -> str:
+    """A relative margin for tables: ``+33.9%``, ``-0.049%``, or ``x418`` when huge."""
+    if math.isnan(margin):
+        return "nan"
+    if margin > 9.0:
+        return f"x{1.0 + margin:,.0f}"
+    pct = margin * 100.0
+    if pct == 0 or abs(pct) >= 1:
+        return f"{pct:+.1f}%"
+    return f"{pct:+.2g}%"
