@@ -694,11 +694,11 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
 
 def _ring_count_rows() -> list[Row]:
     """The sec. 3 footnote study (3+3, 3+4, 4+4 rings), as ``ambdesign passive --study`` runs it."""
-    from ambdesign.cli.common import default_spec_path
     from ambdesign.passive import study
+    from ambdesign.spec import bundled_spec_path
     from ambdesign.spec.variants import study_variants
 
-    params, variants = study_variants(default_spec_path(), [_RING_STUDY], label="fan.yaml (bundled)")
+    params, variants = study_variants(bundled_spec_path(), [_RING_STUDY], label="fan.yaml (bundled)")
     result = study(variants, parameters=tuple(params), studied=("II",))
     radial = {
         p.label: next(b.radial_stiffness for b in p.bearings if b.name == "II") for p in result.points

@@ -58,10 +58,10 @@ def err_console() -> Console:
 
 
 def default_spec_path() -> Path:
-    """The bundled fan spec (package data)."""
-    from importlib.resources import files
+    """The bundled fan spec (:func:`ambdesign.spec.bundled_spec_path`)."""
+    from ambdesign.spec import bundled_spec_path
 
-    return Path(str(files("ambdesign") / "data" / "fan.yaml"))
+    return bundled_spec_path()
 
 
 def load_design(spec: Path | None, *, frf: Path | None = None) -> Design:

@@ -19,7 +19,14 @@ from ambdesign.errors import Problem, SpecError
 from ambdesign.model import Design
 from ambdesign.spec.yamlload import Loc, Located, dotted, load_yaml_file, load_yaml_text
 
-__all__ = ["json_schema", "load_spec", "load_spec_text"]
+__all__ = ["bundled_spec_path", "json_schema", "load_spec", "load_spec_text"]
+
+
+def bundled_spec_path() -> Path:
+    """The bundled fan spec (package data, beside its data files)."""
+    from importlib.resources import files
+
+    return Path(str(files("ambdesign") / "data" / "fan.yaml"))
 
 
 def load_spec(path: str | Path, *, display: str | None = None) -> Design:
