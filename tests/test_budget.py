@@ -239,3 +239,13 @@ def test_cli_budget_exits_1_when_the_actuator_would_have_to_push(
     result = CliRunner().invoke(app, ["budget", str(spec)])
     assert result.exit_code == 1, result.output
     assert "FAIL" in result.output
+
+
+def test_budget_force_curves_show_the_holding_current(fan_design: Design) -> None:
+    b = Results(fan_design)["budget"]
+    curves = budget.budget_force_curves(fan_design, b)
+    assert np.any(np.isclose(curves.current, round(b.steady_current, 3)))
+    z0 = fan_design.active_bearing.nominal_gap
+    assert curves.gap[0] == pytest.approx(0.25 * z0)
+    assert curves.gap[-1] >= 1.5 * z0
+    assert curves.force.shape == (curves.current.size, curves.gap.size)

@@ -129,16 +129,9 @@ def _analyses() -> dict[str, str]:
 
 def _force_curves(ctx: Context, budget: Any) -> Figure | Note | None:
     """Figure 7 style: pull against gap for a few currents, the required pull on top."""
-    import numpy as np
+    from ambdesign.budget import budget_force_curves
 
-    from ambdesign import actuator
-
-    ab = ctx.design.active_bearing
-    z0 = ab.nominal_gap
-    top = ctx.design.liftoff.touchdown_gap if ctx.design.liftoff is not None else 2.5 * z0
-    currents = np.unique(np.round([-0.5, 0.0, budget.steady_current, 0.5, 1.0], 3))
-    gaps = np.linspace(0.25 * z0, max(top, 1.5 * z0), 200)
-    curves = actuator.force_curves(ab, currents, gaps)
+    curves = budget_force_curves(ctx.design, budget)
     return ctx.plot(
         "ambdesign.plots.actuator:plot_force_curves",
         curves,

@@ -145,18 +145,11 @@ def budget(
             force=force,
         )
     if plot is not None:
-        import numpy as np
-
-        from ambdesign import actuator as act
+        from ambdesign.budget import budget_force_curves
         from ambdesign.io import save_figure
         from ambdesign.plots.actuator import plot_force_curves
 
-        currents = np.unique(np.round([-0.5, 0.0, b.steady_current, 0.5, 1.0], 3))
-        z0 = design.active_bearing.nominal_gap
-        top = design.liftoff.touchdown_gap if design.liftoff is not None else 2.5 * z0
-        gaps = np.linspace(0.25 * z0, max(top, 1.5 * z0), 200)
-        curves = act.force_curves(design.active_bearing, currents, gaps)
-        save_figure(plot_force_curves(curves, budget=b), plot, force=force)
+        save_figure(plot_force_curves(budget_force_curves(design, b), budget=b), plot, force=force)
         info(f"wrote {plot}")
     if any(g.blocking for g in gates):
         raise typer.Exit(1)
