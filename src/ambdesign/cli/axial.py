@@ -8,6 +8,9 @@ from typing import TYPE_CHECKING, Any
 import typer
 
 from ambdesign.cli.common import (
+    FORCE_OPT,
+    JSON_OPT,
+    SPEC_ARG,
     console,
     display,
     fmt,
@@ -35,7 +38,7 @@ def register(app: typer.Typer) -> None:
 
 
 def actuator(
-    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    spec: Path = SPEC_ARG,
     *,
     fit: Path = typer.Option(
         None,
@@ -51,10 +54,8 @@ def actuator(
         0.03, "--max-error", help="Largest relative fit error accepted (exit 1 above it)."
     ),
     plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Figure 7 style plot (.png/.svg/.pdf)."),
-    json_out: str = typer.Option(
-        None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout)."
-    ),
-    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+    json_out: str = JSON_OPT,
+    force: bool = FORCE_OPT,
 ) -> None:
     """The active bearing: force law, linearisation, plant and force fit (paper eq. 6-8)."""
     import dataclasses
@@ -116,15 +117,13 @@ def actuator(
 
 
 def budget(
-    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    spec: Path = SPEC_ARG,
     *,
     plot: Path = typer.Option(
         None, "--plot", metavar="FILE", help="Pull against gap with the budget's required pull."
     ),
-    json_out: str = typer.Option(
-        None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout)."
-    ),
-    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+    json_out: str = JSON_OPT,
+    force: bool = FORCE_OPT,
 ) -> None:
     """The axial force and stiffness budget at the nominal gap and its gates (exit 1: an error gate fails)."""
     from ambdesign.analyses import Results

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 import typer
 
 from ambdesign.cli.common import (
+    FORCE_OPT,
     STATE,
     console,
     display,
@@ -42,7 +43,7 @@ def check(
     frf: Path = typer.Option(
         None, "--frf", metavar="CSV", help="Measured plant FRF overriding the spec's."
     ),
-    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+    force: bool = FORCE_OPT,
 ) -> None:
     """Check designs against every gate; exit 0 pass, 1 fail, 2 invalid input."""
     from ambdesign.errors import AmbDesignError, SpecError

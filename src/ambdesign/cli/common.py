@@ -19,6 +19,14 @@ if TYPE_CHECKING:
     from ambdesign.model import Design
 
 
+import typer
+
+#: options every command shares (one definition, the same help everywhere)
+SPEC_ARG = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False)
+JSON_OPT = typer.Option(None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout).")
+FORCE_OPT = typer.Option(False, "--force", help="Overwrite existing output files.")
+
+
 @dataclass
 class State:
     """Global options (set by the app callback)."""

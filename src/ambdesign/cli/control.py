@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING, Any
 import typer
 
 from ambdesign.cli.common import (
+    FORCE_OPT,
+    SPEC_ARG,
     STATE,
     console,
     fmt,
@@ -145,7 +147,7 @@ def _print_design(d: LtrDesign) -> None:
 
 
 def ltr(
-    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    spec: Path = SPEC_ARG,
     *,
     bandwidth: float = typer.Option(
         None, "--bandwidth", metavar="HZ", help="Designated bandwidth f_b [Hz] (default: the spec's)."
@@ -161,7 +163,7 @@ def ltr(
         None, "--json", metavar="FILE", help="Write gates and results as JSON ('-' = stdout)."
     ),
     plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Loop Bode plot (.png/.svg/.pdf)."),
-    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+    force: bool = FORCE_OPT,
 ) -> None:
     """Design the LQG/LTR axial controller; print margins and the controller; export it."""
     from ambdesign.errors import AmbDesignError
@@ -292,7 +294,7 @@ def _print_sweep(s: Sweep, chosen: float) -> None:
 
 
 def sweep(
-    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    spec: Path = SPEC_ARG,
     *,
     low: float = typer.Option(
         None, "--from", metavar="HZ", help="Lowest bandwidth [Hz] (default: the spec's)."
@@ -310,7 +312,7 @@ def sweep(
         None, "--json", metavar="FILE", help="Write gates and results as JSON ('-' = stdout)."
     ),
     plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Figure 9 plot (.png/.svg/.pdf)."),
-    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+    force: bool = FORCE_OPT,
 ) -> None:
     """Largest designated bandwidth passing the small-gain test (the paper's Figure 9)."""
     from ambdesign.errors import AmbDesignError
@@ -354,7 +356,7 @@ def fit(
         None, "--json", metavar="FILE", help="Write the fit as JSON ('-' = stdout)."
     ),
     plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Figure 8 plot (.png/.svg/.pdf)."),
-    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+    force: bool = FORCE_OPT,
 ) -> None:
     """Fit a model to a measured response; print it in the spec's plant syntax."""
     from ambdesign import fitting

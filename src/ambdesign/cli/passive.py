@@ -25,7 +25,16 @@ from typing import TYPE_CHECKING, Any
 
 import typer
 
-from ambdesign.cli.common import console, fmt, info, load_design, spec_label
+from ambdesign.cli.common import (
+    FORCE_OPT,
+    JSON_OPT,
+    SPEC_ARG,
+    console,
+    fmt,
+    info,
+    load_design,
+    spec_label,
+)
 
 if TYPE_CHECKING:
     from ambdesign.model import Design, PassiveBearing
@@ -50,7 +59,7 @@ def register(app: typer.Typer) -> None:
 
 
 def passive(
-    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    spec: Path = SPEC_ARG,
     *,
     method: str = typer.Option(
         "fast", "--method", help="fast (closed forms, ms) or reference (magpylib meshing, seconds)."
@@ -67,13 +76,11 @@ def passive(
             "'II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4'; repeat for a grid."
         ),
     ),
-    json_out: str = typer.Option(
-        None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout)."
-    ),
+    json_out: str = JSON_OPT,
     plot: Path = typer.Option(
         None, "--plot", metavar="FILE", help="Trade-off figure (.png, .svg, .pdf)."
     ),
-    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+    force: bool = FORCE_OPT,
 ) -> None:
     """Passive bearings from their ring geometry (Table 1) and ring-count / geometry studies."""
     from ambdesign.errors import SpecError

@@ -6,7 +6,14 @@ from pathlib import Path
 
 import typer
 
-from ambdesign.cli.common import STATE, console, err_console, info, spec_label
+from ambdesign.cli.common import (
+    SPEC_ARG,
+    STATE,
+    console,
+    err_console,
+    info,
+    spec_label,
+)
 
 
 def register(app: typer.Typer) -> None:
@@ -16,7 +23,7 @@ def register(app: typer.Typer) -> None:
 
 
 def report(
-    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    spec: Path = SPEC_ARG,
     output: Path = typer.Option(
         ..., "--output", "-o", metavar="DIR", help="Folder for report.html, report.md, figures/, check.json."
     ),

@@ -15,6 +15,9 @@ from typing import TYPE_CHECKING, Any
 import typer
 
 from ambdesign.cli.common import (
+    FORCE_OPT,
+    JSON_OPT,
+    SPEC_ARG,
     console,
     fmt,
     info,
@@ -85,7 +88,7 @@ def _figure(plot: Path | None, fig_fn: Any, result: Any, force: bool) -> None:
 
 
 def campbell(
-    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    spec: Path = SPEC_ARG,
     *,
     tilt_stiffness: str = typer.Option(
         None,
@@ -102,10 +105,8 @@ def campbell(
     ),
     points: int = typer.Option(None, "--points", min=3, help="Number of speeds (default: the spec's)."),
     plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Campbell diagram (.png/.svg/.pdf)."),
-    json_out: str = typer.Option(
-        None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout)."
-    ),
-    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+    json_out: str = JSON_OPT,
+    force: bool = FORCE_OPT,
 ) -> None:
     """Whirl frequencies against speed, critical speeds and their API 684 separation margins."""
     from ambdesign.analyses import Results
@@ -172,15 +173,13 @@ def _print_campbell(result: Any, spec: Path | None) -> None:
 
 
 def unbalance(
-    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    spec: Path = SPEC_ARG,
     *,
     plot: Path = typer.Option(
         None, "--plot", metavar="FILE", help="Response against speed (.png/.svg/.pdf)."
     ),
-    json_out: str = typer.Option(
-        None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout)."
-    ),
-    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+    json_out: str = JSON_OPT,
+    force: bool = FORCE_OPT,
 ) -> None:
     """Steady unbalance response at the bearing planes against the vibration limit (paper Figure 15)."""
     from ambdesign.analyses import Results
@@ -234,7 +233,7 @@ def _print_unbalance(u: Any, spec: Path | None) -> None:
 
 
 def runup(
-    spec: Path = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False),
+    spec: Path = SPEC_ARG,
     *,
     acceleration: str = typer.Option(
         None,
@@ -243,10 +242,8 @@ def runup(
         help="Override the spec's run-up acceleration: rad/s^2, or with units ('2000 rpm/s').",
     ),
     plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Run-up envelope (.png/.svg/.pdf)."),
-    json_out: str = typer.Option(
-        None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout)."
-    ),
-    force: bool = typer.Option(False, "--force", help="Overwrite existing output files."),
+    json_out: str = JSON_OPT,
+    force: bool = FORCE_OPT,
 ) -> None:
     """Run-up from rest to rated speed through the resonances: peak amplitudes and minimum acceleration."""
     import dataclasses

@@ -8,6 +8,9 @@ from typing import TYPE_CHECKING, Any
 import typer
 
 from ambdesign.cli.common import (
+    FORCE_OPT,
+    JSON_OPT,
+    SPEC_ARG,
     console,
     display,
     fmt,
@@ -51,9 +54,6 @@ def _quantity(value: str | None, kind: str, option: str) -> float | None:
         raise SpecError(f"{option}: {exc}") from exc
 
 
-SPEC_ARG = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False)
-JSON_OPT = typer.Option(None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout).")
-FORCE_OPT = typer.Option(False, "--force", help="Overwrite existing output files.")
 BANDWIDTH_OPT = typer.Option(
     None, "--current-loop-bandwidth", metavar="FREQ",
     help="Override the amplifier's current-loop bandwidth when the coil has inductance "
