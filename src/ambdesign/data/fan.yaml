@@ -1,10 +1,10 @@
-# yaml-language-server: $schema=https://ambdesign.invalid/spec.schema.json
 # ambdesign spec: the magnetically levitated 127 mm axial fan of
 #   T.-J. Yeh, "Design, Analysis and Control of a Semi-active Magnetic Bearing
 #   System for Rotating Machine Applications", ICINCO 2015, pp. 503-510.
 # Every value says where it comes from. "assumed" marks values the paper does
 # not print; they are chosen as stated and can be changed by the designer.
-# Run `ambdesign schema > spec.schema.json` for the editor schema (see README).
+# For completion and validation in editors: `ambdesign schema -o ambdesign.schema.json`
+# and a first line `# yaml-language-server: $schema=./ambdesign.schema.json` (see README).
 name: Yeh (2015) 127 mm semi-active magnetically levitated axial fan
 
 rotor:
