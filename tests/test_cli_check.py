@@ -144,3 +144,13 @@ def test_json_does_not_depend_on_install_location() -> None:
     root = str(Path(__file__).resolve().parents[1])
     assert root not in text
     assert "site-packages" not in text
+
+
+@pytest.mark.parametrize(
+    "args", [("check", "--nope"), ("nope",), ("ltr", "--bandwidth", "abc"), ("check", "-q")]
+)
+def test_usage_errors_exit_2_without_traceback(args: tuple[str, ...]) -> None:
+    code, _, err = run(*args)
+    assert code == 2
+    assert "Traceback" not in err
+    assert "Error:" in err

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+from typing import Any
 
 import typer
 
@@ -65,14 +66,36 @@ for _name in COMMAND_MODULES:
     importlib.import_module(_name).register(app)
 
 
-def main(argv: list[str] | None = None) -> None:
-    """Console-script entry point with the error boundary."""
-    import click
+def _click_exceptions() -> tuple[Any, ...]:
+    """The usage-error, abort and exit classes, of typer's vendored click and of click itself."""
+    classes: list[Any] = [typer.Exit, typer.Abort]
+    try:  # typer >= 0.2x vendors click as typer._click
+        from typer._click import exceptions as vendored
 
+        classes.append(vendored.ClickException)
+    except ImportError:  # pragma: no cover - older typer uses click directly
+        pass
+    try:
+        import click
+
+        classes += [click.exceptions.Exit, click.exceptions.Abort, click.ClickException]
+    except ImportError:  # pragma: no cover - click is optional for typer >= 0.2x
+        pass
+    return tuple(classes)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Console-script entry point with the error boundary.
+
+    Exit codes: 0 success, 1 a gate (or verdict) fails, 2 invalid input or
+    usage, 130 aborted. Known errors are one red line each; ``--debug`` adds
+    the traceback.
+    """
     from ambdesign.errors import AmbDesignError
 
     args = sys.argv[1:] if argv is None else argv
     STATE.debug = "--debug" in args
+    handled = _click_exceptions()
     try:
         rv = app(args=args, standalone_mode=False, prog_name="ambdesign")
     except AmbDesignError as exc:
@@ -82,14 +105,18 @@ def main(argv: list[str] | None = None) -> None:
             traceback.print_exc()
         _report(exc)
         sys.exit(exc.exit_code)
-    except click.exceptions.Abort:
+    except handled as exc:
+        name = type(exc).__name__
+        if name == "Abort":
+            err_console().print("[red]aborted[/red]")
+            sys.exit(130)
+        if hasattr(exc, "show"):  # a usage error: click's own message, exit code 2
+            exc.show()
+        code = getattr(exc, "exit_code", 1)
+        sys.exit(code if isinstance(code, int) else 1)
+    except KeyboardInterrupt:
         err_console().print("[red]aborted[/red]")
         sys.exit(130)
-    except click.ClickException as exc:
-        exc.show()
-        sys.exit(exc.exit_code)
-    except click.exceptions.Exit as exc:
-        sys.exit(exc.exit_code)
     sys.exit(rv if isinstance(rv, int) else 0)
 
 
