@@ -129,6 +129,13 @@ def _message(err: Any) -> str:
     received = err.get("input")
     text = msg[0].lower() + msg[1:] if msg else msg
     text = text.replace("input should be", "expected")
+    for words, sign in (
+        ("greater than or equal to", ">="),
+        ("less than or equal to", "<="),
+        ("greater than", ">"),
+        ("less than", "<"),
+    ):
+        text = text.replace(f"expected {words} ", f"expected a value {sign} ")
     if not text.startswith("expected"):
         text = "expected a valid value: " + text
     return f"{text}, instead received {received!r}"
