@@ -80,6 +80,10 @@ def test_package_copy_is_identical(fan_path: Path) -> None:
         ("6.3 mm/s", "velocity", 6.3e-3),
         ("2000 rpm/s", "angular_acceleration", 2000 * 2 * math.pi / 60),
         ("12 mH", "inductance", 12e-3),
+        ("30 deg", "angle", math.radians(30)),  # phase margins: SI radians
+        ("0.5", "angle", 0.5),
+        ("-50 1/s", "rate", -50.0),  # pole real parts
+        ("3 kHz", "rate", 3000.0),
         (0.2, "mass", 0.2),
         ("0.2", "mass", 0.2),
     ],
@@ -90,7 +94,14 @@ def test_units(text: object, kind: str, expected: float) -> None:
 
 @pytest.mark.parametrize(
     ("text", "kind"),
-    [("4000 rpm", "length"), ("5 kg", "stiffness"), ("nan", "mass"), ("inf", "length"), ("", "mass")],
+    [
+        ("4000 rpm", "length"),
+        ("5 kg", "stiffness"),
+        ("nan", "mass"),
+        ("inf", "length"),
+        ("", "mass"),
+        ("3 rad/s", "rate"),
+    ],
 )
 def test_unit_errors(text: str, kind: str) -> None:
     from ambdesign.units import UnitError
@@ -212,7 +223,9 @@ def test_stack_shorthand(fan_path: Path) -> None:
     )
     # the fan's bearing II gives its stacks by their foot (``bottom``); replace them by the ``z`` form
     text, n = re.subn(
-        r"^    rotor_stack: \{[^}]*\}\n    stator_stack: \{[^}]*\}\n", lambda _: stack, fan_text(fan_path),
+        r"^    rotor_stack: \{[^}]*\}\n    stator_stack: \{[^}]*\}\n",
+        lambda _: stack,
+        fan_text(fan_path),
         flags=re.MULTILINE,
     )
     assert n == 1

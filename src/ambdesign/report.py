@@ -429,7 +429,9 @@ def build_report(
     step = progress or (lambda _label: None)
     step("gates")
     results = Results(design)
-    outcome = evaluate_gates(design, results, spec_label=spec_label)
+    from ambdesign.verdict import run_check
+
+    outcome = run_check(design, spec_label=spec_label, results=results)  # check's verdict, shared results
     ctx = Context(design=design, results=results, outcome=outcome)
     wanted = None if only is None else set(only)
     built: list[Section] = []
@@ -454,13 +456,6 @@ def build_report(
         omitted=tuple(omitted),
         check=outcome.to_dict(),
     )
-
-
-def evaluate_gates(design: Design, results: Results, *, spec_label: str) -> CheckOutcome:
-    """The verdict exactly as ``ambdesign check`` gives it, on the report's shared ``results``."""
-    from ambdesign.verdict import run_check
-
-    return run_check(design, spec_label=spec_label, results=results)
 
 
 def build_section(sdef: SectionDef, ctx: Context) -> Section | Omitted:

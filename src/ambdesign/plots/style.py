@@ -30,9 +30,7 @@ RC: dict[str, Any] = {
 }
 
 
-def figure(
-    ax: Axes | None = None, *, nrows: int = 1, ncols: int = 1, **kw: Any
-) -> tuple[Figure, Any]:
+def figure(ax: Axes | None = None, *, nrows: int = 1, ncols: int = 1, **kw: Any) -> tuple[Figure, Any]:
     """A new figure with the project style, or the figure of a given ``ax``.
 
     Returns
@@ -41,13 +39,7 @@ def figure(
         ``ax`` is an Axes, or an array of Axes when ``nrows * ncols > 1``.
     """
     import matplotlib
-
-    if (
-        matplotlib.get_backend().lower() not in ("agg", "pdf", "svg", "cairo")
-        and not _interactive()
-    ):
-        matplotlib.use("Agg")
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure  # no pyplot: any backend (or none) can save it
 
     if ax is not None:
         fig = ax.get_figure()
@@ -70,7 +62,3 @@ def apply_style(ax: Axes) -> None:
     for side in ("top", "right"):
         ax.spines[side].set_visible(False)
     ax.tick_params(labelsize=RC["font.size"] - 1)
-
-
-def _interactive() -> bool:
-    return False
