@@ -2,7 +2,7 @@
 
 Rows (medians over ``--runs`` repetitions, microseconds):
 
-- the equilibrium gap for n constant currents (``ambdesign.budget.equilibrium_gap``,
+- the equilibrium gap for n constant currents (``ambdesign.axial.budget.equilibrium_gap``,
   batched Newton in numpy) beside a per-current ``scipy.optimize.brentq`` loop
   and ``numpy.roots`` of the cubic per current;
 - the analyses ``budget`` and ``plant`` of the bundled fan (what ``ambdesign
@@ -57,9 +57,9 @@ def main() -> None:
 
     from scipy.optimize import brentq
 
-    from ambdesign import actuator, budget
-    from ambdesign.actuator_io import read_force_data
     from ambdesign.analyses import Results
+    from ambdesign.axial import actuator, budget
+    from ambdesign.axial.actuator_data import read_force_data
     from ambdesign.cli.common import default_spec_path
     from ambdesign.spec import load_spec
 
@@ -116,7 +116,7 @@ def main() -> None:
     data, _ = read_force_data(ROOT / "configs" / "actuator-force.csv")
     fit_us = _median_us(lambda: actuator.fit_force(ab, data), max(5, args.runs // 4))
     print(f"{'force fit, 40 points, eta + F-tested kappa (scipy)':<52} {fit_us:>12.1f}")
-    mine = _import_ms(args.runs, "ambdesign.gates.axial, ambdesign.budget, ambdesign.plant")
+    mine = _import_ms(args.runs, "ambdesign.gates.axial, ambdesign.axial.budget, ambdesign.axial.plant")
     print(f"{'import gates.axial + budget + plant [ms]':<52} {mine:>12.1f}")
     optimize = _import_ms(args.runs, "scipy.optimize")
     print(f"{'import scipy.optimize (avoided on that path) [ms]':<52} {optimize:>12.1f}")

@@ -35,7 +35,7 @@ N_FREQUENCIES = 2000
 
 
 def problem() -> tuple[object, object, np.ndarray, np.ndarray]:
-    from ambdesign import robust
+    from ambdesign.control import robust
     from ambdesign.lti import tf2ss
     from ambdesign.model import StructuralMode
 
@@ -53,7 +53,7 @@ def problem() -> tuple[object, object, np.ndarray, np.ndarray]:
 
 
 def ours(plant, error, bands, grid, recovery=None):  # type: ignore[no-untyped-def]
-    from ambdesign import robust
+    from ambdesign.control import robust
 
     return robust.evaluate_bandwidths(plant, error, bands, grid=grid, recovery=recovery)
 
@@ -61,7 +61,7 @@ def ours(plant, error, bands, grid, recovery=None):  # type: ignore[no-untyped-d
 def python_control_loop(plant, error, bands, q):  # type: ignore[no-untyped-def]
     import control
 
-    from ambdesign import ltr
+    from ambdesign.control import ltr
 
     aug = ltr.augment(plant)
     G = control.ss(plant.A, plant.B, plant.C, plant.D)
@@ -104,7 +104,7 @@ d = dataclasses.replace(d, measured=dataclasses.replace(d.measured, frf={frf!r})
 r = Results(d)
 r["plant"]
 t1 = time.perf_counter()
-import ambdesign.ltr, ambdesign.robust, ambdesign.frf_io, ambdesign.gates.control
+import ambdesign.control.ltr, ambdesign.control.robust, ambdesign.control.frf_data, ambdesign.gates.control
 r["controller"]; r["robust"]
 t2 = time.perf_counter()
 print(t2 - t1)

@@ -6,7 +6,7 @@ of the halving sequence whose every property is within 1e-3 of the fast
 result (the fast method agrees with the converged reference to ~1e-5, see
 tests/test_passive_reference.py). Also measured: what ``ambdesign check``
 pays for the passive bearings of a spec whose analyses use the rings (import
-of ambdesign.passive + both bearings in a fresh interpreter, numpy and the
+of ambdesign.magnets.rings + both bearings in a fresh interpreter, numpy and the
 model already imported); the bundled fan says ``use: stated`` and pays
 nothing for them in ``check``.
 
@@ -21,8 +21,8 @@ import sys
 import time
 from pathlib import Path
 
-from ambdesign.passive import compute_bearing
-from ambdesign.passive_reference import initial_cell, reference_values
+from ambdesign.magnets.reference import initial_cell, reference_values
+from ambdesign.magnets.rings import compute_bearing
 from ambdesign.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -44,7 +44,7 @@ def _check_path_cost() -> float:
         "; from ambdesign.spec import load_spec; d = load_spec('configs/fan.yaml')"
     )
     probe = (
-        "import time; t = time.perf_counter(); import ambdesign.passive as p; "
+        "import time; t = time.perf_counter(); import ambdesign.magnets.rings as p; "
         "[p.compute_bearing(b) for b in d.passive_bearings]; print(time.perf_counter() - t)"
     )
     runs = [
@@ -79,7 +79,7 @@ def main() -> None:
             cell /= 2
     print(f"both bearings: fast {t_fast * 1e3:.2f} ms (median of 30), magpylib at 1e-3 "
           f"{total_ref:.2f} s: {total_ref / t_fast:,.0f} x")
-    print(f"check path (import ambdesign.passive + both bearings, fresh process, median of 5): "
+    print(f"check path (import ambdesign.magnets.rings + both bearings, fresh process, median of 5): "
           f"{_check_path_cost() * 1e3:.1f} ms")
 
 

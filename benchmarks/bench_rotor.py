@@ -2,13 +2,13 @@
 
 Rows (medians over ``--runs`` repetitions, milliseconds):
 
-- Campbell diagram for 2,000 speeds: the batched solve of ``ambdesign.campbell``
+- Campbell diagram for 2,000 speeds: the batched solve of ``ambdesign.rotor.campbell``
   (fixed-point model: speed-independent translation block once, tilt as a
   (n, 2, 2) batch; free rotor: one (n, 4, 4) complex batch) beside one batched
   ``numpy.linalg.eig`` of the real (n, 8, 8) first-order matrices and a
   per-speed ``numpy.linalg.eig`` loop over them;
 - a 0 to 4,000 rpm run-up over 2 s of physical time: the exponential
-  integrator of ``ambdesign.runup`` beside a fixed-step RK4 in numpy
+  integrator of ``ambdesign.rotor.runup`` beside a fixed-step RK4 in numpy
   (0.1 ms steps) and ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-8), with
   the peak each finds;
 - the minimum-acceleration search: batched k-section beside plain bisection
@@ -48,8 +48,9 @@ def _median_ms(fn: Callable[[], object], runs: int) -> float:
 
 def _import_ms(runs: int) -> float:
     code = (
-        "import time, numpy; import ambdesign.bearings; t = time.perf_counter(); "
-        "import ambdesign.rotor, ambdesign.campbell, ambdesign.unbalance, ambdesign.runup; "
+        "import time, numpy; import ambdesign.magnets.bearings; t = time.perf_counter(); "
+        "import ambdesign.rotor.rigid, ambdesign.rotor.campbell; "
+        "import ambdesign.rotor.unbalance, ambdesign.rotor.runup; "
         "import ambdesign.gates.rotor; "
         "print(time.perf_counter() - t)"
     )
@@ -127,7 +128,7 @@ def _ivp_peak(model, alpha: float, rated: float) -> float:
 
 def _bisection(pl, limit: float, rtol: float) -> tuple[float, int]:
     """Plain bisection in log(alpha), one run-up per step (the obvious alternative)."""
-    from ambdesign.runup import SEARCH_RANGE, peak_displacement
+    from ambdesign.rotor.runup import SEARCH_RANGE, peak_displacement
 
     lo, hi = SEARCH_RANGE
     n = 0
@@ -147,11 +148,11 @@ def main() -> None:
     args = parser.parse_args()
     runs = args.runs
 
-    from ambdesign import runup
     from ambdesign.analyses import Results
-    from ambdesign.bearings import totals
-    from ambdesign.campbell import eigensolve
-    from ambdesign.rotor import assemble
+    from ambdesign.magnets.bearings import totals
+    from ambdesign.rotor import runup
+    from ambdesign.rotor.campbell import eigensolve
+    from ambdesign.rotor.rigid import assemble
     from ambdesign.spec import load_spec
 
     fan = load_spec(ROOT / "configs" / "fan.yaml")

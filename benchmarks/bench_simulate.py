@@ -1,6 +1,6 @@
 """Benchmark: 1 s of the fan's lift-off with the 10 kHz discrete controller.
 
-ambdesign.simulate (fixed-step RK4 in Python floats, one batched force call
+ambdesign.timedomain.liftoff (fixed-step RK4 in Python floats, one batched force call
 per sample) beside the obvious alternatives:
 
 - a naive per-step numpy loop: the state as a numpy vector, RK4 with the
@@ -27,9 +27,10 @@ from typing import Any
 
 import numpy as np
 
-from ambdesign import actuator, simulate
 from ambdesign.analyses import Results
+from ambdesign.axial import actuator
 from ambdesign.cli.common import load_design
+from ambdesign.timedomain import liftoff as simulate
 
 DURATION = 1.0
 #: the identified pole at 942 rad/s read as the coil's R/L (docs/simulate.md)
@@ -150,7 +151,7 @@ def main() -> None:
     args = parser.parse_args()
     ctx = _setup()
     ref_t, ref = _time(run_ambdesign, ctx, args.repeats)
-    rows = [("ambdesign.simulate (RK4, Python floats)", ref_t, args.repeats, 0.0)]
+    rows = [("ambdesign.timedomain.liftoff (RK4, Python floats)", ref_t, args.repeats, 0.0)]
     t, g = _time(run_numpy_loop, ctx, max(1, args.repeats // 2))
     rows.append(("naive numpy loop (RK4, force per stage)", t, max(1, args.repeats // 2),
                  float(np.max(np.abs(g - ref)))))

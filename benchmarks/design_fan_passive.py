@@ -39,8 +39,8 @@ from pathlib import Path
 
 from scipy.optimize import brentq, least_squares
 
+from ambdesign.magnets.rings import compute_bearing
 from ambdesign.model import PassiveBearing, Ring
-from ambdesign.passive import compute_bearing
 
 BR = 1.23
 TABLE_1 = {

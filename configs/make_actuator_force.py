@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ambdesign.actuator import force
+from ambdesign.axial.actuator import force
 from ambdesign.model import ActiveBearing
 
 #: the bearing of Table 2 with the paper's eta (resistance and limit do not enter the force)

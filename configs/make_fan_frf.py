@@ -9,7 +9,7 @@ stand-in with that character:
 
 with G_10(s) = -10 (s/5027 + 1) / ((0.21 s^2 - 100,000)(s/942 + 1)) [m/A],
 eq. 10 in the project's sign convention (z up per coil current, G(0) = +1e-4
-m/A; the paper's print lost the sign and ambdesign.plant aligns the
+m/A; the paper's print lost the sign and ambdesign.axial.plant aligns the
 identified model with the physics of eq. 8 the same way), the modes of MODES below
 (the same form as ambdesign.model.StructuralMode), and 0.2 % complex
 Gaussian noise (seed 2015). The 200 Hz mode's gain is tuned so that the

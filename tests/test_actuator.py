@@ -1,4 +1,4 @@
-"""Tests of the active bearing's force law, linearisation and force fit (ambdesign.actuator)."""
+"""Tests of the active bearing's force law, linearisation and force fit (ambdesign.axial.actuator)."""
 
 from __future__ import annotations
 
@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 from scipy.constants import mu_0
 
-from ambdesign import actuator, actuator_io
 from ambdesign.analyses import Results
+from ambdesign.axial import actuator
+from ambdesign.axial import actuator_data as actuator_io
 from ambdesign.errors import DataError
 from ambdesign.model import MeasuredData
 from axial_fixtures import active_bearing, fan_design
@@ -204,7 +205,7 @@ def test_design_replace_keeps_frozen_model() -> None:
         ab.leakage_factor = 1.0  # type: ignore[misc]
 
 
-# --- CSV reading (ambdesign.actuator_io) --------------------------------------------------------------
+# --- CSV reading (ambdesign.axial.actuator_data) ------------------------------------------------------------
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = ROOT / "configs" / "actuator-force.csv"

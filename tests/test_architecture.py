@@ -12,7 +12,7 @@ import pytest
 PKG = Path(__file__).resolve().parents[1] / "src" / "ambdesign"
 
 #: consumers may use presentation and file-format libraries; everything else is model or calculator.
-CONSUMERS = ("cli/", "plots/", "spec/", "io.py", "report", "validation")
+CONSUMERS = ("cli/", "plots/", "spec/", "io.py", "report/")
 FORBIDDEN = {"typer", "rich", "yaml", "pydantic", "matplotlib", "click"}
 
 

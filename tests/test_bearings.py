@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from ambdesign.bearings import bearing_properties, totals
 from ambdesign.errors import SpecError
+from ambdesign.magnets.bearings import bearing_properties, totals
+from ambdesign.magnets.rings import compute_bearing
 from ambdesign.model import Design
-from ambdesign.passive import compute_bearing
 from ambdesign.spec import load_spec_text
 
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"

@@ -7,9 +7,9 @@ import math
 
 import pytest
 
-from ambdesign import bounds
 from ambdesign.analyses import Results
 from ambdesign.model import Design
+from ambdesign.rotor import bounds
 
 RPM = 2 * math.pi / 60
 

@@ -1,4 +1,4 @@
-"""Tests of the axial force and stiffness budget (ambdesign.budget) and its gates."""
+"""Tests of the axial force and stiffness budget (ambdesign.axial.budget) and its gates."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from scipy.constants import g
 
-from ambdesign import actuator, budget
 from ambdesign.analyses import Results
+from ambdesign.axial import actuator, budget
 from ambdesign.errors import OutputExistsError
 from ambdesign.gates import evaluate
 from ambdesign.model import Design, GateConfig, PassiveBearing, StatedBearingProperties

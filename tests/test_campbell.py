@@ -1,4 +1,4 @@
-"""Campbell diagram and critical speeds (ambdesign.campbell), the campbell command and plot."""
+"""Campbell diagram and critical speeds (ambdesign.rotor.campbell), the campbell command and plot."""
 
 from __future__ import annotations
 
@@ -13,10 +13,12 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from ambdesign import bounds
 from ambdesign.analyses import Results
-from ambdesign.bearings import totals
-from ambdesign.campbell import (
+from ambdesign.cli.app import app
+from ambdesign.magnets.bearings import totals
+from ambdesign.model import Design, GateConfig
+from ambdesign.rotor import bounds
+from ambdesign.rotor.campbell import (
     amplification_factor,
     branch_frequencies,
     campbell,
@@ -26,9 +28,7 @@ from ambdesign.campbell import (
     separation_margin,
     with_tilt_stiffness,
 )
-from ambdesign.cli.app import app
-from ambdesign.model import Design, GateConfig
-from ambdesign.rotor import assemble
+from ambdesign.rotor.rigid import assemble
 
 RPM = 60 / (2 * np.pi)
 

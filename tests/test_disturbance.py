@@ -1,4 +1,7 @@
-"""Dynamic axial stiffness (ambdesign.disturbance): closed forms, limits, sine dwell, the paper's Fig. 13."""
+"""Dynamic axial stiffness (ambdesign.timedomain.disturbance).
+
+Closed forms, limits, sine dwell, the paper's Fig. 13.
+"""
 
 from __future__ import annotations
 
@@ -9,12 +12,12 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from ambdesign import disturbance
 from ambdesign.analyses import Results
+from ambdesign.axial.plant import physics_plant
 from ambdesign.cli.app import app
 from ambdesign.lti import tf2ss
 from ambdesign.model import Design
-from ambdesign.plant import physics_plant
+from ambdesign.timedomain import disturbance
 
 M, K_I, K_TOT = 0.2, 16.25, 121_000.0
 

@@ -1,4 +1,4 @@
-"""Controller export (ambdesign.export), the ``ltr`` command and the loop plot.
+"""Controller export (ambdesign.control.export), the ``ltr`` command and the loop plot.
 
 The exported matrices are checked as a consumer would use them: read back from JSON, closed
 with the exported plant (continuous) or with the plant behind a zero-order hold (discrete);
@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from ambdesign import export, ltr
 from ambdesign.cli.app import app
+from ambdesign.control import export, ltr
 from ambdesign.errors import OutputExistsError
 from ambdesign.lti import StateSpace, feedback_negative
 
@@ -60,7 +60,7 @@ def test_json_export_closed_loops_are_stable(design: ltr.LtrDesign) -> None:
     assert dt == pytest.approx(1e-4)
     cl = feedback_negative(_zoh(G, dt), Kd)
     assert np.max(np.abs(np.linalg.eigvals(cl.A))) < 1.0
-    # the plant's sign convention: position up per coil current, G(0) > 0 (ambdesign.plant)
+    # the plant's sign convention: position up per coil current, G(0) > 0 (ambdesign.axial.plant)
     assert G.dcgain() > 0
 
 

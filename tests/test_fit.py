@@ -1,4 +1,4 @@
-"""FRF fitting (ambdesign.fitting), the ``fit`` command and the Figure 8 plot.
+"""FRF fitting (ambdesign.control.fitting), the ``fit`` command and the Figure 8 plot.
 
 Closed forms first (noise-free data of a known model are recovered to rounding), then the
 synthetic fan FRF (structural modes and noise: parameters to the accuracy those allow), and
@@ -17,8 +17,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from ambdesign import fitting, frf_io
 from ambdesign.cli.app import app
+from ambdesign.control import fitting
+from ambdesign.control import frf_data as frf_io
 from ambdesign.errors import DataError
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,4 +1,4 @@
-"""LQG/LTR design (ambdesign.ltr): Riccati solver, gains, recovery, margins, discretisation.
+"""LQG/LTR design (ambdesign.control.ltr): Riccati solver, gains, recovery, margins, discretisation.
 
 Tiers: closed forms (scalar Riccati), cross-checks against scipy and python-control on the
 same matrices, invariants (exact 1/s target, recovery error falls with q, sign of G(0)),
@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from ambdesign import ltr
+from ambdesign.control import ltr
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace, feedback_negative, tf2ss
 
@@ -338,7 +338,8 @@ def test_design_modules_stay_light() -> None:
     import sys
 
     code = (
-        "import sys\nimport ambdesign.ltr, ambdesign.robust, ambdesign.frf_io, ambdesign.gates.control\n"
+        "import sys\nimport ambdesign.control.ltr, ambdesign.control.robust\n"
+        "import ambdesign.control.frf_data, ambdesign.gates.control\n"
         "print(' '.join(sorted({m.split('.')[0] for m in sys.modules})))"
     )
     mods = set(

@@ -21,8 +21,9 @@ import yaml
 from scipy.integrate import quad
 from typer.testing import CliRunner
 
-from ambdesign import elliptic, passive
 from ambdesign.errors import DesignError, OutputExistsError, SpecError
+from ambdesign.magnets import elliptic
+from ambdesign.magnets import rings as passive
 from ambdesign.model import PassiveBearing, Ring
 from ambdesign.spec import load_spec, load_spec_text
 
@@ -217,7 +218,7 @@ def test_overlapping_rings_and_missing_geometry_are_rejected() -> None:
 
 
 def test_calculator_import_stays_light() -> None:
-    code = ("import sys, ambdesign.passive; "
+    code = ("import sys, ambdesign.magnets.rings; "
             "print(any(m in sys.modules for m in ('scipy', 'scipy.special', 'magpylib', 'matplotlib')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
@@ -244,7 +245,7 @@ def test_fan_geometry_reproduces_table_1_where_rigid_magnets_can() -> None:
 def test_fan_geometry_totals_when_the_analyses_use_the_rings() -> None:
     # the bundled fan keeps Table 1 in the analyses (use: stated); with use: geometry its rings
     # give the totals: Figure 4's 18.02 N m/rad passive tilt (+ 0.01 active), Earnshaw's k_p = 2 k_r
-    from ambdesign.bearings import totals
+    from ambdesign.magnets.bearings import totals
 
     d = load_spec(FAN)
     assert [(b.use, b.has_geometry) for b in d.passive_bearings] == [("stated", True)] * 2

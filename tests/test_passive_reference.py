@@ -3,7 +3,7 @@
 Three geometries: an attracting pair, a repelling concentric pair, and a 3+4
 alternating stack with an offset. The mesh (near-cubic cells, a sixth of the
 smallest gap) was found converged to better than 2e-5 by
-:func:`ambdesign.passive_reference.refine` (one level finer changes every
+:func:`ambdesign.magnets.reference.refine` (one level finer changes every
 property by less than that); the fast method must agree within 1e-3.
 """
 
@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import pytest
 
+from ambdesign.magnets.reference import initial_cell, reference_values, refine
+from ambdesign.magnets.rings import compute_bearing
 from ambdesign.model import PassiveBearing, Ring
-from ambdesign.passive import compute_bearing
-from ambdesign.passive_reference import initial_cell, reference_values, refine
 
 BR = 1.23
 PROPS = ("axial_force", "radial_stiffness", "axial_instability", "tilt_stiffness", "coupling")

@@ -1,4 +1,4 @@
-"""Tests of the axial plant (ambdesign.plant): eq. 8 from physics against the identified eq. 10."""
+"""Tests of the axial plant (ambdesign.axial.plant): eq. 8 from physics against the identified eq. 10."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from ambdesign import actuator, plant
 from ambdesign.analyses import Results
+from ambdesign.axial import actuator, plant
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace
 from ambdesign.model import Plant, TransferFunction

@@ -13,14 +13,14 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from ambdesign import report as rp
 from ambdesign.cli.app import app, main
 from ambdesign.errors import DesignError
+from ambdesign.gates.verdict import run_check
 from ambdesign.io import dumps_json
 from ambdesign.model import Design
-from ambdesign.report_html import render_html
-from ambdesign.report_markdown import render_markdown
-from ambdesign.verdict import run_check
+from ambdesign.report import document as rp
+from ambdesign.report.html import render_html
+from ambdesign.report.markdown import render_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
 STAMP = "2026-01-01T00:00:00Z"

@@ -1,4 +1,4 @@
-"""Robust stability (ambdesign.robust) and FRF reading (ambdesign.frf_io).
+"""Robust stability (ambdesign.control.robust) and FRF reading (ambdesign.control.frf_data).
 
 The synthetic fan FRF (configs/fan-frf.csv, made by configs/make_fan_frf.py) is the nominal
 eq. 10 plus known structural modes, so the "true" plant behind it is known: where the
@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from ambdesign import frf_io, ltr, robust
+from ambdesign.control import frf_data as frf_io
+from ambdesign.control import ltr, robust
 from ambdesign.errors import DataError, DesignError
 from ambdesign.lti import StateSpace, feedback_negative, tf2ss
 from ambdesign.model import StructuralMode

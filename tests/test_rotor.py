@@ -1,4 +1,4 @@
-"""Rotor model assembly (ambdesign.rotor): structure, invariants, free-rotor consistency."""
+"""Rotor model assembly (ambdesign.rotor.rigid): structure, invariants, free-rotor consistency."""
 
 from __future__ import annotations
 
@@ -11,11 +11,11 @@ import pytest
 from scipy.constants import g as scipy_g
 
 from ambdesign.analyses import Results
-from ambdesign.bearings import totals
 from ambdesign.constants import GRAVITY
 from ambdesign.errors import DesignError
+from ambdesign.magnets.bearings import totals
 from ambdesign.model import Design
-from ambdesign.rotor import assemble, modal_damping, uses_free_rotor
+from ambdesign.rotor.rigid import assemble, modal_damping, uses_free_rotor
 
 RPM = 60 / (2 * np.pi)
 
@@ -142,7 +142,7 @@ def test_free_rotor_equals_cg_coordinate_form(fan_design: Design) -> None:
 
 
 def test_free_rotor_zero_speed_is_symmetric_and_non_spinning(fan_design: Design) -> None:
-    from ambdesign.campbell import branch_frequencies
+    from ambdesign.rotor.campbell import branch_frequencies
 
     d = undamped(placed(fan_design, (0.035, 0.004)))
     model = assemble(d, totals(d))
@@ -180,7 +180,8 @@ def test_results_give_the_model(fan_design: Design) -> None:
 def test_calculators_import_no_consumer_libraries() -> None:
     code = (
         "import sys\n"
-        "import ambdesign.rotor, ambdesign.campbell, ambdesign.unbalance, ambdesign.runup\n"
+        "import ambdesign.rotor.rigid, ambdesign.rotor.campbell\n"
+        "import ambdesign.rotor.unbalance, ambdesign.rotor.runup\n"
         "heavy = ('typer', 'rich', 'yaml', 'pydantic', 'matplotlib', 'scipy.integrate')\n"
         "bad = [m for m in heavy if m in sys.modules]\n"
         "print(','.join(bad))\n"

@@ -1,4 +1,7 @@
-"""Steady unbalance response (ambdesign.unbalance) and run-up through resonance (ambdesign.runup)."""
+"""Steady unbalance response (ambdesign.rotor.unbalance), run-up through resonance.
+
+Run-up: ambdesign.rotor.runup.
+"""
 
 from __future__ import annotations
 
@@ -10,13 +13,13 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from ambdesign import bounds, runup, unbalance
 from ambdesign.analyses import Results
-from ambdesign.bearings import totals
 from ambdesign.cli.app import app
 from ambdesign.gates import evaluate
+from ambdesign.magnets.bearings import totals
 from ambdesign.model import Design, GateConfig, RunUp
-from ambdesign.rotor import assemble
+from ambdesign.rotor import bounds, runup, unbalance
+from ambdesign.rotor.rigid import assemble
 
 RPM = 60 / (2 * np.pi)
 

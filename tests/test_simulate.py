@@ -1,4 +1,4 @@
-"""Lift-off simulation (ambdesign.simulate): closed forms, invariants, the paper's Figures 11-12."""
+"""Lift-off simulation (ambdesign.timedomain.liftoff): closed forms, invariants, the paper's Figures 11-12."""
 
 from __future__ import annotations
 
@@ -12,12 +12,12 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from ambdesign import simulate
 from ambdesign.analyses import Results
 from ambdesign.cli.app import app, main
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace
 from ambdesign.model import Design, LiftOff
+from ambdesign.timedomain import liftoff as simulate
 
 #: the identified model's pole at 942 rad/s read as the coil's R/L (R = 2 ohm): L = R / 942 [H]
 COIL_LAG_INDUCTANCE = 2.0 / 942.0
@@ -210,7 +210,7 @@ def test_steady_current_is_the_budget_current(lag_liftoff: simulate.LiftOffResul
     At 0.5 s the reference is still 26 nm from the nominal gap (8.6e-5 of the travel), which
     moves the current by 0.2 mA: compare at the simulated gap.
     """
-    from ambdesign.budget import steady_current_at
+    from ambdesign.axial.budget import steady_current_at
 
     budget = lag_results["budget"]
     assert lag_liftoff.final_gap == pytest.approx(lag_liftoff.nominal_gap, rel=1e-3)
@@ -228,7 +228,7 @@ def test_rotor_rests_on_the_stop_until_the_net_force_lifts_it(fan_lag: Design, l
     on_stop = r.time < r.lift_off_time
     assert np.all(r.gap[on_stop] == r.touchdown_gap)
     # it leaves when the pull balances the zero-current force at the stop
-    from ambdesign import actuator
+    from ambdesign.axial import actuator
 
     k = int(np.searchsorted(r.time, r.lift_off_time)) - 1
     pull = float(actuator.force(fan_lag.active_bearing, r.current[k], r.touchdown_gap))

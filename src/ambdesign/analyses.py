@@ -19,21 +19,21 @@ from ambdesign.model import Design
 
 #: analysis name -> "module:function"; order is the order of the JSON ``results``.
 ANALYSES: dict[str, str] = {
-    "bearings": "ambdesign.bearings:analyse",
-    "bounds": "ambdesign.bounds:analyse",
-    "campbell": "ambdesign.campbell:analyse",
-    "unbalance": "ambdesign.unbalance:analyse",
-    "runup": "ambdesign.runup:analyse",
-    "actuator": "ambdesign.actuator:analyse",
-    "budget": "ambdesign.budget:analyse",
-    "plant": "ambdesign.plant:analyse",
-    "actuator_fit": "ambdesign.actuator_io:analyse_fit",
-    "frf": "ambdesign.frf_io:analyse",
-    "controller": "ambdesign.ltr:analyse",
-    "robust": "ambdesign.robust:analyse",
-    "bandwidth_sweep": "ambdesign.robust:analyse_sweep",
-    "liftoff": "ambdesign.simulate:analyse",
-    "disturbance": "ambdesign.disturbance:analyse",
+    "bearings": "ambdesign.magnets.bearings:analyse",
+    "bounds": "ambdesign.rotor.bounds:analyse",
+    "campbell": "ambdesign.rotor.campbell:analyse",
+    "unbalance": "ambdesign.rotor.unbalance:analyse",
+    "runup": "ambdesign.rotor.runup:analyse",
+    "actuator": "ambdesign.axial.actuator:analyse",
+    "budget": "ambdesign.axial.budget:analyse",
+    "plant": "ambdesign.axial.plant:analyse",
+    "actuator_fit": "ambdesign.axial.actuator_data:analyse_fit",
+    "frf": "ambdesign.control.frf_data:analyse",
+    "controller": "ambdesign.control.ltr:analyse",
+    "robust": "ambdesign.control.robust:analyse",
+    "bandwidth_sweep": "ambdesign.control.robust:analyse_sweep",
+    "liftoff": "ambdesign.timedomain.liftoff:analyse",
+    "disturbance": "ambdesign.timedomain.disturbance:analyse",
 }
 
 

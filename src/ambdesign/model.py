@@ -198,11 +198,11 @@ class ActiveBearing:
     current_factor : float
         kappa: the coil's effective ampere-turns are kappa N i (1 = no
         correction); the optional second correction of the force fit
-        (``ambdesign.actuator.fit_force``), for coil flux leakage.
+        (``ambdesign.axial.actuator.fit_force``), for coil flux leakage.
     current_loop_bandwidth : float
         Amplifier current-loop bandwidth [Hz] when ``coil_inductance > 0``;
         0 = voltage-mode drive, the current lags the command with the coil's
-        L/R (``ambdesign.simulate``).
+        L/R (``ambdesign.timedomain.liftoff``).
     """
 
     pole_area_inner: float

@@ -21,7 +21,7 @@ from ambdesign.cli.common import (
 )
 
 if TYPE_CHECKING:
-    from ambdesign.actuator import ForceData
+    from ambdesign.axial.actuator import ForceData
     from ambdesign.model import Design
 
 #: gate ids of ambdesign.gates.axial, in table order
@@ -60,8 +60,8 @@ def actuator(
     """The active bearing: force law, linearisation, plant and force fit (paper eq. 6-8)."""
     import dataclasses
 
-    from ambdesign import actuator as act
     from ambdesign.analyses import Results
+    from ambdesign.axial import actuator as act
     from ambdesign.errors import SpecError
 
     if correction not in ("auto", "none", "current_factor"):
@@ -76,7 +76,7 @@ def actuator(
     fit_result = None
     data: ForceData | None = None
     if data_path is not None:
-        from ambdesign.actuator_io import read_force_data
+        from ambdesign.axial.actuator_data import read_force_data
 
         data, _ = read_force_data(data_path)
         fit_result = act.fit_force(design.active_bearing, data, correction=correction)  # type: ignore[arg-type]
@@ -144,7 +144,7 @@ def budget(
             force=force,
         )
     if plot is not None:
-        from ambdesign.budget import budget_force_curves
+        from ambdesign.axial.budget import budget_force_curves
         from ambdesign.io import save_figure
         from ambdesign.plots.actuator import plot_force_curves
 

@@ -20,7 +20,7 @@ from ambdesign.cli.common import (
 )
 
 if TYPE_CHECKING:
-    from ambdesign.verdict import CheckOutcome
+    from ambdesign.gates.verdict import CheckOutcome
 
 
 def register(app: typer.Typer) -> None:
@@ -47,7 +47,7 @@ def check(
 ) -> None:
     """Check designs against every gate; exit 0 pass, 1 fail, 2 invalid input."""
     from ambdesign.errors import AmbDesignError, SpecError
-    from ambdesign.verdict import run_check
+    from ambdesign.gates.verdict import run_check
 
     paths: list[Path | None] = list(specs) if specs else [None]
     outcomes: list[CheckOutcome] = []
@@ -83,7 +83,7 @@ def check(
         doc = outcomes[0].to_dict() if len(paths) == 1 else [o.to_dict() for o in outcomes]
         write_json(json_out, doc, force=force)
     if junit is not None and outcomes:
-        from ambdesign.verdict import junit_xml
+        from ambdesign.gates.verdict import junit_xml
 
         write_text(junit, junit_xml(outcomes), force=force)
         info(f"wrote {junit}")

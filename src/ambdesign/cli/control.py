@@ -24,10 +24,10 @@ from ambdesign.cli.common import (
 
 if TYPE_CHECKING:
     from ambdesign.analyses import Results
-    from ambdesign.ltr import LtrDesign
+    from ambdesign.control.ltr import LtrDesign
+    from ambdesign.control.robust import Sweep
+    from ambdesign.gates.verdict import CheckOutcome
     from ambdesign.model import Design
-    from ambdesign.robust import Sweep
-    from ambdesign.verdict import CheckOutcome
 
 #: gate ids of ambdesign.gates.control, in table order.
 CONTROL_GATES = (
@@ -54,7 +54,7 @@ def _outcome(design: Design, label: str, only: set[str]) -> tuple[CheckOutcome, 
     """Gates ``only`` and the analyses they used, as ``check`` reports them (one Results)."""
     from ambdesign.analyses import Results
     from ambdesign.gates import evaluate
-    from ambdesign.verdict import CheckOutcome
+    from ambdesign.gates.verdict import CheckOutcome
 
     results = Results(design)
     gates = evaluate(design, results, only=only)
@@ -190,7 +190,7 @@ def ltr(
     if json_out is not None:
         write_json(json_out, outcome.to_dict(), force=force)
     if export is not None:
-        from ambdesign import export as exp
+        from ambdesign.control import export as exp
 
         if export.suffix.lower() == ".json":
             write_json(export, exp.controller_export(d), force=force)
@@ -211,9 +211,9 @@ def _run_sweep(
     """The sweep with a progress bar (tty only, not --quiet)."""
     import numpy as np
 
-    from ambdesign import ltr as ltr_mod
-    from ambdesign import robust
     from ambdesign.analyses import Results
+    from ambdesign.control import ltr as ltr_mod
+    from ambdesign.control import robust
     from ambdesign.errors import AmbDesignError
 
     results = Results(design)
@@ -359,9 +359,9 @@ def fit(
     force: bool = FORCE_OPT,
 ) -> None:
     """Fit a model to a measured response; print it in the spec's plant syntax."""
-    from ambdesign import fitting
+    from ambdesign.control import fitting
+    from ambdesign.control.frf_data import read_frf
     from ambdesign.errors import AmbDesignError
-    from ambdesign.frf_io import read_frf
     from ambdesign.io import save_figure, write_json
 
     if form is not None and form != "paper":

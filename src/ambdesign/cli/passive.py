@@ -37,8 +37,8 @@ from ambdesign.cli.common import (
 )
 
 if TYPE_CHECKING:
+    from ambdesign.magnets.rings import PassiveBearingResult, PassiveStudy
     from ambdesign.model import Design, PassiveBearing
-    from ambdesign.passive import PassiveBearingResult, PassiveStudy
 
 #: properties of Table 1, in its order: (field, label, display unit, factor from SI)
 ROWS: tuple[tuple[str, str, str, float], ...] = (
@@ -84,7 +84,7 @@ def passive(
 ) -> None:
     """Passive bearings from their ring geometry (Table 1) and ring-count / geometry studies."""
     from ambdesign.errors import SpecError
-    from ambdesign.passive import study as run_study
+    from ambdesign.magnets.rings import study as run_study
     from ambdesign.units import UnitError, to_si
 
     if method not in ("fast", "reference"):
@@ -162,8 +162,8 @@ def _bearing_rows(
     """Per bearing: a JSON-ready dict (values, source, stated, difference) and the result."""
     from dataclasses import asdict
 
-    from ambdesign.bearings import uses_geometry
-    from ambdesign.passive import compute_bearing
+    from ambdesign.magnets.bearings import uses_geometry
+    from ambdesign.magnets.rings import compute_bearing
 
     rows: list[tuple[dict[str, Any], PassiveBearingResult | None]] = []
     for b in design.passive_bearings:
@@ -297,7 +297,7 @@ def _print_study(st: PassiveStudy) -> None:
 
 def _nominal_study(rows: list[tuple[dict[str, Any], Any]]) -> PassiveStudy:
     """The design's own bearings as a one-point 'study' (for the plot without --study)."""
-    from ambdesign.passive import PassiveStudy, StudyPoint
+    from ambdesign.magnets.rings import PassiveStudy, StudyPoint
 
     results = tuple(r for _, r in rows if r is not None)
     return PassiveStudy(

@@ -38,7 +38,7 @@ def report(
     import datetime
 
     from ambdesign.cli.common import load_design
-    from ambdesign.report import build_report, write_report
+    from ambdesign.report.document import build_report, write_report
 
     if quiet:
         STATE.quiet = True
@@ -98,7 +98,7 @@ def validate(
     from rich.table import Table
 
     from ambdesign.io import write_text
-    from ambdesign.validation import render_markdown, validation_rows
+    from ambdesign.report.validation import render_markdown, validation_rows
 
     rows = validation_rows()
     if output == "-":

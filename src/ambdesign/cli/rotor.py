@@ -110,9 +110,9 @@ def campbell(
 ) -> None:
     """Whirl frequencies against speed, critical speeds and their API 684 separation margins."""
     from ambdesign.analyses import Results
-    from ambdesign.campbell import campbell_of_design
     from ambdesign.gates import evaluate
     from ambdesign.plots.rotor import plot_campbell
+    from ambdesign.rotor.campbell import campbell_of_design
 
     design = load_design(spec)
     ks = _floats(tilt_stiffness, "--tilt-stiffness")

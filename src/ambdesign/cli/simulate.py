@@ -22,7 +22,7 @@ from ambdesign.cli.common import (
 
 if TYPE_CHECKING:
     from ambdesign.gates import Gate
-    from ambdesign.simulate import LiftOffResult
+    from ambdesign.timedomain.liftoff import LiftOffResult
 
 #: gate ids of ambdesign.gates.liftoff, in table order
 LIFTOFF_GATES = ("liftoff-settling", "liftoff-peak-current", "liftoff-steady-current")
@@ -85,7 +85,7 @@ def liftoff(
     """Nonlinear lift-off from the touchdown stop to the nominal gap (exit 1: an error gate fails)."""
     from ambdesign.analyses import Results
     from ambdesign.gates import evaluate
-    from ambdesign.simulate import liftoff as run_liftoff
+    from ambdesign.timedomain.liftoff import liftoff as run_liftoff
 
     design = load_design(spec)
     fs = _quantity(sample_rate, "frequency", "--sample-rate")
@@ -136,7 +136,7 @@ def sample_rates(
     import numpy as np
 
     from ambdesign.analyses import Results
-    from ambdesign.simulate import sample_rate_study
+    from ambdesign.timedomain.liftoff import sample_rate_study
 
     design = load_design(spec)
     values = [_quantity(r.strip(), "frequency", "--rates") for r in rates.split(",") if r.strip()]
@@ -185,8 +185,8 @@ def disturbance(
 ) -> None:
     """Dynamic axial stiffness from the closed loop, at the spec's disturbance speeds."""
     from ambdesign.analyses import Results
-    from ambdesign.disturbance import sine_dwell
     from ambdesign.gates import evaluate
+    from ambdesign.timedomain.disturbance import sine_dwell
 
     design = load_design(spec)
     results = Results(design)
@@ -217,7 +217,7 @@ def disturbance(
 def _loop_radii(design: Any, results: Any, runs: list[LiftOffResult],
                 bw: float | None) -> dict[int, str]:
     """Spectral radius of the linearised sampled loop of each discrete run (by id)."""
-    from ambdesign.simulate import amplifier, controller_for, sampled_loop_radius, simulated_plant
+    from ambdesign.timedomain.liftoff import amplifier, controller_for, sampled_loop_radius, simulated_plant
 
     plant = simulated_plant(design, results, amplifier(design, current_loop_bandwidth=bw))
     out: dict[int, str] = {}

@@ -58,7 +58,7 @@ def actuator_direction(design: Design, results: Any) -> Measure:
 @gate("steady-current", title="Steady coil current", unit="A", sense="max", severity="warning")
 def steady_current(design: Design, results: Any) -> Measure:
     """|steady current| holding the rotor at z0 (nonlinear force law)."""
-    from ambdesign.budget import equilibrium_gap
+    from ambdesign.axial.budget import equilibrium_gap
 
     b = results["budget"]
     limit = _limit(design, "steady-current", STEADY_CURRENT_LIMIT)

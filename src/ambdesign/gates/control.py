@@ -1,7 +1,7 @@
 """Axial-controller gates: nominal stability, margins, recovery and robust stability.
 
-They read the analyses ``controller`` (:mod:`ambdesign.ltr`, the LQG/LTR
-design at the spec's bandwidth) and ``robust`` (:mod:`ambdesign.robust`,
+They read the analyses ``controller`` (:mod:`ambdesign.control.ltr`, the LQG/LTR
+design at the spec's bandwidth) and ``robust`` (:mod:`ambdesign.control.robust`,
 the small-gain test of the paper's eq. 11).
 """
 

@@ -2,9 +2,9 @@
 
 The lift-off gates read the ``liftoff`` analysis (the nonlinear simulation
 with the discrete controller at the spec's sample rate,
-:mod:`ambdesign.simulate`); they do not apply to a spec without a
+:mod:`ambdesign.timedomain.liftoff`); they do not apply to a spec without a
 ``liftoff`` section. The stiffness gate reads ``disturbance``
-(:mod:`ambdesign.disturbance`).
+(:mod:`ambdesign.timedomain.disturbance`).
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ def liftoff_peak_current(design: Design, results: Any) -> Measure | None:
       severity="warning")
 def liftoff_steady_current(design: Design, results: Any) -> Measure | None:
     """Mean current over the last 10 % of the simulated lift-off: the steady current the integrator finds."""
-    from ambdesign.budget import PAPER_STEADY_CURRENT
+    from ambdesign.axial.budget import PAPER_STEADY_CURRENT
 
     if design.liftoff is None:
         return None

@@ -1,18 +1,18 @@
 """Rotor-dynamics gates: critical-speed separation, unbalance amplitude, run-up amplitude.
 
 - ``critical-speed-separation``: every crossing of a whirl branch with an
-  excitation line (:mod:`ambdesign.campbell`) keeps the API 684 separation
+  excitation line (:mod:`ambdesign.rotor.campbell`) keeps the API 684 separation
   margin from the operating range. Backward crossings count too
   (conservative: an isotropic rotor's unbalance does not drive them, but
   support anisotropy or a rub does).
 - ``unbalance-amplitude``: the steady unbalance response at the checked
   planes stays within ``Rotor.vibration_limit`` at rated speed and over the
   operating range outside the transient resonances the run-up passes
-  (:func:`ambdesign.unbalance.transient_bands`).
+  (:func:`ambdesign.rotor.unbalance.transient_bands`).
 - ``runup-amplitude``: with the spec's run-up acceleration the peak during
   the run-up and the dwell at rated speed stays within the run-up limit
   (default the radial bearing gap: no contact, the paper's criterion for an
-  accepted resonance; see :func:`ambdesign.runup.runup_limit`). This is the
+  accepted resonance; see :func:`ambdesign.rotor.runup.runup_limit`). This is the
   gate that checks the paper's "as long as the rotor accelerates fast
   enough" when the crossing-free tilt gate is relaxed.
 """

@@ -1,7 +1,7 @@
 """Stiffness-bound gates (physics notes sec. 2; paper sec. 2 and 3).
 
 Each compares the design's bearing totals (passive bearings plus the active
-bearing's contributions) with a bound of :mod:`ambdesign.bounds`.
+bearing's contributions) with a bound of :mod:`ambdesign.rotor.bounds`.
 """
 
 from __future__ import annotations

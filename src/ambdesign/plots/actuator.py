@@ -12,8 +12,8 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from ambdesign.actuator import ForceCurves, ForceData
-    from ambdesign.budget import AxialBudget
+    from ambdesign.axial.actuator import ForceCurves, ForceData
+    from ambdesign.axial.budget import AxialBudget
 
 
 def plot_force_curves(
@@ -28,7 +28,7 @@ def plot_force_curves(
     Parameters
     ----------
     curves : ForceCurves
-        The force law on a grid (:func:`ambdesign.actuator.force_curves`).
+        The force law on a grid (:func:`ambdesign.axial.actuator.force_curves`).
     data : ForceData, optional
         Force data drawn as markers, coloured like the curve of the same current.
     budget : AxialBudget, optional

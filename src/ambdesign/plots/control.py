@@ -12,9 +12,9 @@ from ambdesign.plots.style import COLORS, figure
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from ambdesign.fitting import FitResult
-    from ambdesign.ltr import LtrDesign
-    from ambdesign.robust import Sweep
+    from ambdesign.control.fitting import FitResult
+    from ambdesign.control.ltr import LtrDesign
+    from ambdesign.control.robust import Sweep
 
 
 def plot_loop(design: LtrDesign, *, ax: Any = None) -> Figure:

@@ -12,7 +12,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from ambdesign.passive import PassiveStudy
+    from ambdesign.magnets.rings import PassiveStudy
 
 
 def plot_tradeoff(study: PassiveStudy, *, ax: Axes | None = None) -> Figure:
@@ -24,7 +24,7 @@ def plot_tradeoff(study: PassiveStudy, *, ax: Axes | None = None) -> Figure:
     Parameters
     ----------
     study : PassiveStudy
-        From :func:`ambdesign.passive.study` (or the nominal design as one point).
+        From :func:`ambdesign.magnets.rings.study` (or the nominal design as one point).
     ax : Axes, optional
         Draw into this Axes.
     """

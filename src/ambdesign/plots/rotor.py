@@ -16,9 +16,9 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from ambdesign.campbell import Campbell
-    from ambdesign.runup import RunUp
-    from ambdesign.unbalance import UnbalanceResponse
+    from ambdesign.rotor.campbell import Campbell
+    from ambdesign.rotor.runup import RunUp
+    from ambdesign.rotor.unbalance import UnbalanceResponse
 
 RPM = 60.0 / (2.0 * math.pi)
 UM = 1e6

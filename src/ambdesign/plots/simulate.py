@@ -12,8 +12,8 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from ambdesign.disturbance import DisturbanceResult, SineDwellResult
-    from ambdesign.simulate import LiftOffResult
+    from ambdesign.timedomain.disturbance import DisturbanceResult, SineDwellResult
+    from ambdesign.timedomain.liftoff import LiftOffResult
 
 _RPM = 60.0 / (2.0 * math.pi)
 

@@ -1,7 +1,7 @@
 """Steady unbalance response against spin speed (the paper's Figure 15 quantity).
 
 At constant speed W the unbalance forcing ``Fc W^2 e^{j W t}`` of
-:mod:`ambdesign.rotor` drives a circular forward whirl ``u = U e^{j W t}``
+:mod:`ambdesign.rotor.rigid` drives a circular forward whirl ``u = U e^{j W t}``
 with
 
     (Kc - W^2 Mc + j W (Dc + W Gc)) U = Fc W^2
@@ -14,9 +14,9 @@ the undamped radial part is eq. 1's m e W^2 / (k_r - m W^2)).
 
 Transient resonances: a forward synchronous critical speed (one the
 unbalance drives) below the rated speed is passed during the run-up; the
-machine does not dwell there, and :mod:`ambdesign.runup` checks the
+machine does not dwell there, and :mod:`ambdesign.rotor.runup` checks the
 amplitude while passing it. The steady check excludes a band around each,
-of the API 684 required separation margin (:func:`ambdesign.campbell.required_margin`)
+of the API 684 required separation margin (:func:`ambdesign.rotor.campbell.required_margin`)
 on either side; the rated speed itself is always checked.
 """
 
@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ambdesign.model import Design
-from ambdesign.rotor import RotorModel
+from ambdesign.rotor.rigid import RotorModel
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -220,8 +220,8 @@ def unbalance_response(
 
 def analyse(design: Design, results: Any) -> UnbalanceResponse:
     """Analysis entry point ``unbalance`` (uses ``results["campbell"]`` for the transient bands)."""
-    from ambdesign.campbell import speed_grid
-    from ambdesign.rotor import assemble
+    from ambdesign.rotor.campbell import speed_grid
+    from ambdesign.rotor.rigid import assemble
 
     rotor = design.rotor
     op = (design.analysis.operating_min, design.analysis.operating_max)

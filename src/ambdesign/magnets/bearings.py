@@ -1,7 +1,7 @@
 """Bearing properties and their totals over the rotor.
 
 Each passive bearing's radial, tilting and axial stiffness and axial force
-come from its ring geometry when the spec gives one (``ambdesign.passive``,
+come from its ring geometry when the spec gives one (``ambdesign.magnets.rings``,
 coaxial rigid-magnet model), from its stated values otherwise, unless the
 spec says ``use: stated`` (the bundled fan: Table 1 drives the analyses and
 the chosen geometry is shown beside it). The active
@@ -99,8 +99,8 @@ def uses_geometry(bearing: PassiveBearing) -> bool:
 
 
 def geometry_properties(bearing: PassiveBearing) -> dict[str, float]:
-    """Properties computed from the ring geometry (``ambdesign.passive``, coaxial rigid magnets)."""
-    from ambdesign.passive import compute_bearing
+    """Properties computed from the ring geometry (``ambdesign.magnets.rings``, coaxial rigid magnets)."""
+    from ambdesign.magnets.rings import compute_bearing
 
     r = compute_bearing(bearing)
     return {

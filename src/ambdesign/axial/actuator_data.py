@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from ambdesign.actuator import ForceData, ForceFit
+from ambdesign.axial.actuator import ForceData, ForceFit
 from ambdesign.errors import DataError
 from ambdesign.model import Design
 
@@ -147,7 +147,7 @@ def read_force_data(path: str | Path) -> tuple[ForceData, tuple[str, ...]]:
 
 def analyse_fit(design: Design, results: Any) -> ActuatorFitResult:
     """Analysis ``actuator_fit``: fit the force law to ``design.measured.actuator_force``."""
-    from ambdesign.actuator import fit_force
+    from ambdesign.axial.actuator import fit_force
 
     path = design.measured.actuator_force
     if path is None:

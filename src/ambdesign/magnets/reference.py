@@ -3,7 +3,7 @@
 magpylib (>= 6.3) computes the force and torque on a meshed target magnet in
 the exact field of the source magnets (``magpylib.getFT``: each cell a point
 dipole, F = grad(m . B), T = m x B + r x F). Nothing here uses the axial
-symmetry the fast method (:mod:`ambdesign.passive`) relies on: the rotor's
+symmetry the fast method (:mod:`ambdesign.magnets.rings`) relies on: the rotor's
 rings are moved in 3-D (shifted along x and z, turned about the y axis
 through the pivot) and the stiffnesses are central differences of force and
 torque over those poses.
@@ -33,8 +33,8 @@ from typing import Any
 import numpy as np
 
 from ambdesign.errors import DesignError
+from ambdesign.magnets.rings import PassiveBearingResult, result_from_moments
 from ambdesign.model import PassiveBearing, Ring
-from ambdesign.passive import PassiveBearingResult, result_from_moments
 
 #: finite-difference steps: translation [m] and tilt [rad]; the truncation
 #: error is (step / gap)^2 / 6, below 1e-6 for gaps >= 0.1 mm.

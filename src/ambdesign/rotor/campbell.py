@@ -1,7 +1,7 @@
 """Campbell diagram: whirl frequencies against spin speed, and critical speeds.
 
 All speeds are solved in one batched eigen-solve of the first-order matrices
-of :meth:`ambdesign.rotor.RotorModel.state_matrices` (shape (n, 4, 4), the
+of :meth:`ambdesign.rotor.rigid.RotorModel.state_matrices` (shape (n, 4, 4), the
 complex form of the isotropic rotor; decoupled translation and tilt blocks
 are solved as (n, 2, 2) batches). An eigenvalue lambda gives the whirl
 frequency |Im lambda| and the direction sign(Im lambda): forward (with the
@@ -42,7 +42,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ambdesign.model import Design
-from ambdesign.rotor import RotorModel
+from ambdesign.rotor.rigid import RotorModel
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -220,7 +220,7 @@ def eigensolve(model: RotorModel, speed: FloatArray) -> tuple[ComplexArray, Comp
     eigenvalue: ``u`` is orthogonal to the larger of its rows,
     ``u = [-Q_i1, Q_i0]``.
     """
-    from ambdesign.rotor import eig_blocks
+    from ambdesign.rotor.rigid import eig_blocks
 
     w = np.asarray(speed, dtype=float)
     a = model.state_matrices(w)
@@ -480,12 +480,12 @@ def with_tilt_stiffness(design: Design, bearings: Any, tilt_stiffness: float) ->
     The difference from the design's total is put on the tilt diagonal, so in
     the free rotor it acts like a pure moment stiffness about O.
     """
-    from ambdesign.rotor import assemble
+    from ambdesign.rotor.rigid import assemble
 
     base = assemble(design, bearings)
     k = base.stiffness_matrix.copy()
     k[1, 1] += tilt_stiffness - bearings.tilt_stiffness
-    from ambdesign.rotor import modal_damping
+    from ambdesign.rotor.rigid import modal_damping
 
     d = base.damping_matrix - modal_damping(
         base.mass_matrix, base.stiffness_matrix, design.rotor.damping_ratio
@@ -505,7 +505,7 @@ def campbell_of_design(
     tilt_stiffnesses: tuple[float, ...] = (),
 ) -> Campbell:
     """Campbell diagram of a design, with optional overlays for other tilting stiffnesses."""
-    from ambdesign.rotor import assemble
+    from ambdesign.rotor.rigid import assemble
 
     w = speed_grid(design, speed_max=speed_max, points=points)
     op = (design.analysis.operating_min, design.analysis.operating_max)

@@ -66,7 +66,7 @@ References
    magnets sum_i dF_i/dx_i = 0 gives dF_z/dz = 2 k_r.
 .. [4] J. C. Maxwell, A Treatise on Electricity and Magnetism, vol. 2, art. 701
    (mutual inductance of coaxial circles); F. W. Grover, Inductance
-   Calculations, 1946, ch. 13. Elliptic integrals: :mod:`ambdesign.elliptic`.
+   Calculations, 1946, ch. 13. Elliptic integrals: :mod:`ambdesign.magnets.elliptic`.
 """
 
 from __future__ import annotations
@@ -79,8 +79,8 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ambdesign.elliptic import ellipkm_e, elliprj
 from ambdesign.errors import DesignError
+from ambdesign.magnets.elliptic import ellipkm_e, elliprj
 from ambdesign.model import PassiveBearing, Ring
 
 FloatArray = NDArray[np.float64]
@@ -413,7 +413,7 @@ def compute_bearing(
     method : {"fast", "reference"}
         ``fast``: the closed forms of this module (about a millisecond);
         ``reference``: magpylib meshing with refinement
-        (:func:`ambdesign.passive_reference.compute_reference`, seconds).
+        (:func:`ambdesign.magnets.reference.compute_reference`, seconds).
     pivot : float
         Axial position of the tilt pivot in the rotor frame [m] (O = 0).
 
@@ -433,7 +433,7 @@ def compute_bearing(
         )
     _check_rings(bearing)
     if method == "reference":
-        from ambdesign.passive_reference import compute_reference
+        from ambdesign.magnets.reference import compute_reference
 
         return compute_reference(bearing, pivot=pivot)
     if method != "fast":

@@ -26,7 +26,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ambdesign import ltr
+from ambdesign.control import ltr
 from ambdesign.errors import DataError, DesignError
 from ambdesign.lti import StateSpace
 from ambdesign.model import Design, StructuralMode

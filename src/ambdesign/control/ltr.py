@@ -770,7 +770,7 @@ def zpk(system: StateSpace) -> tuple[ComplexArray, ComplexArray, float]:
 
     Roots of the coefficients of :func:`tf_coefficients`: adequate for the
     order-5 controllers shown in tables (the export uses the Rosenbrock
-    pencil instead, :func:`ambdesign.export.zeros_poles_gain`).
+    pencil instead, :func:`ambdesign.control.export.zeros_poles_gain`).
 
     Returns
     -------

@@ -11,7 +11,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from ambdesign.report import (
+from ambdesign.report.document import (
     Block,
     Body,
     Context,
@@ -129,7 +129,7 @@ def _analyses() -> dict[str, str]:
 
 def _force_curves(ctx: Context, budget: Any) -> Figure | Note | None:
     """Figure 7 style: pull against gap for a few currents, the required pull on top."""
-    from ambdesign.budget import budget_force_curves
+    from ambdesign.axial.budget import budget_force_curves
 
     curves = budget_force_curves(ctx.design, budget)
     return ctx.plot(
@@ -203,7 +203,8 @@ def _plant(ctx: Context) -> Body:
         summary=f"{p.source} plant; unstable pole {q(pole, 'rad/s', digits=3)}.",
         assumptions=(
             "Linearised about i = 0 at the nominal gap; rigid rotor, axial motion only.",
-            "Sign convention (ambdesign.plant): z is the rotor's displacement up from the nominal pose, "
+            "Sign convention (ambdesign.axial.plant): z is the rotor's displacement up from the nominal "
+            "pose, "
             "which opens the actuator gap; i is the coil current, positive when it increases the "
             "downward pull; then G(0) = k_i / (k_s + k_p) > 0. An identified model with the other "
             "sign (eq. 10's minus sign is lost in extraction) is negated for the design, and the "
@@ -465,7 +466,7 @@ def _disturbance(ctx: Context) -> Body:
         ),
         equations=(
             "Dynamic stiffness k(jω) = -k_i / T_d(jω), T_d = G / (1 + K G), the disturbance injected "
-            "at the coil current and referred to a force by k_i (ambdesign.disturbance).",
+            "at the coil current and referred to a force by k_i (ambdesign.timedomain.disturbance).",
             "Yeh (2015) sec. 5, Figure 13 (static stiffness > 1e7 N/m); Schweitzer and Maslen, "
             "Magnetic Bearings (2009), sec. 7.3.",
         ),

@@ -1,4 +1,4 @@
-"""Render a :class:`~ambdesign.report.Report` as one self-contained HTML file.
+"""Render a :class:`~ambdesign.report.document.Report` as one self-contained HTML file.
 
 Figures are embedded as base64 PNG and the style sheet is inline, so the file
 opens offline and can be mailed as is. ``@media print`` rules give one
@@ -11,7 +11,7 @@ from __future__ import annotations
 import base64
 from html import escape
 
-from ambdesign.report import Block, Figure, Note, Paragraph, Report, Section, Table
+from ambdesign.report.document import Block, Figure, Note, Paragraph, Report, Section, Table
 
 CSS = """
 :root { --ink: #1b1f24; --muted: #57606a; --line: #d0d7de; --pass: #1a7f37; --fail: #cf222e;

@@ -5,7 +5,7 @@ units, then one section per analysis (stiffness bounds, Campbell diagram,
 unbalance response, run-up, passive bearings, axial budget, plant,
 controller, robust stability, lift-off, disturbance rejection). This module
 builds that document as plain data (:class:`Report`); the renderers
-(:mod:`ambdesign.report_html`, :mod:`ambdesign.report_markdown`) turn it into
+(:mod:`ambdesign.report.html`, :mod:`ambdesign.report.markdown`) turn it into
 files, and :func:`ambdesign.io.write_text` writes them.
 
 Sections are thin. Every number comes from an analysis result reached
@@ -47,8 +47,8 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure as MplFigure
 
     from ambdesign.analyses import Results
+    from ambdesign.gates.verdict import CheckOutcome
     from ambdesign.model import Design
-    from ambdesign.verdict import CheckOutcome
 
 RPM = 60.0 / (2.0 * math.pi)
 """rad/s -> rpm."""
@@ -353,9 +353,9 @@ class SectionDef:
 
 
 SECTION_MODULES: tuple[str, ...] = (
-    "ambdesign.report_overview",
-    "ambdesign.report_rotor",
-    "ambdesign.report_axial",
+    "ambdesign.report.overview",
+    "ambdesign.report.rotor",
+    "ambdesign.report.axial",
 )
 """Modules holding section functions, in report order (within one: order of definition)."""
 
@@ -429,7 +429,7 @@ def build_report(
     step = progress or (lambda _label: None)
     step("gates")
     results = Results(design)
-    from ambdesign.verdict import run_check
+    from ambdesign.gates.verdict import run_check
 
     outcome = run_check(design, spec_label=spec_label, results=results)  # check's verdict, shared results
     ctx = Context(design=design, results=results, outcome=outcome)
@@ -654,8 +654,8 @@ def write_report(report: Report, directory: str | Path, *, force: bool = False) 
     """
     from ambdesign.errors import OutputExistsError
     from ambdesign.io import write_bytes, write_json, write_text
-    from ambdesign.report_html import render_html
-    from ambdesign.report_markdown import render_markdown
+    from ambdesign.report.html import render_html
+    from ambdesign.report.markdown import render_markdown
 
     out = Path(directory)
     markdown, figures = render_markdown(report)

@@ -29,8 +29,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ambdesign.control.ltr import LtrDesign
 from ambdesign.lti import StateSpace
-from ambdesign.ltr import LtrDesign
 
 FORMAT_VERSION = 1
 

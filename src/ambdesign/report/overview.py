@@ -1,7 +1,7 @@
 """Report sections: the verdict with its gates, and the spec with units.
 
-Registered in :data:`ambdesign.report.SECTION_MODULES`; each section is one
-function (see :mod:`ambdesign.report`).
+Registered in :data:`ambdesign.report.document.SECTION_MODULES`; each section is one
+function (see :mod:`ambdesign.report.document`).
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from ambdesign.display import fmt
-from ambdesign.report import (
+from ambdesign.report.document import (
     Block,
     Body,
     Context,

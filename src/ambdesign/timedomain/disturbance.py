@@ -195,13 +195,13 @@ def operating_point_plant(design: Design, results: Any, *,
 
     The plant analysis linearises eq. 6 at i = 0 (paper eq. 7); the rotor
     hovers at the budget's steady current, where k_i and k_s are larger.
-    Slopes by central differences of :func:`ambdesign.actuator.force`;
-    eq. 8 from :func:`ambdesign.plant.physics_plant`; then the coil lag
-    (:func:`ambdesign.simulate.coil_model`).
+    Slopes by central differences of :func:`ambdesign.axial.actuator.force`;
+    eq. 8 from :func:`ambdesign.axial.plant.physics_plant`; then the coil lag
+    (:func:`ambdesign.timedomain.liftoff.coil_model`).
     """
-    from ambdesign import actuator
-    from ambdesign.plant import physics_plant
-    from ambdesign.simulate import amplifier, coil_model, series
+    from ambdesign.axial import actuator
+    from ambdesign.axial.plant import physics_plant
+    from ambdesign.timedomain.liftoff import amplifier, coil_model, series
 
     active = design.active_bearing
     i0 = float(results["budget"].steady_current)
@@ -224,7 +224,7 @@ def _frequencies(design: Design) -> FloatArray:
 
 def analyse(design: Design, results: Any) -> DisturbanceResult:
     """Analysis ``disturbance``: dynamic stiffness on the design plant with the LTR controller."""
-    from ambdesign.simulate import _ltr
+    from ambdesign.timedomain.liftoff import _ltr
 
     ltr_design = _ltr(design, results)
     K: StateSpace = ltr_design.controller
@@ -359,13 +359,13 @@ def sine_dwell(
     settle : float
         Transient allowed before the fit [s].
     current_loop_bandwidth : float, optional
-        [Hz] (:func:`ambdesign.simulate.amplifier`).
+        [Hz] (:func:`ambdesign.timedomain.liftoff.amplifier`).
 
     Returns
     -------
     SineDwellResult
     """
-    from ambdesign.simulate import (
+    from ambdesign.timedomain.liftoff import (
         amplifier,
         axial_dynamics,
         controller_for,

@@ -1,14 +1,14 @@
-"""Render a :class:`~ambdesign.report.Report` as Markdown with PNG figures beside it.
+"""Render a :class:`~ambdesign.report.document.Report` as Markdown with PNG figures beside it.
 
 The Markdown names its figures by relative path (``figures/<name>.png``);
 :func:`render_markdown` returns the text and the figure files to write, and
-the writer (:func:`ambdesign.report.write_report`) puts them in one folder
+the writer (:func:`ambdesign.report.document.write_report`) puts them in one folder
 with the JSON of ``check``.
 """
 
 from __future__ import annotations
 
-from ambdesign.report import Block, Figure, Note, Paragraph, Report, Section, Table
+from ambdesign.report.document import Block, Figure, Note, Paragraph, Report, Section, Table
 
 FIGURE_FOLDER = "figures"
 """Folder of the PNG figures, relative to the Markdown file."""

@@ -20,8 +20,8 @@ active bearing pulls down) and its rate ``v = dg/dt``::
   travel is a fraction of a millimetre).
 - ``m g_0``: the weight (``scipy.constants.g``).
 - ``F_a(i, g)``: the downward pull of the active bearing,
-  :func:`ambdesign.actuator.force` (paper eq. 6 with the leakage factor).
-- ``F_d``: an optional disturbance force (used by :mod:`ambdesign.disturbance`).
+  :func:`ambdesign.axial.actuator.force` (paper eq. 6 with the leakage factor).
+- ``F_d``: an optional disturbance force (used by :mod:`ambdesign.timedomain.disturbance`).
 
 Touchdown stop. At rest the rotor lies on a stop at the gap
 ``LiftOff.touchdown_gap``. Which way it falls follows from the force balance
@@ -45,7 +45,7 @@ point of the linearisation (``i = 0`` at ``z0``, eq. 7) plus ``u``. The LTR
 controller carries an integrator (paper sec. 4.2), so it finds the steady
 current itself; no feed-forward is added. It runs either in continuous
 time, integrated together with the rotor, or as the discrete controller
-(Tustin, :mod:`ambdesign.ltr`) with sample-and-hold: the measurement is
+(Tustin, :mod:`ambdesign.control.ltr`) with sample-and-hold: the measurement is
 sampled at the sample instants and the command held until the next one.
 
 Amplifier and coil. The command is clipped at the amplifier's current limit
@@ -827,11 +827,11 @@ def amplifier(design: Design, *, current_loop_bandwidth: float | None = None) ->
 def pull_law(active: ActiveBearing, force_law: ForceLaw = "nonlinear") -> PullLaw:
     """The actuator's downward pull as ``pull(current, gap)``.
 
-    ``"nonlinear"``: :func:`ambdesign.actuator.force` (eq. 6 with leakage);
+    ``"nonlinear"``: :func:`ambdesign.axial.actuator.force` (eq. 6 with leakage);
     ``"linear"``: its linearisation at i = 0 and the nominal gap,
-    ``F_b + k_i i - k_s (g - z0)`` (eq. 7, :func:`ambdesign.actuator.linearise`).
+    ``F_b + k_i i - k_s (g - z0)`` (eq. 7, :func:`ambdesign.axial.actuator.linearise`).
     """
-    from ambdesign import actuator
+    from ambdesign.axial import actuator
 
     if force_law == "nonlinear":
         return functools.partial(actuator.force, active)
@@ -880,7 +880,7 @@ def _ltr(design: Design, results: Any) -> Any:
 
     if "controller" in ANALYSES:
         return results["controller"]
-    from ambdesign import ltr
+    from ambdesign.control import ltr
 
     return ltr.analyse(design, results)
 
@@ -895,7 +895,7 @@ def controller_for(design: Design, results: Any, *, mode: Mode = "discrete",
     mode : {"discrete", "continuous"}
     sample_rate : float, optional
         [Hz]; the spec's rate when omitted (``LtrDesign.discrete``), otherwise
-        :func:`ambdesign.ltr.tustin` at this rate with the design's prewarp frequency.
+        :func:`ambdesign.control.ltr.tustin` at this rate with the design's prewarp frequency.
     """
     design_ltr = _ltr(design, results)
     if mode == "continuous":
@@ -906,7 +906,7 @@ def controller_for(design: Design, results: Any, *, mode: Mode = "discrete",
         return discrete
     if sample_rate <= 0:
         raise DesignError(f"expected a positive sample rate, instead received {sample_rate!r} Hz")
-    from ambdesign import ltr
+    from ambdesign.control import ltr
 
     return ltr.tustin(design_ltr.controller, 1.0 / sample_rate,
                       prewarp_frequency=design_ltr.prewarp_frequency)

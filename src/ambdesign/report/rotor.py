@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 
 from ambdesign.display import fmt
-from ambdesign.report import (
+from ambdesign.report.document import (
     Block,
     Body,
     Context,
@@ -173,7 +173,7 @@ def _campbell(ctx: Context) -> Body:
 
 def _figure4(ctx: Context) -> Figure | Note:
     """The paper's Figure 4: tilt whirl for k_t = 1 and 8 N m/rad and the design's own."""
-    from ambdesign.campbell import campbell_of_design
+    from ambdesign.rotor.campbell import campbell_of_design
 
     bearings = ctx.results["bearings"]
     stiffnesses = (1.0, 8.0, bearings.tilt_stiffness)
@@ -373,12 +373,12 @@ def _geometry_against_stated(ctx: Context) -> list[tuple[str, ...]]:
 
     With ``use: stated`` the analyses take the stated values and the geometry
     is only shown here; with ``use: geometry`` (or ``auto``) the geometry drives
-    them. Either way the geometry comes from :func:`ambdesign.passive.compute_bearing`.
+    them. Either way the geometry comes from :func:`ambdesign.magnets.rings.compute_bearing`.
     """
     both = [b for b in ctx.design.passive_bearings if b.has_geometry and b.stated is not None]
     if not both:
         return []
-    from ambdesign.passive import compute_bearing
+    from ambdesign.magnets.rings import compute_bearing
 
     rows: list[tuple[str, ...]] = []
     for b in both:
@@ -402,7 +402,7 @@ def _passive_extras(ctx: Context) -> list[Block]:
     bearings = tuple(b for b in ctx.design.passive_bearings if b.has_geometry)
     if not bearings:
         return []
-    from ambdesign.passive import study
+    from ambdesign.magnets.rings import study
 
     nominal = study([("design", {}, bearings)], parameters=(), studied=())
     return [

@@ -361,9 +361,9 @@ _GARBLED_IA = (
 )
 
 
-@provider("bounds", title="Stiffness bounds (sec. 2)", modules=("ambdesign.bounds",))
+@provider("bounds", title="Stiffness bounds (sec. 2)", modules=("ambdesign.rotor.bounds",))
 def _bounds_rows(design: Design, results: Any) -> list[Row]:
-    from ambdesign import bounds
+    from ambdesign.rotor import bounds
 
     rotor = design.rotor
     fwd, bwd = bounds.tilt_crossing_free_bounds(rotor)
@@ -453,10 +453,10 @@ def _bounds_rows(design: Design, results: Any) -> list[Row]:
 @provider(
     "totals",
     title="Bearing totals (sec. 3, 4.1)",
-    modules=("ambdesign.bearings",),
+    modules=("ambdesign.magnets.bearings",),
 )
 def _totals_rows(design: Design, results: Any) -> list[Row]:
-    from ambdesign.bearings import totals
+    from ambdesign.magnets.bearings import totals
 
     stated = totals(stated_design(design))
     passive_radial = sum(p.radial_stiffness for p in stated.passive)
@@ -503,11 +503,13 @@ def _totals_rows(design: Design, results: Any) -> list[Row]:
 
 
 @provider(
-    "crossings", title="Tilt resonance and critical speeds (sec. 2, 3, 5)", modules=("ambdesign.bounds",)
+    "crossings",
+    title="Tilt resonance and critical speeds (sec. 2, 3, 5)",
+    modules=("ambdesign.rotor.bounds",),
 )
 def _crossing_rows(design: Design, results: Any) -> list[Row]:
-    from ambdesign import bounds
-    from ambdesign.bearings import totals
+    from ambdesign.magnets.bearings import totals
+    from ambdesign.rotor import bounds
 
     stated = totals(stated_design(design))
     k_t = sum(p.tilt_stiffness for p in stated.passive)  # the paper's 18.02
@@ -630,7 +632,7 @@ _RING_STUDY = "II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4"
 _FOOTNOTE = {"3+3": 33_450.0, "3+4": 38_000.0, "4+4": 44_510.0}
 
 
-@provider("passive", title="Passive bearings (Table 1, sec. 3)", modules=("ambdesign.passive",))
+@provider("passive", title="Passive bearings (Table 1, sec. 3)", modules=("ambdesign.magnets.rings",))
 def _passive_rows(design: Design, results: Any) -> list[Row]:
     t = "passive"
     rows: list[Row] = []
@@ -659,7 +661,7 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
     if not with_rings:
         rows.append(_not_computed(t, "Table 1 from ring geometry", "The spec gives no ring geometry."))
         return rows
-    from ambdesign.passive import compute_bearing
+    from ambdesign.magnets.rings import compute_bearing
 
     for b in with_rings:
         g = compute_bearing(b)
@@ -694,7 +696,7 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
 
 def _ring_count_rows() -> list[Row]:
     """The sec. 3 footnote study (3+3, 3+4, 4+4 rings), as ``ambdesign passive --study`` runs it."""
-    from ambdesign.passive import study
+    from ambdesign.magnets.rings import study
     from ambdesign.spec import bundled_spec_path
     from ambdesign.spec.variants import study_variants
 
@@ -760,10 +762,10 @@ _F_B_PRINTED = 21.385
 @provider(
     "actuator",
     title="Active bearing force law (eq. 6-7, 9)",
-    modules=("ambdesign.actuator:linearise",),
+    modules=("ambdesign.axial.actuator:linearise",),
 )
 def _actuator_rows(design: Design, results: Any) -> list[Row]:
-    from ambdesign.actuator import linearise
+    from ambdesign.axial.actuator import linearise
 
     ab = design.active_bearing
     eta1 = dataclasses.replace(ab, leakage_factor=1.0, current_factor=1.0)
@@ -893,7 +895,7 @@ def _fit_rows(design: Design, results: Any) -> list[Row]:
     ]
 
 
-@provider("budget", title="Axial budget (sec. 4.1, 5)", modules=("ambdesign.budget",))
+@provider("budget", title="Axial budget (sec. 4.1, 5)", modules=("ambdesign.axial.budget",))
 def _budget_rows(design: Design, results: Any) -> list[Row]:
     b = results["budget"]
     lo, hi = b.target_gap_range
@@ -951,7 +953,7 @@ def _g() -> float:
 # --------------------------------------------------------------------------- plant
 
 
-@provider("plant", title="Axial plant (eq. 8-10)", modules=("ambdesign.plant",))
+@provider("plant", title="Axial plant (eq. 8-10)", modules=("ambdesign.axial.plant",))
 def _plant_rows(design: Design, results: Any) -> list[Row]:
     p = results["plant"]
     t = "plant"
@@ -1031,7 +1033,7 @@ _EQ12_NUM = (8.23e9, 1.358e13, 5.635e15, 1.602e17)
 _EQ12_DEN = (1.0, 9224.0, 4.157e7, 1.147e11, 1.621e14, 0.0)
 
 
-@provider("controller", title="LQG/LTR controller (eq. 12)", modules=("ambdesign.ltr",))
+@provider("controller", title="LQG/LTR controller (eq. 12)", modules=("ambdesign.control.ltr",))
 def _controller_rows(design: Design, results: Any) -> list[Row]:
     import numpy as np
 
@@ -1143,7 +1145,7 @@ def _stable_plant_pole(c: Any) -> float:
 # --------------------------------------------------------------------------- robust stability
 
 
-@provider("robust", title="Robust stability (eq. 11, Fig. 9)", modules=("ambdesign.robust",))
+@provider("robust", title="Robust stability (eq. 11, Fig. 9)", modules=("ambdesign.control.robust",))
 def _robust_rows(design: Design, results: Any) -> list[Row]:
     t = "robust"
     data_note = ""
@@ -1220,7 +1222,7 @@ def _robust_rows(design: Design, results: Any) -> list[Row]:
 # --------------------------------------------------------------------------- lift-off and stiffness
 
 
-@provider("liftoff", title="Lift-off (sec. 5, Fig. 11-12)", modules=("ambdesign.simulate",))
+@provider("liftoff", title="Lift-off (sec. 5, Fig. 11-12)", modules=("ambdesign.timedomain.liftoff",))
 def _liftoff_rows(design: Design, results: Any) -> list[Row]:
     lo = results["liftoff"]
     t = "liftoff"
@@ -1268,7 +1270,11 @@ def _liftoff_rows(design: Design, results: Any) -> list[Row]:
     ]
 
 
-@provider("disturbance", title="Disturbance rejection (sec. 5, Fig. 13)", modules=("ambdesign.disturbance",))
+@provider(
+    "disturbance",
+    title="Disturbance rejection (sec. 5, Fig. 13)",
+    modules=("ambdesign.timedomain.disturbance",),
+)
 def _disturbance_rows(design: Design, results: Any) -> list[Row]:
     d = results["disturbance"]
     t = "disturbance"

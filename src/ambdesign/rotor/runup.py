@@ -2,7 +2,7 @@
 
 The paper accepts a tilt resonance below rated speed "as long as the rotor
 accelerates fast enough" (Yeh 2015, sec. 3). This module integrates the
-equations of :mod:`ambdesign.rotor` with the spin speed ramping from 0 to
+equations of :mod:`ambdesign.rotor.rigid` with the spin speed ramping from 0 to
 rated at a constant angular acceleration alpha (from the spec, or motor
 torque / I_a), the unbalance phase being phi(t) = integral of W dt =
 W^2 / (2 alpha), followed by a dwell at rated speed long enough for the
@@ -13,7 +13,7 @@ acceleration that keeps that peak within the vibration limit.
 Integrator
 ----------
 State ``w = [u, p]`` with ``p = Mc u' + W Gc u`` (complex coordinates of
-:mod:`ambdesign.rotor`); in it the equations read ``w' = A(W) w + B f(t)``
+:mod:`ambdesign.rotor.rigid`); in it the equations read ``w' = A(W) w + B f(t)``
 with A depending on the speed only (the alpha Gc u term is absorbed). The
 speed axis is cut into steps of equal speed increment; over each step A is
 frozen at the step's mid speed and the forcing is the exponential
@@ -43,7 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ambdesign.model import Design
-from ambdesign.rotor import RotorModel, eig_blocks
+from ambdesign.rotor.rigid import RotorModel, eig_blocks
 
 # numpy's dtype inference through exp/broadcast_to is looser than float64/complex128
 FloatArray = NDArray[Any]
@@ -330,7 +330,7 @@ def peak_displacement(pl: Plan, accelerations: FloatArray) -> FloatArray:
 
 def quasi_static_peak(model: RotorModel, rated_speed: float, *, points: int = 4000) -> float:
     """Largest steady plane amplitude from 0 to rated speed [m]: the run-up peak as alpha -> 0."""
-    from ambdesign.unbalance import plane_amplitudes, steady_response
+    from ambdesign.rotor.unbalance import plane_amplitudes, steady_response
 
     w = np.linspace(0.0, rated_speed, points)
     return float(plane_amplitudes(model, steady_response(model, w)).max())
@@ -652,7 +652,7 @@ def runup(
 
 def analyse(design: Design, results: Any) -> RunUp:
     """Analysis entry point ``runup``."""
-    from ambdesign.rotor import assemble
+    from ambdesign.rotor.rigid import assemble
 
     acc, source = acceleration_of(design)
     return runup(

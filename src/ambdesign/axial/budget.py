@@ -13,7 +13,7 @@ the passive forces moving with the rotor by their stiffnesses
 equilibria are solved on the nonlinear force law, not on its linearisation:
 
 - steady current at z0: ``F(i, z0) = F_req(z0)``, closed form
-  (:func:`ambdesign.actuator.current_for_force`);
+  (:func:`ambdesign.axial.actuator.current_for_force`);
 - zero-current gap: ``F(0, z) = F_req(z)``;
 - the gaps at which the steady current is +-i_target (the paper measures
   "less than 0.1 A" and says a slightly different nominal gap reduces it).
@@ -36,15 +36,15 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ambdesign.actuator import (
+from ambdesign.axial.actuator import (
     ActuatorLinearisation,
     current_for_force,
     force,
     law_constants,
     linearise,
 )
-from ambdesign.bearings import BearingTotals
 from ambdesign.constants import GRAVITY
+from ambdesign.magnets.bearings import BearingTotals
 from ambdesign.model import ActiveBearing, Design
 
 FloatArray = NDArray[np.float64]
@@ -381,11 +381,11 @@ def budget_force_curves(design: Design, budget: AxialBudget) -> Any:
 
     Returns
     -------
-    ambdesign.actuator.ForceCurves
+    ambdesign.axial.actuator.ForceCurves
     """
     import numpy as np
 
-    from ambdesign.actuator import force_curves
+    from ambdesign.axial.actuator import force_curves
 
     z0 = design.active_bearing.nominal_gap
     top = design.liftoff.touchdown_gap if design.liftoff is not None else 2.5 * z0
