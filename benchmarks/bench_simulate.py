@@ -30,6 +30,7 @@ import numpy as np
 from ambdesign.analyses import Results
 from ambdesign.axial import actuator
 from ambdesign.cli.common import load_design
+from ambdesign.timedomain import integrator, sampled
 from ambdesign.timedomain import liftoff as simulate
 
 DURATION = 1.0
@@ -47,9 +48,9 @@ def _setup() -> dict[str, Any]:
     return {
         "design": design,
         "results": results,
-        "dyn": simulate.axial_dynamics(design, results),
-        "K": simulate.controller_for(design, results),
-        "amp": simulate.amplifier(design),
+        "dyn": integrator.axial_dynamics(design, results),
+        "K": sampled.controller_for(design, results),
+        "amp": integrator.amplifier(design),
         "pull": functools.partial(actuator.force, design.active_bearing),
     }
 
@@ -59,7 +60,7 @@ def run_ambdesign(ctx: dict[str, Any]) -> np.ndarray:
     return r.gap
 
 
-def _coil_rate(amp: simulate.Amplifier, icmd: float, ic: float) -> float:
+def _coil_rate(amp: integrator.Amplifier, icmd: float, ic: float) -> float:
     return (amp.coil_resistance * icmd - amp.coil_resistance * ic) / amp.coil_inductance
 
 
@@ -80,7 +81,9 @@ def _controller_steps(ctx: dict[str, Any]) -> tuple[Any, ...]:
     n = round(DURATION / K.dt)
     t = np.arange(n) * K.dt
     g0 = design.active_bearing.nominal_gap
-    z_ref = simulate.reference_gap(t, start=lo.touchdown_gap, target=g0, time_constant=lo.time_constant) - g0
+    z_ref = (
+        integrator.reference_gap(t, start=lo.touchdown_gap, target=g0, time_constant=lo.time_constant) - g0
+    )
     return K, n, z_ref, g0, lo.touchdown_gap
 
 

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from ambdesign.control import ltr
+from ambdesign.control import loop, ltr, riccati
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace, feedback_negative, tf2ss
 
@@ -38,7 +38,7 @@ def design50() -> ltr.LtrDesign:
 def test_scalar_care_closed_form() -> None:
     # a'p + pa - p^2 b^2 / r + q = 0  ->  p = r (a + sqrt(a^2 + b^2 q / r)) / b^2
     a, b, q, r = 3.0, 2.0, 5.0, 0.7
-    p = ltr.solve_care(np.array([[a]]), np.array([[b]]), np.array([[q]]), np.array([[r]]))
+    p = riccati.solve_care(np.array([[a]]), np.array([[b]]), np.array([[q]]), np.array([[r]]))
     assert p[0, 0] == pytest.approx(r * (a + math.sqrt(a * a + b * b * q / r)) / b**2, rel=1e-12)
 
 
@@ -54,7 +54,7 @@ def test_care_matches_scipy_on_random_systems() -> None:
         Q = C.T @ C + 1e-3 * np.eye(n)
         R = np.diag(rng.uniform(0.5, 2.0, 2))
         ref = sl.solve_continuous_are(A, B, Q, R)
-        got = ltr.solve_care(A, B, Q, R)
+        got = riccati.solve_care(A, B, Q, R)
         assert np.allclose(got, ref, rtol=1e-8, atol=1e-10 * np.abs(ref).max())
 
 
@@ -240,8 +240,8 @@ def test_peak_sensitivities_and_zone(design50: ltr.LtrDesign) -> None:
     assert design50.peak_sensitivity == pytest.approx(np.abs(S).max())
     assert design50.peak_complementary_sensitivity == pytest.approx(np.abs(1 - S).max())
     assert design50.sensitivity_zone == "A"
-    assert [ltr.iso_zone(x) for x in (2.9, 3.5, 4.5, 5.5)] == ["A", "B", "C", "D"]
-    assert ltr.iso_zone(2.9, (2.5, 3.0, 3.5)) == "B"
+    assert [loop.iso_zone(x) for x in (2.9, 3.5, 4.5, 5.5)] == ["A", "B", "C", "D"]
+    assert loop.iso_zone(2.9, (2.5, 3.0, 3.5)) == "B"
 
 
 # ----------------------------------------------------------------- discretisation
@@ -253,7 +253,7 @@ def test_tustin_equals_python_control(design50: ltr.LtrDesign, prewarp: float | 
 
     K = design50.controller
     dt = 1e-4
-    ours = ltr.tustin(K, dt, prewarp_frequency=prewarp)
+    ours = loop.tustin(K, dt, prewarp_frequency=prewarp)
     ref = control.c2d(control.ss(K.A, K.B, K.C, K.D), dt, "tustin", prewarp_frequency=prewarp)
     f = np.array([1.0, 50.0, 230.0, 1000.0, 4000.0])
     ref_resp = np.array([ref(np.exp(2j * np.pi * x * dt)) for x in f]).ravel()
@@ -265,7 +265,7 @@ def test_tustin_equals_python_control(design50: ltr.LtrDesign, prewarp: float | 
 
 def test_prewarp_above_nyquist_rejected(design50: ltr.LtrDesign) -> None:
     with pytest.raises(DesignError, match="Nyquist"):
-        ltr.tustin(design50.controller, 1e-4, prewarp_frequency=2 * math.pi * 6000)
+        loop.tustin(design50.controller, 1e-4, prewarp_frequency=2 * math.pi * 6000)
 
 
 def test_discrete_controller_stabilises_zoh_plant(design50: ltr.LtrDesign) -> None:
@@ -353,4 +353,4 @@ def test_design_modules_stay_light() -> None:
 def test_modal_frequency_response_equals_solves(design50: ltr.LtrDesign) -> None:
     for system in (eq10(), design50.controller, eq10(-1.0)):
         # 1e-9 near the integrator at low frequency: both are rounding-limited there
-        assert np.allclose(ltr.freqresp(system, F), system.freqresp(F), rtol=1e-7)
+        assert np.allclose(loop.freqresp(system, F), system.freqresp(F), rtol=1e-7)

@@ -17,6 +17,7 @@ from ambdesign.cli.app import app, main
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace
 from ambdesign.model import Design, LiftOff
+from ambdesign.timedomain import integrator, sampled
 from ambdesign.timedomain import liftoff as simulate
 
 #: the identified model's pole at 942 rad/s read as the coil's R/L (R = 2 ohm): L = R / 942 [H]
@@ -80,16 +81,16 @@ def _static_controller(gain: float) -> StateSpace:
 def test_reference_is_critically_damped_second_order() -> None:
     tau, start, target = 0.04, 0.5e-3, 0.2e-3
     t = np.linspace(0.0, 1.0, 20001)
-    ref = simulate.reference_gap(t, start=start, target=target, time_constant=tau)
+    ref = integrator.reference_gap(t, start=start, target=target, time_constant=tau)
     assert ref[0] == pytest.approx(start, abs=1e-15)
     assert ref[-1] == pytest.approx(target, rel=1e-9)
     slope = np.gradient(ref, t)
     assert abs(slope[0]) < 1e-3 * abs(target - start) / tau  # zero initial rate
     assert np.all(np.diff(ref) <= 0)  # monotonic: critically damped, no overshoot
     # 2 % band: (1 + x) exp(-x) = 0.02 at x = 5.8339
-    ts = simulate.settling_time(t, ref, start=start, target=target, band=0.02)
+    ts = integrator.settling_time(t, ref, start=start, target=target, band=0.02)
     assert ts == pytest.approx(5.8339 * tau, rel=1e-3)
-    step = simulate.reference_gap(t, start=start, target=target, time_constant=0.0)
+    step = integrator.reference_gap(t, start=start, target=target, time_constant=0.0)
     assert step[0] == start
     assert np.all(step[1:] == target)
 
@@ -97,25 +98,25 @@ def test_reference_is_critically_damped_second_order() -> None:
 def test_settling_and_overshoot_on_known_signals() -> None:
     t = np.linspace(0.0, 1.0, 1001)
     value = 1.0 - np.exp(-t / 0.1) * np.cos(30 * t)
-    ts = simulate.settling_time(t, value, start=0.0, target=1.0, band=0.02)
+    ts = integrator.settling_time(t, value, start=0.0, target=1.0, band=0.02)
     assert np.all(np.abs(value[t >= ts] - 1.0) <= 0.02)
     assert abs(value[t < ts][-1] - 1.0) > 0.02
-    assert simulate.overshoot(value, start=0.0, target=1.0) == pytest.approx(np.max(value) - 1.0)
+    assert integrator.overshoot(value, start=0.0, target=1.0) == pytest.approx(np.max(value) - 1.0)
     # a sustained oscillation inside the band at the last sample is not settled
     osc = 1.0 + 0.5 * np.sin(2 * np.pi * 7.3 * t)
     osc[-1] = 1.0
-    assert simulate.settling_time(t, osc, start=0.0, target=1.0, band=0.02) == math.inf
+    assert integrator.settling_time(t, osc, start=0.0, target=1.0, band=0.02) == math.inf
 
 
 def test_coil_current_follows_the_command_with_its_time_constant(fan_no_lag: Design) -> None:
     """Voltage-mode drive: i = i_c (1 - exp(-t R/L)); with a supply voltage the slew is capped."""
     results = Results(fan_no_lag)
-    dyn = simulate.axial_dynamics(fan_no_lag, results)
-    pull = simulate.pull_law(fan_no_lag.active_bearing)
+    dyn = integrator.axial_dynamics(fan_no_lag, results)
+    pull = integrator.pull_law(fan_no_lag.active_bearing)
     L, R = 5e-3, 2.0
-    amp = simulate.Amplifier(current_limit=3.0, coil_resistance=R, coil_inductance=L)
+    amp = integrator.Amplifier(current_limit=3.0, coil_resistance=R, coil_inductance=L)
     # the rotor stays on its upper stop: 0.5 A of pull is far from enough to lift it off
-    r = simulate.simulate_axial(dyn, pull, _static_controller(0.0), amp, start_gap=0.5e-3,
+    r = integrator.simulate_axial(dyn, pull, _static_controller(0.0), amp, start_gap=0.5e-3,
                                 target_gap=0.5e-3, time_constant=0.0, duration=0.02,
                                 stop_gap=0.5e-3, operating_current=0.5)
     expected = 0.5 * (1.0 - np.exp(-r.time * R / L))
@@ -123,13 +124,13 @@ def test_coil_current_follows_the_command_with_its_time_constant(fan_no_lag: Des
     assert np.all(r.gap == 0.5e-3)
     assert r.lift_off_time is None
     capped = dataclasses.replace(amp, supply_voltage=1.2)
-    rc = simulate.simulate_axial(dyn, pull, _static_controller(0.0), capped, start_gap=0.5e-3,
+    rc = integrator.simulate_axial(dyn, pull, _static_controller(0.0), capped, start_gap=0.5e-3,
                                  target_gap=0.5e-3, time_constant=0.0, duration=0.02,
                                  stop_gap=0.5e-3, operating_current=0.5)
     # v = R i_c = 1.0 V < 1.2 V: same response; at V = 0.5 V the current ends at V/R
     assert np.max(np.abs(rc.current - expected)) < 1e-6
     low = dataclasses.replace(amp, supply_voltage=0.5)
-    rl = simulate.simulate_axial(dyn, pull, _static_controller(0.0), low, start_gap=0.5e-3,
+    rl = integrator.simulate_axial(dyn, pull, _static_controller(0.0), low, start_gap=0.5e-3,
                                  target_gap=0.5e-3, time_constant=0.0, duration=0.05,
                                  stop_gap=0.5e-3, operating_current=0.5)
     assert rl.current[-1] == pytest.approx(0.25, rel=1e-3)
@@ -142,17 +143,17 @@ def test_nonlinear_and_linear_agree_for_small_steps(balanced: Design) -> None:
     """Within 1 % of the step for a 10 um move from the balanced operating point (i = 0)."""
     results = Results(balanced)
     assert abs(results["budget"].steady_current) < 1e-9
-    dyn = simulate.axial_dynamics(balanced, results)
-    amp = simulate.amplifier(balanced)
+    dyn = integrator.axial_dynamics(balanced, results)
+    amp = integrator.amplifier(balanced)
     g0 = balanced.active_bearing.nominal_gap
     for mode in ("continuous", "discrete"):
-        K = simulate.controller_for(balanced, results, mode=mode)
+        K = sampled.controller_for(balanced, results, mode=mode)
         if mode == "discrete":  # the physics plant needs the coil lag at 10 kHz (see fan tests)
-            amp = simulate.Amplifier(3.0, 2.0, COIL_LAG_INDUCTANCE)
+            amp = integrator.Amplifier(3.0, 2.0, COIL_LAG_INDUCTANCE)
         runs = {}
         for law in ("nonlinear", "linear"):
-            runs[law] = simulate.simulate_axial(
-                dyn, simulate.pull_law(balanced.active_bearing, law), K, amp,  # type: ignore[arg-type]
+            runs[law] = integrator.simulate_axial(
+                dyn, integrator.pull_law(balanced.active_bearing, law), K, amp,  # type: ignore[arg-type]
                 start_gap=g0, target_gap=g0 + 10e-6, time_constant=5e-3, duration=0.06)
         diff = np.max(np.abs(runs["nonlinear"].gap - runs["linear"].gap)) / 10e-6
         assert diff < 0.01, mode
@@ -188,9 +189,9 @@ def test_too_slow_a_sample_rate_destabilises(fan_lag: Design, lag_results: Resul
 def test_identified_design_limit_cycles_at_10khz_without_the_coil_lag(fan_no_lag: Design) -> None:
     """Designed on eq. 10, simulated on eq. 6-8 with an ideal current source: 10 kHz is too slow."""
     results = Results(fan_no_lag)
-    plant = simulate.simulated_plant(fan_no_lag, results, simulate.amplifier(fan_no_lag))
-    K = simulate.controller_for(fan_no_lag, results)
-    assert simulate.sampled_loop_radius(plant, K) > 1.0
+    plant = sampled.simulated_plant(fan_no_lag, results, integrator.amplifier(fan_no_lag))
+    K = sampled.controller_for(fan_no_lag, results)
+    assert sampled.sampled_loop_radius(plant, K) > 1.0
     r = simulate.liftoff(fan_no_lag, results)
     assert r.saturated_time > 0.01
     assert r.peak_current == pytest.approx(r.current_limit)
@@ -232,7 +233,7 @@ def test_rotor_rests_on_the_stop_until_the_net_force_lifts_it(fan_lag: Design, l
 
     k = int(np.searchsorted(r.time, r.lift_off_time)) - 1
     pull = float(actuator.force(fan_lag.active_bearing, r.current[k], r.touchdown_gap))
-    dyn = simulate.axial_dynamics(fan_lag, lag_results)
+    dyn = integrator.axial_dynamics(fan_lag, lag_results)
     rest = dyn.passive_force + dyn.passive_instability * (r.touchdown_gap - r.nominal_gap) - dyn.weight
     assert pull == pytest.approx(rest, rel=0.02)
 
@@ -416,10 +417,10 @@ def test_cli_sample_rates(fan_path) -> None:  # type: ignore[no-untyped-def]
 def test_current_loop_bandwidth_comes_from_the_model(fan_lag: Design) -> None:
     """ActiveBearing.current_loop_bandwidth sets the coil rate w_a + R/L; the keyword overrides it."""
     design = _with_active(fan_lag, current_loop_bandwidth=1000.0)
-    amp = simulate.amplifier(design)
+    amp = integrator.amplifier(design)
     assert amp.rate == pytest.approx(2 * math.pi * 1000.0 + 942.0)
-    assert simulate.amplifier(design, current_loop_bandwidth=0.0).rate == pytest.approx(942.0)
-    coil = simulate.coil_model(amp)
+    assert integrator.amplifier(design, current_loop_bandwidth=0.0).rate == pytest.approx(942.0)
+    coil = sampled.coil_model(amp)
     assert coil.dcgain() == pytest.approx(1.0)
     assert coil.poles()[0].real == pytest.approx(-amp.rate)
 

@@ -217,7 +217,8 @@ def disturbance(
 def _loop_radii(design: Any, results: Any, runs: list[LiftOffResult],
                 bw: float | None) -> dict[int, str]:
     """Spectral radius of the linearised sampled loop of each discrete run (by id)."""
-    from ambdesign.timedomain.liftoff import amplifier, controller_for, sampled_loop_radius, simulated_plant
+    from ambdesign.timedomain.integrator import amplifier
+    from ambdesign.timedomain.sampled import controller_for, sampled_loop_radius, simulated_plant
 
     plant = simulated_plant(design, results, amplifier(design, current_loop_bandwidth=bw))
     out: dict[int, str] = {}

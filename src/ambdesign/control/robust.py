@@ -26,7 +26,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ambdesign.control import ltr
+from ambdesign.control import loop, ltr
 from ambdesign.errors import DataError, DesignError
 from ambdesign.lti import StateSpace
 from ambdesign.model import Design, StructuralMode
@@ -150,7 +150,7 @@ def error_from_measured(
     ModellingError
     """
     f = np.asarray(frequency, dtype=float)
-    g = ltr.freqresp(nominal, f)
+    g = loop.freqresp(nominal, f)
     low = f <= f[0] * 10
     agreement = np.real(np.sum(measured[low] * np.conj(g[low])))
     warnings: list[str] = []
@@ -180,7 +180,7 @@ def error_from_modes(
     """
     extra = [m.frequency * (1 + k * m.damping_ratio) for m in modes for k in (-1.0, 0.0, 1.0)]
     f = np.unique(np.concatenate([np.asarray(frequency, dtype=float), np.asarray(extra, float)]))
-    g = ltr.freqresp(nominal, f)
+    g = loop.freqresp(nominal, f)
     dg = mode_response(modes, f)
     return ModellingError("structural_modes", f, g, g + dg, dg)
 
@@ -350,7 +350,7 @@ def evaluate_bandwidths(
     Acl[:, n:, n:] = A_K
     stable = np.max(np.linalg.eigvals(Acl).real, axis=1) < 0
     s = 2j * np.pi * error.frequency
-    K = ltr.modal_response(A_K, B_K, C_K, s)  # (k, f)
+    K = loop.modal_response(A_K, B_K, C_K, s)  # (k, f)
     G = error.nominal[None, :]
     ks = np.abs(K / (1.0 + G * K))
     inverse_ks = 1.0 / ks

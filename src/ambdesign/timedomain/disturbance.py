@@ -197,11 +197,12 @@ def operating_point_plant(design: Design, results: Any, *,
     hovers at the budget's steady current, where k_i and k_s are larger.
     Slopes by central differences of :func:`ambdesign.axial.actuator.force`;
     eq. 8 from :func:`ambdesign.axial.plant.physics_plant`; then the coil lag
-    (:func:`ambdesign.timedomain.liftoff.coil_model`).
+    (:func:`ambdesign.timedomain.sampled.coil_model`).
     """
     from ambdesign.axial import actuator
     from ambdesign.axial.plant import physics_plant
-    from ambdesign.timedomain.liftoff import amplifier, coil_model, series
+    from ambdesign.timedomain.integrator import amplifier
+    from ambdesign.timedomain.sampled import coil_model, series
 
     active = design.active_bearing
     i0 = float(results["budget"].steady_current)
@@ -224,9 +225,9 @@ def _frequencies(design: Design) -> FloatArray:
 
 def analyse(design: Design, results: Any) -> DisturbanceResult:
     """Analysis ``disturbance``: dynamic stiffness on the design plant with the LTR controller."""
-    from ambdesign.timedomain.liftoff import _ltr
+    from ambdesign.timedomain.sampled import designed_ltr
 
-    ltr_design = _ltr(design, results)
+    ltr_design = designed_ltr(design, results)
     K: StateSpace = ltr_design.controller
     plant: StateSpace = results["plant"].nominal
     k_i = float(results["actuator"].current_gain)
@@ -359,19 +360,14 @@ def sine_dwell(
     settle : float
         Transient allowed before the fit [s].
     current_loop_bandwidth : float, optional
-        [Hz] (:func:`ambdesign.timedomain.liftoff.amplifier`).
+        [Hz] (:func:`ambdesign.timedomain.integrator.amplifier`).
 
     Returns
     -------
     SineDwellResult
     """
-    from ambdesign.timedomain.liftoff import (
-        amplifier,
-        axial_dynamics,
-        controller_for,
-        pull_law,
-        simulate_axial,
-    )
+    from ambdesign.timedomain.integrator import amplifier, axial_dynamics, pull_law, simulate_axial
+    from ambdesign.timedomain.sampled import controller_for
 
     if amplitude <= 0 or periods < 1:
         raise DesignError(f"expected a positive amplitude and periods >= 1, instead received "
