@@ -1,8 +1,9 @@
-"""Shared fixtures: the bundled fan spec and its design."""
+"""Shared fixtures: the bundled fan spec and its design; hermetic caches and home folder."""
 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -12,6 +13,32 @@ from ambdesign.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 FAN = ROOT / "configs" / "fan.yaml"
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _hermetic_home(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """No test reads or writes the user's home or cache folders (STYLE.md: tests are hermetic).
+
+    HOME, XDG_CACHE_HOME and MPLCONFIGDIR point into the session's temporary
+    folder, also for the subprocesses the CLI tests start.
+    """
+    home = tmp_path_factory.mktemp("home")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("HOME", str(home))
+        mp.setenv("XDG_CACHE_HOME", str(home / ".cache"))
+        mp.setenv("MPLCONFIGDIR", str(home / ".config" / "matplotlib"))
+        mp.delenv("AMBDESIGN_NO_CACHE", raising=False)
+        yield
+
+
+@pytest.fixture(autouse=True)
+def _fresh_unit_cache(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every test starts with an empty unit cache of its own (in memory and on disk)."""
+    from ambdesign import units
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path_factory.mktemp("cache")))
+    monkeypatch.setattr(units, "_CACHE", None)
+    monkeypatch.setattr(units, "_CACHE_DIRTY", False)
 
 
 @pytest.fixture(scope="session")
