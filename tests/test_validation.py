@@ -8,6 +8,7 @@ import pytest
 from typer.testing import CliRunner
 
 from ambdesign.cli.app import app, main
+from ambdesign.report import rows
 from ambdesign.report import validation as va
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -17,7 +18,7 @@ ROWS = va.validation_rows()
 MIN_ROWS = 20
 
 
-def _id(row: va.Row) -> str:
+def _id(row: rows.Row) -> str:
     return f"{row.topic}: {row.quantity}"
 
 
@@ -27,13 +28,13 @@ def test_enough_rows() -> None:
 
 
 @pytest.mark.parametrize("row", ROWS, ids=_id)
-def test_row_comes_out_as_the_page_claims(row: va.Row) -> None:
+def test_row_comes_out_as_the_page_claims(row: rows.Row) -> None:
     """Rows that must agree agree at their stated tolerance; known differences stay differences."""
     assert row.as_expected, f"{row.quantity}: {row.status}, the page claims {row.expect}"
 
 
 @pytest.mark.parametrize("row", ROWS, ids=_id)
-def test_every_row_is_explained(row: va.Row) -> None:
+def test_every_row_is_explained(row: rows.Row) -> None:
     assert row.reason
     assert row.source
     if row.status == "differs":
@@ -54,24 +55,24 @@ def test_published_bounds_at_source_tolerance() -> None:
 
 
 def test_relative_difference_and_kinds() -> None:
-    r = va.equal(
+    r = rows.equal(
         "t", "q", "s", paper=100.0, value=101.0, unit="N", tolerance=0.02, expect="agrees", reason="r"
     )
     assert r.relative_difference == pytest.approx(0.01)
     assert r.status == "agrees"
     assert r.difference_text == "+1.00%"
-    r = va.equal(
+    r = rows.equal(
         "t", "q", "s", paper=100.0, value=103.0, unit="N", tolerance=0.02, expect="agrees", reason="r"
     )
     assert r.status == "differs"
     assert not r.as_expected
-    r = va.inequality(
+    r = rows.inequality(
         "t", "q", "s", limit=1.0, value=2.0, sense="below", unit="", expect="differs", reason="r"
     )
     assert r.status == "differs"
     assert r.as_expected
     assert r.relative_difference is None
-    r = va.within("t", "q", "s", low=1, high=3, values=(2.0, None), unit="", expect=None, reason="r")
+    r = rows.within("t", "q", "s", low=1, high=3, values=(2.0, None), unit="", expect=None, reason="r")
     assert r.status == "differs"
 
 
@@ -121,26 +122,26 @@ def test_cli_validate(tmp_path: Path) -> None:
 
 
 def test_missing_provider_module_is_a_row(monkeypatch: pytest.MonkeyPatch) -> None:
-    providers = dict(va.PROVIDERS)
-    monkeypatch.setattr(va, "PROVIDERS", providers)
+    providers = dict(rows.PROVIDERS)
+    monkeypatch.setattr(rows, "PROVIDERS", providers)
 
-    @va.provider("future", title="Future topic", modules=("ambdesign.no_such_module",))
-    def _future(design: object, results: object) -> list[va.Row]:
+    @rows.provider("future", title="Future topic", modules=("ambdesign.no_such_module",))
+    def _future(design: object, results: object) -> list[rows.Row]:
         raise AssertionError("must not run")
 
-    rows = va.validation_rows()
-    assert rows[-1].status == "not computed"
-    assert "ambdesign.no_such_module" in rows[-1].reason
+    page = va.validation_rows()
+    assert page[-1].status == "not computed"
+    assert "ambdesign.no_such_module" in page[-1].reason
 
 
 def test_cli_validate_exits_1_on_an_unexpected_row(monkeypatch: pytest.MonkeyPatch) -> None:
-    providers = dict(va.PROVIDERS)
-    monkeypatch.setattr(va, "PROVIDERS", providers)
+    providers = dict(rows.PROVIDERS)
+    monkeypatch.setattr(rows, "PROVIDERS", providers)
 
-    @va.provider("broken", title="Broken", modules=())
-    def _broken(design: object, results: object) -> list[va.Row]:
+    @rows.provider("broken", title="Broken", modules=())
+    def _broken(design: object, results: object) -> list[rows.Row]:
         return [
-            va.equal(
+            rows.equal(
                 "broken",
                 "q",
                 "s",

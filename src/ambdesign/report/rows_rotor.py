@@ -1,0 +1,421 @@
+"""Validation rows for the rotor and the passive bearings (paper sec. 2-3, Table 1).
+
+Registered with :func:`ambdesign.report.rows.provider`; the page is assembled
+by :mod:`ambdesign.report.validation`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+from ambdesign.report.rows import (
+    PAPER_POLAR_INERTIA,
+    RPM,
+    Row,
+    claim,
+    equal,
+    inequality,
+    provider,
+    stated_design,
+    with_polar_inertia,
+    within,
+)
+
+if TYPE_CHECKING:
+    from ambdesign.model import Design
+
+_GARBLED_IA = (
+    "Inconsistent printed parameter: with the printed I_a = 1.4e-4 kg m^2 the bound is this; "
+    "the paper's figure follows from I_a = 1.4e-5 kg m^2 (next rows), an exponent lost or "
+    "mistyped in print."
+)
+
+
+@provider("bounds", title="Stiffness bounds (sec. 2)", modules=("ambdesign.rotor.bounds",))
+def _bounds_rows(design: Design, results: Any) -> list[Row]:
+    from ambdesign.rotor import bounds
+
+    rotor = design.rotor
+    fwd, bwd = bounds.tilt_crossing_free_bounds(rotor)
+    fwd5, bwd5 = bounds.tilt_crossing_free_bounds(with_polar_inertia(design, PAPER_POLAR_INERTIA).rotor)
+    t = "bounds"
+    return [
+        equal(
+            t,
+            "Radial resonance-free bound m Ω_r²",
+            "sec. 2",
+            paper=35_092.0,
+            value=bounds.radial_resonance_free_bound(rotor),
+            unit="N/m",
+            tolerance=2e-5,
+            expect="agrees",
+            reason="Exact; printed to 1 N/m.",
+            digits=5,
+        ),
+        equal(
+            t,
+            "Radial unbalance-amplitude bound m Ω_r² (1 + e/X)",
+            "sec. 2",
+            paper=47_000.0,
+            value=bounds.radial_unbalance_bound(rotor),
+            unit="N/m",
+            tolerance=0.011,
+            expect="agrees",
+            reason="The exact bound is 47,023 N/m; the paper rounds it to the thousand "
+            "(tolerance half a printed unit, 500 N/m).",
+            digits=5,
+        ),
+        inequality(
+            t,
+            "Tilt stability: design k_θ above m g L",
+            "sec. 2, eq. 3-4",
+            limit=bounds.tilt_stability_bound(rotor),
+            value=results["bearings"].tilt_stiffness,
+            sense="above",
+            unit="N m/rad",
+            expect="agrees",
+            printed="k_θ > m g L (= 0.0432 N m/rad, not printed)",
+            reason="The paper states the condition only; m g L = 0.2 x 9.807 x 0.022 = 0.0432 N m/rad.",
+        ),
+        equal(
+            t,
+            "Crossing-free tilt bound, backward whirl, printed I_a",
+            "sec. 2, eq. 5, Fig. 4",
+            paper=55.0,
+            printed="55 N m/rad",
+            value=bwd,
+            unit="N m/rad",
+            tolerance=0.01,
+            expect="differs",
+            reason=_GARBLED_IA,
+            digits=3,
+        ),
+        equal(
+            t,
+            "Crossing-free tilt bound, forward whirl, printed I_a",
+            "sec. 2, eq. 5, Fig. 4",
+            paper=55.0,
+            printed="55 N m/rad",
+            value=fwd,
+            unit="N m/rad",
+            tolerance=0.01,
+            expect="differs",
+            reason=_GARBLED_IA,
+            digits=3,
+        ),
+        equal(
+            t,
+            "Crossing-free tilt bound (backward binds), I_a = 1.4e-5",
+            "sec. 2, eq. 5",
+            paper=55.0,
+            printed="55 N m/rad",
+            value=max(fwd5, bwd5),
+            unit="N m/rad",
+            tolerance=0.01,
+            expect="agrees",
+            reason="Reproduces with I_a = 1.4e-5 kg m^2 (forward then needs "
+            f"{fwd5:.1f} N m/rad); printed to 2 significant figures.",
+            digits=3,
+        ),
+    ]
+
+
+@provider(
+    "totals",
+    title="Bearing totals (sec. 3, 4.1)",
+    modules=("ambdesign.magnets.bearings",),
+)
+def _totals_rows(design: Design, results: Any) -> list[Row]:
+    from ambdesign.magnets.bearings import totals
+
+    stated = totals(stated_design(design))
+    passive_radial = sum(p.radial_stiffness for p in stated.passive)
+    passive_tilt = sum(p.tilt_stiffness for p in stated.passive)
+    t = "totals"
+    return [
+        equal(
+            t,
+            "Total passive radial stiffness (Table 1 sum)",
+            "sec. 3",
+            paper=46_000.0,
+            value=passive_radial,
+            unit="N/m",
+            tolerance=1e-9,
+            expect="agrees",
+            reason="Sum of Table 1.",
+            digits=5,
+        ),
+        equal(
+            t,
+            "Total radial stiffness with the active bearing",
+            "sec. 3, 4.1",
+            paper=47_000.0,
+            value=stated.radial_stiffness,
+            unit="N/m",
+            tolerance=1e-9,
+            expect="agrees",
+            reason="Table 1 plus the active bearing's 1,000 N/m; 23 N/m short of the exact "
+            "unbalance bound, which the spec relaxes to a warning with the paper's reason.",
+            digits=5,
+        ),
+        equal(
+            t,
+            "Total passive tilting stiffness (Table 1 sum)",
+            "sec. 3",
+            paper=18.02,
+            value=passive_tilt,
+            unit="N m/rad",
+            tolerance=1e-9,
+            expect="agrees",
+            reason="Sum of Table 1 (the active bearing adds 0.01 N m/rad).",
+        ),
+    ]
+
+
+@provider(
+    "crossings",
+    title="Tilt resonance and critical speeds (sec. 2, 3, 5)",
+    modules=("ambdesign.rotor.bounds",),
+)
+def _crossing_rows(design: Design, results: Any) -> list[Row]:
+    from ambdesign.magnets.bearings import totals
+    from ambdesign.rotor import bounds
+
+    stated = totals(stated_design(design))
+    k_t = sum(p.tilt_stiffness for p in stated.passive)  # the paper's 18.02
+    fwd, bwd = bounds.tilt_crossings(design.rotor, k_t)
+    rotor5 = with_polar_inertia(design, PAPER_POLAR_INERTIA).rotor
+    fwd5, bwd5 = bounds.tilt_crossings(rotor5, k_t)
+    rpm_ = [None if w is None else w * RPM for w in (fwd, bwd, fwd5, bwd5)]
+    f, b, f5, b5 = rpm_
+    t = "crossings"
+    rows = [
+        equal(
+            t,
+            "Tilt resonance of k_θ = 18.02 N m/rad (first crossing, backward), printed I_a",
+            "sec. 3",
+            paper=2_200.0,
+            value=b if b is not None else math.nan,
+            unit="rpm",
+            tolerance=0.05,
+            expect="differs",
+            reason="Inconsistent printed parameter: with I_a = 1.4e-4 the crossings are "
+            f"{b:,.0f} rpm (backward) and {f:,.0f} rpm (forward); the paper's 2,200 follows "
+            "from I_a = 1.4e-5 (next row).",
+        ),
+        equal(
+            t,
+            "Tilt resonance of k_θ = 18.02 N m/rad (first crossing, backward), I_a = 1.4e-5",
+            "sec. 3",
+            paper=2_200.0,
+            value=b5 if b5 is not None else math.nan,
+            unit="rpm",
+            tolerance=0.05,
+            expect="agrees",
+            reason=f"Crossings at {b5:,.0f} (backward) and {f5:,.0f} rpm (forward) bracket the "
+            "paper's value; 2,200 is quoted to two significant figures, as read off Fig. 4 "
+            "(tolerance 5 %).",
+        ),
+        within(
+            t,
+            "Tilt crossings inside the measured vibration peak, printed I_a",
+            "sec. 5, Fig. 15",
+            low=2_000.0,
+            high=3_000.0,
+            values=(b, f),
+            unit="rpm",
+            expect="differs",
+            printed="peak between 2,000 and 3,000 rpm",
+            reason="With the printed I_a the forward crossing (3,201 rpm) falls outside the "
+            "measured band: the printed I_a is inconsistent with the experiment too.",
+        ),
+        within(
+            t,
+            "Tilt crossings inside the measured vibration peak, I_a = 1.4e-5",
+            "sec. 5, Fig. 15",
+            low=2_000.0,
+            high=3_000.0,
+            values=(b5, f5),
+            unit="rpm",
+            expect="agrees",
+            printed="peak between 2,000 and 3,000 rpm",
+            reason="Both crossings lie in the band where the paper measures the largest radial vibration.",
+        ),
+    ]
+    radial = results["bounds"].radial_resonance
+    rows.append(
+        inequality(
+            t,
+            "Radial critical speed of k_r = 47,000 N/m above rated speed",
+            "sec. 2",
+            limit=design.rotor.rated_speed * RPM,
+            value=(radial or 0.0) * RPM,
+            sense="above",
+            unit="rpm",
+            expect="agrees",
+            reason=f"√(k_r/m) = {(radial or 0.0) * RPM:,.0f} rpm: the resonance is placed above "
+            "the rated 4,000 rpm, as the paper designs it (the number itself is not printed).",
+        )
+    )
+    rows.extend(_unbalance_rows(design, results))
+    return rows
+
+
+def _unbalance_rows(design: Design, results: Any) -> list[Row]:
+    from ambdesign.analyses import ANALYSES
+
+    if "unbalance" not in ANALYSES:
+        return []
+    u = results["unbalance"]
+    return [
+        inequality(
+            "crossings",
+            "Steady radial vibration at rated speed within half the bearing gap",
+            "sec. 2, 5, Fig. 15",
+            limit=design.rotor.bearing_gap / 2 * 1e6,
+            value=u.at_rated * 1e6,
+            sense="below",
+            unit="µm",
+            expect="agrees",
+            printed="< 250 µm (half the 0.5 mm gap)",
+            reason=f"Damped steady response (modal damping {design.rotor.damping_ratio:g}, assumed) with "
+            "47,000 N/m: just inside, as the paper's 'just enough' says.",
+        )
+    ]
+
+
+_TABLE1 = (
+    ("radial_stiffness", "radial stiffness", "N/m"),
+    ("tilt_stiffness", "tilting stiffness", "N m/rad"),
+    ("axial_instability", "axial instability", "N/m"),
+    ("axial_force", "axial force", "N"),
+)
+
+
+_RING_STUDY = "II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4"
+
+
+_FOOTNOTE = {"3+3": 33_450.0, "3+4": 38_000.0, "4+4": 44_510.0}
+
+
+@provider("passive", title="Passive bearings (Table 1, sec. 3)", modules=("ambdesign.magnets.rings",))
+def _passive_rows(design: Design, results: Any) -> list[Row]:
+    t = "passive"
+    rows: list[Row] = []
+    for b in stated_design(design).passive_bearings:
+        st = b.stated
+        assert st is not None
+        rows.append(
+            equal(
+                t,
+                f"Bearing {b.name}: axial instability against Earnshaw's 2 k_r",
+                "Table 1",
+                paper=st.axial_instability,
+                value=2.0 * st.radial_stiffness,
+                unit="N/m",
+                tolerance=0.05,
+                expect="agrees" if b.name == "II" else "differs",
+                printed=f"{st.axial_instability:,.0f} N/m",
+                reason="Earnshaw's theorem, exact for rigid magnets without iron, makes a coaxial pair's "
+                "axial instability twice its radial stiffness (gate earnshaw-consistency). Bearing II "
+                "obeys it within 2 %; bearing I breaks it by 39 %: the finite-element model has iron or "
+                "µr > 1, or Table 1 is inconsistent.",
+                digits=5,
+            )
+        )
+    with_rings = [b for b in design.passive_bearings if b.has_geometry and b.stated is not None]
+    if not with_rings:
+        rows.append(_not_computed(t, "Table 1 from ring geometry", "The spec gives no ring geometry."))
+        return rows
+    from ambdesign.magnets.rings import compute_bearing
+
+    for b in with_rings:
+        g = compute_bearing(b)
+        st = b.stated
+        assert st is not None
+        for key, label, unit in _TABLE1:
+            forced = b.name == "I" and key == "axial_instability"
+            rows.append(
+                equal(
+                    t,
+                    f"Bearing {b.name} {label} from the chosen ring geometry",
+                    "Table 1",
+                    paper=getattr(st, key),
+                    value=getattr(g, key),
+                    unit=unit,
+                    tolerance=0.05,
+                    expect="differs" if forced else None,
+                    reason=(
+                        "Earnshaw: rigid magnets give exactly 2 k_r, so no geometry reaches Table 1's "
+                        "26,300 N/m with 8,000 N/m radial."
+                        if forced
+                        else "Modelling choice: the paper gives no dimensions; the spec's rings are chosen "
+                        "so the coaxial rigid-magnet model (no iron) comes near Table 1 (tolerance 5 %, "
+                        "docs/passive.md); finite elements with iron need not be reachable."
+                    ),
+                    digits=4,
+                )
+            )
+    rows.extend(_ring_count_rows())
+    return rows
+
+
+def _ring_count_rows() -> list[Row]:
+    """The sec. 3 footnote study (3+3, 3+4, 4+4 rings), as ``ambdesign passive --study`` runs it."""
+    from ambdesign.magnets.rings import study
+    from ambdesign.spec import bundled_spec_path
+    from ambdesign.spec.variants import study_variants
+
+    params, variants = study_variants(bundled_spec_path(), [_RING_STUDY], label="fan.yaml (bundled)")
+    result = study(variants, parameters=tuple(params), studied=("II",))
+    radial = {
+        p.label: next(b.radial_stiffness for b in p.bearings if b.name == "II") for p in result.points
+    }
+    t = "passive"
+    rows = [
+        equal(
+            t,
+            f"Bearing II radial stiffness with {label} rings (outer + inner)",
+            "sec. 3 footnote",
+            paper=_FOOTNOTE[label],
+            value=radial[label],
+            unit="N/m",
+            tolerance=0.05,
+            expect=None,
+            reason="Modelling choice: the study varies the ring counts of the chosen geometry (rigid "
+            "magnets, no iron); the paper's finite-element geometry is not published.",
+            digits=5,
+        )
+        for label in ("3+3", "4+4")
+        if label in radial
+    ]
+    order = [radial.get(k, math.nan) for k in ("3+3", "3+4", "4+4")]
+    rows.append(
+        claim(
+            t,
+            "Ring-count ordering: 3+3 < 3+4 < 4+4 in radial stiffness",
+            "sec. 3 footnote",
+            printed="33,450 < 38,000 < 44,510 N/m",
+            holds=order[0] < order[1] < order[2],
+            value_text=" < ".join(f"{x:,.0f}" for x in order) + " N/m",
+            expect="agrees",
+            reason=f"`ambdesign passive --study '{_RING_STUDY}'` on the bundled fan's chosen rings: the "
+            "paper's ordering, which motivates its 3 + 4 compromise.",
+        )
+    )
+    return rows
+
+
+def _not_computed(topic: str, quantity: str, reason: str) -> Row:
+    return Row(
+        topic=topic,
+        quantity=quantity,
+        source="-",
+        paper_text="-",
+        value_text="-",
+        status="not computed",
+        expect=None,
+        reason=reason,
+        kind="claim",
+    )
