@@ -18,7 +18,7 @@ from ambdesign.errors import DesignError
 from ambdesign.gates.verdict import run_check
 from ambdesign.io import dumps_json
 from ambdesign.model import Design
-from ambdesign.report import document as rp
+from ambdesign.report import build, document, sections
 from ambdesign.report.html import render_html
 from ambdesign.report.markdown import render_markdown
 
@@ -42,54 +42,54 @@ ORDER = [
 
 
 @pytest.fixture(scope="module")
-def fan_report(fan_design: Design) -> rp.Report:
+def fan_report(fan_design: Design) -> document.Report:
     """The bundled fan's report, built once for the module."""
-    return rp.build_report(fan_design, spec_label="fan.yaml (bundled)", generated=STAMP)
+    return build.build_report(fan_design, spec_label="fan.yaml (bundled)", generated=STAMP)
 
 
 # --------------------------------------------------------------------------- content
 
 
-def test_core_sections_present(fan_report: rp.Report) -> None:
+def test_core_sections_present(fan_report: document.Report) -> None:
     ids = [s.id for s in fan_report.sections]
-    assert list(rp.sections()) == ORDER
+    assert list(sections.sections()) == ORDER
     assert ids == [i for i in ORDER if i in ids]
     assert {"verdict", "spec", "bounds", "campbell", "bearings", "budget", "controller"} <= set(ids)
     # every registered section is either built or omitted with a reason
-    assert {*ids, *(o.id for o in fan_report.omitted)} == set(rp.sections())
+    assert {*ids, *(o.id for o in fan_report.omitted)} == set(sections.sections())
     for o in fan_report.omitted:
         assert o.reason
 
 
-def test_every_section_states_assumptions_and_equations(fan_report: rp.Report) -> None:
+def test_every_section_states_assumptions_and_equations(fan_report: document.Report) -> None:
     for s in fan_report.sections:
         assert s.assumptions, s.id
         assert s.equations, s.id
 
 
-def test_verdict_is_the_check_document(fan_design: Design, fan_report: rp.Report) -> None:
+def test_verdict_is_the_check_document(fan_design: Design, fan_report: document.Report) -> None:
     """The report's check.json equals `ambdesign check --json` for the same spec."""
     expected = run_check(fan_design, spec_label="fan.yaml (bundled)").to_dict()
     assert fan_report.check == expected
     assert fan_report.passed == expected["passed"]
 
 
-def test_bounds_section_shows_the_bounds_result(fan_design: Design, fan_report: rp.Report) -> None:
+def test_bounds_section_shows_the_bounds_result(fan_design: Design, fan_report: document.Report) -> None:
     """Numbers in the section are the bounds analysis' values, formatted (not recomputed)."""
     from ambdesign.analyses import Results
 
     b = Results(fan_design)["bounds"]
     sec = next(s for s in fan_report.sections if s.id == "bounds")
-    table = next(x for x in sec.blocks if isinstance(x, rp.Table))
+    table = next(x for x in sec.blocks if isinstance(x, document.Table))
     cells = [c for row in table.rows for c in row]
-    assert rp.q(b.radial_resonance_free, "N/m") in cells
-    assert rp.q(b.tilt_crossing_free_backward, "N m/rad") in cells
+    assert sections.q(b.radial_resonance_free, "N/m") in cells
+    assert sections.q(b.tilt_crossing_free_backward, "N m/rad") in cells
     assert "35,092 N/m" in cells
 
 
-def test_spec_section_shows_display_units(fan_report: rp.Report) -> None:
+def test_spec_section_shows_display_units(fan_report: document.Report) -> None:
     sec = next(s for s in fan_report.sections if s.id == "spec")
-    rotor = next(x for x in sec.blocks if isinstance(x, rp.Table) and x.caption == "Rotor")
+    rotor = next(x for x in sec.blocks if isinstance(x, document.Table) and x.caption == "Rotor")
     values = dict(rotor.rows)
     assert values["rated_speed"] == "4,000 rpm"
     assert values["eccentricity"] == "85 µm"
@@ -97,7 +97,7 @@ def test_spec_section_shows_display_units(fan_report: rp.Report) -> None:
     assert values["inertia_polar"] == "0.00014 kg m²"
 
 
-def test_every_figure_is_a_readable_png(fan_report: rp.Report) -> None:
+def test_every_figure_is_a_readable_png(fan_report: document.Report) -> None:
     import matplotlib.image as mpimg
     import numpy as np
 
@@ -113,9 +113,9 @@ def test_every_figure_is_a_readable_png(fan_report: rp.Report) -> None:
 # --------------------------------------------------------------------------- registry
 
 
-def _isolated_sections(monkeypatch: pytest.MonkeyPatch) -> dict[str, rp.SectionDef]:
-    registry: dict[str, rp.SectionDef] = {}
-    monkeypatch.setattr(rp, "SECTIONS", registry)
+def _isolated_sections(monkeypatch: pytest.MonkeyPatch) -> dict[str, sections.SectionDef]:
+    registry: dict[str, sections.SectionDef] = {}
+    monkeypatch.setattr(sections, "SECTIONS", registry)
     return registry
 
 
@@ -124,11 +124,11 @@ def test_section_with_unknown_analysis_is_omitted(
 ) -> None:
     _isolated_sections(monkeypatch)
 
-    @rp.section("nowhere", title="Nowhere", analyses=("no-such-analysis",))
-    def _nowhere(ctx: rp.Context) -> rp.Body:
+    @sections.section("nowhere", title="Nowhere", analyses=("no-such-analysis",))
+    def _nowhere(ctx: sections.Context) -> document.Body:
         raise AssertionError("must not run")
 
-    r = rp.build_report(fan_design, spec_label="x", generated=STAMP)
+    r = build.build_report(fan_design, spec_label="x", generated=STAMP)
     assert r.sections == ()
     assert r.omitted[0].id == "nowhere"
     assert "no-such-analysis" in r.omitted[0].reason
@@ -137,54 +137,54 @@ def test_section_with_unknown_analysis_is_omitted(
 def test_omit_and_design_error_are_notes(fan_design: Design, monkeypatch: pytest.MonkeyPatch) -> None:
     _isolated_sections(monkeypatch)
 
-    @rp.section("a", title="A")
-    def _a(ctx: rp.Context) -> rp.Omit:
-        return rp.Omit("no lift-off settings")
+    @sections.section("a", title="A")
+    def _a(ctx: sections.Context) -> document.Omit:
+        return document.Omit("no lift-off settings")
 
-    @rp.section("b", title="B")
-    def _b(ctx: rp.Context) -> rp.Body:
+    @sections.section("b", title="B")
+    def _b(ctx: sections.Context) -> document.Body:
         raise DesignError("expected a stabilising controller, instead received none")
 
-    @rp.section("c", title="C")
-    def _c(ctx: rp.Context) -> rp.Body:
+    @sections.section("c", title="C")
+    def _c(ctx: sections.Context) -> document.Body:
         missing = ctx.plot("ambdesign.no_such_module:plot_x", None, name="x", caption="x")
-        return rp.Body(blocks=(rp.Paragraph("ok"), missing), assumptions=("a",), equations=("e",))
+        return document.Body(blocks=(document.Paragraph("ok"), missing), assumptions=("a",), equations=("e",))
 
-    r = rp.build_report(fan_design, spec_label="x", generated=STAMP)
+    r = build.build_report(fan_design, spec_label="x", generated=STAMP)
     assert [o.reason for o in r.omitted] == [
         "no lift-off settings",
         "does not apply to this design: expected a stabilising controller, instead received none",
     ]
     (c,) = r.sections
-    assert isinstance(c.blocks[1], rp.Note)
+    assert isinstance(c.blocks[1], document.Note)
     assert "not part of this ambdesign build" in c.blocks[1].text
 
 
 def test_other_errors_propagate(fan_design: Design, monkeypatch: pytest.MonkeyPatch) -> None:
     _isolated_sections(monkeypatch)
 
-    @rp.section("bad", title="Bad")
-    def _bad(ctx: rp.Context) -> rp.Body:
+    @sections.section("bad", title="Bad")
+    def _bad(ctx: sections.Context) -> document.Body:
         raise ZeroDivisionError
 
     with pytest.raises(ZeroDivisionError):
-        rp.build_report(fan_design, spec_label="x", generated=STAMP)
+        build.build_report(fan_design, spec_label="x", generated=STAMP)
 
 
 def test_table_rejects_ragged_rows() -> None:
     with pytest.raises(ValueError, match="expected 2 cells"):
-        rp.Table(("a", "b"), (("1",),))
+        document.Table(("a", "b"), (("1",),))
 
 
 # --------------------------------------------------------------------------- renderers
 
 
-def test_renderings_are_deterministic(fan_design: Design, fan_report: rp.Report) -> None:
+def test_renderings_are_deterministic(fan_design: Design, fan_report: document.Report) -> None:
     """A second build gives the same bytes (figures included); a subset keeps the test fast."""
     import dataclasses
 
     subset = {"verdict", "spec", "bounds", "campbell", "budget"}
-    again = rp.build_report(fan_design, spec_label="fan.yaml (bundled)", generated=STAMP, only=subset)
+    again = build.build_report(fan_design, spec_label="fan.yaml (bundled)", generated=STAMP, only=subset)
     ref = dataclasses.replace(
         fan_report, sections=tuple(s for s in fan_report.sections if s.id in subset), omitted=()
     )
@@ -193,7 +193,7 @@ def test_renderings_are_deterministic(fan_design: Design, fan_report: rp.Report)
     assert render_markdown(again) == render_markdown(ref)
 
 
-def test_html_is_self_contained_and_prints(fan_report: rp.Report) -> None:
+def test_html_is_self_contained_and_prints(fan_report: document.Report) -> None:
     html = render_html(fan_report)
     assert html.startswith("<!DOCTYPE html>")
     assert "@media print" in html
@@ -210,7 +210,7 @@ def test_html_is_self_contained_and_prints(fan_report: rp.Report) -> None:
         assert base64.b64decode(src.split(",", 1)[1])[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_markdown_names_its_figures(fan_report: rp.Report) -> None:
+def test_markdown_names_its_figures(fan_report: document.Report) -> None:
     text, files = render_markdown(fan_report)
     assert text.startswith(f"# {fan_report.title}")
     assert set(files) == {f"figures/{f.name}.png" for f in fan_report.figures}
@@ -221,7 +221,7 @@ def test_markdown_names_its_figures(fan_report: rp.Report) -> None:
 
 
 def test_markdown_escapes_table_pipes() -> None:
-    r = rp.Report(
+    r = document.Report(
         title="t",
         design_name="d",
         spec="s",
@@ -229,10 +229,10 @@ def test_markdown_escapes_table_pipes() -> None:
         generated=STAMP,
         passed=True,
         sections=(
-            rp.Section(
+            document.Section(
                 id="x",
                 title="X",
-                blocks=(rp.Table(("a", "b"), (("|x|", "2"),)),),
+                blocks=(document.Table(("a", "b"), (("|x|", "2"),)),),
                 assumptions=(),
                 equations=(),
             ),
@@ -244,18 +244,18 @@ def test_markdown_escapes_table_pipes() -> None:
     assert "| \\|x\\| | 2 |" in text
 
 
-def test_write_report_refuses_to_overwrite(tmp_path: Path, fan_report: rp.Report) -> None:
+def test_write_report_refuses_to_overwrite(tmp_path: Path, fan_report: document.Report) -> None:
     from ambdesign.errors import OutputExistsError
 
     out = tmp_path / "r"
-    written = rp.write_report(fan_report, out)
+    written = build.write_report(fan_report, out)
     assert [p.name for p in written[:3]] == ["report.html", "report.md", "check.json"]
     assert (out / "check.json").read_text() == dumps_json(fan_report.check)
     before = (out / "report.html").read_bytes()
     with pytest.raises(OutputExistsError, match="--force"):
-        rp.write_report(fan_report, out)
+        build.write_report(fan_report, out)
     assert (out / "report.html").read_bytes() == before
-    rp.write_report(fan_report, out, force=True)
+    build.write_report(fan_report, out, force=True)
 
 
 # --------------------------------------------------------------------------- CLI
@@ -268,7 +268,7 @@ def _main(*args: str) -> int:
     return int(exc.value.code or 0)
 
 
-def test_cli_report_writes_the_folder(tmp_path: Path, fan_report: rp.Report) -> None:
+def test_cli_report_writes_the_folder(tmp_path: Path, fan_report: document.Report) -> None:
     out = tmp_path / "out"
     runner = CliRunner()
     res = runner.invoke(app, ["report", "-o", str(out), "--quiet"])
@@ -309,9 +309,9 @@ def _render_module() -> object:
     shutil.which("chromium") is None and not os.environ.get("CI"),
     reason="Debian's chromium is not installed (CI installs it and never skips this test)",
 )
-def test_report_renders_in_headless_chromium(tmp_path: Path, fan_report: rp.Report) -> None:
+def test_report_renders_in_headless_chromium(tmp_path: Path, fan_report: document.Report) -> None:
     """docs/render_report.py: Chromium renders the page, screenshots are not blank, it prints."""
-    rp.write_report(fan_report, tmp_path / "r")
+    build.write_report(fan_report, tmp_path / "r")
     mod = _render_module()
     problems = mod.render(tmp_path / "r", tmp_path / "shots")  # type: ignore[attr-defined]
     assert problems == []
@@ -322,7 +322,7 @@ def test_report_renders_in_headless_chromium(tmp_path: Path, fan_report: rp.Repo
 
 
 @pytest.fixture(scope="module")
-def geometry_frf_report() -> rp.Report:
+def geometry_frf_report() -> document.Report:
     """The fan with ring geometry and the synthetic measured response: every optional section."""
     import dataclasses
 
@@ -331,17 +331,17 @@ def geometry_frf_report() -> rp.Report:
     fan = load_design(ROOT / "configs" / "fan.yaml", frf=ROOT / "configs" / "fan-frf.csv")
     rings = tuple(dataclasses.replace(b, use="geometry") for b in fan.passive_bearings)
     design = dataclasses.replace(fan, passive_bearings=rings)
-    return rp.build_report(design, spec_label="configs/fan.yaml (rings in use)", generated=STAMP)
+    return build.build_report(design, spec_label="configs/fan.yaml (rings in use)", generated=STAMP)
 
 
-def test_optional_sections_appear_when_the_spec_allows(geometry_frf_report: rp.Report) -> None:
+def test_optional_sections_appear_when_the_spec_allows(geometry_frf_report: document.Report) -> None:
     ids = [s.id for s in geometry_frf_report.sections]
     assert ids == ORDER
     assert geometry_frf_report.omitted == ()
     names = {f.name for f in geometry_frf_report.figures}
     assert {"robust-small-gain", "bearings-tradeoff", "campbell-campbell", "liftoff-liftoff"} <= names
     bearings = next(s for s in geometry_frf_report.sections if s.id == "bearings")
-    tables = [b for b in bearings.blocks if isinstance(b, rp.Table)]
+    tables = [b for b in bearings.blocks if isinstance(b, document.Table)]
     diff = next(b for b in tables if b.caption.startswith("Ring geometry"))
     assert {row[0] for row in diff.rows} == {"I", "II"}
 
@@ -354,6 +354,6 @@ def test_missing_measured_response_omits_robust_with_reason(fan_design: Design) 
         measured=dataclasses.replace(fan_design.measured, frf=None),
         plant=dataclasses.replace(fan_design.plant, structural_modes=()),
     )
-    r = rp.build_report(bare, spec_label="x", generated=STAMP, only={"robust"})
+    r = build.build_report(bare, spec_label="x", generated=STAMP, only={"robust"})
     assert r.sections == ()
     assert "modelling error" in r.omitted[0].reason

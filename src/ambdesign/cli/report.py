@@ -38,7 +38,7 @@ def report(
     import datetime
 
     from ambdesign.cli.common import load_design
-    from ambdesign.report.document import build_report, write_report
+    from ambdesign.report.build import build_report, write_report
 
     if quiet:
         STATE.quiet = True

@@ -11,19 +11,8 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from ambdesign.report.document import (
-    Block,
-    Body,
-    Context,
-    Figure,
-    Note,
-    Omit,
-    Paragraph,
-    Table,
-    q,
-    rpm,
-    section,
-)
+from ambdesign.report.document import Block, Body, Figure, Note, Omit, Paragraph, Table
+from ambdesign.report.sections import Context, q, rpm, section
 
 
 @section("budget", title="Active bearing and axial budget", analyses=("actuator", "budget"))

@@ -2,7 +2,7 @@
 
 The Markdown names its figures by relative path (``figures/<name>.png``);
 :func:`render_markdown` returns the text and the figure files to write, and
-the writer (:func:`ambdesign.report.document.write_report`) puts them in one folder
+the writer (:func:`ambdesign.report.build.write_report`) puts them in one folder
 with the JSON of ``check``.
 """
 

@@ -1,6 +1,6 @@
 """Report sections: the verdict with its gates, and the spec with units.
 
-Registered in :data:`ambdesign.report.document.SECTION_MODULES`; each section is one
+Registered in :data:`ambdesign.report.sections.SECTION_MODULES`; each section is one
 function (see :mod:`ambdesign.report.document`).
 """
 
@@ -11,18 +11,8 @@ from pathlib import Path
 from typing import Any
 
 from ambdesign.display import fmt
-from ambdesign.report.document import (
-    Block,
-    Body,
-    Context,
-    Note,
-    Paragraph,
-    Table,
-    dataclass_rows,
-    field_value,
-    gates_table,
-    section,
-)
+from ambdesign.report.document import Block, Body, Note, Paragraph, Table
+from ambdesign.report.sections import Context, dataclass_rows, field_value, gates_table, section
 
 
 def _rings_table(title: str, rings: Sequence[Any]) -> Table:

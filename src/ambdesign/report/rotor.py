@@ -10,19 +10,8 @@ from __future__ import annotations
 import math
 
 from ambdesign.display import fmt
-from ambdesign.report.document import (
-    Block,
-    Body,
-    Context,
-    Figure,
-    Note,
-    Omit,
-    Paragraph,
-    Table,
-    q,
-    rpm,
-    section,
-)
+from ambdesign.report.document import Block, Body, Figure, Note, Omit, Paragraph, Table
+from ambdesign.report.sections import Context, q, rpm, section
 
 
 @section("bounds", title="Stiffness bounds", analyses=("bounds",))
