@@ -37,7 +37,8 @@ from ambdesign.cli.common import (
 )
 
 if TYPE_CHECKING:
-    from ambdesign.magnets.rings import PassiveBearingResult, PassiveStudy
+    from ambdesign.magnets.result import PassiveBearingResult
+    from ambdesign.magnets.rings import PassiveStudy
     from ambdesign.model import Design, PassiveBearing
 
 #: properties of Table 1, in its order: (field, label, display unit, factor from SI)

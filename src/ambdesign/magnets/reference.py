@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from ambdesign.errors import DesignError
-from ambdesign.magnets.rings import PassiveBearingResult, result_from_moments
+from ambdesign.magnets.result import PassiveBearingResult, result_from_moments
 from ambdesign.model import PassiveBearing, Ring
 
 #: finite-difference steps: translation [m] and tilt [rad]; the truncation

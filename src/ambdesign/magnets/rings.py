@@ -73,18 +73,18 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import asdict, dataclass
-from typing import Any, Literal
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ambdesign.errors import DesignError
 from ambdesign.magnets.elliptic import ellipkm_e, elliprj
+from ambdesign.magnets.result import Method, PassiveBearingResult, result_from_moments
 from ambdesign.model import PassiveBearing, Ring
 
 FloatArray = NDArray[np.float64]
-Method = Literal["fast", "reference"]
 
 #: vacuum permeability [H/m] (CODATA 2022, as scipy.constants.mu_0; not imported
 #: from scipy here because ``import scipy.constants`` costs ~0.2 s on the
@@ -95,60 +95,6 @@ MU_0 = 1.25663706127e-6
 #: quadrature converges geometrically (tests: 1e-9 relative at this count for
 #: gaps down to 2 % of the ring width).
 QUADRATURE_NODES = 32
-
-
-@dataclass(frozen=True)
-class PassiveBearingResult:
-    """Properties of one passive bearing at the nominal coaxial pose.
-
-    Attributes
-    ----------
-    name : str
-        Bearing name.
-    method : {"fast", "reference"}
-        ``fast``: this module's closed forms; ``reference``: magpylib meshing.
-    pivot : float
-        Axial position of the tilt pivot [m] (rotor frame, O at 0).
-    axial_force : float
-        Axial force on the rotor [N], positive up.
-    radial_stiffness : float
-        k_r = -dF_x/dx [N/m], positive restoring.
-    axial_instability : float
-        dF_z/dz [N/m], positive destabilising (= -k_z).
-    tilt_stiffness : float
-        k_t = -dT_y/dtheta about the pivot [N m/rad], positive restoring.
-    coupling : float
-        Force-tilt coupling k_xt = -dF_x/dtheta = -dT_y/dx about the pivot
-        [N/rad]; positive when the bearing's radial force acts above the pivot.
-    tilt_centre : float
-        Axial position e where the coupling vanishes, e = pivot + k_xt / k_r [m]
-        (nan when k_r = 0).
-    tilt_stiffness_centre : float
-        k_t about ``tilt_centre`` [N m/rad].
-    earnshaw_residual : float
-        (dF_z/dz - 2 k_r) / (2 |k_r|): zero for rigid magnets (Earnshaw).
-    """
-
-    name: str
-    method: Method
-    pivot: float
-    axial_force: float
-    radial_stiffness: float
-    axial_instability: float
-    tilt_stiffness: float
-    coupling: float
-    tilt_centre: float
-    tilt_stiffness_centre: float
-    earnshaw_residual: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (SI)."""
-        return asdict(self)
-
-    @property
-    def axial_stiffness(self) -> float:
-        """k_z = -dF_z/dz [N/m] (negative for a passive bearing)."""
-        return -self.axial_instability
 
 
 # --------------------------------------------------------------------------
@@ -448,44 +394,6 @@ def compute_bearing(
         axial_instability=mo.axial,
         coupling=mo.coupling,
         tilt=mo.tilt,
-    )
-
-
-def result_from_moments(
-    name: str,
-    method: Method,
-    pivot: float,
-    *,
-    force: float,
-    radial: float,
-    axial_instability: float,
-    coupling: float,
-    tilt: float,
-) -> PassiveBearingResult:
-    """Assemble a result, adding the coupling-free centre and the Earnshaw residual.
-
-    e = pivot + k_xt / k_r; k_t(e) = k_t(p) - (e - p) F_z - (e - p)^2 k_r
-    (module docstring, parallel-axis rule).
-    """
-    if radial != 0.0:
-        d = coupling / radial
-        centre = pivot + d
-        tilt_centre = tilt - d * force - d * d * radial
-        residual = (axial_instability - 2.0 * radial) / (2.0 * abs(radial))
-    else:
-        centre = tilt_centre = residual = math.nan
-    return PassiveBearingResult(
-        name=name,
-        method=method,
-        pivot=pivot,
-        axial_force=force,
-        radial_stiffness=radial,
-        axial_instability=axial_instability,
-        tilt_stiffness=tilt,
-        coupling=coupling,
-        tilt_centre=centre,
-        tilt_stiffness_centre=tilt_centre,
-        earnshaw_residual=residual,
     )
 
 
