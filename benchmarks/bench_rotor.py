@@ -14,7 +14,9 @@ Rows (medians over ``--runs`` repetitions, milliseconds):
 - the minimum-acceleration search: batched k-section beside plain bisection
   (one run-up per step, same integrator, same tolerance);
 - what ``ambdesign check`` pays: the ``campbell``, ``unbalance`` and ``runup``
-  analyses of the bundled fan, and the import of their modules.
+  analyses of the fan (the paper's reading: Table 1 alone, fixed-point model; the free
+  rotor rows place its bearings at 35 and 4 mm, a stable free body), and the import of
+  their modules.
 
 Run: ``python benchmarks/bench_rotor.py [--runs 7]``.
 """
@@ -155,7 +157,15 @@ def main() -> None:
     from ambdesign.rotor.rigid import assemble
     from ambdesign.spec import load_spec
 
-    fan = load_spec(ROOT / "configs" / "fan.yaml")
+    bundled = load_spec(ROOT / "configs" / "fan.yaml")
+    # the paper's reading (Table 1 alone: bearing planes unknown, fixed-point model); with its
+    # rings the bundled fan is a statically unstable free body, which has no run-up to time
+    fan = dataclasses.replace(
+        bundled,
+        passive_bearings=tuple(
+            dataclasses.replace(b, rotor_rings=(), stator_rings=()) for b in bundled.passive_bearings
+        ),
+    )
     placed = dataclasses.replace(
         fan,
         passive_bearings=tuple(

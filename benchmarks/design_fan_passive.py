@@ -131,8 +131,9 @@ def yaml_section(bearings: dict[str, PassiveBearing]) -> str:
     return f"""passive_bearings:
   # Ring geometry: the paper gives no dimensions. These are CHOSEN (benchmarks/design_fan_passive.py,
   # docs/passive.md) so that the coaxial rigid-magnet model (NdFeB Br 1.23 T, no iron) comes as close
-  # to Table 1 as it can. `use: stated` keeps the paper's Table 1 in the analyses and shows the
-  # geometry beside it; delete those lines to design from the rings.
+  # to Table 1 as it can. `use: stated` keeps the paper's Table 1 stiffnesses in the analyses and
+  # shows the geometry beside it; the rings still place each bearing (its force centre) for the
+  # free rigid rotor. Delete the `use` lines to design from the rings.
   - name: I                        # sec. 3, Fig. 5: two axially polarised rings in attraction
     stated:                        # Table 1 (finite elements)
       radial_stiffness: 8000 N/m

@@ -20,6 +20,10 @@ rotor:
   vibration_limit: 0.25 mm         # sec. 2, half of the bearing gap
   damping_ratio: 0.02              # assumed: the paper gives no damping (air-borne rotor, eddy
                                    # currents in the magnets); needed for finite resonance amplitudes
+  # model: the free rigid rotor (translation and tilt coupled) is the default whenever every
+  # bearing plane is known; here the rings give them (their force centres). With these rings the
+  # fan is statically unstable as a free body (static-stability, docs/rotor.md). `model: fixed-point`
+  # reads it with the paper's simplification (pivot O held radially), named as an assumption.
 
 runup:
   acceleration: 700 rad/s^2        # assumed, 0.6 s to rated. The paper says only "as long as the
@@ -32,8 +36,9 @@ runup:
 passive_bearings:
   # Ring geometry: the paper gives no dimensions. These are CHOSEN (benchmarks/design_fan_passive.py,
   # docs/passive.md) so that the coaxial rigid-magnet model (NdFeB Br 1.23 T, no iron) comes as close
-  # to Table 1 as it can. `use: stated` keeps the paper's Table 1 in the analyses and shows the
-  # geometry beside it; delete those lines to design from the rings.
+  # to Table 1 as it can. `use: stated` keeps the paper's Table 1 stiffnesses in the analyses and
+  # shows the geometry beside it; the rings still place each bearing (its force centre) for the
+  # free rigid rotor. Delete the `use` lines to design from the rings.
   - name: I                        # sec. 3, Fig. 5: two axially polarised rings in attraction
     stated:                        # Table 1 (finite elements)
       radial_stiffness: 8000 N/m
@@ -105,9 +110,9 @@ liftoff:                           # sec. 5, Fig. 11-12
   duration: 0.5 s
 
 analysis:
-  speed_range: [0 rpm, 5000 rpm]   # 1.25 x rated
+  # speed_range: derived when absent, [0, 1.25 x rated_speed] (here 0-5,000 rpm)
   speed_points: 400
-  operating_range: [0 rpm, 4000 rpm]
+  # operating_range: derived when absent, [0, rated_speed] (here 0-4,000 rpm)
   harmonics: [1]
   frequency_range: [1 Hz, 10 kHz]  # identification range of sec. 4.1 is 10 Hz - 10 kHz
   frequency_points: 2000

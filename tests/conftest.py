@@ -74,3 +74,37 @@ def _write_spec(folder: Path, text: str, name: str = "spec.yaml") -> Path:
     path = folder / name
     path.write_text(text, encoding="utf-8")
     return path
+
+
+def table_1_only(text: str) -> str:
+    """The fan spec text without its ring geometry: Table 1 values alone, bearing planes unknown."""
+    head, rest = text.split("passive_bearings:\n", 1)
+    section, tail = rest.split("\nactive_bearing:", 1)
+    keep = []
+    for line in section.splitlines():
+        indent = len(line) - len(line.lstrip(" "))
+        bearing_head = line.startswith(("  - name", "    stated:"))
+        stated_value = indent == 6 and not line.lstrip().startswith(("- {", "#"))
+        if bearing_head or stated_value:
+            keep.append(line)
+    return head + "passive_bearings:\n" + "\n".join(keep) + "\n\nactive_bearing:" + tail
+
+
+@pytest.fixture(scope="session")
+def fan_fixed_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The paper's reading of the fan: configs/fan.yaml with Table 1 alone (no rings, so no bearing
+    planes: the fixed-point model), beside copies of its data files."""
+    text = table_1_only(FAN.read_text(encoding="utf-8"))
+    return _write_spec(tmp_path_factory.mktemp("fan_fixed"), text, "fan.yaml")
+
+
+@pytest.fixture(scope="session")
+def fan_fixed(fan_fixed_path: Path) -> Design:
+    """The paper's reading of the fan (Table 1 alone, fixed-point model)."""
+    return load_spec(fan_fixed_path)
+
+
+@pytest.fixture(scope="session")
+def fan_fixed_ia_1p4e5(fan_fixed: Design) -> Design:
+    """The fixed-point fan with I_a = 1.4e-5 kg m^2 (the paper's own 55 N m/rad follows from it)."""
+    return dataclasses.replace(fan_fixed, rotor=dataclasses.replace(fan_fixed.rotor, inertia_polar=1.4e-5))

@@ -45,11 +45,9 @@ def branch(c, name):
 
 
 @pytest.mark.parametrize("ia", [1.4e-4, 1.4e-5, 3.5e-4])
-def test_tilt_eigenvalues_equal_eq5_closed_form(fan_design: Design, ia: float) -> None:
+def test_tilt_eigenvalues_equal_eq5_closed_form(fan_fixed: Design, ia: float) -> None:
     """Undamped fixed-point tilt whirl = square root of the paper's eq. 5, to 1e-9 relative."""
-    d = undamped(
-        dataclasses.replace(fan_design, rotor=dataclasses.replace(fan_design.rotor, inertia_polar=ia))
-    )
+    d = undamped(dataclasses.replace(fan_fixed, rotor=dataclasses.replace(fan_fixed.rotor, inertia_polar=ia)))
     b = totals(d)
     speed = np.linspace(0.0, 600.0, 301)
     c = campbell(assemble(d, b), speed, operating_range=(0.0, d.rotor.rated_speed))
@@ -65,8 +63,8 @@ def test_tilt_eigenvalues_equal_eq5_closed_form(fan_design: Design, ia: float) -
     np.testing.assert_allclose(branch(c, "tilt backward").frequency ** 2, w2[1], rtol=1e-9)
 
 
-def test_zero_speed_frequencies_are_the_non_spinning_ones(fan_design: Design) -> None:
-    d = undamped(fan_design)
+def test_zero_speed_frequencies_are_the_non_spinning_ones(fan_fixed: Design) -> None:
+    d = undamped(fan_fixed)
     b = totals(d)
     f, zeta, _ = branch_frequencies(assemble(d, b), np.array([0.0]))
     k_tilt = b.tilt_stiffness - bounds.tilt_stability_bound(d.rotor)
@@ -77,9 +75,9 @@ def test_zero_speed_frequencies_are_the_non_spinning_ones(fan_design: Design) ->
     np.testing.assert_allclose(zeta, 0.0, atol=1e-12)
 
 
-def test_harmonic_crossings(fan_design: Design) -> None:
+def test_harmonic_crossings(fan_fixed: Design) -> None:
     """2x crossing of the forward tilt branch: w_f(W) = 2 W, i.e. K = W^2 (4 I_t - 2 I_a)."""
-    d = undamped(fan_design)
+    d = undamped(fan_fixed)
     d = dataclasses.replace(d, analysis=dataclasses.replace(d.analysis, harmonics=(1.0, 2.0)))
     b = totals(d)
     c = campbell_of_design(d, b)
@@ -94,9 +92,9 @@ def test_harmonic_crossings(fan_design: Design) -> None:
 # --- tier 3: the paper's numbers ----------------------------------------------------------
 
 
-def test_fan_tilt_crossings_printed_polar_inertia(fan_design: Design) -> None:
+def test_fan_tilt_crossings_printed_polar_inertia(fan_fixed: Design) -> None:
     """Printed I_a = 1.4e-4: 3,201 rpm forward, 1,930 rpm backward (physics notes sec. 2)."""
-    d = undamped(fan_design)
+    d = undamped(fan_fixed)
     b = totals(d)
     c = Results(d)["campbell"]
     fwd = c.critical(direction="forward")
@@ -113,9 +111,9 @@ def test_fan_tilt_crossings_printed_polar_inertia(fan_design: Design) -> None:
     assert not tilt_b.unbalance_excited
 
 
-def test_fan_tilt_crossings_implied_polar_inertia(fan_design_ia_1p4e5: Design) -> None:
+def test_fan_tilt_crossings_implied_polar_inertia(fan_fixed_ia_1p4e5: Design) -> None:
     """I_a = 1.4e-5 (what the paper's 55 N m/rad follows from): 2,394 / 2,285 rpm."""
-    d = undamped(fan_design_ia_1p4e5)
+    d = undamped(fan_fixed_ia_1p4e5)
     b = totals(d)
     c = campbell(with_tilt_stiffness(d, b, 18.02), np.linspace(0, 600, 400), operating_range=(0, 420.0))
     f = next(x for x in c.critical_speeds if x.branch == "tilt forward")
@@ -124,8 +122,8 @@ def test_fan_tilt_crossings_implied_polar_inertia(fan_design_ia_1p4e5: Design) -
     assert round(bk.speed * RPM) == 2285
 
 
-def test_radial_resonance_of_47000_n_per_m_is_4630_rpm(fan_design: Design) -> None:
-    d = undamped(fan_design)
+def test_radial_resonance_of_47000_n_per_m_is_4630_rpm(fan_fixed: Design) -> None:
+    d = undamped(fan_fixed)
     assert totals(d).radial_stiffness == pytest.approx(47_000)
     c = Results(d)["campbell"]
     radial = [x for x in c.critical_speeds if x.mode_type == "radial"]
@@ -135,8 +133,8 @@ def test_radial_resonance_of_47000_n_per_m_is_4630_rpm(fan_design: Design) -> No
         assert x.speed == pytest.approx(math.sqrt(47_000 / 0.2), rel=1e-9)
 
 
-def test_figure_4_overlays(fan_design: Design) -> None:
-    d = undamped(fan_design)
+def test_figure_4_overlays(fan_fixed: Design) -> None:
+    d = undamped(fan_fixed)
     b = totals(d)
     c = campbell_of_design(d, b, tilt_stiffnesses=(1.0, 8.0, 18.02))
     assert [o.tilt_stiffness for o in c.overlays] == [1.0, 8.0, 18.02]
@@ -186,8 +184,8 @@ def test_free_rotor_branches_are_continuous(fan_design: Design) -> None:
     assert types <= {"cylindrical", "conical"}
 
 
-def test_damping_ratio_and_amplification_factor(fan_design: Design) -> None:
-    c = Results(fan_design)["campbell"]
+def test_damping_ratio_and_amplification_factor(fan_fixed: Design) -> None:
+    c = Results(fan_fixed)["campbell"]
     radial = next(x for x in c.critical_speeds if x.branch == "radial forward")
     assert radial.damping_ratio == pytest.approx(0.02, rel=1e-9)
     assert radial.amplification_factor == pytest.approx(math.sqrt(1 - 0.02**2) / 0.04, rel=1e-9)
@@ -222,17 +220,17 @@ def test_separation_margin_conventions() -> None:
     assert not below
 
 
-def test_unstable_tilt_is_reported(fan_design: Design) -> None:
-    d = undamped(fan_design)
+def test_unstable_tilt_is_reported(fan_fixed: Design) -> None:
+    d = undamped(fan_fixed)
     b = totals(d)
     c = campbell(with_tilt_stiffness(d, b, 0.01), np.linspace(0, 400, 50), operating_range=(0, 400.0))
     assert not c.stable
 
 
-def test_to_dict_is_json_ready(fan_design: Design) -> None:
+def test_to_dict_is_json_ready(fan_fixed: Design) -> None:
     from ambdesign.io import dumps_json
 
-    d = json.loads(dumps_json(Results(fan_design)["campbell"].to_dict()))
+    d = json.loads(dumps_json(Results(fan_fixed)["campbell"].to_dict()))
     assert len(d["branches"]) == 4
     assert d["critical_speeds"]
 
@@ -240,10 +238,10 @@ def test_to_dict_is_json_ready(fan_design: Design) -> None:
 # --- gate, CLI, plot --------------------------------------------------------------------------
 
 
-def test_separation_gate_fails_for_the_fan_and_names_the_worst(fan_design: Design) -> None:
+def test_separation_gate_fails_for_the_fan_and_names_the_worst(fan_fixed: Design) -> None:
     from ambdesign.gates import evaluate
 
-    (g,) = evaluate(fan_design, Results(fan_design), only={"critical-speed-separation"})
+    (g,) = evaluate(fan_fixed, Results(fan_fixed), only={"critical-speed-separation"})
     assert not g.passed
     assert g.severity == "warning"  # relaxed in the bundled spec, with the paper's reasons
     assert g.reason is not None
@@ -251,12 +249,12 @@ def test_separation_gate_fails_for_the_fan_and_names_the_worst(fan_design: Desig
     assert "tilt backward" in g.explanation
 
 
-def test_separation_gate_limit_override(fan_design: Design) -> None:
+def test_separation_gate_limit_override(fan_fixed: Design) -> None:
     from ambdesign.gates import evaluate
 
     d = dataclasses.replace(
-        fan_design,
-        analysis=dataclasses.replace(fan_design.analysis, operating_min=0.0, operating_max=1000 / RPM),
+        fan_fixed,
+        analysis=dataclasses.replace(fan_fixed.analysis, operating_min=0.0, operating_max=1000 / RPM),
         gates={"critical-speed-separation": GateConfig(limit=0.10)},
     )
     (g,) = evaluate(d, Results(d), only={"critical-speed-separation"})
@@ -273,9 +271,12 @@ def without_gate_override(text: str, gate_id: str) -> str:
     return out
 
 
-def test_cli_campbell_table_json_and_plot(tmp_path: Path, fan_path: Path, write_spec: Any) -> None:
+def test_cli_campbell_table_json_and_plot(tmp_path: Path, fan_fixed_path: Path, write_spec: Any) -> None:
     runner = CliRunner()
-    res = runner.invoke(app, ["campbell", "--tilt-stiffness", "1,8,18.02", "--plot", str(tmp_path / "c.png")])
+    res = runner.invoke(
+        app,
+        ["campbell", str(fan_fixed_path), "--tilt-stiffness", "1,8,18.02", "--plot", str(tmp_path / "c.png")],
+    )
     # the bundled fan relaxes the separation gate to a warning, with the paper's reasons: it fails, warns
     assert res.exit_code == 0, res.output
     assert "warn" in res.output
@@ -284,7 +285,9 @@ def test_cli_campbell_table_json_and_plot(tmp_path: Path, fan_path: Path, write_
     assert "1,930 rpm" in res.output
     assert "4,628 rpm" in res.output
     assert (tmp_path / "c.png").stat().st_size > 10_000
-    res = runner.invoke(app, ["campbell", "--json", "-", "--max-speed", "6000 rpm", "--points", "50"])
+    res = runner.invoke(
+        app, ["campbell", str(fan_fixed_path), "--json", "-", "--max-speed", "6000 rpm", "--points", "50"]
+    )
     data = json.loads(res.stdout)
     assert data["campbell"]["speed"][-1] == pytest.approx(6000 / RPM)
     assert len(data["campbell"]["speed"]) == 50
@@ -293,7 +296,9 @@ def test_cli_campbell_table_json_and_plot(tmp_path: Path, fan_path: Path, write_
     assert (gate["passed"], gate["severity"]) == (False, "warning")
     assert gate["reason"]
     # without the relaxation the separation gate is an error: exit 1
-    strict = write_spec(tmp_path, without_gate_override(fan_path.read_text(), "critical-speed-separation"))
+    strict = write_spec(
+        tmp_path, without_gate_override(fan_fixed_path.read_text(), "critical-speed-separation")
+    )
     res = runner.invoke(app, ["campbell", str(strict)])
     assert res.exit_code == 1, res.output
     assert "FAIL" in res.output
@@ -311,10 +316,10 @@ def test_cli_campbell_bad_input_exit_2(bad: list[str]) -> None:
     assert exc.value.code == 2
 
 
-def test_plot_campbell_draws_the_branches(fan_design: Design) -> None:
+def test_plot_campbell_draws_the_branches(fan_fixed: Design) -> None:
     from ambdesign.plots.rotor import plot_campbell
 
-    c = Results(fan_design)["campbell"]
+    c = Results(fan_fixed)["campbell"]
     fig = plot_campbell(c)
     ax = fig.axes[0]
     lines = {ln.get_label(): ln for ln in ax.get_lines()}
@@ -326,10 +331,10 @@ def test_plot_campbell_draws_the_branches(fan_design: Design) -> None:
     assert "rpm" in ax.get_ylabel()
 
 
-def test_plot_campbell_overlays(fan_design: Design) -> None:
+def test_plot_campbell_overlays(fan_fixed: Design) -> None:
     from ambdesign.plots.rotor import plot_campbell
 
-    c = campbell_of_design(fan_design, totals(fan_design), tilt_stiffnesses=(1.0, 8.0, 18.02))
+    c = campbell_of_design(fan_fixed, totals(fan_fixed), tilt_stiffnesses=(1.0, 8.0, 18.02))
     ax = plot_campbell(c).axes[0]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert "tilt, k_t = 18.02 N m/rad" in labels

@@ -25,21 +25,30 @@ def run(*args: str) -> tuple[int, str, str]:
     return proc.returncode, proc.stdout, proc.stderr
 
 
-def test_check_bundled_fan_passes() -> None:
+def test_check_bundled_fan_fails_static_stability(fan_fixed_path: Path) -> None:
+    """The chosen rings make the fan statically unstable as a free body (docs/rotor.md); the
+    paper's reading (Table 1 alone, fixed-point model) passes, its model named as an assumption."""
     result = runner.invoke(app, ["check"])
+    assert result.exit_code == 1, result.output
+    assert "verdict: FAIL" in result.output
+    assert "static-stability: Statically unstable" in result.output
+    result = runner.invoke(app, ["check", str(fan_fixed_path)])
     assert result.exit_code == 0, result.output
     assert "verdict: PASS" in result.output
     assert "radial-resonance-free" in result.output
+    assert "Assumed: fixed-point model" in result.output
 
 
-def test_check_json_schema_and_determinism(tmp_path: Path, fan_path: Path) -> None:
+def test_check_json_schema_and_determinism(tmp_path: Path, fan_fixed_path: Path) -> None:
     a, b = tmp_path / "a.json", tmp_path / "b.json"
-    assert runner.invoke(app, ["check", str(fan_path), "--json", str(a)]).exit_code == 0
-    assert runner.invoke(app, ["check", str(fan_path), "--json", str(b)]).exit_code == 0
+    assert runner.invoke(app, ["check", str(fan_fixed_path), "--json", str(a)]).exit_code == 0
+    assert runner.invoke(app, ["check", str(fan_fixed_path), "--json", str(b)]).exit_code == 0
     assert a.read_bytes() == b.read_bytes()
     doc = json.loads(a.read_text())
-    assert {"ambdesign", "spec", "passed", "gates", "results"} <= set(doc)
+    assert {"ambdesign", "spec", "passed", "model", "gates", "results"} <= set(doc)
     assert doc["passed"] is True
+    assert doc["model"]["rotor"] == "fixed-point"
+    assert doc["model"]["note"].startswith("Assumed: fixed-point model")
     for g in doc["gates"]:
         assert {"id", "title", "passed", "severity", "value", "limit", "unit"} <= set(g)
     assert doc["results"]["bounds"]["radial_resonance_free"] == pytest.approx(35_091.93, abs=0.01)
@@ -47,8 +56,10 @@ def test_check_json_schema_and_determinism(tmp_path: Path, fan_path: Path) -> No
 
 def test_check_json_to_stdout() -> None:
     result = runner.invoke(app, ["check", "--json", "-"])
-    assert result.exit_code == 0
-    assert json.loads(result.stdout)["passed"] is True
+    assert result.exit_code == 1
+    doc = json.loads(result.stdout)
+    assert doc["passed"] is False
+    assert doc["model"]["rotor"] == "free"
 
 
 def test_outputs_not_overwritten_without_force(tmp_path: Path) -> None:
@@ -59,12 +70,12 @@ def test_outputs_not_overwritten_without_force(tmp_path: Path) -> None:
     assert "--force" in err
     assert out.read_text() == "mine"
     code, _, _ = run("check", "--json", str(out), "--force")
-    assert code == 0
-    assert json.loads(out.read_text())["passed"] is True
+    assert code == 1  # the bundled fan fails static-stability
+    assert json.loads(out.read_text())["passed"] is False
 
 
-def test_failing_gate_exits_1_with_junit(tmp_path: Path, fan_path: Path, write_spec: Any) -> None:
-    weak = fan_path.read_text().replace("rated_speed: 4000 rpm", "rated_speed: 6000 rpm")
+def test_failing_gate_exits_1_with_junit(tmp_path: Path, fan_fixed_path: Path, write_spec: Any) -> None:
+    weak = fan_fixed_path.read_text().replace("rated_speed: 4000 rpm", "rated_speed: 6000 rpm")
     spec = write_spec(tmp_path, weak, "weak.yaml")
     junit = tmp_path / "gates.xml"
     result = runner.invoke(app, ["check", str(spec), "--junit", str(junit)])
@@ -115,14 +126,27 @@ def test_init_writes_and_refuses(tmp_path: Path, fan_path: Path) -> None:
     target = tmp_path / "fan.yaml"
     code, _, _ = run("init", str(target))
     assert code == 0
-    assert target.read_bytes() == fan_path.read_bytes()
+    written = target.read_text()
+    bundled = fan_path.read_text()
+    head = bundled.split("\ngates:\n")[0]
+    assert written.startswith(head)  # the fan, ranges derived (commented) ...
+    assert "\n  speed_range:" not in written
+    assert "\n# gates:\n" in written  # ... and its paper-specific relaxations commented out
+    assert "\ngates:" not in written
     target.write_text("edited")
     code, _, err = run("init", str(target))
     assert code == 2
     assert "--force" in err
     assert target.read_text() == "edited"
     assert run("init", str(target), "--force")[0] == 0
-    assert runner.invoke(app, ["check", str(target)]).exit_code == 0
+    assert runner.invoke(app, ["check", str(target)]).exit_code == 1  # static-stability, as the fan
+    moved = tmp_path / "moved.yaml"
+    moved.write_text(written.replace("rated_speed: 4000 rpm", "rated_speed: 3000 rpm"))
+    from ambdesign.spec import load_spec
+
+    d = load_spec(moved)
+    assert d.analysis.speed_max == pytest.approx(1.25 * d.rotor.rated_speed)
+    assert d.analysis.operating_max == pytest.approx(d.rotor.rated_speed)
 
 
 def test_schema_prints_json() -> None:

@@ -44,8 +44,8 @@ def test_gravity_matches_scipy() -> None:
     assert scipy_g == GRAVITY
 
 
-def test_fixed_point_real_matrices_are_the_papers_eq_1_to_4(fan_design: Design) -> None:
-    d = undamped(fan_design)
+def test_fixed_point_real_matrices_are_the_papers_eq_1_to_4(fan_fixed: Design) -> None:
+    d = undamped(fan_fixed)
     b = totals(d)
     M, G, D, K = assemble(d, b).real_matrices()
     r = d.rotor
@@ -64,14 +64,26 @@ def test_fixed_point_real_matrices_are_the_papers_eq_1_to_4(fan_design: Design) 
     assert not D.any()
 
 
-def test_default_assembly_is_fixed_point_and_free_needs_every_position(fan_design: Design) -> None:
-    assert not uses_free_rotor(fan_design)
-    assert assemble(fan_design, totals(fan_design)).assembly == "fixed-point"
-    with pytest.raises(DesignError, match="expected a position"):
-        assemble(fan_design, totals(fan_design), assembly="free")
-    d = placed(fan_design, (0.04, 0.0))
+def test_free_rotor_whenever_the_bearing_planes_are_known(fan_design: Design, fan_fixed: Design) -> None:
+    """Table 1 alone: planes unknown, fixed-point; ring geometry or positions: free; rotor.model overrides."""
+    assert not uses_free_rotor(fan_fixed)
+    assert assemble(fan_fixed, totals(fan_fixed)).assembly == "fixed-point"
+    with pytest.raises(DesignError, match="expected a position or ring geometry"):
+        assemble(fan_fixed, totals(fan_fixed), assembly="free")
+    d = placed(fan_fixed, (0.04, 0.0))
     assert uses_free_rotor(d)
     assert assemble(d, totals(d)).assembly == "free"
+    # the bundled fan's rings give the planes (their force centres), its stated values the stiffnesses
+    assert uses_free_rotor(fan_design)
+    free = assemble(fan_design, totals(fan_design))
+    assert free.assembly == "free"
+    assert "stated stiffnesses at the force centre of its rings" in free.note
+    asked = dataclasses.replace(fan_design, rotor=dataclasses.replace(fan_design.rotor, model="fixed-point"))
+    fixed = assemble(asked, totals(asked))
+    assert fixed.assembly == "fixed-point"
+    assert fixed.note.startswith("Assumed: fixed-point model")
+    assert "asked for by rotor.model" in fixed.note
+    assert "no position or ring geometry" in assemble(fan_fixed, totals(fan_fixed)).note
 
 
 def test_real_first_order_form_has_the_complex_forms_eigenvalues(fan_design: Design) -> None:
@@ -172,9 +184,9 @@ def test_radial_damping_acts_at_the_bearing_plane(fan_design: Design) -> None:
     )
 
 
-def test_results_give_the_model(fan_design: Design) -> None:
-    r = Results(fan_design)
-    assert r["campbell"].assembly == "fixed-point"
+def test_results_give_the_model(fan_design: Design, fan_fixed: Design) -> None:
+    assert Results(fan_fixed)["campbell"].assembly == "fixed-point"
+    assert Results(fan_design)["campbell"].assembly == "free"
 
 
 def test_calculators_import_no_consumer_libraries() -> None:

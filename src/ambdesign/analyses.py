@@ -21,6 +21,7 @@ from ambdesign.model import Design
 ANALYSES: dict[str, str] = {
     "bearings": "ambdesign.magnets.bearings:analyse",
     "bounds": "ambdesign.rotor.bounds:analyse",
+    "static_stability": "ambdesign.rotor.stability:analyse",
     "campbell": "ambdesign.rotor.campbell:analyse",
     "unbalance": "ambdesign.rotor.unbalance:analyse",
     "runup": "ambdesign.rotor.runup:analyse",

@@ -53,10 +53,17 @@ def display(value: float | None, unit: str) -> str:
     return f"{fmt(value * factor)} {shown}".rstrip()
 
 
-def margin_text(margin: float) -> str:
-    """A relative margin for tables: ``+33.9%``, ``-0.049%``, or ``x418`` when huge."""
+def margin_text(margin: float, *, limit: float | None = None, unit: str = "1") -> str:
+    """A relative margin for tables: ``+33.9%``, ``-0.049%``, or ``x418`` when huge.
+
+    Against a zero limit a relative margin means nothing: it is then the
+    signed distance in the gate's own unit (``-28,593 1/s^2``, ``+26.28 N``).
+    """
     if math.isnan(margin):
         return "nan"
+    if limit == 0.0:
+        text = display(abs(margin), unit)
+        return ("+" if margin >= 0 else "-") + text
     if margin > 9.0:
         return f"x{1.0 + margin:,.0f}"
     pct = margin * 100.0

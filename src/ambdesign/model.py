@@ -53,6 +53,10 @@ class Rotor:
         Allowed radial vibration amplitude X [m] (default half the gap).
     damping_ratio : float
         Modal damping ratio applied to every whirl mode (0 = undamped).
+    model : {"auto", "fixed-point", "free"}
+        Rotor model (``ambdesign.rotor.rigid``): ``auto`` takes the free rigid
+        rotor whenever every bearing plane is known (stated positions or ring
+        geometry), else the paper's fixed-point model.
     """
 
     mass: float
@@ -65,6 +69,7 @@ class Rotor:
     vibration_limit: float
     balance_grade: float | None = None
     damping_ratio: float = 0.0
+    model: Literal["auto", "fixed-point", "free"] = "auto"
 
 
 @dataclass(frozen=True)

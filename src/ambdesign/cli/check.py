@@ -124,7 +124,11 @@ def _print_key_results(outcome: CheckOutcome) -> None:
     if not b:
         return
     t = Table(
-        title="stiffness bounds (physics notes sec. 2)", title_justify="left", show_header=True
+        title="stiffness bounds: the paper's fixed-point formulas (eq. 1-5, physics notes sec. 2)",
+        title_justify="left",
+        show_header=True,
+        caption=outcome.model["note"] or None,
+        caption_justify="left",
     )
     t.add_column("quantity")
     t.add_column("bound", justify="right")
@@ -155,11 +159,31 @@ def _print_key_results(outcome: CheckOutcome) -> None:
         f"{fmt(b['tilt_stiffness'])} N m/rad",
     )
     t.add_row(
-        "tilt crossings (fwd / bwd)",
+        "tilt crossings, eq. 5 (fwd / bwd)",
         "",
         f"{display(b['crossing_forward'], 'rad/s')} / {display(b['crossing_backward'], 'rad/s')}",
     )
     console().print(t)
+
+
+INIT_GATES_NOTE = (
+    "# The bundled fan relaxes these gates for reasons that hold for the paper's numbers only\n"
+    "# (its rated speed, Table 1 sums and accepted resonances). They are kept here commented: a\n"
+    "# relaxation needs a reason true for YOUR design.\n"
+)
+
+
+def starter_spec(text: str) -> str:
+    """The bundled fan as a starting spec: its paper-specific gate relaxations commented out.
+
+    The speed and operating ranges are already derived from ``rated_speed``
+    in the bundled spec (absent, shown as comments), so they follow an edit.
+    """
+    head, sep, gates = text.partition("\ngates:\n")
+    if not sep:
+        return text
+    commented = "".join(f"# {line}\n" if line.strip() else "\n" for line in ("gates:\n" + gates).splitlines())
+    return head + "\n" + INIT_GATES_NOTE + commented
 
 
 def init(
@@ -174,7 +198,7 @@ def init(
 
     data = files("ambdesign") / "data"
     src = data / "fan.yaml"
-    written = [write_bytes(path, src.read_bytes(), force=force)]
+    written = [write_bytes(path, starter_spec(src.read_text(encoding="utf-8")).encode("utf-8"), force=force)]
     design = load_spec(Path(str(src)))
     for name in (design.measured.frf, design.measured.actuator_force):
         if name is None:

@@ -151,7 +151,7 @@ def print_gates(gates: Any, *, title: str = "gates", titles: bool = False, expla
             escape(g.id),
             display(g.value, g.unit),
             f"{sense} {display(g.limit, g.unit)}",
-            margin_text(g.margin),
+            margin_text(g.margin, limit=g.limit, unit=g.unit),
         ]
         if titles:
             cells.append(f"[dim]{escape(g.title)}[/dim]")

@@ -168,8 +168,16 @@ def _print_campbell(result: Any, spec: Path | None) -> None:
         if not diag.critical_speeds:
             t.add_row("none up to", "", f"{diag.speed[-1] * _RPM:,.0f} rpm", "", "", "", "", "", "")
         con.print(t)
+    if result.note:
+        con.print(f"[dim]{escape(result.note)}[/dim]")
     if not result.stable:
-        con.print("[bold red]unstable:[/bold red] an eigenvalue has a positive real part (k_t < m g L?)")
+        div = [b.name for b in result.branches if b.direction == "divergent"]
+        why = (
+            f"statically unstable, divergent modes: {', '.join(div)} (see static-stability)"
+            if div
+            else "a whirl mode grows (an eigenvalue has a positive real part)"
+        )
+        con.print(f"[bold red]unstable:[/bold red] {why}")
 
 
 def unbalance(
@@ -227,6 +235,9 @@ def _print_unbalance(u: Any, spec: Path | None) -> None:
             f"{u.speed[k] * _RPM:,.0f} rpm",
         )
     con = console()
+    if not u.stable:
+        con.print("[bold red]rotor unstable (see static-stability):[/bold red] no steady unbalance amplitude")
+        return
     con.print(t)
     for a, b in u.excluded:
         con.print(f"transient resonance band {a * _RPM:,.0f}-{b * _RPM:,.0f} rpm: checked by the run-up gate")
@@ -294,6 +305,10 @@ def _print_runup(r: Any, spec: Path | None) -> None:
     t.add_column("quantity")
     t.add_column("value", justify="right")
     t.add_column("note", overflow="fold")
+    if not r.stable:
+        t.add_row("run-up", "-", "rotor unstable (see static-stability): no peak, no minimum acceleration")
+        console().print(t)
+        return
     if r.acceleration is None:
         t.add_row("acceleration", "-", "the spec gives no runup section")
     else:

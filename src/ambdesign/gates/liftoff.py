@@ -9,6 +9,7 @@ with the discrete controller at the spec's sample rate,
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from ambdesign.gates import Measure, gate
@@ -27,12 +28,21 @@ def liftoff_settling(design: Design, results: Any) -> Measure | None:
         return None
     r = results["liftoff"]
     rate = f"{r.sample_rate / 1e3:g} kHz" if r.sample_rate else "continuous"
-    return Measure(
-        r.settling_time, PAPER_SETTLING_TIME,
-        f"The gap reaches and stays within {r.settling_band:.0%} of the "
-        f"{(r.touchdown_gap - r.nominal_gap) * 1e3:.3g} mm travel (controller {rate}, "
-        f"reference tau {design.liftoff.time_constant * 1e3:g} ms; paper Fig. 11: within 0.3 s).",
-    )
+    cfg = design.gates.get("liftoff-settling")
+    limit = PAPER_SETTLING_TIME if cfg is None or cfg.limit is None else cfg.limit
+    travel = f"{(r.touchdown_gap - r.nominal_gap) * 1e3:.3g} mm travel"
+    setup = (f"controller {rate}, reference tau {design.liftoff.time_constant * 1e3:g} ms; "
+             "paper Fig. 11: within 0.3 s")
+    if not math.isfinite(r.settling_time):
+        text = (f"The gap never stays within {r.settling_band:.0%} of the {travel} within the simulated "
+                f"{float(r.time[-1]):g} s: the lift-off does not settle ({setup}).")
+    elif r.settling_time > limit:
+        text = (f"The gap settles within {r.settling_band:.0%} of the {travel} only after "
+                f"{r.settling_time * 1e3:.4g} ms, {(r.settling_time - limit) * 1e3:.4g} ms too late "
+                f"({setup}).")
+    else:
+        text = f"The gap reaches and stays within {r.settling_band:.0%} of the {travel} ({setup})."
+    return Measure(r.settling_time, PAPER_SETTLING_TIME, text)
 
 
 @gate("liftoff-peak-current", title="Lift-off peak coil current", unit="A", sense="max")

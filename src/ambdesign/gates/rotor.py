@@ -1,10 +1,14 @@
-"""Rotor-dynamics gates: critical-speed separation, unbalance amplitude, run-up amplitude.
+"""Rotor-dynamics gates: static stability, critical-speed separation, unbalance and run-up amplitude.
 
+- ``tilt-crossing-free``: the lowest 1x crossing of a tilt (conical) whirl
+  branch in the Campbell diagram of the active model stays above rated speed
+  (for the fixed-point model these are eq. 5's crossings).
 - ``critical-speed-separation``: every crossing of a whirl branch with an
-  excitation line (:mod:`ambdesign.rotor.campbell`) keeps the API 684 separation
-  margin from the operating range. Backward crossings count too
-  (conservative: an isotropic rotor's unbalance does not drive them, but
-  support anisotropy or a rub does).
+  excitation line in the Campbell diagram of the active model
+  (:mod:`ambdesign.rotor.campbell`) keeps the API 684 separation margin from
+  the operating range. Backward crossings count too (conservative: an
+  isotropic rotor's unbalance does not drive them, but support anisotropy or
+  a rub does).
 - ``unbalance-amplitude``: the steady unbalance response at the checked
   planes stays within ``Rotor.vibration_limit`` at rated speed and over the
   operating range outside the transient resonances the run-up passes
@@ -15,6 +19,11 @@
   accepted resonance; see :func:`ambdesign.rotor.runup.runup_limit`). This is the
   gate that checks the paper's "as long as the rotor accelerates fast
   enough" when the crossing-free tilt gate is relaxed.
+
+Every gate here fails with "rotor unstable (see static-stability)" when the
+rotor is statically unstable (:mod:`ambdesign.gates.stiffness`). Each
+explanation follows the outcome: a failing gate says what fails and by
+how much; the fixed-point model is named as an assumption when it is used.
 """
 
 from __future__ import annotations
@@ -23,13 +32,54 @@ import math
 from typing import Any
 
 from ambdesign.gates import Measure, gate
+from ambdesign.gates.stiffness import UNSTABLE, assumption, limit_of, unstable
+from ambdesign.gates.stiffness import rpm_text as _rpm
+from ambdesign.gates.stiffness import um_text as _um
 from ambdesign.model import Design
 
 _RPM = 60.0 / (2.0 * math.pi)
 
 
-def _um(x: float) -> str:
-    return f"{x * 1e6:,.0f} um" if math.isfinite(x) else "inf"
+def _tilt_type(mode_type: str) -> bool:
+    return mode_type.startswith(("tilt", "conical"))
+
+
+@gate(
+    "tilt-crossing-free",
+    title="Tilt whirl never crosses 1x up to rated speed",
+    unit="rad/s",
+    sense="min",
+)
+def tilt_crossing_free(design: Design, results: Any) -> Measure:
+    """Lowest 1x crossing of a tilt (conical) whirl branch in the active model's Campbell diagram >= rated."""
+    rated = design.rotor.rated_speed
+    bad = unstable(results, rated, "whirl crossing")
+    if bad is not None:
+        return bad
+    c = results["campbell"]
+    cross = [cs for cs in c.critical(harmonic=1.0) if _tilt_type(cs.mode_type)]
+    top = float(c.speed[-1])
+    limit = limit_of(design, "tilt-crossing-free", rated)
+    kind = "tilt" if c.assembly == "fixed-point" else "conical"
+    if not cross:
+        value = top
+        if top >= limit:
+            text = f"No {kind} whirl branch crosses 1x up to {_rpm(top)} ({c.assembly} model's Campbell)."
+        else:
+            text = f"The Campbell diagram ends at {_rpm(top)}, below {_rpm(limit)}: crossing-free not shown."
+    else:
+        first = cross[0]
+        value = first.speed
+        listed = ", ".join(f"{cs.branch} at {_rpm(cs.speed)}" for cs in cross)
+        if value >= limit:
+            text = f"The first {kind} crossing of 1x is above {_rpm(limit)}: {listed} ({c.assembly} model)."
+        else:
+            text = (
+                f"{len([x for x in cross if x.speed < limit])} {kind} crossing(s) of 1x below {_rpm(limit)}, "
+                "the "
+                f"first {_rpm(limit - value)} below: {listed} ({c.assembly} model's Campbell diagram)."
+            )
+    return Measure(value, rated, text + assumption(results))
 
 
 @gate(
@@ -42,33 +92,42 @@ def critical_speed_separation(design: Design, results: Any) -> Measure:
     c = results["campbell"]
     cfg = design.gates.get("critical-speed-separation")
     override = cfg.limit if cfg is not None else None
+    bad = unstable(results, 0.0, "critical speed")
+    if bad is not None:
+        return bad
     lo, hi = c.operating_range
     span = f"{lo * _RPM:,.0f}-{hi * _RPM:,.0f} rpm"
     if not c.critical_speeds:
         return Measure(
             math.inf,
             0.0,
-            f"No whirl branch crosses an excitation line up to {c.speed[-1] * _RPM:,.0f} rpm.",
+            f"No whirl branch crosses an excitation line up to {_rpm(float(c.speed[-1]))} "
+            f"({c.assembly} model).{assumption(results)}",
         )
 
-    def shortfall(cs: Any) -> float:
-        req = cs.required_margin if override is None else override
-        return float(cs.margin - req)
+    def required(cs: Any) -> float:
+        return float(cs.required_margin if override is None else override)
 
-    worst = min(c.critical_speeds, key=shortfall)
+    worst = min(c.critical_speeds, key=lambda cs: cs.margin - required(cs))
+    short = [cs for cs in c.critical_speeds if cs.margin < required(cs)]
     inside = sum(1 for cs in c.critical_speeds if cs.margin < 0)
     af = (
         "undamped"
         if not math.isfinite(worst.amplification_factor)
         else f"AF {worst.amplification_factor:.1f}"
     )
-    return Measure(
-        worst.margin,
-        worst.required_margin,
-        f"Worst: {worst.branch} x{worst.harmonic:g} at {worst.speed * _RPM:,.0f} rpm ({af}), "
-        f"margin {worst.margin:+.1%} from the operating range {span}; "
-        f"{len(c.critical_speeds)} critical speed(s), {inside} inside the range (API 684).",
+    head = (
+        f"{worst.branch} x{worst.harmonic:g} at {_rpm(worst.speed)} ({af}): margin {worst.margin:+.1%} "
+        f"from the operating range {span} against {required(worst):.0%} required"
     )
+    if short:
+        text = (
+            f"{len(short)} of {len(c.critical_speeds)} critical speed(s) short of the API 684 margin "
+            f"({inside} inside the range); worst {head}, short by {required(worst) - worst.margin:.1%}"
+        )
+    else:
+        text = f"All {len(c.critical_speeds)} critical speed(s) keep the API 684 margin; closest {head}"
+    return Measure(worst.margin, worst.required_margin, f"{text} ({c.assembly} model).{assumption(results)}")
 
 
 @gate(
@@ -78,15 +137,20 @@ def critical_speed_separation(design: Design, results: Any) -> Measure:
     sense="max",
 )
 def unbalance_amplitude(design: Design, results: Any) -> Measure:
+    limit = design.rotor.vibration_limit
+    bad = unstable(results, limit, "steady unbalance amplitude")
+    if bad is not None:
+        return bad
     u = results["unbalance"]
+    lim = limit_of(design, "unbalance-amplitude", limit)
     bands = ", ".join(f"{a * _RPM:,.0f}-{b * _RPM:,.0f} rpm" for a, b in u.excluded)
     skip = f"; transient resonance band(s) {bands} left to the run-up gate" if bands else ""
-    return Measure(
-        u.worst,
-        design.rotor.vibration_limit,
-        f"Largest steady amplitude {_um(u.worst)} at plane {u.worst_plane} at "
-        f"{u.worst_speed * _RPM:,.0f} rpm ({_um(u.at_rated)} at rated speed){skip}.",
-    )
+    where = f"at plane {u.worst_plane} at {_rpm(u.worst_speed)} ({_um(u.at_rated)} at rated speed){skip}"
+    if u.worst <= lim:
+        text = f"Largest steady amplitude {_um(u.worst)} {where}, within {_um(lim)}."
+    else:
+        text = f"Steady amplitude {_um(u.worst)} exceeds {_um(lim)} by {_um(u.worst - lim)} {where}."
+    return Measure(u.worst, limit, text + assumption(results))
 
 
 @gate(
@@ -97,6 +161,10 @@ def unbalance_amplitude(design: Design, results: Any) -> Measure:
 )
 def runup_amplitude(design: Design, results: Any) -> Measure | None:
     r = results["runup"]
+    if not r.stable:
+        if r.acceleration is None and not design.runup:
+            return Measure(math.nan, r.limit, f"{UNSTABLE}: no run-up passes a divergent rotor.")
+        return Measure(math.nan, r.limit, f"{UNSTABLE}: no run-up peak and no minimum acceleration exist.")
     m = r.minimum
     need = (
         "no acceleration in the search range keeps it"
@@ -115,13 +183,17 @@ def runup_amplitude(design: Design, results: Any) -> Measure | None:
         return Measure(
             math.nan,
             r.limit,
-            f"The run-up passes {crossed[0].branch} at {crossed[0].speed * _RPM:,.0f} rpm but the spec "
+            f"Not run: the run-up passes {crossed[0].branch} at {_rpm(crossed[0].speed)} but the spec "
             f"gives no runup acceleration or motor torque; within {_um(r.limit)} it {need}.",
         )
-    return Measure(
-        r.peak_displacement,
-        r.limit,
+    lim = limit_of(design, "runup-amplitude", r.limit)
+    at = (
         f"At {r.acceleration:,.4g} rad/s^2 (0 to rated in {r.duration:.2g} s) the peak is "
-        f"{_um(r.peak_displacement)} at plane {r.peak_plane} near {r.peak_speed * _RPM:,.0f} rpm "
-        f"(tilt {r.peak_tilt * 1e3:.3g} mrad); within {_um(r.limit)} it {need}.",
+        f"{_um(r.peak_displacement)} at plane {r.peak_plane} near {_rpm(r.peak_speed)} "
+        f"(tilt {r.peak_tilt * 1e3:.3g} mrad)"
     )
+    if r.peak_displacement <= lim:
+        text = f"{at}, within {_um(lim)}; it {need}."
+    else:
+        text = f"{at}, {_um(r.peak_displacement - lim)} beyond {_um(lim)}; within the limit it {need}."
+    return Measure(r.peak_displacement, r.limit, text + assumption(results))

@@ -38,6 +38,12 @@ class CheckOutcome:
         """True when no error-severity gate fails."""
         return not any(g.blocking for g in self.gates)
 
+    @property
+    def model(self) -> dict[str, str]:
+        """The rotor model the rotor gates ran on: ``{"rotor": "free" | "fixed-point", "note": ...}``."""
+        s = self.results.get("static_stability") or {}
+        return {"rotor": s.get("model", ""), "note": s.get("note", "")}
+
     def to_dict(self) -> dict[str, Any]:
         """The documented JSON document (docs/json.md)."""
         return {
@@ -45,6 +51,7 @@ class CheckOutcome:
             "spec": self.spec,
             "name": self.name,
             "passed": self.passed,
+            "model": self.model,
             "gates": [g.to_dict() for g in self.gates],
             "results": self.results,
         }
@@ -65,6 +72,7 @@ def run_check(
     if results is None:
         results = Results(design)
     results["bounds"]  # always reported, even with every gate disabled
+    results["static_stability"]  # names the rotor model (and its assumption) in every verdict
     gates = evaluate(design, results, only=only)
     return CheckOutcome(
         spec=spec_label,

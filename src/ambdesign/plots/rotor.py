@@ -56,7 +56,7 @@ def plot_campbell(result: Campbell, *, ax: Axes | None = None) -> Figure:
     if not overlay:
         for b in result.branches:
             colour = COLORS[1] if b.mode_type.split()[0] in tilt_types else COLORS[0]
-            style = "-" if b.direction == "forward" else "--"
+            style = {"forward": "-", "backward": "--"}.get(b.direction, ":")
             (line,) = ax.plot(speed, b.frequency * RPM, style, color=colour, label=b.name)
             handles.append(line)
             top = max(top, float(b.frequency.max() * RPM))
@@ -67,7 +67,7 @@ def plot_campbell(result: Campbell, *, ax: Axes | None = None) -> Figure:
         for b in result.branches:
             if b.mode_type.split()[0] in tilt_types:
                 continue
-            style = "-" if b.direction == "forward" else "--"
+            style = {"forward": "-", "backward": "--"}.get(b.direction, ":")
             ax.plot(speed, b.frequency * RPM, style, color="0.55", lw=1.2)
             top = max(top, float(b.frequency.max() * RPM))
         handles.append(
@@ -83,7 +83,7 @@ def plot_campbell(result: Campbell, *, ax: Axes | None = None) -> Figure:
             for b in diag.branches:
                 if b.mode_type.split()[0] not in tilt_types:
                     continue
-                style = "-" if b.direction == "forward" else "--"
+                style = {"forward": "-", "backward": "--"}.get(b.direction, ":")
                 ax.plot(speed, b.frequency * RPM, style, color=colour)
                 top = max(top, float(b.frequency.max() * RPM))
             handles.append(

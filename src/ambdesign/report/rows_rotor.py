@@ -267,11 +267,13 @@ def _unbalance_rows(design: Design, results: Any) -> list[Row]:
 
     if "unbalance" not in ANALYSES:
         return []
-    u = results["unbalance"]
+    from ambdesign.analyses import Results
+
+    u = Results(fixed_point_design(design))["unbalance"]  # the paper's model (Table 1, pivot held)
     return [
         inequality(
             "crossings",
-            "Steady radial vibration at rated speed within half the bearing gap",
+            "Steady radial vibration at rated speed within half the bearing gap (fixed-point model)",
             "sec. 2, 5, Fig. 15",
             limit=design.rotor.bearing_gap / 2 * 1e6,
             value=u.at_rated * 1e6,
@@ -297,6 +299,64 @@ _RING_STUDY = "II.stator_stack.count+II.rotor_stack.count=3+3,3+4,4+4"
 
 
 _FOOTNOTE = {"3+3": 33_450.0, "3+4": 38_000.0, "4+4": 44_510.0}
+
+
+def fixed_point_design(design: Design) -> Design:
+    """The paper's reading: Table 1 values on the fixed-point rotor model (``rotor.model: fixed-point``)."""
+    import dataclasses
+
+    d = stated_design(design)
+    return dataclasses.replace(d, rotor=dataclasses.replace(d.rotor, model="fixed-point"))
+
+
+@provider(
+    "rotor-model",
+    title="Rotor model: the paper's fixed-point reading and the free rigid body (sec. 2, 3)",
+    modules=("ambdesign.rotor.stability",),
+)
+def _rotor_model_rows(design: Design, results: Any) -> list[Row]:
+    from ambdesign.analyses import Results
+    from ambdesign.constants import GRAVITY
+
+    t = "rotor-model"
+    fixed = Results(fixed_point_design(design))["static_stability"]
+    free = results["static_stability"]
+    mgl = design.rotor.mass * GRAVITY * design.rotor.cg_to_pivot
+    rows = [
+        inequality(
+            t,
+            "Tilt statically stable, k_θ > m g L, fixed-point model (pivot O held radially)",
+            "sec. 2, eq. 3-4",
+            limit=mgl,
+            value=fixed.tilt_stiffness + mgl,
+            sense="above",
+            unit="N m/rad",
+            expect="agrees",
+            printed="k_θ > m g L: stable",
+            reason="The paper's model: translation and tilt decoupled, so the tilt needs only k_θ > m g L.",
+        )
+    ]
+    if free.model != "free":
+        return rows
+    rows.append(
+        inequality(
+            t,
+            "Tilt statically stable as a free rigid body on the chosen rings, k_θ - c²/k_r > m g L",
+            "sec. 2, eq. 3-4 (free body)",
+            limit=mgl,
+            value=free.free_tilt_stiffness + mgl,
+            sense="above",
+            unit="N m/rad",
+            expect="differs",
+            printed="k_θ > m g L: stable",
+            reason=f"Table 1 stiffnesses at the force centres of the chosen rings (coupling c = "
+            f"{free.coupling:,.0f} N/rad, vanishing {free.coupling_free_point * 1e3:.1f} mm above O): the "
+            "coupling outweighs k_r (k_θ - m g L), the stiffness matrix is indefinite and the rotor "
+            "diverges. The paper's unprinted geometry is not this one; these rings reproduce Table 1 "
+            "about O but cannot hold the rotor without O being held.",
+        )
+    )
+    return rows
 
 
 @provider("passive", title="Passive bearings (Table 1, sec. 3)", modules=("ambdesign.magnets.rings",))

@@ -220,7 +220,7 @@ def gates_table(gates: Sequence[Any], *, caption: str) -> Table:
                 g.id,
                 display(g.value, g.unit),
                 f"{sense} {display(g.limit, g.unit)}",
-                margin_text(g.margin),
+                margin_text(g.margin, limit=g.limit, unit=g.unit),
                 g.severity,
                 text,
             )

@@ -167,9 +167,7 @@ def unbalance_amplitude(rotor: Rotor, radial_stiffness: float, speed: float) -> 
     return math.inf if d == 0 else rotor.mass * rotor.eccentricity * speed**2 / d
 
 
-def stiffness_bounds(
-    rotor: Rotor, *, radial_stiffness: float, tilt_stiffness: float
-) -> StiffnessBounds:
+def stiffness_bounds(rotor: Rotor, *, radial_stiffness: float, tilt_stiffness: float) -> StiffnessBounds:
     """All bounds of the rotor, and the given totals against them."""
     fwd, bwd = tilt_crossing_free_bounds(rotor)
     cf, cb = tilt_crossings(rotor, tilt_stiffness)

@@ -46,7 +46,7 @@ from ambdesign.rotor.rigid import RotorModel
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
-Direction = Literal["forward", "backward"]
+Direction = Literal["forward", "backward", "divergent"]
 
 #: Separation margins of undamped modes (API 684's limits as AF -> infinity).
 PLAIN_MARGIN_BELOW = 0.16
@@ -61,7 +61,10 @@ class Branch:
     ----------
     name : str
         e.g. ``"tilt forward"``.
-    direction : {"forward", "backward"}
+    direction : {"forward", "backward", "divergent"}
+        ``divergent``: a mode of a statically unstable rotor whose eigenvalue
+        is real at the lowest speed (it grows or decays without whirling,
+        :mod:`ambdesign.rotor.stability`); it has no critical speed.
     mode_type : str
         ``radial``/``tilt`` (fixed-point model) or ``cylindrical``/``conical``
         (free rotor), by the dominant energy at the lowest speed.
@@ -160,6 +163,8 @@ class Campbell:
         Total tilting stiffness used [N m/rad].
     overlays : tuple of Campbell
         Diagrams for other tilting stiffnesses (the paper's Figure 4), if asked.
+    note : str
+        The rotor model's note (which model, and the fixed-point assumption when used).
     """
 
     assembly: str
@@ -171,6 +176,7 @@ class Campbell:
     stable: bool
     tilt_stiffness: float
     overlays: tuple[Campbell, ...] = field(default=())
+    note: str = ""
 
     def critical(self, *, harmonic: float = 1.0, direction: Direction | None = None) -> list[CriticalSpeed]:
         """Critical speeds of one harmonic (and direction)."""
@@ -192,6 +198,8 @@ class Campbell:
             "stable": self.stable,
             "tilt_stiffness": self.tilt_stiffness,
             "overlays": [o.to_dict() for o in self.overlays],
+            "model": self.assembly,
+            "note": self.note,
         }
 
 
@@ -228,14 +236,17 @@ def eigensolve(model: RotorModel, speed: FloatArray) -> tuple[ComplexArray, Comp
         lam_b, vec = eig_blocks(a, decoupled=True)
         return lam_b, vec[:, 0:2, :]
     lam = np.asarray(np.linalg.eigvals(a), dtype=complex)
-    damp = model.damping_matrix[None, None] + w[:, None, None, None] * model.gyroscopic_matrix()[None, None]
-    lam4 = lam[..., None, None]
-    q = lam4**2 * model.mass_matrix + lam4 * damp + model.stiffness_matrix  # (n, 4, 2, 2)
-    row0 = np.stack([-q[..., 0, 1], q[..., 0, 0]], axis=-1)
-    row1 = np.stack([-q[..., 1, 1], q[..., 1, 0]], axis=-1)
-    use0 = (np.abs(q[..., 0, :]).sum(-1) >= np.abs(q[..., 1, :]).sum(-1))[..., None]
-    u = np.where(use0, row0, row1)  # (n, 4, 2)
-    return lam, np.moveaxis(u, -1, 1)
+    m, d, k = model.mass_matrix, model.damping_matrix, model.stiffness_matrix
+    g11 = model.gyroscopic_matrix()[1, 1]
+    l2 = lam * lam
+    # the four entries of Q, each (n, 4); only Q11 carries the gyroscopic term
+    q00 = l2 * m[0, 0] + lam * d[0, 0] + k[0, 0]
+    q01 = l2 * m[0, 1] + lam * d[0, 1] + k[0, 1]
+    q10 = l2 * m[1, 0] + lam * d[1, 0] + k[1, 0]
+    q11 = l2 * m[1, 1] + lam * (d[1, 1] + w[:, None] * g11) + k[1, 1]
+    use0 = np.abs(q00) + np.abs(q01) >= np.abs(q10) + np.abs(q11)
+    u = np.stack([np.where(use0, -q01, -q11), np.where(use0, q00, q10)], axis=1)  # (n, 2, 4)
+    return lam, u
 
 
 def _tilt_fraction(model: RotorModel, disp: ComplexArray) -> FloatArray:
@@ -268,8 +279,16 @@ def _order(model: RotorModel, lam: ComplexArray, frac: FloatArray) -> NDArray[np
     return np.concatenate([bwd, fwd], axis=1)
 
 
-def _names(model: RotorModel, frac0: FloatArray) -> list[tuple[str, Direction, str]]:
-    """Branch names from the tilt fractions at the first speed, order as :func:`_order`."""
+def _names(
+    model: RotorModel, frac0: FloatArray, lam0: ComplexArray | None = None
+) -> list[tuple[str, Direction, str]]:
+    """Branch names from the tilt fractions at the first speed, order as :func:`_order`.
+
+    When the stiffness matrix is indefinite (:mod:`ambdesign.rotor.stability`),
+    the ``2 n`` eigenvalues nearest the real axis at the first speed (n negative
+    eigenvalues of Kc, each giving ``+-sigma``) are the divergent modes: named
+    ``<type> divergent (growing|decaying)`` by the sign of their real part.
+    """
     types = ("radial", "tilt") if model.assembly == "fixed-point" else ("cylindrical", "conical")
     out: list[tuple[str, Direction, str]] = []
     for half, direction in ((0, "backward"), (1, "forward")):
@@ -278,7 +297,31 @@ def _names(model: RotorModel, frac0: FloatArray) -> list[tuple[str, Direction, s
         if labels[0] == labels[1]:
             labels = [f"{labels[0]} {i + 1}" for i in range(2)]
         out.extend((f"{lab} {direction}", direction, lab) for lab in labels)  # type: ignore[misc]
+    if lam0 is None:
+        return out
+    # Sylvester's law of inertia: Kc and the pencil (Kc, Mc) have the same number of negative eigenvalues
+    n_neg = int((np.linalg.eigvalsh(model.stiffness_matrix) <= 0).sum())
+    if n_neg == 0:
+        return out
+    realness = np.abs(lam0.imag) / np.maximum(np.abs(lam0), np.finfo(float).tiny)
+    div = np.argsort(realness, kind="stable")[: 2 * n_neg]
+    for j in div:
+        mtype = types[int(frac0[j] > 0.5)]
+        grow = "growing" if lam0[j].real > 0 else "decaying"
+        out[j] = (f"{mtype} divergent ({grow})", "divergent", mtype)
+    names = [o[0] for o in out]
+    for j in div:
+        if names.count(out[j][0]) > 1:
+            out[j] = (f"{out[j][0]} {j + 1}", "divergent", out[j][2])
     return out
+
+
+def _branches(model: RotorModel, speed: FloatArray) -> tuple[ComplexArray, FloatArray]:
+    """Eigenvalues and tilt fractions in branch order (see :func:`_order`), each (n, 4)."""
+    lam, disp = eigensolve(model, speed)
+    frac = _tilt_fraction(model, disp)
+    idx = _order(model, lam, frac)
+    return np.take_along_axis(lam, idx, 1), np.take_along_axis(frac, idx, 1)
 
 
 def branch_frequencies(model: RotorModel, speed: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -294,11 +337,7 @@ def branch_frequencies(model: RotorModel, speed: FloatArray) -> tuple[FloatArray
     frequency, damping_ratio, tilt_fraction : ndarray, shape (n, 4)
         Branch order [backward A, backward B, forward A, forward B] (see :func:`_order`).
     """
-    lam, disp = eigensolve(model, speed)
-    frac = _tilt_fraction(model, disp)
-    idx = _order(model, lam, frac)
-    lam = np.take_along_axis(lam, idx, 1)
-    frac = np.take_along_axis(frac, idx, 1)
+    lam, frac = _branches(model, speed)
     mag = np.abs(lam)
     zeta = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 1.0)
     return np.abs(lam.imag), zeta, frac
@@ -367,8 +406,9 @@ def _crossings(
 ) -> list[CriticalSpeed]:
     """Crossings of the branches with the harmonic lines, refined on the eigenvalues."""
     found: list[tuple[int, float, float, float]] = []  # branch, h, w_lo, w_hi
+    live = np.array([n[1] != "divergent" for n in names])
     for h in harmonics:
-        g = freq - h * speed[:, None]
+        g = np.where(live[None, :], freq - h * speed[:, None], 1.0)
         s = np.sign(g)
         k, b = np.nonzero(s[:-1] * s[1:] < 0)
         for ki, bi in zip(k, b, strict=True):
@@ -417,7 +457,7 @@ def _crossings(
                 amplification_factor=float(afs[i]),
                 required_margin=required_margin(float(afs[i]), below=below),
                 margin=margin,
-                unbalance_excited=direction == "forward" and h == 1.0,
+                unbalance_excited=bool(direction == "forward" and h == 1.0),
             )
         )
     out.sort(key=lambda c: c.speed)
@@ -452,7 +492,8 @@ def campbell(
     """
     w = np.asarray(speed, dtype=float)
     freq, zeta, frac = branch_frequencies(model, w)
-    names = _names(model, frac[0])
+    lam0, _ = _branches(model, w[:1])
+    names = _names(model, frac[0], lam0[0])
     branches = tuple(Branch(n, d, t, freq[:, i], zeta[:, i], frac[:, i]) for i, (n, d, t) in enumerate(names))
     crit = _crossings(model, w, freq, names, harmonics=harmonics, operating_range=operating_range)
     stable = bool(np.all(zeta >= -1e-12))
@@ -465,6 +506,7 @@ def campbell(
         operating_range=operating_range,
         stable=stable,
         tilt_stiffness=tilt_stiffness,
+        note=model.note,
     )
 
 

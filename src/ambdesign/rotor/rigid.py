@@ -71,6 +71,7 @@ A. W. Lees, *Dynamics of Rotating Machines*, Cambridge University Press,
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -83,7 +84,6 @@ from ambdesign.model import Design
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 Assembly = Literal["fixed-point", "free"]
-
 
 
 @dataclass(frozen=True)
@@ -124,6 +124,10 @@ class RotorModel:
         m [kg], I_t about O [kg m^2], L [m] (for the mode classification).
     planes : tuple of Plane
         Planes where displacements are reported.
+    note : str
+        One sentence naming the model (and, for the fixed-point one, the
+        assumption and why it is used); every output that depends on the
+        model carries it.
     """
 
     assembly: Assembly
@@ -136,6 +140,7 @@ class RotorModel:
     inertia_transverse: float
     cg_to_pivot: float
     planes: tuple[Plane, ...]
+    note: str = ""
 
     @property
     def decoupled(self) -> bool:
@@ -218,6 +223,7 @@ class RotorModel:
             "stiffness_matrix": self.stiffness_matrix.tolist(),
             "inertia_polar": self.inertia_polar,
             "planes": [{"name": p.name, "z": p.z} for p in self.planes],
+            "note": self.note,
         }
 
 
@@ -298,12 +304,151 @@ def modal_damping(mass: FloatArray, stiffness: FloatArray, ratio: float) -> Floa
     return out
 
 
-def uses_free_rotor(design: Design) -> bool:
-    """True when every passive bearing and the active bearing have a ``position``."""
-    return (
-        bool(design.passive_bearings)
-        and all(b.position is not None for b in design.passive_bearings)
-        and design.active_bearing.position is not None
+@dataclass(frozen=True)
+class Station:
+    """One bearing as the free rigid rotor sees it, about the pivot O.
+
+    Attributes
+    ----------
+    name : str
+        Bearing name (``"active"`` for the active bearing).
+    radial_stiffness : float
+        k_i [N/m].
+    tilt_stiffness : float
+        k_t,i about O [N m/rad].
+    coupling : float
+        k_xt,i = -dF_x/dtheta about O [N/rad] (``k_i z_i`` for a force at plane z_i).
+    position : float
+        Plane of its radial force z_i = k_xt,i / k_i, where its coupling vanishes [m].
+    axial_force : float
+        Its axial force on the rotor [N] (for the parallel-axis rule when the plane moves).
+    radial_damping : float
+        [N s/m].
+    basis : str
+        Where the numbers come from (for the model's note).
+    """
+
+    name: str
+    radial_stiffness: float
+    tilt_stiffness: float
+    coupling: float
+    position: float
+    axial_force: float = 0.0
+    radial_damping: float = 0.0
+    basis: str = ""
+
+
+@functools.lru_cache(maxsize=64)
+def _rings(bearing: Any) -> Any:
+    """``compute_bearing`` about O, memoised (a PassiveBearing is frozen and hashable)."""
+    from ambdesign.magnets.rings import compute_bearing
+
+    return compute_bearing(bearing)
+
+
+def bearing_plane(bearing: Any) -> tuple[float | None, str]:
+    """Plane of a passive bearing's radial force [m], and where it comes from.
+
+    A stated ``position`` wins; else the ring geometry's force centre
+    (``ambdesign.magnets.rings``: the point where its force-tilt coupling
+    vanishes, ``e = k_xt / k_r`` about O); else unknown (None).
+    """
+    if bearing.position is not None:
+        return float(bearing.position), "stated position"
+    if bearing.has_geometry:
+        return float(_rings(bearing).tilt_centre), "force centre of its rings"
+    return None, "no position or ring geometry"
+
+
+def stations(design: Design, bearings: Any) -> tuple[Station, ...] | None:
+    """Every bearing's station for the free rigid rotor, or None when a plane is unknown.
+
+    With ``use: geometry`` (or geometry alone) the rings give k_i, k_t,i and
+    the coupling directly (``ambdesign.magnets.rings.compute_bearing`` about
+    O). With stated stiffnesses (``use: stated``, or no rings) they act at the
+    bearing's plane (:func:`bearing_plane`): coupling ``k_i z_i`` with the
+    stated k_t,i about O. The active bearing acts at its ``position``.
+    """
+    out = []
+    for p, b in zip(bearings.passive, design.passive_bearings, strict=True):
+        if p.source == "geometry" and b.position is None:
+            r = _rings(b)
+            out.append(
+                Station(
+                    b.name,
+                    r.radial_stiffness,
+                    r.tilt_stiffness,
+                    r.coupling,
+                    float(r.tilt_centre),
+                    r.axial_force,
+                    b.radial_damping,
+                    "ring geometry (stiffnesses and coupling)",
+                )
+            )
+            continue
+        z, where = bearing_plane(b)
+        if z is None:
+            return None
+        basis = f"{p.source} stiffnesses at the {where}, z = {z * 1e3:.4g} mm"
+        out.append(
+            Station(
+                b.name,
+                p.radial_stiffness,
+                p.tilt_stiffness,
+                p.radial_stiffness * z,
+                z,
+                p.axial_force,
+                b.radial_damping,
+                basis,
+            )
+        )
+    ab = design.active_bearing
+    if ab.position is None:
+        return None
+    z = float(ab.position)
+    out.append(Station("active", ab.radial_stiffness, ab.tilt_stiffness, ab.radial_stiffness * z, z))
+    return tuple(out)
+
+
+def uses_free_rotor(design: Design, bearings: Any = None) -> bool:
+    """True when the free rigid rotor is the model (every bearing plane known, not overridden).
+
+    Planes are known from stated ``position``s or ring geometry
+    (:func:`bearing_plane`); ``rotor.model: fixed-point`` overrides.
+    """
+    if design.rotor.model == "fixed-point":
+        return False
+    if design.rotor.model == "free":
+        return True
+    if not design.passive_bearings:
+        return False
+    if design.active_bearing.position is None:
+        return False
+    return all(b.position is not None or b.has_geometry for b in design.passive_bearings)
+
+
+FIXED_POINT_ASSUMPTION = (
+    "fixed-point model (the paper's eq. 1-4): pivot O held radially, translation and tilt "
+    "decoupled, the coupling m L and sum k_i z_i assumed zero"
+)
+
+
+def model_note(design: Design, kind: Assembly, station_list: tuple[Station, ...] | None) -> str:
+    """One sentence naming the rotor model and, for the fixed-point one, why it is used."""
+    if kind == "fixed-point":
+        if design.rotor.model == "fixed-point":
+            why = "asked for by rotor.model"
+        else:
+            missing = [b.name for b in design.passive_bearings if b.position is None and not b.has_geometry]
+            why = (
+                f"bearing plane unknown for {', '.join(missing)} (no position or ring geometry)"
+                if missing
+                else "no bearing plane known"
+            )
+        return f"Assumed: {FIXED_POINT_ASSUMPTION}; {why}."
+    parts = [f"{s.name}: {s.basis}" for s in (station_list or ()) if s.basis]
+    return "Free rigid rotor (translation and tilt coupled through m L and sum k_i z_i); " + (
+        "; ".join(parts) + "." if parts else "bearings at their stated positions."
     )
 
 
@@ -311,14 +456,19 @@ def planes(design: Design) -> tuple[Plane, ...]:
     """Planes where the radial displacement is checked.
 
     The active bearing's plane (when it has a position) and each passive
-    bearing with a position; when no passive bearing has one, the CG plane
-    (z = L) stands for them (an assumption the docs state).
+    bearing with a known plane (:func:`bearing_plane`); when no passive
+    bearing has one, the CG plane (z = L) stands for them (an assumption the
+    docs state).
     """
     out = []
     ab = design.active_bearing
     if ab.position is not None:
         out.append(Plane("active", ab.position))
-    passive = [Plane(b.name, b.position) for b in design.passive_bearings if b.position is not None]
+    passive = []
+    for b in design.passive_bearings:
+        z, _ = bearing_plane(b)
+        if z is not None:
+            passive.append(Plane(b.name, z))
     out.extend(passive)
     if not passive:
         out.append(Plane("CG", design.rotor.cg_to_pivot))
@@ -344,13 +494,13 @@ def assemble(design: Design, bearings: Any, *, assembly: Assembly | None = None)
     Raises
     ------
     DesignError
-        ``free`` asked for while a bearing has no position.
+        ``free`` asked for while a bearing plane is unknown.
     """
     rotor = design.rotor
     m, it, ia, L = rotor.mass, rotor.inertia_transverse, rotor.inertia_polar, rotor.cg_to_pivot
     mgl = m * GRAVITY * L
     kind: Assembly = assembly or ("free" if uses_free_rotor(design) else "fixed-point")
-    ab = design.active_bearing
+    st = stations(design, bearings) if kind == "free" else None
     if kind == "fixed-point":
         mc = np.diag([m, it])
         kc = np.diag([bearings.radial_stiffness, bearings.tilt_stiffness - mgl])
@@ -358,25 +508,21 @@ def assemble(design: Design, bearings: Any, *, assembly: Assembly | None = None)
         c_t = sum(b.radial_damping * b.position**2 for b in design.passive_bearings if b.position is not None)
         dc = np.diag([c_r, c_t])
     else:
-        if not uses_free_rotor(design):
+        if st is None:
             from ambdesign.errors import DesignError
 
-            missing = [b.name for b in design.passive_bearings if b.position is None]
+            missing = [b.name for b in design.passive_bearings if b.position is None and not b.has_geometry]
             raise DesignError(
-                "free-rotor model: expected a position for every bearing, instead received none for "
-                f"{missing or ['active']!r}"
+                "free-rotor model: expected a position or ring geometry for every bearing, instead "
+                f"received none for {missing or ['active']!r}"
             )
         mc = np.array([[m, m * L], [m * L, it]])
         kc = np.zeros((2, 2))
         dc = np.zeros((2, 2))
-        stations: list[tuple[float, float, float, float]] = [
-            (p.radial_stiffness, p.tilt_stiffness, float(b.position or 0.0), b.radial_damping)
-            for p, b in zip(bearings.passive, design.passive_bearings, strict=True)
-        ]
-        stations.append((ab.radial_stiffness, ab.tilt_stiffness, float(ab.position or 0.0), 0.0))
-        for k, kt, z, c in stations:
-            kc += np.array([[k, k * z], [k * z, kt]])
-            dc += c * np.array([[1.0, z], [z, z * z]])
+        for s in st:
+            kc += np.array([[s.radial_stiffness, s.coupling], [s.coupling, s.tilt_stiffness]])
+            z = s.position
+            dc += s.radial_damping * np.array([[1.0, z], [z, z * z]])
         kc[1, 1] -= mgl
     dc = dc + modal_damping(mc, kc, rotor.damping_ratio)
     return RotorModel(
@@ -390,6 +536,7 @@ def assemble(design: Design, bearings: Any, *, assembly: Assembly | None = None)
         inertia_transverse=it,
         cg_to_pivot=L,
         planes=planes(design),
+        note=model_note(design, kind, st),
     )
 
 

@@ -540,6 +540,13 @@ class RunUp:
         Envelopes [m], [rad].
     displacement : ndarray, shape (n, p)
         Plane envelopes [m].
+    stable : bool
+        False when the rotor is statically unstable
+        (:mod:`ambdesign.rotor.stability`): then nothing is integrated, every
+        peak and the minimum acceleration are nan (no run-up keeps a
+        divergent rotor within any limit).
+    note : str
+        The rotor model's note.
     """
 
     acceleration: float | None
@@ -560,11 +567,15 @@ class RunUp:
     radial: FloatArray
     tilt: FloatArray
     displacement: FloatArray
+    stable: bool = True
+    note: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict (SI; histories decimated to at most 500 points)."""
         step = max(1, self.time.size // 500)
         return {
+            "stable": self.stable,
+            "model": self.note,
             "acceleration": self.acceleration,
             "acceleration_source": self.acceleration_source,
             "rated_speed": self.rated_speed,
@@ -650,16 +661,66 @@ def runup(
     )
 
 
+def unstable_runup(
+    model: RotorModel,
+    *,
+    acceleration: float | None,
+    source: str,
+    rated_speed: float,
+    limit: float,
+    vibration_limit: float,
+) -> RunUp:
+    """The run-up result of a statically unstable rotor: no numbers, only the fact."""
+    nan = math.nan
+    empty = np.zeros(0)
+    names = tuple(p.name for p in model.planes)
+    return RunUp(
+        acceleration,
+        source,
+        rated_speed,
+        rated_speed / acceleration if acceleration else nan,
+        limit,
+        vibration_limit,
+        nan,
+        nan,
+        nan,
+        "",
+        nan,
+        names,
+        MinimumAcceleration(nan, nan, limit, (nan, nan), 0),
+        empty,
+        empty,
+        empty,
+        empty,
+        np.zeros((0, len(names))),
+        stable=False,
+        note=model.note,
+    )
+
+
 def analyse(design: Design, results: Any) -> RunUp:
-    """Analysis entry point ``runup``."""
+    """Analysis entry point ``runup`` (nothing integrated for a statically unstable rotor)."""
+    import dataclasses
+
     from ambdesign.rotor.rigid import assemble
 
     acc, source = acceleration_of(design)
-    return runup(
-        assemble(design, results["bearings"]),
+    model = assemble(design, results["bearings"])
+    if not results["static_stability"].stable:
+        return unstable_runup(
+            model,
+            acceleration=acc,
+            source=source,
+            rated_speed=design.rotor.rated_speed,
+            limit=runup_limit(design),
+            vibration_limit=design.rotor.vibration_limit,
+        )
+    out = runup(
+        model,
         acceleration=acc,
         rated_speed=design.rotor.rated_speed,
         limit=runup_limit(design),
         vibration_limit=design.rotor.vibration_limit,
         source=source,
     )
+    return dataclasses.replace(out, note=model.note)

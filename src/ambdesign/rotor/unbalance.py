@@ -22,6 +22,7 @@ on either side; the rated speed itself is always checked.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -99,6 +100,11 @@ class UnbalanceResponse:
     worst_speed : float
         Where it occurs [rad/s].
     worst_plane : str
+    stable : bool
+        False for a statically unstable rotor (:mod:`ambdesign.rotor.stability`):
+        no steady response exists, every amplitude is nan.
+    note : str
+        The rotor model's note.
     """
 
     speed: FloatArray
@@ -115,10 +121,14 @@ class UnbalanceResponse:
     worst: float
     worst_speed: float
     worst_plane: str
+    stable: bool = True
+    note: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict (SI)."""
         return {
+            "stable": self.stable,
+            "model": self.note,
             "speed": self.speed.tolist(),
             "radial": self.radial.tolist(),
             "tilt": self.tilt.tolist(),
@@ -227,11 +237,28 @@ def analyse(design: Design, results: Any) -> UnbalanceResponse:
     op = (design.analysis.operating_min, design.analysis.operating_max)
     model = assemble(design, results["bearings"])
     bands = transient_bands(results["campbell"], rotor.rated_speed, op)
-    return unbalance_response(
+    out = unbalance_response(
         model,
         speed_grid(design),
         rated_speed=rotor.rated_speed,
         limit=rotor.vibration_limit,
         operating_range=op,
         excluded=bands,
+    )
+    if results["static_stability"].stable:
+        return dataclasses.replace(out, note=model.note)
+    # a divergent rotor has no steady response: keep the speeds, drop every amplitude
+    nan = np.full_like(out.radial, np.nan)
+    return dataclasses.replace(
+        out,
+        radial=nan,
+        tilt=nan.copy(),
+        displacement=np.full_like(out.displacement, np.nan),
+        at_rated=float("nan"),
+        rated_displacement=np.full_like(out.rated_displacement, np.nan),
+        worst=float("nan"),
+        worst_speed=float("nan"),
+        worst_plane="",
+        stable=False,
+        note=model.note,
     )

@@ -156,6 +156,7 @@ def to_design(spec: s.Spec, located: Located, *, base: Path, problems: list[Prob
         bearing_gap=r.bearing_gap,
         vibration_limit=r.vibration_limit if r.vibration_limit is not None else r.bearing_gap / 2.0,
         damping_ratio=r.damping_ratio,
+        model=r.model or "auto",
     )
     passive = []
     for i, b in enumerate(spec.passive_bearings):
@@ -181,6 +182,14 @@ def to_design(spec: s.Spec, located: Located, *, base: Path, problems: list[Prob
                 use=b.use or "auto",
             )
         )
+    if r.model == "free":
+        missing = [b.name for b in passive if b.position is None and not b.has_geometry]
+        if missing:
+            ctx.problem(
+                ("rotor", "model"),
+                "expected a position or ring geometry for every passive bearing with model: free, "
+                f"instead received neither for {', '.join(missing)}",
+            )
     a = spec.active_bearing
     active = m.ActiveBearing(
         pole_area_inner=a.pole_area_inner,

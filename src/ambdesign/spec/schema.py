@@ -125,6 +125,11 @@ class RotorSpec(_Section):
         None, description="Allowed radial amplitude (default half the gap)."
     )
     damping_ratio: NumGe0Lt1 = Field(0.0, description="Modal damping ratio of the whirl modes.")
+    model: Literal["fixed-point", "free"] | None = Field(
+        None,
+        description="Rotor model: default the free rigid rotor when every bearing plane is known "
+        "(positions or ring geometry), else the paper's fixed-point model.",
+    )
 
     @model_validator(mode="after")
     def _limit(self) -> RotorSpec:
