@@ -236,9 +236,15 @@ def test_gain_margins_bound_the_stable_gain_range(design50: ltr.LtrDesign) -> No
 
 
 def test_peak_sensitivities_and_zone(design50: ltr.LtrDesign) -> None:
+    # refined around the grid maximum: never below it, and a 2000-point grid is within 1e-4 of it
     S = 1 / (1 + design50.loop)
-    assert design50.peak_sensitivity == pytest.approx(np.abs(S).max())
-    assert design50.peak_complementary_sensitivity == pytest.approx(np.abs(1 - S).max())
+    for refined, grid in ((design50.peak_sensitivity, np.abs(S).max()),
+                          (design50.peak_complementary_sensitivity, np.abs(1 - S).max())):
+        assert grid <= refined <= grid * (1 + 1e-4)
+    dense = np.geomspace(0.5, 2.0, 20001) * design50.peak_sensitivity_frequency
+    G, K = design50.plant, design50.controller
+    s_dense = np.abs(1 / (1 + G.freqresp(dense) * K.freqresp(dense)))
+    assert design50.peak_sensitivity == pytest.approx(s_dense.max(), rel=1e-8)
     assert design50.sensitivity_zone == "A"
     assert [loop.iso_zone(x) for x in (2.9, 3.5, 4.5, 5.5)] == ["A", "B", "C", "D"]
     assert loop.iso_zone(2.9, (2.5, 3.0, 3.5)) == "B"

@@ -173,16 +173,20 @@ def test_discrete_matches_continuous_at_the_spec_rate(lag_liftoff: simulate.Lift
 
 
 def test_too_slow_a_sample_rate_destabilises(fan_lag: Design, lag_results: Results) -> None:
-    """The simulation diverges (limit-cycles) exactly where the sampled loop's radius exceeds 1."""
-    study = simulate.sample_rate_study(fan_lag, lag_results, np.array([1e3, 2e3, 3e3, 1e4]), duration=0.4)
+    """The simulation diverges (limit-cycles) exactly where the sampled loop's radius exceeds 1.
+
+    With the spec's one sample of computation delay the loop needs more than 5 kHz.
+    """
+    assert fan_lag.controller.delay == 1
+    study = simulate.sample_rate_study(fan_lag, lag_results, np.array([1e3, 2e3, 5e3, 1e4]), duration=0.4)
     unstable = study.loop_radius > 1.0
     assert unstable[0]
     assert unstable[1]
-    assert not unstable[2]
+    assert unstable[2]
     assert not unstable[3]
     assert np.array_equal(study.settled, ~unstable)
     assert np.all(study.final_error[unstable] > 100 * study.final_error[~unstable].max())
-    assert study.lowest_stable_rate == pytest.approx(3e3)
+    assert study.lowest_stable_rate == pytest.approx(1e4)
     assert np.array_equal(study.current_ripple > 0.15, unstable)
 
 

@@ -31,6 +31,7 @@ ANALYSES: dict[str, str] = {
     "actuator_fit": "ambdesign.axial.actuator_data:analyse_fit",
     "frf": "ambdesign.control.frf_data:analyse",
     "controller": "ambdesign.control.ltr:analyse",
+    "sampled_loop": "ambdesign.control.digital:analyse",
     "robust": "ambdesign.control.robust:analyse",
     "bandwidth_sweep": "ambdesign.control.robust:analyse_sweep",
     "liftoff": "ambdesign.timedomain.liftoff:analyse",

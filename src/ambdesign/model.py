@@ -324,6 +324,9 @@ class Controller:
         Bandwidth sweep range [Hz].
     sensitivity_zones : tuple of float
         ISO 14839-3 peak-sensitivity zone limits A/B, B/C, C/D (ratios).
+    delay : int
+        Computation delay of the DSP loop [whole samples]: 1 = the command computed
+        from one sample is written at the next interrupt; 0 = within the same sample.
     """
 
     bandwidth: float
@@ -335,6 +338,7 @@ class Controller:
     sweep_from: float = 10.0
     sweep_to: float = 100.0
     sensitivity_zones: tuple[float, float, float] = (3.0, 4.0, 5.0)
+    delay: int = 1
 
 
 @dataclass(frozen=True)

@@ -62,12 +62,12 @@ from ambdesign.control.loop import (
     balance_realisation,
     freqresp,
     iso_zone,
-    loop_metrics,
     modal_response,
     tf_coefficients,
     tustin,
     zpk,
 )
+from ambdesign.control.margins import Factor, Loop, margins
 from ambdesign.control.riccati import solve_care
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace, feedback_negative, tf2ss
@@ -81,6 +81,12 @@ ComplexArray = NDArray[Any]
 #: Decades of recovery weight searched by the automatic choice of q, upwards from
 #: ``q_0 = G(0)^-2`` (which puts the regulator's integrator pole near 1 rad/s).
 LOG_Q_SPAN = 30.0
+
+#: Largest relative distance between a separation-principle pole (regulator or filter) and
+#: the nearest closed-loop pole for the design to count as numerically reliable. The filter
+#: has a double pole by construction (the mirrored unstable pole), which rounding splits by
+#: about sqrt(eps * cond): 2e-5 for the fan's 50 Hz design; 1e-3 leaves a factor 50.
+SEPARATION_TOLERANCE = 1e-3
 
 
 # --------------------------------------------------------------------------- Riccati
@@ -422,6 +428,35 @@ def smallest_recovery(
     return q, error
 
 
+def batch_designs(
+    aug: Augmented,
+    bandwidths: FloatArray,
+    *,
+    grid: FloatArray,
+    recovery: float | None,
+    recovery_error: float,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Controllers ``K`` of many bandwidths at once (steps 3-5 of the module docstring).
+
+    Returns
+    -------
+    A_K : ndarray, shape (k, n + 2, n + 2)
+    B_K : ndarray, shape (k, n + 2, 1)
+    C_K : ndarray, shape (1, n + 2)
+    q : ndarray, shape (k,)
+    """
+    mu = 1.0 / (2 * np.pi * bandwidths) ** 2
+    H = kalman_gain(aug, mu)
+    if recovery is None:
+        f_target = target_crossover(aug, H, grid)
+        q, _ = smallest_recovery(aug, H, f_target, recovery_error=recovery_error)
+    else:
+        q = np.full(bandwidths.shape, float(recovery))
+    Gc = regulator_gain(aug, q)
+    A_K, B_K, C_K = compensator_matrices(aug, Gc, H)
+    return A_K, B_K, C_K, q
+
+
 # --------------------------------------------------------------------------- discretisation
 
 
@@ -492,6 +527,17 @@ class LtrDesign:
     closed_loop_poles : ndarray
         [rad/s].
     closed_loop_stable : bool
+    delay_margin : float
+        Smallest added loop delay that destabilises the continuous loop [s].
+    gain_margin_upper_frequency, gain_margin_lower_frequency : float
+        Phase crossovers bounding the stable gain range [Hz] (NaN: none).
+    separation_poles : ndarray
+        Regulator poles ``eig(A_a - B_a G_c)`` and filter poles ``eig(A_a - H C_a)`` [rad/s].
+    separation_error : float
+        Largest relative distance from a separation pole to the nearest closed-loop pole
+        (the separation principle makes it zero in exact arithmetic).
+    eigenvector_condition : float
+        Condition number of the closed loop's eigenvector matrix.
     controller_zeros, controller_poles : ndarray
         [rad/s] (display).
     controller_gain : float
@@ -539,6 +585,12 @@ class LtrDesign:
     peak_complementary_sensitivity: float
     closed_loop_poles: ComplexArray
     closed_loop_stable: bool
+    delay_margin: float
+    gain_margin_upper_frequency: float
+    gain_margin_lower_frequency: float
+    separation_poles: ComplexArray
+    separation_error: float
+    eigenvector_condition: float
     controller_zeros: ComplexArray
     controller_poles: ComplexArray
     controller_gain: float
@@ -550,6 +602,11 @@ class LtrDesign:
     target_loop: ComplexArray = field(repr=False)
     controller_response: ComplexArray = field(repr=False)
     warnings: tuple[str, ...] = ()
+
+    @property
+    def numerically_reliable(self) -> bool:
+        """Closed-loop poles contain the separation poles within :data:`SEPARATION_TOLERANCE`."""
+        return bool(self.separation_error <= SEPARATION_TOLERANCE)
 
     @property
     def phase_margin_deg(self) -> float:
@@ -591,6 +648,13 @@ class LtrDesign:
             "sensitivity_zone_limits": list(self.sensitivity_zone_limits),
             "peak_complementary_sensitivity": self.peak_complementary_sensitivity,
             "closed_loop_stable": self.closed_loop_stable,
+            "delay_margin": self.delay_margin,
+            "gain_margin_upper_frequency": self.gain_margin_upper_frequency,
+            "gain_margin_lower_frequency": self.gain_margin_lower_frequency,
+            "separation_error": self.separation_error,
+            "separation_tolerance": SEPARATION_TOLERANCE,
+            "numerically_reliable": self.numerically_reliable,
+            "eigenvector_condition": self.eigenvector_condition,
             "closed_loop_poles": cx(self.closed_loop_poles),
             "unstable_poles": cx(self.unstable_poles),
             "kalman_gain": self.kalman_gain.tolist(),
@@ -656,8 +720,15 @@ def ltr_design(
     ----------
     Yeh (2015) sec. 4.2; Athans (1986); physics notes sec. 5.
     """
-    if not bandwidth > 0:
-        raise DesignError(f"expected a positive bandwidth [Hz], instead received {bandwidth!r}")
+    if not (math.isfinite(bandwidth) and bandwidth > 0):
+        raise DesignError(f"expected a positive, finite bandwidth [Hz], instead received {bandwidth!r}")
+    if not (math.isfinite(sample_rate) and sample_rate > 0):
+        raise DesignError(f"expected a positive, finite sample rate [Hz], instead received {sample_rate!r}")
+    if not bandwidth < 0.5 * sample_rate:
+        raise DesignError(
+            f"expected a bandwidth below the Nyquist frequency {0.5 * sample_rate:g} Hz of the "
+            f"{sample_rate:g} Hz sample rate, instead received {bandwidth!r} Hz"
+        )
     aug = augment(plant)
     mu = 1.0 / (2 * math.pi * bandwidth) ** 2
     H = kalman_gain(aug, np.array([mu]))
@@ -680,32 +751,39 @@ def ltr_design(
                 f"up to q = {q:.3g}"
             )
     else:
-        if not recovery > 0:
-            raise DesignError(f"expected a positive recovery weight q, instead received {recovery!r}")
+        if not (math.isfinite(recovery) and recovery > 0):
+            raise DesignError(
+                f"expected a positive, finite recovery weight q, instead received {recovery!r}"
+            )
         q = float(recovery)
     Gc = regulator_gain(aug, np.array([q]))
     err = float(recovery_errors(aug, Gc, H, f_target)[0])
     A_K, B_K, C_K = compensator_matrices(aug, Gc, H)
     K = balance_realisation(StateSpace(A_K[0], B_K[0], C_K, np.zeros((1, 1))))
     closed = feedback_negative(plant, K)
-    cl_poles = closed.poles()
+    cl_poles, cl_vectors = np.linalg.eig(closed.A)
     stable = bool(np.all(cl_poles.real < 0))
     if not stable:
         warnings.append("the nominal closed loop is unstable")
+    sep = np.concatenate([np.linalg.eigvals(aug.A - aug.B @ Gc[0]),
+                          np.linalg.eigvals(aug.A - H[0] @ aug.C)])
+    sep_error = float(np.max(np.min(np.abs(cl_poles[None, :] - sep[:, None]), axis=1)
+                             / np.maximum(np.abs(sep), 1.0)))
     g_resp = freqresp(plant, frequency)
     k_resp = freqresp(K, frequency)
     loop = g_resp * k_resp
-    metrics = loop_metrics(frequency, loop)
+    m = margins(Loop((Factor.from_matrices(plant.A, plant.B, plant.C, plant.D),
+                      Factor.from_matrices(K.A, K.B, K.C, K.D))), frequency).one()
     target = freqresp(StateSpace(aug.A, H[0], aug.C, np.zeros((1, 1))), frequency)
     p_sum = float(np.sum(aug.unstable_poles.real))
-    prewarp_hz = metrics.crossover if prewarp else None
+    prewarp_hz = m["crossover"] if prewarp else None
     dt = 1.0 / sample_rate
     discrete = tustin(
         K, dt, prewarp_frequency=None if prewarp_hz is None else 2 * math.pi * prewarp_hz
     )
     num, den = tf_coefficients(K)
     zeros_k, poles_k, gain_k = zpk(K)
-    peak = metrics.peak_sensitivity
+    peak = m["peak_sensitivity"]
     return LtrDesign(
         plant=plant,
         controller=K,
@@ -724,17 +802,23 @@ def ltr_design(
         unstable_poles=aug.unstable_poles,
         target_crossover=float(f_target[0]),
         crossover_estimate=(2 * math.pi * bandwidth + 2 * p_sum) / (2 * math.pi),
-        crossover=metrics.crossover,
-        gain_margin_upper=metrics.gain_margin_upper,
-        gain_margin_lower=metrics.gain_margin_lower,
-        phase_margin=metrics.phase_margin,
+        crossover=m["crossover"],
+        gain_margin_upper=m["gain_margin_upper"],
+        gain_margin_lower=m["gain_margin_lower"],
+        phase_margin=m["phase_margin"],
         peak_sensitivity=peak,
-        peak_sensitivity_frequency=metrics.peak_sensitivity_frequency,
+        peak_sensitivity_frequency=m["peak_sensitivity_frequency"],
         sensitivity_zone=iso_zone(peak, zone_limits),
         sensitivity_zone_limits=zone_limits,
-        peak_complementary_sensitivity=metrics.peak_complementary_sensitivity,
+        peak_complementary_sensitivity=m["peak_complementary_sensitivity"],
         closed_loop_poles=cl_poles,
         closed_loop_stable=stable,
+        delay_margin=m["delay_margin"],
+        gain_margin_upper_frequency=m["upper_frequency"],
+        gain_margin_lower_frequency=m["lower_frequency"],
+        separation_poles=sep,
+        separation_error=sep_error,
+        eigenvector_condition=float(np.linalg.cond(cl_vectors)),
         controller_zeros=zeros_k,
         controller_poles=poles_k,
         controller_gain=gain_k,

@@ -271,36 +271,6 @@ class Sweep:
         }
 
 
-def _designs(
-    plant: StateSpace,
-    aug: ltr.Augmented,
-    bandwidths: FloatArray,
-    *,
-    grid: FloatArray,
-    recovery: float | None,
-    recovery_error: float,
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Controllers ``K`` of many bandwidths at once.
-
-    Returns
-    -------
-    A_K : ndarray, shape (k, n + 2, n + 2)
-    B_K : ndarray, shape (k, n + 2, 1)
-    C_K : ndarray, shape (1, n + 2)
-    q : ndarray, shape (k,)
-    """
-    mu = 1.0 / (2 * np.pi * bandwidths) ** 2
-    H = ltr.kalman_gain(aug, mu)
-    if recovery is None:
-        f_target = ltr.target_crossover(aug, H, grid)
-        q, _ = ltr.smallest_recovery(aug, H, f_target, recovery_error=recovery_error)
-    else:
-        q = np.full(bandwidths.shape, float(recovery))
-    Gc = ltr.regulator_gain(aug, q)
-    A_K, B_K, C_K = ltr.compensator_matrices(aug, Gc, H)
-    return A_K, B_K, C_K, q
-
-
 def evaluate_bandwidths(
     plant: StateSpace,
     error: ModellingError,
@@ -337,8 +307,8 @@ def evaluate_bandwidths(
         raise DesignError(f"expected a safety factor >= 1, instead received {safety_factor!r}")
     b = np.atleast_1d(np.asarray(bandwidths, dtype=float))
     aug = ltr.augment(plant)
-    A_K, B_K, C_K, q = _designs(
-        plant, aug, b, grid=grid, recovery=recovery, recovery_error=recovery_error
+    A_K, B_K, C_K, q = ltr.batch_designs(
+        aug, b, grid=grid, recovery=recovery, recovery_error=recovery_error
     )
     k = b.size
     # Closed-loop A of u = -K y for every design: [[A, -B C_K], [B_K C, A_K]].

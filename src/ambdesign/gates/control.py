@@ -1,14 +1,19 @@
 """Axial-controller gates: nominal stability, margins, recovery and robust stability.
 
-They read the analyses ``controller`` (:mod:`ambdesign.control.ltr`, the LQG/LTR
-design at the spec's bandwidth) and ``robust`` (:mod:`ambdesign.control.robust`,
-the small-gain test of the paper's eq. 11).
+Stability, margins and peak sensitivity judge the loop that will run, the
+analysis ``sampled_loop`` (:mod:`ambdesign.control.digital`: the exported discrete
+controller, the computation delay and the ZOH-sampled plant with its coil); the
+continuous figures of ``controller`` (:mod:`ambdesign.control.ltr`) stand beside them
+in each explanation. ``robust`` (:mod:`ambdesign.control.robust`) is the small-gain
+test of the paper's eq. 11.
 """
 
 from __future__ import annotations
 
 import math
 from typing import Any
+
+import numpy as np
 
 from ambdesign.gates import Measure, gate
 from ambdesign.model import Design
@@ -17,43 +22,102 @@ from ambdesign.model import Design
 GAIN_MARGIN = 2.0
 #: Default smallest phase margin [rad] (30 deg).
 PHASE_MARGIN = math.radians(30.0)
+#: Default smallest delay margin [sample periods] (one more sample than assumed).
+DELAY_MARGIN_SAMPLES = 1.0
 
 
-@gate("closed-loop-stable", title="Nominal closed loop stable", unit="1/s", sense="max")
-def closed_loop_stable(design: Design, results: Any) -> Measure:
-    c = results["controller"]
-    worst = float(max(p.real for p in c.closed_loop_poles))
+def _gm(up: float, low: float) -> str:
+    lo_db = 20 * math.log10(low) if low > 0 else -math.inf
+    up_db = 20 * math.log10(up) if math.isfinite(up) else math.inf
+    return f"x{low:.3g} to x{up:.4g} ({lo_db:.1f} dB to +{up_db:.1f} dB)"
+
+
+def _where(s: Any) -> str:
+    d = f"{s.delay} sample{'s' if s.delay != 1 else ''} of delay"
+    return f"the sampled loop ({s.sample_rate / 1e3:g} kHz, {d}, ZOH plant: {s.plant_note})"
+
+
+def _unstable(s: Any, what: str) -> Measure:
     return Measure(
-        worst,
+        math.nan if what != "stability" else s.decay_rate,
         0.0,
-        f"the slowest closed-loop pole of the {c.bandwidth:g} Hz LQG/LTR design on the nominal "
-        f"plant has real part {worst:,.4g} 1/s (stable when < 0).",
+        f"{_where(s)} is unstable (largest closed-loop pole magnitude {s.radius:.4f} > 1), so "
+        f"the {what} does not exist; {s.remedy()}.",
+    )
+
+
+def _design_name(c: Any) -> str:
+    bw = getattr(c, "bandwidth", None)
+    return f"the {bw:g} Hz LQG/LTR design" if bw else "the given controller"
+
+
+@gate("closed-loop-stable", title="Sampled closed loop stable", unit="1/s", sense="max")
+def closed_loop_stable(design: Design, results: Any) -> Measure:
+    c, s = results["controller"], results["sampled_loop"]
+    cont = s.continuous["slowest_pole"]
+    beside = (f"; the continuous loop's slowest pole has real part {cont:,.4g} 1/s"
+              if math.isfinite(cont) else "")
+    if not s.stable:
+        return Measure(
+            s.decay_rate, 0.0,
+            f"{_design_name(c)} at {s.sample_rate / 1e3:g} kHz: {_where(s)} is UNSTABLE, largest "
+            f"closed-loop pole magnitude {s.radius:.4f} (> 1, ln|z| fs = {s.decay_rate:,.4g} 1/s)"
+            f"{beside}; {s.remedy()}.",
+        )
+    return Measure(
+        s.decay_rate, 0.0,
+        f"{_where(s)}: largest closed-loop pole magnitude {s.radius:.5f}, i.e. real part "
+        f"ln|z| fs = {s.decay_rate:,.4g} 1/s (stable when < 0){beside}.",
     )
 
 
 @gate("gain-margin", title="Gain margin, both directions (factor)", unit="1", sense="min")
 def gain_margin(design: Design, results: Any) -> Measure:
-    c = results["controller"]
-    up, low = c.gain_margin_upper, c.gain_margin_lower
+    s = results["sampled_loop"]
+    if not s.stable:
+        return _unstable(s, "gain margin")
+    up, low = s.gain_margin_upper, s.gain_margin_lower
     value = min(up, 1.0 / low if low > 0 else math.inf)
+    cu, cl = s.continuous["gain_margin_upper"], s.continuous["gain_margin_lower"]
+    beside = f"; continuous loop {_gm(cu, cl)}" if math.isfinite(cl) else ""
+    why = ""
+    if not math.isfinite(up):
+        why = " (no phase crossover above gain 1 up to Nyquist)"
     return Measure(
-        value,
-        GAIN_MARGIN,
-        f"the open-loop unstable plant stays stable for loop gains x{low:.3g} to x{up:.3g} "
-        f"({20 * math.log10(low) if low > 0 else -math.inf:.1f} dB to "
-        f"+{20 * math.log10(up) if math.isfinite(up) else math.inf:.1f} dB); the gate takes the "
-        "nearer edge.",
+        value, GAIN_MARGIN,
+        f"{_where(s)} stays stable for loop gains {_gm(up, low)}{why}{beside}; the gate takes "
+        "the nearer edge.",
     )
 
 
 @gate("phase-margin", title="Phase margin", unit="rad", sense="min")
 def phase_margin(design: Design, results: Any) -> Measure:
-    c = results["controller"]
+    s = results["sampled_loop"]
+    if not s.stable:
+        return _unstable(s, "phase margin")
+    cpm = s.continuous["phase_margin"]
+    beside = (f"; continuous loop {math.degrees(cpm):.1f} deg at {s.continuous['crossover']:.0f} Hz"
+              if math.isfinite(cpm) else "")
     return Measure(
-        c.phase_margin,
-        PHASE_MARGIN,
-        f"phase margin {c.phase_margin_deg:.1f} deg at the {c.crossover:.0f} Hz loop crossover "
-        f"(target loop crosses at {c.target_crossover:.0f} Hz).",
+        s.phase_margin, PHASE_MARGIN,
+        f"{_where(s)}: phase margin {math.degrees(s.phase_margin):.1f} deg at the "
+        f"{s.crossover:.0f} Hz crossover{beside}.",
+    )
+
+
+@gate("delay-margin", title="Delay margin (one more sample)", unit="s", sense="min")
+def delay_margin(design: Design, results: Any) -> Measure:
+    s = results["sampled_loop"]
+    if not s.stable:
+        return _unstable(s, "delay margin")
+    limit = DELAY_MARGIN_SAMPLES * s.sample_period
+    cdm = s.continuous["delay_margin"]
+    beside = f"; continuous loop {cdm * 1e6:.4g} us" if math.isfinite(cdm) else ""
+    return Measure(
+        s.delay_margin, limit,
+        f"{_where(s)} tolerates {s.delay_margin * 1e6:.4g} us ({s.delay_margin * s.sample_rate:.3g} "
+        f"samples) of added delay before it destabilises (phase margin / crossover); the limit is "
+        f"one more sample than assumed{beside}.",
     )
 
 
@@ -64,15 +128,38 @@ def phase_margin(design: Design, results: Any) -> Measure:
     sense="max",
 )
 def peak_sensitivity(design: Design, results: Any) -> Measure:
-    c = results["controller"]
-    db = 20 * math.log10(c.peak_sensitivity)
-    ab, bc, cd = c.sensitivity_zone_limits
+    s = results["sampled_loop"]
+    ab, bc, cd = design.controller.sensitivity_zones
+    if not s.stable:
+        return _unstable(s, "peak sensitivity")
+    db = 20 * math.log10(s.peak_sensitivity)
+    cps = s.continuous["peak_sensitivity"]
+    beside = f"; continuous loop {cps:.4g}" if math.isfinite(cps) else ""
     return Measure(
-        c.peak_sensitivity,
+        s.peak_sensitivity,
         ab,  # ISO 14839-3 A/B: newly commissioned machines
+        f"{_where(s)}: max |S| = {s.peak_sensitivity:.4g} ({db:.1f} dB) at "
+        f"{s.peak_sensitivity_frequency:.0f} Hz: ISO 14839-3 zone {s.sensitivity_zone} "
+        f"(A/B {ab:g}, B/C {bc:g}, C/D {cd:g}){beside}.",
+    )
 
-        f"max |S| = {c.peak_sensitivity:.3g} ({db:.1f} dB) at {c.peak_sensitivity_frequency:.0f} Hz: "
-        f"ISO 14839-3 zone {c.sensitivity_zone} (A/B {ab:g}, B/C {bc:g}, C/D {cd:g}).",
+
+@gate("numerical-validity", title="Design numerically reliable", unit="1", sense="max")
+def numerical_validity(design: Design, results: Any) -> Measure | None:
+    from ambdesign.control.ltr import SEPARATION_TOLERANCE
+
+    c = results["controller"]
+    err = getattr(c, "separation_error", None)
+    if err is None:
+        return None
+    verdict = "" if err <= SEPARATION_TOLERANCE else "NUMERICALLY UNRELIABLE: "
+    return Measure(
+        err, SEPARATION_TOLERANCE,
+        f"{verdict}the closed-loop poles of {_design_name(c)} (q = {c.recovery:.3g}) contain the "
+        f"separation-principle regulator and filter poles to a relative {err:.2g} (exact "
+        f"arithmetic: 0); eigenvector condition of the closed loop {c.eigenvector_condition:.3g}, "
+        f"pole magnitudes {np.min(np.abs(c.separation_poles)):.3g} to "
+        f"{np.max(np.abs(c.separation_poles)):.3g} rad/s.",
     )
 
 

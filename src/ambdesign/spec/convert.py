@@ -245,6 +245,7 @@ def to_design(spec: s.Spec, located: Located, *, base: Path, problems: list[Prob
         safety_factor=c.safety_factor,
         sweep_from=c.sweep.from_,
         sweep_to=c.sweep.to,
+        delay=c.delay,
         sensitivity_zones=(
             c.sensitivity_zones[0],
             c.sensitivity_zones[1],

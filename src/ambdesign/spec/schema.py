@@ -382,6 +382,10 @@ class ControllerSpec(_Section):
     recovery: NumGt0 | None = Field(None, description="LTR recovery weight q (null: automatic).")
     recovery_error: NumGt0Lt1 = 0.1
     sample_rate: FrequencyGt0
+    delay: Annotated[StrictInt, Field(ge=0, le=100)] = Field(
+        1, description="Computation delay in whole samples (1: the command is written at the next "
+        "interrupt; 0: within the same sample)."
+    )
     prewarp: StrictBool = False
     safety_factor: NumGe1 = 1.0
     sweep: SweepSpec = Field(default_factory=SweepSpec)

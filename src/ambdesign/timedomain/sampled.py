@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ambdesign.control.sampled_loop import coil_lag, evaluate_discrete, series, with_delay
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace
 from ambdesign.timedomain.integrator import (
@@ -29,20 +30,7 @@ if TYPE_CHECKING:
 
 def coil_model(amp: Amplifier) -> StateSpace:
     """The unsaturated coil from current command to current: ``r / (s + r)``, or 1 without inductance."""
-    r = amp.rate
-    if r <= 0:
-        return StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1)))
-    return StateSpace(np.full((1, 1), -r), np.full((1, 1), r), np.ones((1, 1)), np.zeros((1, 1)))
-
-
-def series(first: StateSpace, second: StateSpace) -> StateSpace:
-    """``second`` after ``first`` (SISO, continuous): y = second(first(u))."""
-    n1, n2 = first.order, second.order
-    A = np.block([[first.A, np.zeros((n1, n2))], [second.B @ first.C, second.A]])
-    B = np.vstack([first.B, second.B @ first.D])
-    C = np.hstack([second.D @ first.C, second.C])
-    D = second.D @ first.D
-    return StateSpace(A, B, C, D)
+    return coil_lag(amp.rate)
 
 
 def simulated_plant(design: Design, results: Any, amp: Amplifier) -> StateSpace:
@@ -68,8 +56,11 @@ def designed_ltr(design: Design, results: Any) -> Any:
 
 
 def controller_for(design: Design, results: Any, *, mode: Mode = "discrete",
-                   sample_rate: float | None = None) -> StateSpace:
-    """The controller to simulate: the LTR design's continuous form, or its Tustin form.
+                   sample_rate: float | None = None, delay: int | None = None) -> StateSpace:
+    """The controller to simulate: the continuous form, or the exported discrete form with its delay.
+
+    The discrete controller is ``z^-d K_d`` (:func:`ambdesign.control.sampled_loop.with_delay`),
+    ``d = controller.delay`` unless ``delay`` is given: the loop the gates judge.
 
     Parameters
     ----------
@@ -83,16 +74,21 @@ def controller_for(design: Design, results: Any, *, mode: Mode = "discrete",
     if mode == "continuous":
         continuous: StateSpace = design_ltr.controller
         return continuous
+    d = design.controller.delay if delay is None else delay
     if sample_rate is None or math.isclose(sample_rate, design_ltr.sample_rate, rel_tol=1e-12):
         discrete: StateSpace = design_ltr.discrete
-        return discrete
-    if sample_rate <= 0:
-        raise DesignError(f"expected a positive sample rate, instead received {sample_rate!r} Hz")
+        return with_delay(discrete, d)
+    if not (math.isfinite(sample_rate) and sample_rate > 0):
+        raise DesignError(f"expected a positive sample rate (finite), instead received {sample_rate!r} Hz")
+    if design_ltr.controller is None:
+        raise DesignError("expected a controller with a continuous form to re-discretise at "
+                          f"{sample_rate:g} Hz, instead received a discrete-only controller")
     from ambdesign.control import loop
 
-    return loop.tustin(
-        design_ltr.controller, 1.0 / sample_rate, prewarp_frequency=design_ltr.prewarp_frequency
-    )
+    pw = design_ltr.prewarp_frequency
+    return with_delay(loop.tustin(
+        design_ltr.controller, 1.0 / sample_rate,
+        prewarp_frequency=None if pw is None else 2 * math.pi * pw), d)
 
 
 def sampled_loop_radius(plant: StateSpace, controller: StateSpace) -> float:
@@ -103,34 +99,18 @@ def sampled_loop_radius(plant: StateSpace, controller: StateSpace) -> float:
     plant : StateSpace
         Continuous plant (current command [A] -> position [m]).
     controller : StateSpace
-        Discrete controller (``dt > 0``).
+        Discrete controller (``dt > 0``), its delay included.
 
     Returns
     -------
     float
-        Largest |eigenvalue| of the closed loop; > 1 is unstable.
-
-    References
-    ----------
-    Franklin, Powell and Workman, *Digital Control of Dynamic Systems*, 3rd ed.
-    (1998), sec. 4.3.3 (ZOH equivalent via the matrix exponential of
-    ``[[A, B], [0, 0]] T``).
+        Largest |eigenvalue| of the closed loop; > 1 is unstable
+        (:func:`ambdesign.control.sampled_loop.evaluate_discrete`).
     """
-    from scipy.linalg import expm
-
     T = controller.dt
     if T <= 0:
         raise DesignError(f"expected a discrete controller, instead received dt = {T!r}")
-    n = plant.order
-    M = np.zeros((n + 1, n + 1))
-    M[:n, :n] = plant.A
-    M[:n, n:] = plant.B
-    E = expm(M * T)
-    Ad, Bd = E[:n, :n], E[:n, n:]
-    C, Dp = plant.C, plant.D
-    Ak, Bk, Ck, Dk = controller.A, controller.B, controller.C, controller.D
-    if np.any(Dp != 0):
-        raise DesignError("expected a strictly proper plant, instead received a direct feed-through")
-    top = np.hstack([Ad - Bd @ Dk @ C, -Bd @ Ck])
-    bottom = np.hstack([Bk @ C, Ak])
-    return float(np.max(np.abs(np.linalg.eigvals(np.vstack([top, bottom])))))
+    radius, _, _ = evaluate_discrete(
+        plant, controller.A[None], controller.B[None, :, :1], controller.C[None, :1],
+        controller.D[None, :1, :1], dt=T, delay=0, frequency=np.array([1.0, 0.25 / T]))
+    return float(radius[0])

@@ -1,0 +1,327 @@
+"""The sampled axial loop that will run: discrete controller, computation delay, ZOH plant.
+
+One loop model for the gates, the simulation and the export:
+
+- the controller exactly as exported: its discrete form (Tustin, optionally
+  prewarped, at the spec's sample time, :func:`ambdesign.control.loop.tustin`)
+  or the designer's own discrete controller;
+- ``controller.delay`` whole samples of computation delay ``z^-d`` (default
+  one: a DSP reads the sensor at one interrupt and writes the command at the
+  next);
+- the plant seen through the DAC's zero-order hold, discretised exactly,
+  ``A_d = exp(A T)``, ``B_d = int_0^T exp(A t) dt B`` (Franklin, Powell and
+  Workman 1998, sec. 4.3.3) from the matrix exponential of
+  ``[[A, B], [0, 0]] T`` (:func:`expm`).
+
+Which plant (:func:`loop_plant`): with ``plant.source: physics`` the
+physics model of eq. 8 driven through the coil and current loop the spec
+states, ``r / (s + r)`` with ``r = w_a + R/L`` (what the simulation
+integrates, :mod:`ambdesign.timedomain.liftoff`); with ``plant.source:
+identified`` the identified model alone: it was measured from the current
+command, so it already contains the coil's lag (the fan's eq. 10 pole at
+942 rad/s is the coil's ``R/L = 943`` rad/s) and adding the coil again
+would count that lag twice. A note says whether the identified model has a
+pole near the coil rate.
+
+The closed loop ``u = -z^-d K y`` is stable when every eigenvalue of its
+state matrix (:func:`closed_loop_matrix`) lies inside the unit circle; its
+margins come from :mod:`ambdesign.control.margins` on the unit circle up
+to the Nyquist frequency.
+
+References
+----------
+.. [1] Franklin, G. F., Powell, J. D. and Workman, M. L. (1998), Digital
+   Control of Dynamic Systems, 3rd ed., sec. 4.3.3 (ZOH equivalent) and
+   sec. 6.3 (Tustin).
+.. [2] Higham, N. J. (2005), The scaling and squaring method for the matrix
+   exponential revisited, SIAM J. Matrix Anal. Appl. 26(4), 1179-1193.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ambdesign.control.margins import Factor, Loop, Margins, margins
+from ambdesign.errors import DesignError
+from ambdesign.lti import StateSpace
+
+FloatArray = NDArray[Any]
+
+#: Pade [13/13] coefficients of exp (Higham 2005, Table 2.3 / eq. 2.3).
+_PADE13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
+           129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0,
+           40840800.0, 960960.0, 16380.0, 182.0, 1.0)
+#: theta_13 of Higham (2005), Table 2.3: the 1-norm below which [13/13] is accurate to unit roundoff.
+_THETA13 = 5.371920351148152
+
+
+def expm(M: FloatArray) -> FloatArray:
+    """Matrix exponential of (stacks of) square matrices, numpy only.
+
+    Scaling and squaring with the [13/13] Pade approximant (Higham 2005,
+    Algorithm 2.3, the branch for ``||M||_1 > theta_9``): ``M / 2^s`` with
+    ``||M / 2^s||_1 <= theta_13``, the approximant, then ``s`` squarings.
+
+    Parameters
+    ----------
+    M : ndarray, shape (..., n, n)
+
+    Returns
+    -------
+    ndarray, shape (..., n, n)
+    """
+    M = np.asarray(M, float)
+    n = M.shape[-1]
+    norm = np.max(np.sum(np.abs(M), axis=-2), axis=-1)
+    s = np.maximum(0, np.ceil(np.log2(np.maximum(norm, 1e-300) / _THETA13))).astype(int)
+    X = M / np.exp2(s)[..., None, None]
+    b = _PADE13
+    eye = np.broadcast_to(np.eye(n), X.shape)
+    X2 = X @ X
+    X4 = X2 @ X2
+    X6 = X4 @ X2
+    U = X @ (X6 @ (b[13] * X6 + b[11] * X4 + b[9] * X2) + b[7] * X6 + b[5] * X4 + b[3] * X2 + b[1] * eye)
+    V = X6 @ (b[12] * X6 + b[10] * X4 + b[8] * X2) + b[6] * X6 + b[4] * X4 + b[2] * X2 + b[0] * eye
+    R = np.linalg.solve(V - U, V + U)
+    smax = int(np.max(s)) if s.size else 0
+    for j in range(smax):
+        sq = (s > j)[..., None, None]
+        R = np.where(sq, R @ R, R)
+    out: FloatArray = R
+    return out
+
+
+def zoh(plant: StateSpace, dt: float) -> StateSpace:
+    """Zero-order-hold equivalent of a continuous plant (module docstring)."""
+    if not (math.isfinite(dt) and dt > 0):
+        raise DesignError(f"expected a positive, finite sample time, instead received {dt!r} s")
+    n, m = plant.order, plant.B.shape[1]
+    M = np.zeros((n + m, n + m))
+    M[:n, :n] = plant.A
+    M[:n, n:] = plant.B
+    E = expm(M * dt)
+    return StateSpace(E[:n, :n], E[:n, n:], plant.C, plant.D, dt=dt)
+
+
+def tustin_stack(A: FloatArray, B: FloatArray, C: FloatArray, D: FloatArray, dt: float, *,
+                 prewarp: FloatArray | None = None) -> tuple[FloatArray, ...]:
+    """Batched Tustin map of :func:`ambdesign.control.loop.tustin` (same formulas).
+
+    Parameters
+    ----------
+    A, B, C, D : ndarray, shapes (k, n, n), (k, n, 1), (k or 1, 1, n), (k or 1, 1, 1)
+    dt : float
+        [s].
+    prewarp : ndarray, shape (k,), optional
+        Prewarp frequency of each design [rad/s].
+
+    Returns
+    -------
+    A_d, B_d, C_d, D_d
+    """
+    k_des = A.shape[0]
+    if prewarp is None:
+        kk = np.full(k_des, 2.0 / dt)
+    else:
+        w = np.asarray(prewarp, float)
+        kk = w / np.tan(w * dt / 2.0)
+    kk3 = kk[:, None, None]
+    n = A.shape[-1]
+    eye = np.eye(n)
+    Mx = eye - A / kk3
+    Minv_B = np.linalg.solve(Mx, B)
+    Ad = np.linalg.solve(Mx, eye + A / kk3)
+    Bd = 2.0 / kk3 * Minv_B
+    Cd = np.swapaxes(np.linalg.solve(np.swapaxes(Mx, -1, -2),
+                                     np.swapaxes(np.broadcast_to(C, (k_des, 1, n)), -1, -2)), -1, -2)
+    Dd = D + np.broadcast_to(C, (k_des, 1, n)) @ Minv_B / kk3
+    return Ad, Bd, Cd, Dd
+
+
+def with_delay(controller: StateSpace, delay: int) -> StateSpace:
+    """``z^-delay K``: the discrete controller followed by ``delay`` shift registers."""
+    if delay <= 0:
+        return controller
+    n = controller.order
+    N = n + delay
+    A = np.zeros((N, N))
+    A[:n, :n] = controller.A
+    B = np.zeros((N, 1))
+    B[:n] = controller.B[:, :1]
+    # first register takes the controller's output, the others shift
+    A[n, :n] = controller.C[0]
+    B[n, 0] = controller.D[0, 0]
+    for j in range(1, delay):
+        A[n + j, n + j - 1] = 1.0
+    C = np.zeros((1, N))
+    C[0, N - 1] = 1.0
+    return StateSpace(A, B, C, np.zeros((1, 1)), dt=controller.dt)
+
+
+def closed_loop_matrix(plant_d: StateSpace, Ak: FloatArray, Bk: FloatArray, Ck: FloatArray,
+                       Dk: FloatArray) -> FloatArray:
+    """State matrix of ``x_p+ = A_d x_p + B_d u``, ``u = -K y`` for a stack of controllers.
+
+    The plant must be strictly proper (``y = C x_p``); ``K`` may have a
+    feed-through ``D_k`` (Tustin controllers do).
+
+    Parameters
+    ----------
+    plant_d : StateSpace
+        Discrete plant.
+    Ak, Bk, Ck, Dk : ndarray, shapes (k, m, m), (k, m, 1), (k, 1, m), (k, 1, 1)
+
+    Returns
+    -------
+    ndarray, shape (k, n + m, n + m)
+    """
+    n, m, k = plant_d.order, Ak.shape[-1], Ak.shape[0]
+    Ap, Bp, Cp = plant_d.A, plant_d.B[:, :1], plant_d.C[:1]
+    out = np.zeros((k, n + m, n + m))
+    out[:, :n, :n] = Ap - Bp @ (Dk @ Cp)
+    out[:, :n, n:] = -Bp @ Ck
+    out[:, n:, :n] = Bk @ Cp
+    out[:, n:, n:] = Ak
+    return out
+
+
+def spectral_radius(M: FloatArray) -> FloatArray:
+    """Largest eigenvalue magnitude of each matrix of a stack, shape (k,)."""
+    out: FloatArray = np.max(np.abs(np.linalg.eigvals(M)), axis=-1)
+    return out
+
+
+def coil_lag(rate: float) -> StateSpace:
+    """The unsaturated coil from current command to current, ``r / (s + r)`` (1 when ``r = 0``)."""
+    if rate <= 0:
+        return StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1)))
+    return StateSpace(np.full((1, 1), -rate), np.full((1, 1), rate), np.ones((1, 1)), np.zeros((1, 1)))
+
+
+def series(first: StateSpace, second: StateSpace) -> StateSpace:
+    """``second`` after ``first`` (SISO, continuous): y = second(first(u))."""
+    n1, n2 = first.order, second.order
+    A = np.block([[first.A, np.zeros((n1, n2))], [second.B @ first.C, second.A]])
+    B = np.vstack([first.B, second.B @ first.D])
+    C = np.hstack([second.D @ first.C, second.C])
+    D = second.D @ first.D
+    return StateSpace(A, B, C, D)
+
+
+def coil_rate(design: Any) -> float:
+    """Rate of the coil and current loop ``r = w_a + R/L`` [1/s] (0 without inductance).
+
+    ``w_a = 2 pi current_loop_bandwidth``; the voltage-mode drive (``w_a = 0``)
+    leaves the coil's own ``R/L`` (:mod:`ambdesign.timedomain.liftoff`).
+    """
+    a = design.active_bearing
+    if a.coil_inductance <= 0:
+        return 0.0
+    return 2.0 * math.pi * a.current_loop_bandwidth + a.coil_resistance / a.coil_inductance
+
+
+def loop_plant(design: Any, results: Any) -> tuple[StateSpace, str]:
+    """The continuous plant of the sampled loop and a sentence saying which (module docstring).
+
+    Returns
+    -------
+    plant : StateSpace
+        Current command [A] -> position [m].
+    note : str
+    """
+    p = results["plant"]
+    r = coil_rate(design)
+    if p.source == "identified":
+        poles = np.asarray(p.nominal.poles())
+        note = "the identified plant as measured from the current command (it holds the coil lag)"
+        if r > 0:
+            near = poles[np.abs(poles.real + r) < 0.1 * r] if poles.size else poles
+            if near.size:
+                note += (f"; its pole at {abs(near[0].real):.4g} rad/s is the coil's rate "
+                         f"{r:.4g} rad/s, not added again")
+            else:
+                note += (f"; it has no pole within 10 % of the coil rate {r:.4g} rad/s, so the "
+                         "measurement's amplifier differs from the spec's: check the spec")
+        return p.nominal, note
+    if r > 0:
+        return (series(coil_lag(r), p.physics),
+                f"eq. 8 behind the coil and current loop r / (s + r), r = {r:.4g} rad/s")
+    return p.physics, "eq. 8 with the current following the command (no coil inductance)"
+
+
+# --------------------------------------------------------------------------- batched evaluation
+
+#: Default smallest gain margin, as a factor in either direction (6 dB).
+GAIN_MARGIN = 2.0
+#: Default smallest phase margin [rad] (30 deg).
+PHASE_MARGIN = math.radians(30.0)
+#: Default smallest delay margin [sample periods]: the loop must survive one more sample of
+#: delay than assumed (an interrupt that overruns once).
+DELAY_MARGIN_SAMPLES = 1.0
+
+
+def evaluate_discrete(plant: StateSpace, Ak: FloatArray, Bk: FloatArray, Ck: FloatArray,
+                      Dk: FloatArray, *, dt: float, delay: int,
+                      frequency: FloatArray) -> tuple[FloatArray, FloatArray, Margins]:
+    """Stability and margins of ``k`` sampled loops sharing one continuous plant.
+
+    Parameters
+    ----------
+    plant : StateSpace
+        Continuous, strictly proper (current command [A] -> position [m]).
+    Ak, Bk, Ck, Dk : ndarray, shapes (k, m, m), (k, m, 1), (k or 1, 1, m), (k or 1, 1, 1)
+        Discrete controllers ``K`` (``u = -K y``) at sample time ``dt``.
+    dt : float
+        [s].
+    delay : int
+        Samples of computation delay.
+    frequency : ndarray
+        Analysis grid [Hz] (clipped to the Nyquist frequency and extended, :func:`margins`).
+
+    Returns
+    -------
+    radius : ndarray, shape (k,)
+        Spectral radius of the closed loop (< 1 stable).
+    poles : ndarray, shape (k, n + m + delay)
+        Closed-loop eigenvalues (z-plane).
+    margins : Margins
+    """
+    if np.any(plant.D != 0):
+        raise DesignError("expected a strictly proper plant, instead received a direct feed-through")
+    k, m = Ak.shape[0], Ak.shape[-1]
+    Ck = np.broadcast_to(Ck, (k, 1, m))
+    Dk = np.broadcast_to(Dk, (k, 1, 1))
+    pd = zoh(plant, dt)
+    if delay > 0:  # z^-d K: the output goes through d shift registers
+        N = m + delay
+        A2 = np.zeros((k, N, N))
+        A2[:, :m, :m] = Ak
+        A2[:, m, :m] = Ck[:, 0, :]
+        B2 = np.zeros((k, N, 1))
+        B2[:, :m] = Bk
+        B2[:, m, 0] = Dk[:, 0, 0]
+        for j in range(1, delay):
+            A2[:, m + j, m + j - 1] = 1.0
+        C2 = np.zeros((k, 1, N))
+        C2[:, 0, N - 1] = 1.0
+        D2 = np.zeros((k, 1, 1))
+    else:
+        A2, B2, C2, D2 = Ak, Bk, Ck, Dk
+    poles = np.linalg.eigvals(closed_loop_matrix(pd, A2, B2, C2, D2))
+    radius = np.max(np.abs(poles), axis=-1)
+    loop = Loop((Factor.from_matrices(pd.A, pd.B[:, :1], pd.C[:1], pd.D[0, 0]),
+                 Factor.from_matrices(Ak, Bk, Ck, Dk[:, 0, 0])), dt=dt, delay=delay)
+    return radius, poles, margins(loop, frequency)
+
+
+def meets_defaults(radius: FloatArray, m: Margins) -> NDArray[np.bool_]:
+    """Stable, with the default gain, phase and delay margins (:data:`GAIN_MARGIN` ...)."""
+    gm = np.minimum(m.gain_margin_upper, np.where(m.gain_margin_lower > 0,
+                                                  1.0 / np.maximum(m.gain_margin_lower, 1e-300),
+                                                  math.inf))
+    ok: NDArray[np.bool_] = (radius < 1.0) & (gm >= GAIN_MARGIN) & (m.phase_margin >= PHASE_MARGIN)
+    return ok
