@@ -99,7 +99,12 @@ def test_several_specs_worst_exit_code(tmp_path: Path, fan_path: Path, write_spe
     assert "rotor.mass" in err
     docs = json.loads(out.read_text())
     assert isinstance(docs, list)
-    assert len(docs) == 1
+    # one entry per spec named (issue 14): the invalid one is an error entry, not left out
+    assert [d["spec"] for d in docs] == [str(fan_path), str(bad)]
+    assert docs[0]["passed"] is True
+    assert docs[1]["passed"] is False
+    assert docs[1]["error"]["exit_code"] == 2
+    assert any("rotor.mass" in m for m in docs[1]["error"]["messages"])
 
 
 def test_invalid_spec_no_traceback(tmp_path: Path, fan_path: Path, write_spec: Any) -> None:

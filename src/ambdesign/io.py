@@ -1,8 +1,19 @@
-"""Writing outputs: atomic, never overwriting without ``force``.
+"""Reading inputs and writing outputs at the edge of the package, both bounded and atomic.
 
 The one writer of files (figures, JSON, JUnit, exports, reports). Writes go
 to a temporary file in the target's folder and are renamed into place, so a
-crash never leaves half a file.
+crash never leaves half a file; outputs of several files (the report, ``init``)
+are staged in a temporary folder beside the target and renamed into place
+together (:class:`Staging`). :func:`check_output` is the check every command
+runs on its output paths before any work. Existing targets are replaced only
+with ``force`` and only when they are regular files (never a symlink, FIFO or
+device).
+
+The one reader of data files: :func:`read_limited` opens only regular files
+(never blocking on a FIFO), checks the size on the open file and stops
+reading at the limit, so ``/dev/zero`` or a growing file cannot exhaust
+memory. :func:`excerpt` is how messages quote file content: a short, escaped
+excerpt, never a whole line. See docs/security.md.
 """
 
 from __future__ import annotations
@@ -10,11 +21,16 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
+import signal
+import stat
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ambdesign.errors import AmbDesignError, OutputExistsError
+from ambdesign.errors import AmbDesignError, DataError, OutputExistsError
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -22,21 +38,205 @@ if TYPE_CHECKING:
 FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
+#: most characters of file or spec content quoted in a message
+EXCERPT_CHARS = 40
+
+
+def excerpt(text: str, limit: int = EXCERPT_CHARS) -> str:
+    """``repr`` of at most ``limit`` characters of ``text`` (control characters escaped).
+
+    >>> excerpt("a" * 50)
+    "'aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa'... (50 characters)"
+    """
+    if len(text) <= limit:
+        return repr(text)
+    return f"{text[:limit]!r}... ({len(text):,} characters)"
+
+
+class FileReadError(DataError):
+    """An input file is missing, not a regular file, unreadable or too large.
+
+    ``reason`` is the message without the file name (callers that locate
+    problems themselves, like the spec loader, use it).
+    """
+
+    def __init__(self, name: str, reason: str) -> None:
+        self.reason = reason
+        super().__init__(f"{name}: {reason}")
+
+
+def _kind_of(mode: int) -> str:
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISFIFO(mode):
+        return "a FIFO (named pipe)"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    if stat.S_ISLNK(mode):
+        return "a symbolic link"
+    return "not a regular file"
+
+
+def read_limited(path: str | Path, *, limit: int, what: str = "file", name: str | None = None) -> bytes:
+    """The bytes of a regular file of at most ``limit`` bytes.
+
+    The file is opened without blocking (a FIFO cannot hang the read), its
+    type and size are checked on the open descriptor (not on the path, which
+    may change in between; ``/proc`` files report size 0), and reading stops
+    after ``limit + 1`` bytes.
+
+    Raises
+    ------
+    FileReadError
+        Missing, a folder, FIFO, device or socket, unreadable, or larger than ``limit``.
+    """
+    label = name if name is not None else str(path)
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0)
+    try:
+        fd = os.open(path, flags)
+    except FileNotFoundError:
+        raise FileReadError(label, f"expected an existing {what}, instead received a path that does not exist") from None
+    except IsADirectoryError:
+        raise FileReadError(label, f"expected a {what}, instead received a folder") from None
+    except (OSError, ValueError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise FileReadError(label, f"expected a readable {what}, instead received: {reason}") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise FileReadError(label, f"expected a regular {what}, instead received {_kind_of(st.st_mode)}")
+        if st.st_size > limit:
+            raise FileReadError(
+                label, f"expected a {what} of at most {limit:,} bytes, instead received {st.st_size:,} bytes"
+            )
+        chunks: list[bytes] = []
+        total = 0
+        while total <= limit:
+            try:
+                chunk = os.read(fd, min(1 << 20, limit + 1 - total))
+            except BlockingIOError:  # pragma: no cover - regular files do not block
+                break
+            except OSError as exc:
+                raise FileReadError(label, f"expected a readable {what}, instead received: {exc.strerror}") from None
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+        if total > limit:
+            raise FileReadError(label, f"expected a {what} of at most {limit:,} bytes, instead received more")
+        return b"".join(chunks)
+    finally:
+        os.close(fd)
+
+
+def read_text_limited(path: str | Path, *, limit: int, what: str = "file", name: str | None = None) -> str:
+    """:func:`read_limited`, decoded as UTF-8 (a located error on undecodable bytes)."""
+    data = read_limited(path, limit=limit, what=what, name=name)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        label = name if name is not None else str(path)
+        raise FileReadError(
+            label, f"expected UTF-8 text, instead received undecodable bytes at offset {exc.start}"
+        ) from None
+
+
+def inside(path: Path, folder: Path) -> bool:
+    """Whether ``path``, symlinks resolved, lies inside ``folder`` (also resolved)."""
+    try:
+        path.resolve().relative_to(folder.resolve())
+    except (ValueError, OSError, RuntimeError):
+        return False
+    return True
+
+
+def _folder_of(path: Path) -> Path:
+    return path.parent if str(path.parent) else Path(".")
+
+
+def _probe_writable(folder: Path, target: Path) -> None:
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".ambdesign-probe.", dir=folder)
+    except OSError as exc:
+        raise AmbDesignError(
+            f"{target}: expected a writable folder {str(folder)!r}, instead received: {exc.strerror}"
+        ) from None
+    os.close(fd)
+    os.unlink(tmp)
+
+
+def check_output(path: str | Path, *, force: bool = False, folder: bool = False) -> Path:
+    """Check an output path before any work; returns it as a Path.
+
+    A file target (``folder=False``) must not be a folder and, when it exists,
+    may be replaced only with ``force`` and only when it is a regular file. A
+    folder target (``folder=True``, the report) may exist as a folder. Either
+    way its parent must be an existing, writable folder (probed by creating
+    and removing a temporary file, which also catches read-only file systems).
+
+    Raises
+    ------
+    OutputExistsError
+        The file exists and ``force`` is false.
+    AmbDesignError
+        Any other unusable path (exit 2, naming the path).
+    """
+    p = Path(path)
+    if "\0" in str(p):
+        raise AmbDesignError(f"{str(p)!r}: expected a path, instead received a NUL character")
+    try:
+        st = os.lstat(p)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise AmbDesignError(f"{p}: expected a usable output path, instead received: {exc.strerror}") from None
+    if st is not None:
+        if folder:
+            if not stat.S_ISDIR(st.st_mode):
+                raise AmbDesignError(f"{p}: expected a folder for the outputs, instead received {_kind_of(st.st_mode)}")
+            _probe_writable(p, p)
+            return p
+        if stat.S_ISDIR(st.st_mode):
+            raise AmbDesignError(f"{p} is a folder: expected a file path")
+        if not stat.S_ISREG(st.st_mode):
+            raise AmbDesignError(
+                f"{p}: expected a regular file to replace, instead received {_kind_of(st.st_mode)} "
+                "(not replaced, even with --force; remove it first)"
+            )
+        if not force:
+            raise OutputExistsError(f"{p} exists: expected a new file, pass --force to overwrite it")
+    parent = _folder_of(p)
+    try:
+        pst = os.stat(parent)
+    except OSError:
+        raise AmbDesignError(f"{parent} does not exist: expected an existing folder for {p.name}") from None
+    if not stat.S_ISDIR(pst.st_mode):
+        raise AmbDesignError(f"{parent}: expected an existing folder for {p.name}, instead received a file")
+    _probe_writable(parent, p)
+    return p
+
+
+def check_outputs(*paths: str | Path | None, force: bool = False) -> None:
+    """:func:`check_output` on every given file path (None and ``-`` = stdout are skipped)."""
+    for path in paths:
+        if path is not None and str(path) != "-":
+            check_output(path, force=force)
+
+
 def _check_target(path: Path, force: bool) -> None:
-    if path.exists() and not force:
-        raise OutputExistsError(f"{path} exists: expected a new file, pass --force to overwrite it")
-    if path.exists() and path.is_dir():
-        raise AmbDesignError(f"{path} is a folder: expected a file path")
-    parent = path.parent if str(path.parent) else Path(".")
-    if not parent.exists():
-        raise AmbDesignError(f"{parent} does not exist: expected an existing folder for {path.name}")
+    check_output(path, force=force)
 
 
 def write_bytes(path: str | Path, data: bytes, *, force: bool = False) -> Path:
     """Write ``data`` to ``path`` atomically (refusing to overwrite unless ``force``)."""
     p = Path(path)
     _check_target(p, force)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent if str(p.parent) else ".")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=_folder_of(p))
+    except OSError as exc:
+        raise AmbDesignError(f"{p}: expected a writable folder, instead received: {exc.strerror}") from None
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
@@ -45,9 +245,11 @@ def write_bytes(path: str | Path, data: bytes, *, force: bool = False) -> Path:
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, p)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise AmbDesignError(f"{p}: could not be written: {exc.strerror or exc}") from None
         raise
     return p
 
@@ -107,3 +309,110 @@ def save_figure(fig: Figure, path: str | Path, *, force: bool = False) -> Path:
         metadata = {"Date": None, "Creator": "ambdesign"}
     fig.savefig(buf, format=suffix[1:], metadata=metadata, dpi=150)
     return write_bytes(p, buf.getvalue(), force=force)
+
+
+@contextmanager
+def _signals_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM while files are renamed into place (delivered afterwards)."""
+    sigs = {signal.SIGINT, signal.SIGTERM}
+    can = hasattr(signal, "pthread_sigmask")
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, sigs) if can else None
+    try:
+        yield
+    finally:
+        if can and old is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+class Staging:
+    """Several output files written all or nothing.
+
+    Files are written into a temporary folder beside ``target`` (same file
+    system, so renames are atomic); :meth:`commit` renames them into place
+    with Ctrl-C and SIGTERM held, and leaving the ``with`` block without a
+    commit (an error, Ctrl-C, SIGTERM turned into an exception by the CLI)
+    removes the temporary folder: nothing is half-written.
+
+    Parameters
+    ----------
+    target : Path
+        The folder the files belong in (created on commit when missing).
+    names : sequence of str
+        Relative paths of the files (``figures/x.png``), all checked before any work.
+    force : bool
+        Replace existing regular files.
+    """
+
+    def __init__(self, target: str | Path, names: list[str], *, force: bool = False) -> None:
+        self.target = Path(target)
+        self.names = list(names)
+        self.force = force
+        self.folder: Path | None = None
+
+    def check(self) -> None:
+        """Check every target (existing ones need ``force`` and must be regular files)."""
+        existing = []
+        for name in self.names:
+            p = self.target / name
+            try:
+                st = os.lstat(p)
+            except FileNotFoundError:
+                continue
+            except OSError as exc:
+                raise AmbDesignError(f"{p}: expected a usable output path, instead received: {exc.strerror}") from None
+            if not stat.S_ISREG(st.st_mode):
+                raise AmbDesignError(
+                    f"{p}: expected a regular file to replace, instead received {_kind_of(st.st_mode)} "
+                    "(not replaced, even with --force; remove it first)"
+                )
+            existing.append(str(p))
+        if existing and not self.force:
+            raise OutputExistsError(
+                f"{', '.join(existing)} exist{'s' if len(existing) == 1 else ''}: "
+                "expected new files, pass --force to overwrite"
+            )
+
+    def __enter__(self) -> Staging:
+        self.check()
+        base = self.target if self.target.is_dir() else _folder_of(self.target)
+        try:
+            self.folder = Path(tempfile.mkdtemp(prefix=f".{self.target.name or 'out'}.", suffix=".tmp", dir=base))
+        except OSError as exc:
+            raise AmbDesignError(f"{base}: expected a writable folder, instead received: {exc.strerror}") from None
+        return self
+
+    def path(self, name: str) -> Path:
+        """Where to write ``name`` inside the staging folder."""
+        assert self.folder is not None, "use Staging in a with block"
+        p = self.folder / name
+        p.parent.mkdir(parents=True, exist_ok=True)
+        return p
+
+    def write_bytes(self, name: str, data: bytes) -> None:
+        """Stage one file."""
+        write_bytes(self.path(name), data)
+
+    def commit(self) -> list[Path]:
+        """Rename every staged file into place; returns the final paths in ``names`` order."""
+        assert self.folder is not None
+        missing = [n for n in self.names if not (self.folder / n).is_file()]
+        assert not missing, f"not staged: {missing}"
+        out = [self.target / n for n in self.names]
+        with _signals_held():
+            self.check()  # again: something may have appeared meanwhile
+            try:
+                if not self.target.exists():
+                    os.replace(self.folder, self.target)  # one rename: atomic
+                    self.folder = None
+                else:
+                    for name in self.names:
+                        (self.target / name).parent.mkdir(parents=True, exist_ok=True)
+                        os.replace(self.folder / name, self.target / name)
+            except OSError as exc:
+                raise AmbDesignError(f"{self.target}: could not be written: {exc.strerror or exc}") from None
+        return out
+
+    def __exit__(self, *exc: object) -> None:
+        if self.folder is not None:
+            shutil.rmtree(self.folder, ignore_errors=True)
+            self.folder = None

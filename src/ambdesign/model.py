@@ -296,10 +296,15 @@ class MeasuredData:
         phase_deg, or frequency_hz, real, imag).
     actuator_force : str or None
         Force against gap for several currents (CSV), for the leakage fit.
+    quote_content : bool
+        Whether messages about these files may quote a short excerpt of them:
+        false when a file lies outside the spec's folder (read only with
+        ``--allow-data-outside``; docs/security.md).
     """
 
     frf: str | None = None
     actuator_force: str | None = None
+    quote_content: bool = True
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,10 @@ the data were made):
 
 one row per point: coil current [A], air gap [mm or m], downward pull [N],
 as in the paper's Figure 7 (pull against gap, one curve per current).
-Every problem is a :class:`~ambdesign.errors.DataError` naming ``file:line``.
+Every problem is a :class:`~ambdesign.errors.DataError` naming ``file:line``;
+messages quote at most a short escaped excerpt of the file (none when it lies
+outside the spec's folder). Reading is bounded like the FRF reader's
+(:data:`MAX_BYTES`, :data:`MAX_POINTS`, :data:`MAX_LINE_CHARS`; docs/security.md).
 
 The analysis ``actuator_fit`` (the force fit of ``design.measured.actuator_force``)
 lives here so that calculators never touch files.
@@ -27,6 +30,15 @@ import numpy as np
 from ambdesign.axial.actuator import ForceData, ForceFit
 from ambdesign.errors import DataError
 from ambdesign.model import Design
+
+#: largest force-data file read [bytes]
+MAX_BYTES = 10_000_000
+#: most data rows
+MAX_POINTS = 100_000
+#: longest line [characters]
+MAX_LINE_CHARS = 1_000
+#: what a message shows instead of file content it may not quote
+HIDDEN = "(content not shown: the file lies outside the spec's folder)"
 
 #: accepted gap columns and their factor to metres
 GAP_COLUMNS: dict[str, float] = {"gap_mm": 1e-3, "gap_m": 1.0}
@@ -59,7 +71,9 @@ class ActuatorFitResult:
         }
 
 
-def parse_force_data(text: str, *, name: str = "<actuator force>") -> tuple[ForceData, tuple[str, ...]]:
+def parse_force_data(
+    text: str, *, name: str = "<actuator force>", quote: bool = True
+) -> tuple[ForceData, tuple[str, ...]]:
     """Parse the CSV text of force-against-gap data.
 
     Parameters
@@ -68,6 +82,8 @@ def parse_force_data(text: str, *, name: str = "<actuator force>") -> tuple[Forc
         File contents.
     name : str
         File name for messages.
+    quote : bool
+        Whether messages may quote short excerpts of the content.
 
     Returns
     -------
@@ -81,16 +97,37 @@ def parse_force_data(text: str, *, name: str = "<actuator force>") -> tuple[Forc
     DataError
         No header, unknown columns, unreadable or non-finite numbers, fewer than 3 points.
     """
+    from ambdesign.io import excerpt
+
+    def q(value: str | list[str]) -> str:
+        if not quote:
+            return HIDDEN
+        return excerpt(value if isinstance(value, str) else ",".join(value))
+
     header: list[str] = []
     rows: list[tuple[int, list[str]]] = []
     for lineno, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
         if not stripped:
             continue
+        if len(stripped) > MAX_LINE_CHARS:
+            raise DataError(
+                f"{name}:{lineno}: expected a line of at most {MAX_LINE_CHARS:,} characters, "
+                f"instead received {len(stripped):,}"
+            )
         if stripped.startswith("#"):
             header.append(stripped[1:].strip())
             continue
-        rows.append((lineno, next(csv.reader(io.StringIO(stripped)))))
+        if len(rows) > MAX_POINTS:
+            raise DataError(
+                f"{name}:{lineno}: expected at most {MAX_POINTS:,} data rows, instead received more"
+            )
+        try:
+            rows.append((lineno, next(csv.reader(io.StringIO(stripped)))))
+        except csv.Error as exc:
+            raise DataError(
+                f"{name}:{lineno}: expected comma-separated values, instead received: {exc}"
+            ) from None
     if not rows:
         raise DataError(f"{name}: expected a header row current_a,gap_mm,force_n, instead received no data")
     head_line, head = rows[0]
@@ -99,14 +136,14 @@ def parse_force_data(text: str, *, name: str = "<actuator force>") -> tuple[Forc
     if "current_a" not in columns or "force_n" not in columns or len(gap_cols) != 1:
         raise DataError(
             f"{name}:{head_line}: expected columns current_a, gap_mm (or gap_m) and force_n, "
-            f"instead received {head!r}"
+            f"instead received {q(head)}"
         )
     idx = [columns.index("current_a"), columns.index(gap_cols[0]), columns.index("force_n")]
     values = np.empty((len(rows) - 1, 3))
     for k, (lineno, cells) in enumerate(rows[1:]):
         if len(cells) != len(columns):
             raise DataError(
-                f"{name}:{lineno}: expected {len(columns)} values, instead received {len(cells)} ({cells!r})"
+                f"{name}:{lineno}: expected {len(columns)} values, instead received {len(cells)} ({q(cells)})"
             )
         for j, col in enumerate(idx):
             try:
@@ -114,12 +151,12 @@ def parse_force_data(text: str, *, name: str = "<actuator force>") -> tuple[Forc
             except ValueError:
                 raise DataError(
                     f"{name}:{lineno}: expected a number in column {columns[col]}, "
-                    f"instead received {cells[col]!r}"
+                    f"instead received {q(cells[col])}"
                 ) from None
             if not math.isfinite(v):
                 raise DataError(
                     f"{name}:{lineno}: expected a finite number in column {columns[col]}, "
-                    f"instead received {v!r}"
+                    f"instead received {q(cells[col])}"
                 )
             values[k, j] = v
     if values.shape[0] < 3:
@@ -133,16 +170,13 @@ def parse_force_data(text: str, *, name: str = "<actuator force>") -> tuple[Forc
     return data, tuple(header)
 
 
-def read_force_data(path: str | Path) -> tuple[ForceData, tuple[str, ...]]:
-    """Read a force-against-gap CSV file (see :func:`parse_force_data`)."""
+def read_force_data(path: str | Path, *, quote: bool = True) -> tuple[ForceData, tuple[str, ...]]:
+    """Read a force-against-gap CSV file (see :func:`parse_force_data`; bounded, regular files only)."""
+    from ambdesign.io import read_text_limited
+
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise DataError(f"expected an existing actuator force CSV, instead received {str(p)!r}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DataError(f"{p}: expected a readable UTF-8 CSV file, instead received: {exc}") from None
-    return parse_force_data(text, name=p.name)
+    text = read_text_limited(p, limit=MAX_BYTES, what="actuator force CSV file")
+    return parse_force_data(text, name=p.name, quote=quote)
 
 
 def analyse_fit(design: Design, results: Any) -> ActuatorFitResult:
@@ -152,5 +186,5 @@ def analyse_fit(design: Design, results: Any) -> ActuatorFitResult:
     path = design.measured.actuator_force
     if path is None:
         return ActuatorFitResult(path=None, fit=None)
-    data, header = read_force_data(path)
+    data, header = read_force_data(path, quote=design.measured.quote_content)
     return ActuatorFitResult(path=path, fit=fit_force(design.active_bearing, data), header=header)

@@ -54,12 +54,18 @@ def _version(value: bool) -> None:
 def _root(
     debug: bool = typer.Option(False, "--debug", help="Show tracebacks of errors."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress or info messages."),
+    allow_data_outside: bool = typer.Option(
+        False,
+        "--allow-data-outside",
+        help="Let a spec name data files outside its own folder (off: such a path is an error).",
+    ),
     version: bool = typer.Option(
         False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
     ),
 ) -> None:
     STATE.debug = debug
     STATE.quiet = quiet
+    STATE.allow_data_outside = allow_data_outside
 
 
 for _name in COMMAND_MODULES:

@@ -78,7 +78,11 @@ def actuator(
     if data_path is not None:
         from ambdesign.axial.actuator_data import read_force_data
 
-        data, _ = read_force_data(data_path)
+        if fit is not None:
+            from ambdesign.cli.common import check_input_file
+
+            check_input_file(fit, option="--fit")
+        data, _ = read_force_data(data_path, quote=fit is not None or design.measured.quote_content)
         fit_result = act.fit_force(design.active_bearing, data, correction=correction)  # type: ignore[arg-type]
 
     if json_out != "-":

@@ -47,10 +47,12 @@ def check(
 ) -> None:
     """Check designs against every gate; exit 0 pass, 1 fail, 2 invalid input."""
     from ambdesign.errors import AmbDesignError, SpecError
-    from ambdesign.gates.verdict import run_check
+    from ambdesign.gates.verdict import CheckError, run_check
+    from ambdesign.io import check_outputs
 
+    check_outputs(json_out, junit, force=force)
     paths: list[Path | None] = list(specs) if specs else [None]
-    outcomes: list[CheckOutcome] = []
+    outcomes: list[CheckOutcome | CheckError] = []
     worst = 0
     for path in paths:
         label = spec_label(path)
@@ -62,15 +64,20 @@ def check(
         except SpecError as exc:
             if STATE.debug:
                 raise
-            for p in exc.problems:
-                _error(str(p))
+            lines = [str(p) for p in exc.problems]
+            for line in lines:
+                _error(line)
             worst = max(worst, exc.exit_code)
+            outcomes.append(CheckError(spec=label, exit_code=exc.exit_code, messages=tuple(lines)))
             continue
         except AmbDesignError as exc:
             if STATE.debug:
                 raise
-            _error(f"{label}: {exc}")
+            lines = [f"{label}: {line}" for line in str(exc).splitlines()]
+            for line in lines:
+                _error(line)
             worst = max(worst, exc.exit_code)
+            outcomes.append(CheckError(spec=label, exit_code=exc.exit_code, messages=tuple(lines)))
             continue
         outcomes.append(outcome)
         if json_out != "-":
@@ -79,10 +86,10 @@ def check(
 
     from ambdesign.io import write_json, write_text
 
-    if json_out is not None and outcomes:
+    if json_out is not None:
         doc = outcomes[0].to_dict() if len(paths) == 1 else [o.to_dict() for o in outcomes]
         write_json(json_out, doc, force=force)
-    if junit is not None and outcomes:
+    if junit is not None:
         from ambdesign.gates.verdict import junit_xml
 
         write_text(junit, junit_xml(outcomes), force=force)
@@ -188,23 +195,33 @@ def starter_spec(text: str) -> str:
 
 def init(
     path: Path = typer.Argument(Path("fan.yaml"), help="Where to write the example spec."),
-    force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
+    force: bool = typer.Option(False, "--force", help="Overwrite existing files."),
 ) -> None:
-    """Write the bundled fan spec (and the data files it names) to start a design from."""
+    """Write the bundled fan spec (and the data files it names) to start a design from.
+
+    All or nothing: when any of the files exists (without --force) nothing is written.
+    """
     from importlib.resources import files
 
-    from ambdesign.io import write_bytes
+    from ambdesign.io import Staging, check_output
     from ambdesign.spec import load_spec
 
+    check_output(path, force=force)
     data = files("ambdesign") / "data"
     src = data / "fan.yaml"
-    written = [write_bytes(path, starter_spec(src.read_text(encoding="utf-8")).encode("utf-8"), force=force)]
     design = load_spec(Path(str(src)))
+    sources = {path.name: Path(str(src))}
     for name in (design.measured.frf, design.measured.actuator_force):
-        if name is None:
-            continue
-        target = path.parent / Path(name).name
-        written.append(write_bytes(target, Path(name).read_bytes(), force=force))
+        if name is not None:
+            sources[Path(name).name] = Path(name)
+    folder = path.parent if str(path.parent) else Path(".")
+    with Staging(folder, list(sources), force=force) as stage:
+        for name, source in sources.items():
+            data_bytes = source.read_bytes()
+            if name == path.name:
+                data_bytes = starter_spec(data_bytes.decode("utf-8")).encode("utf-8")
+            stage.write_bytes(name, data_bytes)
+        written = stage.commit()
     for p in written:
         info(f"wrote {p}")
 
@@ -216,7 +233,8 @@ def schema(
     force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
 ) -> None:
     """Print the spec's JSON Schema (for the YAML language server in editors)."""
-    from ambdesign.io import write_json
+    from ambdesign.io import check_outputs, write_json
     from ambdesign.spec import json_schema
 
+    check_outputs(output, force=force)
     write_json(output, json_schema(), force=force)

@@ -33,6 +33,7 @@ class State:
 
     debug: bool = False
     quiet: bool = False
+    allow_data_outside: bool = False
 
 
 STATE = State()
@@ -51,7 +52,7 @@ def console() -> Console:
 
         # Wide enough for the gate table when piped (CI logs), the terminal's width otherwise.
         width = None if sys.stdout.isatty() else max(shutil.get_terminal_size((120, 24)).columns, 120)
-        _console = Console(highlight=False, soft_wrap=False, width=width)
+        _console = Console(highlight=False, soft_wrap=False, width=width, emoji=False)
     return _console
 
 
@@ -61,7 +62,7 @@ def err_console() -> Console:
     if _err_console is None:
         from rich.console import Console
 
-        _err_console = Console(stderr=True, highlight=False)
+        _err_console = Console(stderr=True, highlight=False, emoji=False)
     return _err_console
 
 
@@ -73,22 +74,45 @@ def default_spec_path() -> Path:
 
 
 def load_design(spec: Path | None, *, frf: Path | None = None) -> Design:
-    """Load a spec (the bundled fan when ``spec`` is None); ``frf`` overrides measured.frf."""
+    """Load a spec (the bundled fan when ``spec`` is None); ``frf`` overrides measured.frf.
+
+    Data files the spec names must lie inside its folder unless ``--allow-data-outside``;
+    a file named on the command line (``--frf``) is the user's choice, but must be a
+    regular file.
+    """
     from ambdesign.spec import load_spec
 
     path = spec if spec is not None else default_spec_path()
-    design = load_spec(path)
+    design = load_spec(path, allow_data_outside=STATE.allow_data_outside)
     if frf is not None:
         import dataclasses
 
-        if not frf.exists():
-            from ambdesign.errors import SpecError
-
-            raise SpecError(f"--frf: expected an existing CSV file, instead received {str(frf)!r}")
+        check_input_file(frf, option="--frf")
         design = dataclasses.replace(
             design, measured=dataclasses.replace(design.measured, frf=str(frf.resolve()))
         )
     return design
+
+
+def check_input_file(path: Path, *, option: str) -> None:
+    """A data file named on the command line: an existing regular file (exit 2 otherwise)."""
+    import os
+    import stat
+
+    from ambdesign.errors import SpecError
+    from ambdesign.io import _kind_of, excerpt
+
+    try:
+        st = os.stat(path)
+    except (OSError, ValueError):
+        raise SpecError(
+            f"{option}: expected an existing CSV file, instead received {excerpt(str(path))}"
+        ) from None
+    if not stat.S_ISREG(st.st_mode):
+        raise SpecError(
+            f"{option}: expected a regular CSV file, instead received {excerpt(str(path))}, "
+            f"{_kind_of(st.st_mode)}"
+        )
 
 
 def spec_label(spec: Path | None) -> str:
@@ -165,3 +189,19 @@ def print_gates(gates: Any, *, title: str = "gates", titles: bool = False, expla
         con.print(f"[{style}]{escape(g.id)}[/{style}]: {escape(g.explanation)}", soft_wrap=True)
         if g.reason:
             con.print(f"  [dim]relaxed: {escape(g.reason)}[/dim]", soft_wrap=True)
+
+
+def reset_consoles() -> None:
+    """Forget the consoles, so the next output goes to the then-current streams (tests)."""
+    global _console, _err_console
+    _console = _err_console = None
+
+
+def check_report_folder(output: Path, *, force: bool) -> None:
+    """Check a report folder before any work: usable, and its files new unless ``force``."""
+    from ambdesign.io import Staging, check_output
+    from ambdesign.report.build import REPORT_FILES
+
+    check_output(output, force=force, folder=True)
+    if output.is_dir():
+        Staging(output, list(REPORT_FILES), force=force).check()

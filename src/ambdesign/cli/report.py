@@ -37,11 +37,12 @@ def report(
     """
     import datetime
 
-    from ambdesign.cli.common import load_design
+    from ambdesign.cli.common import check_report_folder, load_design
     from ambdesign.report.build import build_report, write_report
 
     if quiet:
         STATE.quiet = True
+    check_report_folder(output, force=force)
     design = load_design(spec, frf=frf)
     stamp = datetime.datetime.now(datetime.UTC).replace(microsecond=0).isoformat()
     stamp = stamp.replace("+00:00", "Z")
@@ -100,6 +101,9 @@ def validate(
     from ambdesign.io import write_text
     from ambdesign.report.validation import render_markdown, validation_rows
 
+    from ambdesign.io import check_outputs
+
+    check_outputs(output, force=force)
     rows = validation_rows()
     if output == "-":
         typer.echo(render_markdown(rows), nl=False)

@@ -7,7 +7,11 @@ comment line, e.g. a description of how the data were made):
 - ``frequency_hz, real, imag``: real and imaginary parts [m/A].
 
 Every problem is a :class:`~ambdesign.errors.DataError` naming
-``file:line``. The analysis ``frf`` (the measured response of
+``file:line``; a message quotes at most a short escaped excerpt of the file
+(none when the file lies outside the spec's folder). Reading is bounded:
+a regular file of at most :data:`MAX_BYTES`, lines of at most
+:data:`MAX_LINE_CHARS` characters and at most :data:`MAX_POINTS` rows
+(docs/security.md). The analysis ``frf`` (the measured response of
 ``design.measured.frf``) lives here too, so that calculators never touch
 files.
 """
@@ -27,6 +31,16 @@ from numpy.typing import NDArray
 from ambdesign.errors import DataError
 
 FrfFormat = Literal["magnitude-phase", "real-imag"]
+
+#: largest FRF file read [bytes]
+MAX_BYTES = 10_000_000
+#: most data rows (a 100,000-point response is ten times a dense analyser sweep)
+MAX_POINTS = 100_000
+#: longest line [characters]
+MAX_LINE_CHARS = 1_000
+
+#: what a message shows instead of file content it may not quote
+HIDDEN = "(content not shown: the file lies outside the spec's folder)"
 
 LAYOUTS: dict[FrfFormat, tuple[str, str, str]] = {
     "magnitude-phase": ("frequency_hz", "magnitude", "phase_deg"),
@@ -78,7 +92,7 @@ class MeasuredFrf:
         }
 
 
-def parse_frf(text: str, *, name: str = "<frf>") -> MeasuredFrf:
+def parse_frf(text: str, *, name: str = "<frf>", quote: bool = True) -> MeasuredFrf:
     """Parse the CSV text of a measured frequency response.
 
     Parameters
@@ -87,6 +101,8 @@ def parse_frf(text: str, *, name: str = "<frf>") -> MeasuredFrf:
         File contents.
     name : str
         File name used in messages.
+    quote : bool
+        Whether messages may quote short excerpts of the content.
 
     Returns
     -------
@@ -97,6 +113,11 @@ def parse_frf(text: str, *, name: str = "<frf>") -> MeasuredFrf:
     DataError
         ``name:line: expected ..., instead received ...``.
     """
+    from ambdesign.io import excerpt
+
+    def q(value: str) -> str:
+        return excerpt(value) if quote else HIDDEN
+
     header_lines: list[str] = []
     rows: list[tuple[int, list[str]]] = []
     columns: list[str] | None = None
@@ -105,10 +126,24 @@ def parse_frf(text: str, *, name: str = "<frf>") -> MeasuredFrf:
         stripped = line.strip()
         if not stripped:
             continue
+        if len(stripped) > MAX_LINE_CHARS:
+            raise DataError(
+                f"{name}:{lineno}: expected a line of at most {MAX_LINE_CHARS:,} characters, "
+                f"instead received {len(stripped):,}"
+            )
         if stripped.startswith("#"):
             header_lines.append(stripped[1:].strip())
             continue
-        cells = [c.strip() for c in next(csv.reader([stripped]))]
+        if len(rows) >= MAX_POINTS:
+            raise DataError(
+                f"{name}:{lineno}: expected at most {MAX_POINTS:,} data rows, instead received more"
+            )
+        try:
+            cells = [c.strip() for c in next(csv.reader([stripped]))]
+        except csv.Error as exc:
+            raise DataError(
+                f"{name}:{lineno}: expected comma-separated values, instead received: {exc}"
+            ) from None
         if columns is None:
             columns = [c.lower() for c in cells]
             header_line = lineno
@@ -126,7 +161,7 @@ def parse_frf(text: str, *, name: str = "<frf>") -> MeasuredFrf:
     if layout is None:
         raise DataError(
             f"{name}:{header_line}: expected the columns 'frequency_hz,magnitude,phase_deg' or "
-            f"'frequency_hz,real,imag', instead received {','.join(columns)!r}"
+            f"'frequency_hz,real,imag', instead received {q(','.join(columns))}"
         )
     if len(rows) < 2:
         raise DataError(f"{name}: expected at least 2 data rows, instead received {len(rows)}")
@@ -135,7 +170,7 @@ def parse_frf(text: str, *, name: str = "<frf>") -> MeasuredFrf:
         if len(cells) != 3:
             raise DataError(
                 f"{name}:{lineno}: expected 3 comma-separated values, instead received "
-                f"{len(cells)}: {','.join(cells)!r}"
+                f"{len(cells)}: {q(','.join(cells))}"
             )
         for j, cell in enumerate(cells):
             try:
@@ -143,26 +178,26 @@ def parse_frf(text: str, *, name: str = "<frf>") -> MeasuredFrf:
             except ValueError:
                 raise DataError(
                     f"{name}:{lineno}: expected a number in column {columns[j]!r}, "
-                    f"instead received {cell!r}"
+                    f"instead received {q(cell)}"
                 ) from None
             if not math.isfinite(v):
                 raise DataError(
                     f"{name}:{lineno}: expected a finite number in column {columns[j]!r}, "
-                    f"instead received {cell!r}"
+                    f"instead received {q(cell)}"
                 )
             values[i, j] = v
         if values[i, 0] <= 0:
             raise DataError(
-                f"{name}:{lineno}: expected a positive frequency_hz, instead received {cells[0]!r}"
+                f"{name}:{lineno}: expected a positive frequency_hz, instead received {q(cells[0])}"
             )
         if i and values[i, 0] <= values[i - 1, 0]:
             raise DataError(
                 f"{name}:{lineno}: expected frequency_hz increasing (after "
-                f"{values[i - 1, 0]:g}), instead received {cells[0]!r}"
+                f"{values[i - 1, 0]:g}), instead received {q(cells[0])}"
             )
         if layout == "magnitude-phase" and values[i, 1] < 0:
             raise DataError(
-                f"{name}:{lineno}: expected a magnitude >= 0 [m/A], instead received {cells[1]!r}"
+                f"{name}:{lineno}: expected a magnitude >= 0 [m/A], instead received {q(cells[1])}"
             )
     if layout == "magnitude-phase":
         response = values[:, 1] * np.exp(1j * np.radians(values[:, 2]))
@@ -171,20 +206,13 @@ def parse_frf(text: str, *, name: str = "<frf>") -> MeasuredFrf:
     return MeasuredFrf(name, layout, values[:, 0].copy(), response, tuple(header_lines))
 
 
-def read_frf(path: str | Path) -> MeasuredFrf:
-    """Read a measured frequency response CSV (see :func:`parse_frf`)."""
+def read_frf(path: str | Path, *, quote: bool = True) -> MeasuredFrf:
+    """Read a measured frequency response CSV (see :func:`parse_frf`; bounded, regular files only)."""
+    from ambdesign.io import read_text_limited
+
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise DataError(
-            f"{p}: expected an existing frequency-response CSV, instead received a missing file"
-        ) from None
-    except UnicodeDecodeError as exc:
-        raise DataError(
-            f"{p}: expected UTF-8 text, instead received undecodable bytes ({exc.reason})"
-        ) from None
-    return parse_frf(text, name=str(p))
+    text = read_text_limited(p, limit=MAX_BYTES, what="frequency-response CSV file")
+    return parse_frf(text, name=str(p), quote=quote)
 
 
 def format_frf(
@@ -217,4 +245,4 @@ def empty() -> MeasuredFrf:
 def analyse(design: Any, results: Any) -> MeasuredFrf:
     """Analysis ``frf``: the measured response named by ``design.measured.frf`` (or none)."""
     path = design.measured.frf
-    return empty() if path is None else read_frf(path)
+    return empty() if path is None else read_frf(path, quote=design.measured.quote_content)

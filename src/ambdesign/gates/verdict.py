@@ -5,6 +5,7 @@ Consumers of the gate list; no printing here (the CLI prints).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 from xml.etree import ElementTree as ET
@@ -57,6 +58,43 @@ class CheckOutcome:
         }
 
 
+@dataclass(frozen=True)
+class CheckError:
+    """A spec that could not be checked (invalid input, unreadable file...).
+
+    In the JSON it is an entry with ``passed: false`` and ``error`` (exit code and
+    messages); in JUnit a testsuite with one ``<error>`` testcase, so a CI viewer shows
+    it red.
+
+    Attributes
+    ----------
+    spec : str
+        The spec as named by the user.
+    exit_code : int
+        The exit code of the error (2 invalid input).
+    messages : tuple of str
+        One located line per problem.
+    """
+
+    spec: str
+    exit_code: int
+    messages: tuple[str, ...]
+
+    passed = False
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON entry of an invalid spec (docs/json.md)."""
+        return {
+            "ambdesign": __version__,
+            "spec": self.spec,
+            "name": None,
+            "passed": False,
+            "error": {"exit_code": self.exit_code, "messages": list(self.messages)},
+            "gates": [],
+            "results": {},
+        }
+
+
 def run_check(
     design: Any, *, spec_label: str, only: set[str] | None = None, results: Any = None
 ) -> CheckOutcome:
@@ -82,16 +120,28 @@ def run_check(
     )
 
 
-def junit_xml(outcomes: list[CheckOutcome]) -> str:
+def junit_xml(outcomes: Sequence[CheckOutcome | CheckError]) -> str:
     """JUnit XML: one testsuite per spec, one testcase per gate.
 
     A failing error gate is a ``<failure>`` carrying the explanation; a failing
-    warning gate is ``<skipped>`` with the explanation and the spec's reason.
+    warning gate is ``<skipped>`` with the explanation and the spec's reason; a
+    spec that could not be checked is one testcase ``spec`` with an ``<error>``
+    carrying its messages.
     """
     root = ET.Element("testsuites", name="ambdesign")
-    total = failures = skipped = 0
+    total = failures = skipped = errors = 0
     for o in outcomes:
         suite = ET.SubElement(root, "testsuite", name=f"ambdesign: {o.spec}")
+        if isinstance(o, CheckError):
+            case = ET.SubElement(suite, "testcase", classname=f"ambdesign.{o.spec}", name="spec")
+            first = o.messages[0] if o.messages else "invalid input"
+            e = ET.SubElement(case, "error", message=first, type="InvalidInput")
+            e.text = "\n".join(o.messages)
+            for key, val in (("tests", "1"), ("failures", "0"), ("errors", "1"), ("skipped", "0")):
+                suite.set(key, val)
+            total += 1
+            errors += 1
+            continue
         nf = ns = 0
         for g in o.gates:
             case = ET.SubElement(suite, "testcase", classname=f"ambdesign.{o.spec}", name=g.id)
@@ -119,7 +169,7 @@ def junit_xml(outcomes: list[CheckOutcome]) -> str:
         skipped += ns
     root.set("tests", str(total))
     root.set("failures", str(failures))
-    root.set("errors", "0")
+    root.set("errors", str(errors))
     root.set("skipped", str(skipped))
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"

@@ -116,37 +116,28 @@ REPORT_FILES = ("report.html", "report.md", "check.json")
 def write_report(report: Report, directory: str | Path, *, force: bool = False) -> list[Path]:
     """Write the HTML, the Markdown with its PNG figures and ``check.json`` into ``directory``.
 
-    The folder is created when missing. Nothing is written when a target
-    exists and ``force`` is false (the whole set is checked first).
+    All or nothing (:class:`ambdesign.io.Staging`): the files are written into
+    a temporary folder beside ``directory`` and renamed into place together,
+    so an error, Ctrl-C or SIGTERM leaves no half report. The folder is
+    created when missing. Nothing is written when a target exists and
+    ``force`` is false (the whole set is checked first).
 
     Returns
     -------
     list of Path
         The files written, HTML first.
     """
-    from ambdesign.errors import OutputExistsError
-    from ambdesign.io import write_bytes, write_json, write_text
+    from ambdesign.io import Staging, dumps_json
     from ambdesign.report.html import render_html
     from ambdesign.report.markdown import render_markdown
 
     out = Path(directory)
     markdown, figures = render_markdown(report)
-    targets = [out / name for name in REPORT_FILES] + [out / rel for rel in figures]
-    if not force:
-        existing = [str(p) for p in targets if p.exists()]
-        if existing:
-            raise OutputExistsError(
-                f"{', '.join(existing)} exist{'s' if len(existing) == 1 else ''}: "
-                "expected a new report folder, pass --force to overwrite"
-            )
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "figures").mkdir(exist_ok=True)
-    written = [
-        write_text(out / "report.html", render_html(report), force=force),
-        write_text(out / "report.md", markdown, force=force),
-    ]
-    json_path = write_json(out / "check.json", report.check, force=force)
-    assert json_path is not None
-    written.append(json_path)
-    written += [write_bytes(out / rel, png, force=force) for rel, png in figures.items()]
-    return written
+    names = [*REPORT_FILES, *figures]
+    with Staging(out, names, force=force) as stage:
+        stage.write_bytes("report.html", render_html(report).encode("utf-8"))
+        stage.write_bytes("report.md", markdown.encode("utf-8"))
+        stage.write_bytes("check.json", dumps_json(report.check).encode("utf-8"))
+        for rel, png in figures.items():
+            stage.write_bytes(rel, png)
+        return stage.commit()

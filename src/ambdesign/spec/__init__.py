@@ -29,7 +29,9 @@ def bundled_spec_path() -> Path:
     return Path(str(files("ambdesign") / "data" / "fan.yaml"))
 
 
-def load_spec(path: str | Path, *, display: str | None = None) -> Design:
+def load_spec(
+    path: str | Path, *, display: str | None = None, allow_data_outside: bool = False
+) -> Design:
     """Load a spec file into a :class:`Design`.
 
     Parameters
@@ -38,6 +40,9 @@ def load_spec(path: str | Path, *, display: str | None = None) -> Design:
         The YAML spec. Data files it names are resolved against its folder.
     display : str, optional
         Name of the file in messages (default: the path as given).
+    allow_data_outside : bool
+        Let data files lie outside the spec's folder (symlinks resolved); by
+        default such a path is a located error (docs/security.md).
 
     Raises
     ------
@@ -46,13 +51,24 @@ def load_spec(path: str | Path, *, display: str | None = None) -> Design:
     """
     p = Path(path)
     located = load_yaml_file(p, display=display)
-    return _build(located, base=p.resolve().parent)
+    return _build(located, base=p.resolve().parent, allow_data_outside=allow_data_outside)
 
 
-def load_spec_text(text: str, *, file: str = "<spec>", base: str | Path | None = None) -> Design:
-    """Load a spec from YAML text (data paths resolved against ``base``, default the cwd)."""
+def load_spec_text(
+    text: str,
+    *,
+    file: str = "<spec>",
+    base: str | Path | None = None,
+    allow_data_outside: bool = False,
+) -> Design:
+    """Load a spec from YAML text (data paths resolved against, and kept inside, ``base``,
+    default the cwd)."""
     located = load_yaml_text(text, file)
-    return _build(located, base=Path(base) if base is not None else Path.cwd())
+    return _build(
+        located,
+        base=Path(base).resolve() if base is not None else Path.cwd(),
+        allow_data_outside=allow_data_outside,
+    )
 
 
 def json_schema() -> dict[str, Any]:
@@ -70,7 +86,7 @@ def json_schema() -> dict[str, Any]:
     return schema
 
 
-def _build(located: Located, *, base: Path) -> Design:
+def _build(located: Located, *, base: Path, allow_data_outside: bool = False) -> Design:
     from ambdesign.spec.schema import Spec
     from ambdesign.units import flush_cache
 
@@ -83,7 +99,9 @@ def _build(located: Located, *, base: Path) -> Design:
     from ambdesign.spec.convert import to_design
 
     problems: list[Problem] = []
-    design = to_design(spec, located, base=base, problems=problems)
+    design = to_design(
+        spec, located, base=base, problems=problems, allow_data_outside=allow_data_outside
+    )
     if problems:
         raise SpecError(problems)
     return design

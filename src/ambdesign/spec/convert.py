@@ -36,10 +36,14 @@ def _polymul(factors: list[float | list[float]]) -> tuple[float, ...]:
 
 
 class _Ctx:
-    def __init__(self, located: Located, base: Path, problems: list[Problem]) -> None:
+    def __init__(
+        self, located: Located, base: Path, problems: list[Problem], *, allow_data_outside: bool = False
+    ) -> None:
         self.located = located
         self.base = base
         self.problems = problems
+        self.allow_data_outside = allow_data_outside
+        self.outside_data = False
 
     def problem(self, loc: Loc, msg: str, *, key: bool = False) -> None:
         line, col = self.located.where(loc, key=key)
@@ -95,18 +99,54 @@ def _rings(
 
 
 def _data_path(value: str | None, loc: Loc, ctx: _Ctx) -> str | None:
+    """A data file named by the spec: inside the spec's folder (symlinks resolved), regular.
+
+    Outside the folder only with ``allow_data_outside`` (``--allow-data-outside``);
+    the spec's own text is quoted in messages, never the file's (docs/security.md).
+    """
+    import os
+    import stat
+
+    from ambdesign.io import excerpt, inside
+
     if value is None:
+        return None
+    shown = excerpt(value)
+    if not value or "\0" in value:
+        ctx.problem(loc, f"expected the path of a data file, instead received {shown}")
         return None
     p = Path(value)
     if not p.is_absolute():
         p = ctx.base / p
-    if not p.is_file():
+    try:
+        resolved = p.resolve()
+    except (OSError, RuntimeError):
+        ctx.problem(loc, f"expected a resolvable data file path, instead received {shown} (a symlink loop?)")
+        return None
+    outside = not inside(resolved, ctx.base)
+    if outside and not ctx.allow_data_outside:
         ctx.problem(
             loc,
-            f"expected an existing data file (relative to the spec's folder), instead received {value!r}",
+            f"expected a data file inside the spec's folder, instead received {shown}, which "
+            "resolves outside it (pass --allow-data-outside to read it)",
         )
         return None
-    return str(p.resolve())
+    try:
+        st = os.stat(resolved)
+    except OSError:
+        ctx.problem(
+            loc,
+            f"expected an existing data file (relative to the spec's folder), instead received {shown}",
+        )
+        return None
+    if not stat.S_ISREG(st.st_mode):
+        from ambdesign.io import _kind_of
+
+        ctx.problem(loc, f"expected a regular data file, instead received {shown}, {_kind_of(st.st_mode)}")
+        return None
+    if outside:
+        ctx.outside_data = True
+    return str(resolved)
 
 
 def _gates(spec: s.Spec, ctx: _Ctx) -> dict[str, m.GateConfig]:
@@ -136,9 +176,19 @@ def _gates(spec: s.Spec, ctx: _Ctx) -> dict[str, m.GateConfig]:
     return out
 
 
-def to_design(spec: s.Spec, located: Located, *, base: Path, problems: list[Problem]) -> m.Design:
-    """Build the model from a validated spec; cross-section problems go to ``problems``."""
-    ctx = _Ctx(located, base, problems)
+def to_design(
+    spec: s.Spec,
+    located: Located,
+    *,
+    base: Path,
+    problems: list[Problem],
+    allow_data_outside: bool = False,
+) -> m.Design:
+    """Build the model from a validated spec; cross-section problems go to ``problems``.
+
+    Data files must lie inside ``base`` (the spec's folder) unless ``allow_data_outside``.
+    """
+    ctx = _Ctx(located, base, problems, allow_data_outside=allow_data_outside)
     r = spec.rotor
     ecc = r.unbalance.eccentricity
     grade = r.unbalance.balance_grade
@@ -235,6 +285,10 @@ def to_design(spec: s.Spec, located: Located, *, base: Path, problems: list[Prob
             spec.measured.actuator_force, ("measured", "actuator_force"), ctx
         ),
     )
+    if ctx.outside_data:
+        import dataclasses
+
+        measured = dataclasses.replace(measured, quote_content=False)
     c = spec.controller
     controller = m.Controller(
         bandwidth=c.bandwidth,

@@ -211,26 +211,12 @@ def load_yaml_text(text: str, file: str) -> Located:
 
 
 def load_yaml_file(path: Path, *, display: str | None = None) -> Located:
-    """Read and parse a spec file."""
+    """Read and parse a spec file (a regular file of at most :data:`MAX_BYTES`, read bounded)."""
+    from ambdesign.io import FileReadError, read_text_limited
+
     name = display or str(path)
-
-    def fail(message: str) -> SpecError:
-        return SpecError(Problem(name, None, None, "", message))
-
     try:
-        size = path.stat().st_size
-    except FileNotFoundError:
-        raise fail("expected an existing spec file, instead received a path that does not exist") from None
-    except OSError as exc:
-        raise fail(f"expected a readable spec file, instead received: {exc.strerror}") from None
-    if path.is_dir():
-        raise fail("expected a spec file, instead received a folder")
-    if size > MAX_BYTES:
-        raise fail(f"expected a spec of at most {MAX_BYTES:,} bytes, instead received {size:,} bytes")
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise fail(f"expected UTF-8 text, instead received undecodable bytes at offset {exc.start}") from None
-    except OSError as exc:
-        raise fail(f"expected a readable spec file, instead received: {exc.strerror}") from None
+        text = read_text_limited(path, limit=MAX_BYTES, what="spec file", name=name)
+    except FileReadError as exc:
+        raise SpecError(Problem(name, None, None, "", exc.reason)) from None
     return load_yaml_text(text, name)

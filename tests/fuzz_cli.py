@@ -1,0 +1,207 @@
+"""The engine of the CLI fuzz test (tests/test_fuzz_cli.py): hostile variants of the bundled spec.
+
+A case is the bundled fan spec with some numeric leaves perturbed (times 10^k for k in
+[-30, 30], sign flips, special values), some optional sections dropped and some data
+paths swapped for hostile ones (outside the folder, devices, a FIFO, a folder). It runs
+``ambdesign check`` in-process through the real error boundary (:func:`ambdesign.cli.app.main`)
+and must end in exit 0, 1 or 2, with no traceback and within :data:`CASE_SECONDS`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import io
+import os
+import re
+import signal
+import time
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+FAN = ROOT / "configs" / "fan.yaml"
+FAN_DATA = yaml.safe_load(FAN.read_text(encoding="utf-8"))
+
+#: per-case wall-clock bound [s]: a bundled-fan check takes ~0.2 s in-process; 20 s on a
+#: shared 2-core machine means a hang, not a slow case
+CASE_SECONDS = 20.0
+
+#: sections the schema lets a spec leave out
+OPTIONAL = (
+    ("runup",),
+    ("liftoff",),
+    ("measured",),
+    ("measured", "frf"),
+    ("measured", "actuator_force"),
+    ("gates",),
+    ("analysis",),
+    ("rotor", "vibration_limit"),
+    ("rotor", "damping_ratio"),
+    ("active_bearing", "coil_inductance"),
+    ("passive_bearings", 0, "stated"),
+    ("passive_bearings", 1, "rotor_stack"),
+    ("controller", "sweep"),
+)
+
+SPECIAL = (0, -0.0, "0", "-0 kg", "nan", "inf", "-inf", ".nan", 10**400, "1e308", "5e-324",
+           "9**9**9 g", "1 dB kg", True, None, "", "1e-320", "-1")
+
+#: data paths a hostile spec may name (relative ones resolve against the spec's folder)
+HOSTILE_PATHS = ("/etc/passwd", "../../../../../../etc/passwd", "/proc/self/environ", "/dev/zero",
+                 "/dev/urandom", "/dev/null", "fifo.csv", "folder.csv", "link.csv", "big.csv",
+                 "secret/../../secret.csv", "nul\0.csv", "")
+
+_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)(.*)$")
+
+
+def numeric_leaves(obj: Any, prefix: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
+    """Paths of every leaf that is a number or a string starting with one."""
+    out: list[tuple[Any, ...]] = []
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            out += numeric_leaves(v, (*prefix, k))
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            out += numeric_leaves(v, (*prefix, i))
+    elif (isinstance(obj, int | float) and not isinstance(obj, bool)) or (
+        isinstance(obj, str) and _NUMBER.match(obj)
+    ):
+        out.append(prefix)
+    return out
+
+
+LEAVES = numeric_leaves(FAN_DATA)
+
+
+def perturb(value: Any, decades: int, sign: int) -> Any:
+    """``value`` times ``sign * 10**decades``, keeping its unit."""
+    if isinstance(value, str):
+        m = _NUMBER.match(value)
+        assert m
+        return f"{sign * float(m.group(1)) * 10.0**decades:g}{m.group(2)}"
+    return sign * float(value) * 10.0**decades
+
+
+def _get_parent(data: Any, path: tuple[Any, ...]) -> Any:
+    for part in path[:-1]:
+        data = data[part]
+    return data
+
+
+@dataclass(frozen=True)
+class Case:
+    """One fuzz case: the spec text and the files around it."""
+
+    data: dict[str, Any]
+
+    def text(self) -> str:
+        return yaml.safe_dump(self.data, allow_unicode=True, sort_keys=False)
+
+
+def build_case(
+    edits: list[tuple[int, int, int, int]], drops: list[int], paths: list[tuple[int, int]]
+) -> Case:
+    """A case from drawn integers (kept simple so hypothesis can shrink it).
+
+    edits : (leaf index, kind, decades, special index) - kind 0 scales, 1 flips the sign too,
+        2 replaces with a special value
+    drops : indices into OPTIONAL
+    paths : (which data path 0 frf / 1 actuator_force, index into HOSTILE_PATHS)
+    """
+    data = copy.deepcopy(FAN_DATA)
+    for leaf, kind, decades, special in edits:
+        path = LEAVES[leaf % len(LEAVES)]
+        parent = _get_parent(data, path)
+        if kind == 2:
+            parent[path[-1]] = SPECIAL[special % len(SPECIAL)]
+        else:
+            parent[path[-1]] = perturb(parent[path[-1]], decades, -1 if kind == 1 else 1)
+    for d in drops:
+        path = OPTIONAL[d % len(OPTIONAL)]
+        with contextlib.suppress(KeyError, IndexError, TypeError):
+            del _get_parent(data, path)[path[-1]]
+    for which, idx in paths:
+        measured = data.setdefault("measured", {})
+        if isinstance(measured, dict):
+            measured[("frf", "actuator_force")[which % 2]] = HOSTILE_PATHS[idx % len(HOSTILE_PATHS)]
+    return Case(data)
+
+
+def prepare_folder(folder: Path) -> Path:
+    """A spec folder beside copies of the fan's data and hostile neighbours; returns its secret."""
+    import shutil
+
+    spec_dir = folder / "specs"
+    spec_dir.mkdir(exist_ok=True)
+    for csv in FAN.parent.glob("*.csv"):
+        shutil.copy(csv, spec_dir / csv.name)
+    secret = folder / "secret.csv"
+    secret.write_text("TOKEN=hunter2-secret-value\n", encoding="utf-8")
+    if not (spec_dir / "fifo.csv").exists():
+        os.mkfifo(spec_dir / "fifo.csv")
+    (spec_dir / "folder.csv").mkdir(exist_ok=True)
+    link = spec_dir / "link.csv"
+    if not link.is_symlink():
+        link.symlink_to(secret)
+    with open(spec_dir / "big.csv", "wb") as fh:
+        fh.truncate(50_000_000)  # sparse: a 50 MB file of zeros costs no disk
+    return spec_dir
+
+
+class Hang(Exception):
+    """A case ran past its time bound."""
+
+
+@dataclass(frozen=True)
+class Outcome:
+    code: Any
+    out: str
+    err: str
+    seconds: float
+    crash: str | None
+
+
+def run_cli(args: list[str], *, seconds: float = CASE_SECONDS) -> Outcome:
+    """Run ``ambdesign ARGS`` in-process with a time bound; report escapes and tracebacks."""
+    from ambdesign.cli import common
+    from ambdesign.cli.app import main
+
+    out, err = io.StringIO(), io.StringIO()
+    common.reset_consoles()
+
+    def alarm(signum: int, frame: Any) -> None:
+        raise Hang(f"more than {seconds:g} s")
+
+    old = signal.signal(signal.SIGALRM, alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    crash = None
+    code: Any = None
+    t0 = time.perf_counter()
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), warnings.catch_warnings():
+            warnings.simplefilter("error")
+            try:
+                main(args)
+            except SystemExit as exc:
+                code = exc.code
+    except Hang as exc:
+        crash = f"hang: {exc}"
+    except BaseException as exc:
+        import traceback
+
+        crash = "".join(traceback.format_exception(exc))
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+        common.reset_consoles()
+    dt = time.perf_counter() - t0
+    if crash is None and code not in (0, 1, 2):
+        crash = f"exit code {code!r}"
+    if crash is None and "Traceback" in out.getvalue() + err.getvalue():
+        crash = "traceback printed"
+    return Outcome(code, out.getvalue(), err.getvalue(), dt, crash)
