@@ -114,6 +114,7 @@ def test_unit_cache_gives_pints_value(tmp_path: Path, monkeypatch: pytest.Monkey
     from ambdesign import units
 
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.delenv("AMBDESIGN_NO_CACHE", raising=False)
     monkeypatch.setattr(units, "_CACHE", None)
     first = units.to_si("7.5 mm", "length")
     units.flush_cache()

@@ -72,3 +72,54 @@ class DesignError(AmbDesignError, RuntimeError):
 
 class OutputExistsError(AmbDesignError, FileExistsError):
     """Refusing to overwrite a file without ``--force``."""
+
+
+class LimitError(AmbDesignError):
+    """Input would make a calculation's work exceed a documented limit (exit 2).
+
+    ``fields`` names the spec fields responsible (dotted paths); the CLI
+    locates them in the spec file (docs/security.md lists the limits).
+    """
+
+    def __init__(self, message: str, *, fields: tuple[str, ...] = ()) -> None:
+        self.fields = fields
+        super().__init__(message)
+
+
+class NumericalError(AmbDesignError, ArithmeticError):
+    """Overflow, division by zero or an invalid operation while computing a design.
+
+    Raised instead of letting a numpy warning or a floating-point exception
+    reach the user: the inputs' magnitudes are within the documented limits
+    but their combination is not computable (exit 2; docs/security.md).
+    """
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived; raised like Ctrl-C so that staged outputs are cleaned up."""
+
+
+def numerical_error(exc: BaseException) -> NumericalError:
+    """A :class:`NumericalError` naming the calculation where ``exc`` arose.
+
+    The calculation is the innermost frame of ambdesign's own code in the
+    traceback (e.g. ``ambdesign.control.ltr``).
+    """
+    where = ""
+    tb = exc.__traceback__
+    while tb is not None:
+        name = tb.tb_frame.f_globals.get("__name__", "")
+        if isinstance(name, str) and name.startswith("ambdesign.") and not name.startswith("ambdesign.cli"):
+            where = name
+        tb = tb.tb_next
+    text = str(exc).splitlines()[0][:120] if str(exc) else type(exc).__name__
+    at = f" in {where}" if where else ""
+    return NumericalError(
+        f"expected a design whose numbers stay finite, instead the calculation{at} failed "
+        f"({type(exc).__name__}: {text}); check the magnitudes of the spec's values "
+        "(limits: docs/security.md)"
+    )
+
+
+#: exceptions that :func:`numerical_error` turns into a message
+NUMERICAL = (ArithmeticError, RuntimeWarning, UserWarning)

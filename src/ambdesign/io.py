@@ -97,7 +97,9 @@ def read_limited(path: str | Path, *, limit: int, what: str = "file", name: str 
     try:
         fd = os.open(path, flags)
     except FileNotFoundError:
-        raise FileReadError(label, f"expected an existing {what}, instead received a path that does not exist") from None
+        raise FileReadError(
+            label, f"expected an existing {what}, instead received a path that does not exist"
+        ) from None
     except IsADirectoryError:
         raise FileReadError(label, f"expected a {what}, instead received a folder") from None
     except (OSError, ValueError) as exc:
@@ -119,7 +121,9 @@ def read_limited(path: str | Path, *, limit: int, what: str = "file", name: str 
             except BlockingIOError:  # pragma: no cover - regular files do not block
                 break
             except OSError as exc:
-                raise FileReadError(label, f"expected a readable {what}, instead received: {exc.strerror}") from None
+                raise FileReadError(
+                    label, f"expected a readable {what}, instead received: {exc.strerror}"
+                ) from None
             if not chunk:
                 break
             chunks.append(chunk)
@@ -191,11 +195,15 @@ def check_output(path: str | Path, *, force: bool = False, folder: bool = False)
     except FileNotFoundError:
         st = None
     except OSError as exc:
-        raise AmbDesignError(f"{p}: expected a usable output path, instead received: {exc.strerror}") from None
+        raise AmbDesignError(
+            f"{p}: expected a usable output path, instead received: {exc.strerror}"
+        ) from None
     if st is not None:
         if folder:
             if not stat.S_ISDIR(st.st_mode):
-                raise AmbDesignError(f"{p}: expected a folder for the outputs, instead received {_kind_of(st.st_mode)}")
+                raise AmbDesignError(
+                    f"{p}: expected a folder for the outputs, instead received {_kind_of(st.st_mode)}"
+                )
             _probe_writable(p, p)
             return p
         if stat.S_ISDIR(st.st_mode):
@@ -359,7 +367,9 @@ class Staging:
             except FileNotFoundError:
                 continue
             except OSError as exc:
-                raise AmbDesignError(f"{p}: expected a usable output path, instead received: {exc.strerror}") from None
+                raise AmbDesignError(
+                    f"{p}: expected a usable output path, instead received: {exc.strerror}"
+                ) from None
             if not stat.S_ISREG(st.st_mode):
                 raise AmbDesignError(
                     f"{p}: expected a regular file to replace, instead received {_kind_of(st.st_mode)} "
@@ -376,9 +386,12 @@ class Staging:
         self.check()
         base = self.target if self.target.is_dir() else _folder_of(self.target)
         try:
-            self.folder = Path(tempfile.mkdtemp(prefix=f".{self.target.name or 'out'}.", suffix=".tmp", dir=base))
+            prefix = f".{self.target.name or 'out'}."
+            self.folder = Path(tempfile.mkdtemp(prefix=prefix, suffix=".tmp", dir=base))
         except OSError as exc:
-            raise AmbDesignError(f"{base}: expected a writable folder, instead received: {exc.strerror}") from None
+            raise AmbDesignError(
+                f"{base}: expected a writable folder, instead received: {exc.strerror}"
+            ) from None
         return self
 
     def path(self, name: str) -> Path:

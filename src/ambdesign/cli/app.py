@@ -97,33 +97,93 @@ def main(argv: list[str] | None = None) -> None:
     usage, 130 aborted. Known errors are one red line each; ``--debug`` adds
     the traceback.
     """
-    from ambdesign.errors import AmbDesignError
+    import warnings
+
+    from ambdesign.errors import NUMERICAL, AmbDesignError, Terminated, numerical_error
 
     args = sys.argv[1:] if argv is None else argv
     STATE.debug = "--debug" in args
     handled = _click_exceptions()
+    previous = _on_sigterm()
     try:
-        rv = app(args=args, standalone_mode=False, prog_name="ambdesign")
+        with warnings.catch_warnings():
+            # numpy's overflow and division warnings (and any other runtime warning of the
+            # calculators) become errors with a message, never text on the user's terminal
+            warnings.simplefilter("error", RuntimeWarning)
+            warnings.simplefilter("error", UserWarning)
+            try:
+                rv = app(args=args, standalone_mode=False, prog_name="ambdesign")
+            except NUMERICAL as exc:
+                if STATE.debug:
+                    raise
+                raise numerical_error(exc) from exc
     except AmbDesignError as exc:
         if STATE.debug:
             import traceback
 
             traceback.print_exc()
-        _report(exc)
+        _report(_locate_last(exc))
         sys.exit(exc.exit_code)
     except handled as exc:
         name = type(exc).__name__
         if name == "Abort":
-            err_console().print("[red]aborted[/red]")
+            _aborted()
             sys.exit(130)
         if hasattr(exc, "show"):  # a usage error: click's own message, exit code 2
             exc.show()
         code = getattr(exc, "exit_code", 1)
         sys.exit(code if isinstance(code, int) else 1)
     except KeyboardInterrupt:
-        err_console().print("[red]aborted[/red]")
+        _aborted()
         sys.exit(130)
+    except Terminated:
+        _aborted("terminated")
+        sys.exit(143)
+    finally:
+        _restore_sigterm(previous)
     sys.exit(rv if isinstance(rv, int) else 0)
+
+
+def _locate_last(exc: BaseException) -> BaseException:
+    """A limit error located in the spec loaded last (commands other than check load one)."""
+    from ambdesign.cli.common import located
+    from ambdesign.errors import LimitError
+
+    if not isinstance(exc, LimitError):
+        return exc
+    from ambdesign import spec
+
+    files = list(spec._LOCATED)
+    return located(exc, files[-1] if files else None)
+
+
+def _aborted(how: str = "") -> None:
+    """The one line printed on Ctrl-C (exit 130) or SIGTERM (exit 143)."""
+    sys.stderr.write(f"aborted{f' ({how})' if how else ''}\n")
+    sys.stderr.flush()
+
+
+def _on_sigterm() -> Any:
+    """Turn SIGTERM into :class:`~ambdesign.errors.Terminated` (main thread only)."""
+    import signal
+    import threading
+
+    from ambdesign.errors import Terminated
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def _raise(signum: int, frame: Any) -> None:
+        raise Terminated
+
+    return signal.signal(signal.SIGTERM, _raise)
+
+
+def _restore_sigterm(previous: Any) -> None:
+    import signal
+
+    if previous is not None:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _report(exc: BaseException) -> None:

@@ -46,7 +46,8 @@ def check(
     force: bool = FORCE_OPT,
 ) -> None:
     """Check designs against every gate; exit 0 pass, 1 fail, 2 invalid input."""
-    from ambdesign.errors import AmbDesignError, SpecError
+    from ambdesign.cli.common import located
+    from ambdesign.errors import NUMERICAL, AmbDesignError, LimitError, SpecError, numerical_error
     from ambdesign.gates.verdict import CheckError, run_check
     from ambdesign.io import check_outputs
 
@@ -59,8 +60,16 @@ def check(
         try:
             from ambdesign.cli.common import load_design
 
-            design = load_design(path, frf=frf)
-            outcome = run_check(design, spec_label=label)
+            design = None
+            try:
+                design = load_design(path, frf=frf)
+                outcome = run_check(design, spec_label=label)
+            except NUMERICAL as exc:
+                if STATE.debug:
+                    raise
+                raise numerical_error(exc) from exc
+            except LimitError as exc:
+                raise located(exc, design.source if design is not None else None) from None
         except SpecError as exc:
             if STATE.debug:
                 raise

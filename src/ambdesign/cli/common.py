@@ -205,3 +205,17 @@ def check_report_folder(output: Path, *, force: bool) -> None:
     check_output(output, force=force, folder=True)
     if output.is_dir():
         Staging(output, list(REPORT_FILES), force=force).check()
+
+
+def located(exc: BaseException, file: str | None) -> BaseException:
+    """A :class:`~ambdesign.errors.LimitError` as a SpecError pointing at its fields in ``file``."""
+    from ambdesign.errors import LimitError, Problem, SpecError
+
+    if not isinstance(exc, LimitError) or file is None:
+        return exc
+    from ambdesign.spec import locate
+
+    fields = exc.fields or ("",)
+    line, col = locate(file, fields[0])
+    others = f" (with {', '.join(fields[1:])})" if len(fields) > 1 else ""
+    return SpecError(Problem(file, line, col, fields[0], f"{exc}{others}"))

@@ -98,10 +98,8 @@ def validate(
     from rich.markup import escape
     from rich.table import Table
 
-    from ambdesign.io import write_text
+    from ambdesign.io import check_outputs, write_text
     from ambdesign.report.validation import render_markdown, validation_rows
-
-    from ambdesign.io import check_outputs
 
     check_outputs(output, force=force)
     rows = validation_rows()

@@ -19,7 +19,11 @@ from ambdesign.errors import Problem, SpecError
 from ambdesign.model import Design
 from ambdesign.spec.yamlload import Loc, Located, dotted, load_yaml_file, load_yaml_text
 
-__all__ = ["bundled_spec_path", "json_schema", "load_spec", "load_spec_text"]
+__all__ = ["bundled_spec_path", "json_schema", "load_spec", "load_spec_text", "locate"]
+
+#: positions of the specs loaded in this process, by file name (for errors found later)
+_LOCATED: dict[str, Located] = {}
+_LOCATED_MAX = 64
 
 
 def bundled_spec_path() -> Path:
@@ -86,10 +90,31 @@ def json_schema() -> dict[str, Any]:
     return schema
 
 
+def locate(file: str, field: str) -> tuple[int | None, int | None]:
+    """Line and column of a dotted ``field`` in a spec loaded earlier (None, None if unknown).
+
+    Lets an error found by a calculator (a :class:`~ambdesign.errors.LimitError`
+    naming ``active_bearing.coil_inductance``) point at the spec's line.
+    """
+    located = _LOCATED.get(file)
+    if located is None or not field:
+        return None, None
+    loc: list[str | int] = []
+    for part in field.replace("]", "").split("."):
+        name, _, index = part.partition("[")
+        loc.append(name)
+        if index.isdigit():
+            loc.append(int(index))
+    return located.where(tuple(loc), key=True)
+
+
 def _build(located: Located, *, base: Path, allow_data_outside: bool = False) -> Design:
     from ambdesign.spec.schema import Spec
     from ambdesign.units import flush_cache
 
+    if len(_LOCATED) >= _LOCATED_MAX:
+        _LOCATED.pop(next(iter(_LOCATED)))
+    _LOCATED[located.file] = located
     try:
         spec = Spec.model_validate(located.data)
     except ValidationError as exc:
@@ -156,7 +181,9 @@ def _message(err: Any) -> str:
         text = text.replace(f"expected {words} ", f"expected a value {sign} ")
     if not text.startswith("expected"):
         text = "expected a valid value: " + text
-    return f"{text}, instead received {received!r}"
+    from ambdesign.units import shown
+
+    return f"{text}, instead received {shown(received)}"
 
 
 def _fields_at(cls: type[BaseModel], loc: Loc) -> list[str]:

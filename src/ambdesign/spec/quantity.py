@@ -12,7 +12,7 @@ from typing import Annotated, Any
 
 from pydantic import BeforeValidator, WithJsonSchema
 
-from ambdesign.units import KINDS, UnitError, to_si
+from ambdesign.units import KINDS, UnitError, shown, to_si
 
 _UNIT_PATTERN = r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*\S.*$"
 
@@ -63,7 +63,7 @@ def Quantity(
             si = "" if k.si == "1" else f" {k.si}"
             raise ValueError(
                 f"expected a {k.name.replace('_', ' ')} {_bounds_text(k.si, gt, ge, lt, le)}, "
-                f"instead received {value!r}"
+                f"instead received {shown(value)}"
                 + (f" (= {v:g}{si})" if isinstance(value, str) else "")
             )
         return v
@@ -95,13 +95,13 @@ def Number(
 
     def convert(value: Any) -> float:
         if isinstance(value, bool) or not isinstance(value, int | float | str):
-            raise ValueError(f"expected a number, instead received {value!r}")
+            raise ValueError(f"expected a number, instead received {shown(value)}")
         try:
             v = float(value)
-        except ValueError:
-            raise ValueError(f"expected a number, instead received {value!r}") from None
+        except (ValueError, OverflowError):
+            raise ValueError(f"expected a number, instead received {shown(value)}") from None
         if not math.isfinite(v):
-            raise ValueError(f"expected a finite number, instead received {value!r}")
+            raise ValueError(f"expected a finite number, instead received {shown(value)}")
         bad = (
             (gt is not None and not v > gt)
             or (ge is not None and not v >= ge)
@@ -110,7 +110,7 @@ def Number(
         )
         if bad:
             raise ValueError(
-                f"expected a number {_bounds_text('1', gt, ge, lt, le)}, instead received {value!r}"
+                f"expected a number {_bounds_text('1', gt, ge, lt, le)}, instead received {shown(value)}"
             )
         return v
 

@@ -426,7 +426,7 @@ class AnalysisSpec(_Section):
     operating_range: SpeedPair | None = Field(None, description="Default [0, rated].")
     harmonics: list[NumGt0Le100] = Field(default_factory=lambda: [1.0])
     frequency_range: FrequencyPair = Field(default_factory=lambda: [1.0, 10_000.0])
-    frequency_points: Annotated[StrictInt, Field(ge=10, le=1_000_000)] = 2000
+    frequency_points: Annotated[StrictInt, Field(ge=10, le=100_000)] = 2000
     disturbance_speeds: list[SpeedGe0] = Field(default_factory=list)
 
     @field_validator("speed_range", "operating_range", "frequency_range")

@@ -104,7 +104,10 @@ class _Builder:
             self.constructor.flatten_mapping(node)  # merge keys (<<)
             out: dict[str, Any] = {}
             for knode, vnode in node.value:
-                key = self.constructor.construct_object(knode, deep=True)
+                try:
+                    key = self.constructor.construct_object(knode, deep=True)
+                except ValueError:
+                    key = None  # an unreadable key (a 5,000-digit integer) is not a text key
                 if not isinstance(key, str):
                     self._problem(knode, loc, f"expected a text key, instead received {key!r}")
                     continue
@@ -119,7 +122,13 @@ class _Builder:
             return out
         if isinstance(node, yaml.SequenceNode):
             return [self.build(v, (*loc, i)) for i, v in enumerate(node.value)]
-        return self.constructor.construct_object(node, deep=True)
+        try:
+            return self.constructor.construct_object(node, deep=True)
+        except ValueError as exc:  # e.g. an integer of more than 4,300 digits
+            self._problem(
+                node, loc, f"expected a plain YAML value, instead received one it cannot read ({exc})"
+            )
+            return None
 
 
 def dotted(loc: Loc) -> str:

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ambdesign.errors import DesignError
+from ambdesign.errors import DesignError, LimitError
 from ambdesign.lti import StateSpace
 
 if TYPE_CHECKING:
@@ -44,6 +44,11 @@ _STEP_FRACTION = 0.25
 
 #: Largest integration step [s].
 _MAX_STEP = 1.0e-4
+#: Most RK4 sub-steps per controller sample (or record period); the fan needs 1.
+MAX_SUBSTEPS = 100
+#: Most RK4 steps of one simulation, about 10 s of work; the fan's lift-off takes 5,000
+#: (docs/security.md).
+MAX_STEPS = 500_000
 
 
 #: Finite-difference increments of the per-step force expansion.
@@ -210,8 +215,37 @@ def _step_size(dynamics: AxialDynamics, pull: PullLaw, controller: StateSpace,
     if controller.dt == 0 and controller.order:
         rates.append(float(np.max(np.abs(controller.poles()))))
     fastest = max(rates)
+    if not math.isfinite(fastest):
+        raise LimitError(
+            "expected finite axial dynamics for the lift-off simulation, instead received a "
+            f"rate of {fastest:g} 1/s", fields=("rotor.mass", "active_bearing.coil_inductance"),
+        )
     h = min(_MAX_STEP, _STEP_FRACTION / fastest) if fastest > 0 else _MAX_STEP
-    return max(1, math.ceil(period / h - 1e-9))
+    n_sub = max(1, math.ceil(period / h - 1e-9))
+    if n_sub > MAX_SUBSTEPS:
+        coil = amplifier.rate >= fastest
+        fields = (
+            ("active_bearing.coil_inductance", "active_bearing.coil_resistance")
+            if coil else ("rotor.mass",)
+        )
+        what = "the coil's rate" if coil else "the rotor's axial rate sqrt(k/m)"
+        raise LimitError(
+            f"expected dynamics the lift-off simulation can step through, at most {MAX_SUBSTEPS:,} "
+            f"RK4 sub-steps per {period:g} s sample (docs/security.md), instead {what} of "
+            f"{fastest:.3g} 1/s needs {n_sub:,}",
+            fields=fields,
+        )
+    return n_sub
+
+
+def _check_work(samples: int, n_sub: int, period: float) -> None:
+    """Refuse a simulation of more than :data:`MAX_STEPS` RK4 steps (a located exit-2 error)."""
+    if samples * n_sub > MAX_STEPS:
+        raise LimitError(
+            f"expected a simulation of at most {MAX_STEPS:,} RK4 steps (docs/security.md), instead "
+            f"{samples:,} samples of {period:g} s with {n_sub:,} sub-steps each need {samples * n_sub:,}",
+            fields=("liftoff.duration", "controller.sample_rate"),
+        )
 
 
 def simulate_axial(
@@ -372,6 +406,7 @@ def _run_discrete(run: _Run) -> AxialResponse:
     Ts = K.dt
     n = max(1, round(run.duration / Ts))
     n_sub = _step_size(dynamics, run.pull, K, amp, Ts)
+    _check_work(n, n_sub, Ts)
     h = Ts / n_sub
     time = _grid(n, Ts)
     g0 = dynamics.nominal_gap
@@ -460,6 +495,7 @@ def _run_continuous(run: _Run) -> AxialResponse:
     n_sub = _step_size(dynamics, run.pull, K, amp, record_period)
     h = record_period / n_sub
     n_rec = max(1, round(run.duration / record_period))
+    _check_work(n_rec, n_sub, record_period)
     n = n_rec * n_sub
     g0 = dynamics.nominal_gap
     t_half = _grid(2 * n + 1, h / 2)
