@@ -95,8 +95,15 @@ class NumericalError(AmbDesignError, ArithmeticError):
     """
 
 
-class Terminated(BaseException):
-    """SIGTERM arrived; raised like Ctrl-C so that staged outputs are cleaned up."""
+class Interrupted(BaseException):
+    """Ctrl-C (SIGINT) or SIGTERM arrived: unwinds like an exception so staged outputs are removed.
+
+    Not a KeyboardInterrupt, which typer would turn into a silent exit 130.
+    """
+
+    def __init__(self, signum: int) -> None:
+        self.signum = signum
+        super().__init__(signum)
 
 
 def numerical_error(exc: BaseException) -> NumericalError:

@@ -98,7 +98,7 @@ def read_limited(path: str | Path, *, limit: int, what: str = "file", name: str 
         fd = os.open(path, flags)
     except FileNotFoundError:
         raise FileReadError(
-            label, f"expected an existing {what}, instead received a path that does not exist"
+            label, f"expected an existing {what}, instead received a missing file"
         ) from None
     except IsADirectoryError:
         raise FileReadError(label, f"expected a {what}, instead received a folder") from None
@@ -192,8 +192,8 @@ def check_output(path: str | Path, *, force: bool = False, folder: bool = False)
         raise AmbDesignError(f"{str(p)!r}: expected a path, instead received a NUL character")
     try:
         st = os.lstat(p)
-    except FileNotFoundError:
-        st = None
+    except (FileNotFoundError, NotADirectoryError):
+        st = None  # a missing parent, or a file where its folder should be: checked below
     except OSError as exc:
         raise AmbDesignError(
             f"{p}: expected a usable output path, instead received: {exc.strerror}"

@@ -99,12 +99,12 @@ def main(argv: list[str] | None = None) -> None:
     """
     import warnings
 
-    from ambdesign.errors import NUMERICAL, AmbDesignError, Terminated, numerical_error
+    from ambdesign.errors import NUMERICAL, AmbDesignError, Interrupted, numerical_error
 
     args = sys.argv[1:] if argv is None else argv
     STATE.debug = "--debug" in args
     handled = _click_exceptions()
-    previous = _on_sigterm()
+    previous = _on_signals()
     try:
         with warnings.catch_warnings():
             # numpy's overflow and division warnings (and any other runtime warning of the
@@ -136,11 +136,14 @@ def main(argv: list[str] | None = None) -> None:
     except KeyboardInterrupt:
         _aborted()
         sys.exit(130)
-    except Terminated:
-        _aborted("terminated")
-        sys.exit(143)
+    except Interrupted as exc:
+        import signal
+
+        terminated = exc.signum == signal.SIGTERM
+        _aborted("terminated" if terminated else "")
+        sys.exit(143 if terminated else 130)
     finally:
-        _restore_sigterm(previous)
+        _restore_signals(previous)
     sys.exit(rv if isinstance(rv, int) else 0)
 
 
@@ -163,27 +166,32 @@ def _aborted(how: str = "") -> None:
     sys.stderr.flush()
 
 
-def _on_sigterm() -> Any:
-    """Turn SIGTERM into :class:`~ambdesign.errors.Terminated` (main thread only)."""
+def _on_signals() -> dict[int, Any]:
+    """Turn Ctrl-C and SIGTERM into :class:`~ambdesign.errors.Interrupted` (main thread only)."""
     import signal
     import threading
 
-    from ambdesign.errors import Terminated
+    from ambdesign.errors import Interrupted
 
     if threading.current_thread() is not threading.main_thread():
-        return None
+        return {}
 
     def _raise(signum: int, frame: Any) -> None:
-        raise Terminated
+        raise Interrupted(signum)
 
-    return signal.signal(signal.SIGTERM, _raise)
+    previous: dict[int, Any] = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        if signal.getsignal(sig) is signal.SIG_IGN:
+            continue  # started with the signal ignored (nohup, a background job): keep it so
+        previous[sig] = signal.signal(sig, _raise)
+    return previous
 
 
-def _restore_sigterm(previous: Any) -> None:
+def _restore_signals(previous: dict[int, Any]) -> None:
     import signal
 
-    if previous is not None:
-        signal.signal(signal.SIGTERM, previous)
+    for sig, handler in previous.items():
+        signal.signal(sig, handler)
 
 
 def _report(exc: BaseException) -> None:

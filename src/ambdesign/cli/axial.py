@@ -68,6 +68,9 @@ def actuator(
         raise SpecError(
             f"--correction: expected auto, none or current_factor, instead received {correction!r}"
         )
+    from ambdesign.io import check_outputs
+
+    check_outputs(json_out, plot, force=force)
     design = load_design(spec)
     results = Results(design)
     lin = results["actuator"]
@@ -132,7 +135,9 @@ def budget(
     """The axial force and stiffness budget at the nominal gap and its gates (exit 1: an error gate fails)."""
     from ambdesign.analyses import Results
     from ambdesign.gates import evaluate
+    from ambdesign.io import check_outputs
 
+    check_outputs(json_out, plot, force=force)
     design = load_design(spec)
     results = Results(design)
     b = results["budget"]

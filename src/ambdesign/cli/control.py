@@ -173,6 +173,9 @@ def ltr(
         raise AmbDesignError(
             f"--export: expected a file ending in .json or .h, instead received {str(export)!r}"
         )
+    from ambdesign.io import check_outputs
+
+    check_outputs(json_out, plot, export, force=force)
     design = _with_controller(load_design(spec, frf=frf), bandwidth=bandwidth, recovery=recovery)
     outcome, results = _outcome(design, spec_label(spec), set(CONTROL_GATES))
     d = results["controller"]
@@ -320,6 +323,9 @@ def sweep(
 
     if bisect and step is not None:
         raise AmbDesignError("expected either --step or --bisect, instead received both")
+    from ambdesign.io import check_outputs
+
+    check_outputs(json_out, plot, force=force)
     design = _with_controller(load_design(spec, frf=frf), safety_factor=safety_factor)
     c = design.controller
     lo = c.sweep_from if low is None else low
@@ -368,6 +374,9 @@ def fit(
         raise AmbDesignError(f"--form: expected 'paper', instead received {form!r}")
     if form is not None and order is not None:
         raise AmbDesignError("expected either --order or --form paper, instead received both")
+    from ambdesign.io import check_outputs
+
+    check_outputs(json_out, plot, force=force)
     data = read_frf(frf)
     result = fitting.fit(
         data.frequency, data.response, form="rational" if order is not None else "paper", order=order

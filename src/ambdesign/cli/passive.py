@@ -95,6 +95,9 @@ def passive(
     except UnitError as exc:
         raise SpecError(f"--pivot: {exc}") from None
 
+    from ambdesign.io import check_outputs
+
+    check_outputs(json_out, plot, force=force)
     design = load_design(spec)
     if method == "reference":
         info("magpylib reference: meshes are refined until two levels agree (seconds to minutes)")

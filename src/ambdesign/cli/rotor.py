@@ -111,9 +111,11 @@ def campbell(
     """Whirl frequencies against speed, critical speeds and their API 684 separation margins."""
     from ambdesign.analyses import Results
     from ambdesign.gates import evaluate
+    from ambdesign.io import check_outputs
     from ambdesign.plots.rotor import plot_campbell
     from ambdesign.rotor.campbell import campbell_of_design
 
+    check_outputs(json_out, plot, force=force)
     design = load_design(spec)
     ks = _floats(tilt_stiffness, "--tilt-stiffness")
     wmax = _speed(max_speed, "--max-speed")
@@ -192,8 +194,10 @@ def unbalance(
     """Steady unbalance response at the bearing planes against the vibration limit (paper Figure 15)."""
     from ambdesign.analyses import Results
     from ambdesign.gates import evaluate
+    from ambdesign.io import check_outputs
     from ambdesign.plots.rotor import plot_unbalance
 
+    check_outputs(json_out, plot, force=force)
     design = load_design(spec)
     results = Results(design)
     u = results["unbalance"]
@@ -261,9 +265,11 @@ def runup(
 
     from ambdesign.analyses import Results
     from ambdesign.gates import evaluate
+    from ambdesign.io import check_outputs
     from ambdesign.model import RunUp
     from ambdesign.plots.rotor import plot_runup
 
+    check_outputs(json_out, plot, force=force)
     design = load_design(spec)
     if acceleration is not None:
         from ambdesign.errors import SpecError

@@ -85,8 +85,10 @@ def liftoff(
     """Nonlinear lift-off from the touchdown stop to the nominal gap (exit 1: an error gate fails)."""
     from ambdesign.analyses import Results
     from ambdesign.gates import evaluate
+    from ambdesign.io import check_outputs
     from ambdesign.timedomain.liftoff import liftoff as run_liftoff
 
+    check_outputs(json_out, plot, force=force)
     design = load_design(spec)
     fs = _quantity(sample_rate, "frequency", "--sample-rate")
     t_end = _quantity(duration, "time", "--duration")
@@ -136,8 +138,10 @@ def sample_rates(
     import numpy as np
 
     from ambdesign.analyses import Results
+    from ambdesign.io import check_outputs
     from ambdesign.timedomain.liftoff import sample_rate_study
 
+    check_outputs(json_out, force=force)
     design = load_design(spec)
     values = [_quantity(r.strip(), "frequency", "--rates") for r in rates.split(",") if r.strip()]
     bw = _quantity(current_loop_bandwidth, "frequency", "--current-loop-bandwidth")
@@ -186,8 +190,10 @@ def disturbance(
     """Dynamic axial stiffness from the closed loop, at the spec's disturbance speeds."""
     from ambdesign.analyses import Results
     from ambdesign.gates import evaluate
+    from ambdesign.io import check_outputs
     from ambdesign.timedomain.disturbance import sine_dwell
 
+    check_outputs(json_out, plot, force=force)
     design = load_design(spec)
     results = Results(design)
     r = results["disturbance"]

@@ -270,6 +270,14 @@ def to_design(
                 f"expected a proper transfer function (numerator order <= {len(den) - 1}), "
                 f"instead received order {len(num) - 1}",
             )
+        for part, coeffs in (("num", num), ("den", den)):
+            if coeffs and coeffs[-1] == 0 and any(coeffs):
+                ctx.problem(
+                    ("plant", "identified", part),
+                    f"expected a {'numerator' if part == 'num' else 'denominator'} with a non-zero "
+                    "constant term (the plant's static gain must be finite and non-zero: the "
+                    "controller design scales by it), instead received a zero constant term",
+                )
         identified = m.TransferFunction(num, den)
     plant = m.Plant(
         source=spec.plant.source,
