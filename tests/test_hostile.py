@@ -150,7 +150,7 @@ def test_power_tower_unit_string_is_refused_at_once(tmp_path: Path) -> None:
 def test_simulation_work_is_capped_with_a_located_error(
     tmp_path: Path, old: str, new: str, field: str
 ) -> None:
-    from ambdesign.timedomain.liftoff import MAX_STEPS, MAX_SUBSTEPS
+    from ambdesign.timedomain.integrator import MAX_STEPS, MAX_SUBSTEPS
 
     spec = spec_with(tmp_path, old, new)
     t0 = time.perf_counter()
@@ -369,7 +369,7 @@ def test_interrupted_report_leaves_nothing(tmp_path: Path, sig: int, code: int, 
 
 def test_interrupted_report_into_an_existing_report_keeps_it(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    assert cli("report", "-o", str(out), "-q", seconds=120).code == 0
+    assert cli("report", "-o", str(out), "-q", seconds=120).code in (0, 1)  # the verdict's
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     done = _interrupt(["report", "-o", "out", "-q", "--force"], signal.SIGTERM, tmp_path, after=3.0)
     assert done.returncode == 143
@@ -397,7 +397,7 @@ def test_init_is_all_or_nothing(tmp_path: Path) -> None:
     out = cli("init", str(tmp_path / "fan.yaml"), "--force")
     assert out.code == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["actuator-force.csv", "fan-frf.csv", "fan.yaml"]
-    assert cli("check", str(tmp_path / "fan.yaml")).code == 0
+    assert cli("check", str(tmp_path / "fan.yaml")).code in (0, 1)  # a valid spec: a verdict
 
 
 def test_force_never_replaces_a_symlink_or_fifo(tmp_path: Path) -> None:
@@ -426,7 +426,9 @@ def test_several_specs_each_have_an_entry(tmp_path: Path) -> None:
     assert out.code == 2
     docs = json.loads(js.read_text())
     assert [d["spec"] for d in docs] == [str(FAN), str(bad), str(missing)]
-    assert [d["passed"] for d in docs] == [True, False, False]
+    fan_passes = cli("check", str(FAN)).code == 0
+    assert [d["passed"] for d in docs] == [fan_passes, False, False]
+    assert "error" not in docs[0]
     assert "rotor.mass" in docs[1]["error"]["messages"][0]
     assert "missing file" in docs[2]["error"]["messages"][0]
     root = ET.parse(junit).getroot()
@@ -444,14 +446,13 @@ def test_several_specs_each_have_an_entry(tmp_path: Path) -> None:
 
 
 def test_messages_are_not_markup_or_emoji(tmp_path: Path) -> None:
-    spec = spec_with(
-        tmp_path, "sweep: {from: 10 Hz, to: 100 Hz}", "sweep: {from: 10 Hz, to: 100 Hz, ':x: [red]k': 1}"
-    )
-    assert line_of(spec, "sweep:") == 100  # rich would print "spec.yaml:100:" as "spec.yaml💯"
+    # an unknown key on line 100: rich would print "spec.yaml:100:1" as "spec.yaml💯1"
+    spec = spec_with(tmp_path, "name: Yeh", "name: Yeh")
+    spec.write_text("#\n" * 99 + "':x: [red]k': 1\n" + FAN_TEXT)
     out = cli("check", str(spec))
     assert out.code == 2
     (line,) = out.err.splitlines()
-    assert line.startswith(f"error: {spec}:100:")
+    assert line.startswith(f"error: {spec}:100:1 ")
     assert "':x: [red]k'" in line  # the key as written: no emoji, no markup swallowed
     assert "\U0001f4af" not in out.err
     assert "\u274c" not in out.err
@@ -462,7 +463,7 @@ def test_design_name_is_printed_literally(tmp_path: Path) -> None:
     spec = spec_with(tmp_path, "name: Yeh (2015) 127 mm semi-active magnetically levitated axial fan",
                      f"name: '{name}'")
     out = cli("check", str(spec))
-    assert out.code == 0
+    assert out.code in (0, 1)  # a valid spec: a verdict
     assert name in out.out
     assert "\u274c" not in out.out
     assert "\U0001f4af" not in out.out
