@@ -98,7 +98,7 @@ def read_limited(path: str | Path, *, limit: int, what: str = "file", name: str 
         fd = os.open(path, flags)
     except FileNotFoundError:
         raise FileReadError(
-            label, f"expected an existing {what}, instead received a missing file"
+            label, f"expected an existing {what}, instead received a missing file (the path does not exist)"
         ) from None
     except IsADirectoryError:
         raise FileReadError(label, f"expected a {what}, instead received a folder") from None
