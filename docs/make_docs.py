@@ -145,6 +145,8 @@ def json_page() -> str:
         "| `spec` | the spec as named on the command line (`fan.yaml (bundled)` by default) |",
         "| `name` | the design's name |",
         "| `passed` | true when no error-severity gate fails |",
+        "| `model` | the rotor model the rotor gates ran on: `rotor` (`free` or `fixed-point`) and `note` "
+        "(which model and, for the fixed-point one, the assumption and why) |",
         "| `gates` | list of gate objects, in report order (below) |",
         "| `results` | the analyses the gates used, by name; SI values (below) |",
         "",

@@ -80,7 +80,7 @@ def test_bounds_section_shows_the_bounds_result(fan_design: Design, fan_report: 
 
     b = Results(fan_design)["bounds"]
     sec = next(s for s in fan_report.sections if s.id == "bounds")
-    table = next(x for x in sec.blocks if isinstance(x, document.Table))
+    table = next(x for x in sec.blocks if isinstance(x, document.Table) and x.caption.startswith("Bounds"))
     cells = [c for row in table.rows for c in row]
     assert sections.q(b.radial_resonance_free, "N/m") in cells
     assert sections.q(b.tilt_crossing_free_backward, "N m/rad") in cells

@@ -22,7 +22,7 @@ import pytest
 from ambdesign.constants import GRAVITY
 from ambdesign.magnets.bearings import totals
 from ambdesign.model import Design, PassiveBearing, StatedBearingProperties
-from ambdesign.rotor.campbell import campbell
+from ambdesign.rotor.campbell import whirl_crossings
 from ambdesign.rotor.rigid import assemble
 from ambdesign.rotor.stability import smallest_eigenvalue
 
@@ -75,8 +75,8 @@ def test_1x_crossings_match_ross(fan_design: Design, name: str) -> None:
     case = REF["cases"][name]
     d = as_design(fan_design, case)
     lo, hi = (r * RPM for r in REF["crossing_range_rpm"])
-    c = campbell(assemble(d, totals(d)), np.linspace(lo, hi, 800), operating_range=(0.0, hi))
-    ours = sorted(cs.speed for cs in c.critical_speeds)
+    crossings = whirl_crossings(assemble(d, totals(d)), np.linspace(lo, hi, 800), operating_range=(0.0, hi))
+    ours = sorted(cs.speed for cs in crossings)
     np.testing.assert_allclose(ours, case["crossings_1x"], rtol=TOL)
 
 

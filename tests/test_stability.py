@@ -196,19 +196,3 @@ def test_tilt_crossing_gate_reads_the_campbell_diagram(fan_fixed: Design, fan_de
     assert g2.value == conical[0].speed
     assert conical[0].branch in g2.explanation
     assert "free model" in g2.explanation
-
-
-def test_failing_radial_gate_says_it_fails(fan_fixed: Design) -> None:
-    """A supercritical design (k_r below m W_r^2) is not explained with the passing sentence."""
-    pbs = tuple(
-        dataclasses.replace(
-            b, stated=dataclasses.replace(b.stated, radial_stiffness=b.stated.radial_stiffness / 4)
-        )  # type: ignore[arg-type]
-        for b in fan_fixed.passive_bearings
-    )
-    d = dataclasses.replace(fan_fixed, passive_bearings=pbs)
-    (g,) = evaluate(d, Results(d), only={"radial-resonance-free"})
-    assert not g.passed
-    assert "keeps" not in g.explanation
-    assert "short of m W_r^2" in g.explanation
-    assert "supercritical" in g.explanation

@@ -167,7 +167,10 @@ def _print_campbell(result: Any, spec: Path | None) -> None:
                 f"{c.required_margin:.0%}",
                 "driven" if c.unbalance_excited else "-",
             )
-        if not diag.critical_speeds:
+        divergent = any(b.direction == "divergent" for b in diag.branches)
+        if divergent:
+            t.add_row("none", "", "rotor unstable (see static-stability)", "", "", "", "", "", "")
+        elif not diag.critical_speeds:
             t.add_row("none up to", "", f"{diag.speed[-1] * _RPM:,.0f} rpm", "", "", "", "", "", "")
         con.print(t)
     if result.note:

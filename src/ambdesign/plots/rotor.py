@@ -163,15 +163,16 @@ def plot_unbalance(result: UnbalanceResponse, *, ax: Axes | None = None) -> Figu
         fontsize=8,
         color="0.3",
     )
-    ax.plot([result.worst_speed * RPM], [result.worst * UM], "o", mfc="white", mec="black", zorder=5)
-    ax.annotate(
-        f"{result.worst * UM:,.0f} um",
-        (result.worst_speed * RPM, result.worst * UM),
-        xytext=(-8, 8),
-        textcoords="offset points",
-        fontsize=8,
-        ha="right",
-    )
+    if result.stable:
+        ax.plot([result.worst_speed * RPM], [result.worst * UM], "o", mfc="white", mec="black", zorder=5)
+        ax.annotate(
+            f"{result.worst * UM:,.0f} um",
+            (result.worst_speed * RPM, result.worst * UM),
+            xytext=(-8, 8),
+            textcoords="offset points",
+            fontsize=8,
+            ha="right",
+        )
     finite = result.displacement[result.displacement < math.inf]
     lo = max(float(finite[finite > 0].min()) * UM if finite.size else 1e-3, result.limit * UM * 1e-3)
     hi = max(float(finite.max()) * UM if finite.size else 1.0, result.limit * UM) * 2
@@ -181,7 +182,23 @@ def plot_unbalance(result: UnbalanceResponse, *, ax: Axes | None = None) -> Figu
     ax.set_ylabel("unbalance response amplitude [um]")
     ax.set_title("Steady unbalance response")
     ax.legend(loc="lower right", fontsize=8, framealpha=0.9)
+    if not result.stable:
+        _unstable_text(ax, "no steady unbalance response")
     return fig
+
+
+def _unstable_text(ax: Axes, what: str) -> None:
+    """The statement that replaces the curves of a statically unstable rotor."""
+    ax.text(
+        0.5,
+        0.5,
+        f"rotor unstable (see static-stability):\n{what}",
+        transform=ax.transAxes,
+        ha="center",
+        va="center",
+        fontsize=11,
+        color="#b2182b",
+    )
 
 
 def plot_runup(result: RunUp, *, ax: Axes | None = None) -> Figure:
@@ -222,6 +239,8 @@ def plot_runup(result: RunUp, *, ax: Axes | None = None) -> Figure:
         h2, l2 = sp.get_legend_handles_labels()
         ax.legend(h1 + h2, l1 + l2, loc="upper left", fontsize=8, framealpha=0.9)
     ax.set_ylim(0, max(result.peak_displacement if t.size else 0.0, result.limit) * UM * 1.15)
+    if not t.size:
+        ax.set_xlim(0, 1)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("radial displacement envelope [um]")
     acc = (
@@ -230,4 +249,6 @@ def plot_runup(result: RunUp, *, ax: Axes | None = None) -> Figure:
         else f"{result.acceleration:,.4g} rad/s^2"
     )
     ax.set_title(f"Run-up 0 to {result.rated_speed * RPM:,.0f} rpm at {acc}")
+    if not result.stable:
+        _unstable_text(ax, "no run-up peak, no minimum acceleration")
     return fig

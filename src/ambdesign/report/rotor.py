@@ -13,11 +13,45 @@ from ambdesign.display import fmt
 from ambdesign.report.document import Block, Body, Figure, Note, Omit, Paragraph, Table
 from ambdesign.report.sections import Context, q, rpm, section
 
+UNSTABLE = "Rotor unstable (see static-stability)"
 
-@section("bounds", title="Stiffness bounds", analyses=("bounds",))
+
+def _stability_blocks(ctx: Context) -> list[Block]:
+    """The rotor model in use and its static stability (``static_stability`` analysis)."""
+    s = ctx.results["static_stability"]
+    k = s.stiffness_matrix
+    rows = [
+        ("rotor model", s.model),
+        ("k_r (radial, total)", q(k[0, 0], "N/m")),
+        ("c = sum k_i z_i (coupling about O)", q(k[0, 1], "N/rad")),
+        ("k_t - m g L (tilt about O)", q(k[1, 1], "N m/rad")),
+        ("smallest eigenvalue of (Kc, Mc)", q(s.smallest_eigenvalue, "1/s²")),
+    ]
+    if s.model == "free" and math.isfinite(s.free_tilt_stiffness):
+        rows.append(
+            ("k_t - m g L - c²/k_r (tilt with translation free)", q(s.free_tilt_stiffness, "N m/rad"))
+        )
+        rows.append(("where the coupling vanishes, z = c / k_r", q(s.coupling_free_point, "mm", scale=1e3)))
+    blocks: list[Block] = [
+        Paragraph(s.note),
+        Table(("quantity", "value"), tuple(rows), caption="Rotor model and static stability"),
+    ]
+    if not s.stable:
+        g = next((g for g in ctx.outcome.gates if g.id == "static-stability"), None)
+        blocks.append(
+            Note(f"{UNSTABLE}: " + (g.explanation if g is not None else f"cause: {s.cause}."), "warning")
+        )
+    gt = ctx.gate_table(("static-stability",), caption="Static-stability gate")
+    if gt is not None:
+        blocks.append(gt)
+    return blocks
+
+
+@section("bounds", title="Static stability and stiffness bounds", analyses=("static_stability", "bounds"))
 def _bounds(ctx: Context) -> Body:
     b = ctx.results["bounds"]
     r = ctx.design.rotor
+    free = ctx.results["static_stability"].model == "free"
     rows = (
         ("radial, resonance-free", "m Ω_r²", q(b.radial_resonance_free, "N/m"), q(b.radial_stiffness, "N/m")),
         (
@@ -51,16 +85,27 @@ def _bounds(ctx: Context) -> Body:
         ),
     )
     blocks: list[Block] = [
+        *_stability_blocks(ctx),
         Paragraph(
             f"The rotor ({fmt(r.mass)} kg, rated {rpm(r.rated_speed)}) needs its radial and tilting "
             "stiffness above these bounds; the design's totals are the sums over the passive "
-            "bearings and the active bearing."
+            "bearings and the active bearing. The bounds are the paper's fixed-point formulas "
+            "(eq. 1-5)"
+            + (
+                "; the free rotor's own crossings are in the Campbell section."
+                if free
+                else ", and the fixed-point model is the one in use (an assumption)."
+            )
         ),
-        Table(("bound", "formula", "bound value", "design total"), rows, caption="Bounds against the design"),
+        Table(
+            ("bound", "formula", "bound value", "design total"),
+            rows,
+            caption="Bounds against the design (the paper's fixed-point formulas, eq. 1-5)",
+        ),
         Table(
             ("quantity", "formula", "design"),
             key,
-            caption="Critical speeds of the design's stiffness (K = k_t - m g L)",
+            caption="Critical speeds of the design's stiffness by the fixed-point formulas (K = k_t - m g L)",
         ),
     ]
     gt = ctx.gate_table(
@@ -73,9 +118,10 @@ def _bounds(ctx: Context) -> Body:
         blocks=tuple(blocks),
         summary="Radial and tilting stiffness against the resonance, unbalance and crossing bounds.",
         assumptions=(
-            "Rigid rotor spinning about the fixed point O (the active bearing's axial stiffness is taken "
-            "as infinite, paper sec. 2).",
-            "Radial and tilt motions decoupled; bounds undamped.",
+            "Bounds: rigid rotor spinning about the fixed point O (the active bearing's axial stiffness "
+            "is taken as infinite, paper sec. 2), radial and tilt motions decoupled, undamped.",
+            "Static stability: the full stiffness matrix of the model in use (radial, tilt, coupling, "
+            "- m g L, the active bearing), positive definite by Sylvester's criterion.",
             "Unbalance as an eccentricity e at the CG; vibration limit X = half the bearing gap unless set.",
             "Gyroscopic coupling I_a Ω with the polar inertia as given in the spec.",
         ),
@@ -104,7 +150,20 @@ def _campbell(ctx: Context) -> Body:
         )
         for x in c.critical_speeds
     )
+    div = [b.name for b in c.branches if b.direction == "divergent"]
+    warn: list[Block] = []
+    if div:
+        warn.append(
+            Note(
+                f"{UNSTABLE}: the modes {', '.join(div)} have real eigenvalues at rest and diverge; "
+                "they have no whirl direction and no critical speed, and the gates that depend on the "
+                "rotor fail.",
+                "warning",
+            )
+        )
     blocks: list[Block] = [
+        *warn,
+        Paragraph(c.note),
         Paragraph(
             f"Whirl frequencies of the {c.assembly} rotor model from {rpm(float(c.speed[0]))} to "
             f"{rpm(float(c.speed[-1]))} with the design's total tilting stiffness "
@@ -119,7 +178,9 @@ def _campbell(ctx: Context) -> Body:
             caption="Campbell diagram: forward whirl solid, backward dashed, the 1x line black, "
             "critical speeds circled, the operating range shaded.",
         ),
-        Table(
+        Paragraph(f"{UNSTABLE}: no critical speeds (the rotor diverges at every speed).")
+        if div
+        else Table(
             (
                 "critical speed",
                 "order",
@@ -142,13 +203,16 @@ def _campbell(ctx: Context) -> Body:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"{len(c.critical_speeds)} critical speeds, "
+        summary=f"{UNSTABLE.lower()}: divergent modes, no critical speeds."
+        if div
+        else f"{len(c.critical_speeds)} critical speeds, "
         + ", ".join(f"{x.branch} at {rpm(x.speed)}" for x in c.critical_speeds[:3])
         + ("..." if len(c.critical_speeds) > 3 else "."),
         assumptions=(
             "Rigid rotor, 4 degrees of freedom (x, y, tilt about x and y), isotropic bearings.",
-            "Fixed-point assembly about O (the paper's model) unless every radial bearing has an axial "
-            "position, then the free rigid rotor with coupled cylindrical and conical modes.",
+            "Free rigid rotor (coupled cylindrical and conical modes) whenever every bearing plane is "
+            "known (stated positions or ring geometry); otherwise, or with rotor.model: fixed-point, the "
+            "paper's fixed-point model about O (an assumption).",
             f"Modal damping ratio {ctx.design.rotor.damping_ratio:g} on every whirl mode (spec).",
             "Amplification factor from the modal damping, AF = √(1 - ζ²) / (2ζ).",
         ),
@@ -181,6 +245,8 @@ def _figure4(ctx: Context) -> Figure | Note:
 def _unbalance(ctx: Context) -> Body:
     u = ctx.results["unbalance"]
     r = ctx.design.rotor
+    if not u.stable:
+        return _unstable_body(ctx, "unbalance-amplitude", "no steady unbalance response exists")
     rows = [
         ("eccentricity e", q(r.eccentricity, "µm", scale=1e6)),
         ("vibration limit X", q(u.limit, "µm", scale=1e6)),
@@ -229,6 +295,8 @@ def _unbalance(ctx: Context) -> Body:
 @section("runup", title="Run-up through resonance", analyses=("runup",))
 def _runup(ctx: Context) -> Body | Omit:
     u = ctx.results["runup"]
+    if not u.stable:
+        return _unstable_body(ctx, "runup-amplitude", "no run-up peak and no minimum acceleration exist")
     if u.acceleration is None:
         return Omit("the spec gives no run-up acceleration or motor torque.")
     m = u.minimum
@@ -275,6 +343,23 @@ def _runup(ctx: Context) -> Body | Omit:
             "Minimum acceleration found by bisection on the peak amplitude.",
         ),
         equations=("Yeh (2015) eq. 1-4 integrated in time with Ω(t) = α t and forcing phase ∫Ω dt; sec. 3.",),
+    )
+
+
+def _unstable_body(ctx: Context, gate_id: str, what: str) -> Body:
+    """A rotor section of a statically unstable rotor: the fact, no numbers."""
+    blocks: list[Block] = [Note(f"{UNSTABLE}: {what} for a divergent rotor.", "warning")]
+    gt = ctx.gate_table((gate_id,), caption="Gate")
+    if gt is not None:
+        blocks.append(gt)
+    return Body(
+        blocks=tuple(blocks),
+        summary=f"{UNSTABLE.lower()}: {what}.",
+        assumptions=(ctx.results["static_stability"].note,),
+        equations=(
+            "Static stability: Kc positive definite (Sylvester's criterion), smallest eigenvalue of "
+            "Kc phi = lambda Mc phi (ambdesign.rotor.stability).",
+        ),
     )
 
 

@@ -153,7 +153,8 @@ class Campbell:
         Spin speeds [rad/s].
     branches : tuple of Branch
     critical_speeds : tuple of CriticalSpeed
-        Sorted by speed.
+        Sorted by speed; empty for a statically unstable rotor (divergent
+        modes; :func:`whirl_crossings` gives its whirling branches' crossings).
     harmonics : tuple of float
     operating_range : tuple of float
         (N_min, N_max) [rad/s].
@@ -495,7 +496,12 @@ def campbell(
     lam0, _ = _branches(model, w[:1])
     names = _names(model, frac[0], lam0[0])
     branches = tuple(Branch(n, d, t, freq[:, i], zeta[:, i], frac[:, i]) for i, (n, d, t) in enumerate(names))
-    crit = _crossings(model, w, freq, names, harmonics=harmonics, operating_range=operating_range)
+    divergent = any(d == "divergent" for _, d, _ in names)
+    crit = (
+        []  # a divergent rotor has no critical speed: it leaves the clearance at any speed
+        if divergent
+        else _crossings(model, w, freq, names, harmonics=harmonics, operating_range=operating_range)
+    )
     stable = bool(np.all(zeta >= -1e-12))
     return Campbell(
         assembly=model.assembly,
@@ -508,6 +514,26 @@ def campbell(
         tilt_stiffness=tilt_stiffness,
         note=model.note,
     )
+
+
+def whirl_crossings(
+    model: RotorModel,
+    speed: FloatArray,
+    *,
+    harmonics: tuple[float, ...] = (1.0,),
+    operating_range: tuple[float, float],
+) -> list[CriticalSpeed]:
+    """Crossings of the whirling (non-divergent) branches with the harmonic lines, for any rotor.
+
+    :func:`campbell` reports them as critical speeds only for a statically
+    stable rotor; for a statically unstable one they are where the oscillating
+    modes meet the excitation lines, while the divergent mode grows anyway.
+    """
+    w = np.asarray(speed, dtype=float)
+    freq, _, frac = branch_frequencies(model, w)
+    lam0, _ = _branches(model, w[:1])
+    names = _names(model, frac[0], lam0[0])
+    return _crossings(model, w, freq, names, harmonics=harmonics, operating_range=operating_range)
 
 
 def speed_grid(design: Design, *, speed_max: float | None = None, points: int | None = None) -> FloatArray:
