@@ -11,6 +11,13 @@ configs/make_fan_frf.py.
 - python-control loop (same q): per design lqe, lqr, build K = K_LQG / s, feedback,
   frequency response, the small-gain ratio; the straightforward script.
 
+Sampled-loop gates (issue 13): the same sweep with every design also Tustin-discretised at
+10 kHz, one sample of computation delay, the ZOH plant, closed-loop spectral radius and the
+gain/phase/delay margins and peak sensitivity from refined crossings up to Nyquist; against
+the python-control loop doing the same work per design (lqe, lqr, K, feedback for the
+small-gain ratio, then c2d Tustin, the delay, feedback poles and stability_margins on the
+discretised loop).
+
 Also: the controller design + robust test on the path of ``ambdesign check`` (a fresh
 interpreter, imports included), and the whole ``ambdesign check`` command.
 
@@ -52,10 +59,53 @@ def problem() -> tuple[object, object, np.ndarray, np.ndarray]:
     return plant, error, bands, np.geomspace(1.0, 1e4, 2000)
 
 
-def ours(plant, error, bands, grid, recovery=None):  # type: ignore[no-untyped-def]
+SAMPLE_RATE = 10_000.0
+DELAY = 1
+
+
+def ours(plant, error, bands, grid, recovery=None, *, sampled=False):  # type: ignore[no-untyped-def]
     from ambdesign.control import robust
 
-    return robust.evaluate_bandwidths(plant, error, bands, grid=grid, recovery=recovery)
+    settings = robust.SampledSettings(plant, SAMPLE_RATE, DELAY) if sampled else None
+    return robust.evaluate_bandwidths(plant, error, bands, grid=grid, recovery=recovery,
+                                      sampled=settings)
+
+
+def python_control_sampled_loop(plant, error, bands, q):  # type: ignore[no-untyped-def]
+    """The straightforward per-design python-control script for the sweep with sampled gates."""
+    import control
+
+    from ambdesign.control import ltr
+    from ambdesign.control.loop import balance_realisation
+    from ambdesign.lti import StateSpace
+
+    aug = ltr.augment(plant)
+    G = control.ss(plant.A, plant.B, plant.C, plant.D)
+    T = 1.0 / SAMPLE_RATE
+    Gd = control.c2d(G, T, "zoh")
+    delay = control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], T)
+    integrator = control.tf([1.0], [1.0, 0.0])
+    w = 2 * np.pi * error.frequency
+    dg = np.abs(error.error)
+    ratios, radius, pms = np.empty(bands.size), np.empty(bands.size), np.empty(bands.size)
+    for i, (fb, qi) in enumerate(zip(bands, q, strict=True)):
+        mu = 1.0 / (2 * np.pi * fb) ** 2
+        H, _, _ = control.lqe(aug.A, aug.L, aug.C, np.eye(1), mu * np.eye(1))
+        Qm = qi * aug.C.T @ aug.C
+        Gc, _, _ = control.lqr(aug.A, aug.B, 0.5 * (Qm + Qm.T), np.eye(1))
+        k_lqg = control.ss(aug.A - aug.B @ Gc - H @ aug.C, H, Gc, 0)
+        K = k_lqg * integrator
+        ks = control.feedback(K, G)  # K / (1 + K G)
+        mag = np.abs(ks.frequency_response(w).complex).ravel()
+        ratios[i] = np.min(1.0 / (mag * dg))
+        Kss = control.ss(K)
+        Kb = balance_realisation(StateSpace(Kss.A, Kss.B, Kss.C, Kss.D))  # as exported
+        Kd = control.c2d(control.ss(Kb.A, Kb.B, Kb.C, Kb.D), T, "tustin")
+        L = Gd * Kd * delay
+        radius[i] = np.max(np.abs(control.poles(control.feedback(L, 1))))
+        _, pm, _, _, _, _ = control.stability_margins(L)
+        pms[i] = pm
+    return ratios, radius, pms
 
 
 def python_control_loop(plant, error, bands, q):  # type: ignore[no-untyped-def]
@@ -146,6 +196,12 @@ def main() -> int:
 
     t_loop, ratios = timed(lambda: python_control_loop(plant, error, bands, q), max(1, args.repeats // 2))
     agree = float(np.max(np.abs(ratios / sw.ratio - 1)))
+    ours(plant, error, bands[:4], grid, sampled=True)  # warm-up
+    t_samp, sws = timed(lambda: ours(plant, error, bands, grid, sampled=True), args.repeats)
+    t_sloop, (_, rad_pc, pm_pc) = timed(
+        lambda: python_control_sampled_loop(plant, error, bands, sws.recovery), 1)
+    rad_agree = float(np.max(np.abs(rad_pc / sws.sampled.radius - 1)))
+    pm_agree = float(np.max(np.abs(pm_pc / np.degrees(sws.sampled.phase_margin) - 1)))
     t_path = check_path(args.repeats)
     t_check = whole_check(args.repeats)
     rows = [
@@ -155,6 +211,16 @@ def main() -> int:
             f"sweep {N_BANDWIDTHS} x {N_FREQUENCIES}, python-control loop (same q as automatic)",
             t_loop,
             f"x{t_loop / t_auto:.0f} slower than automatic",
+        ),
+        (
+            f"sweep {N_BANDWIDTHS} x {N_FREQUENCIES} with the sampled-loop gates, ambdesign",
+            t_samp,
+            "target <= 0.5 s",
+        ),
+        (
+            f"sweep {N_BANDWIDTHS} x {N_FREQUENCIES} with the sampled-loop gates, python-control loop",
+            t_sloop,
+            f"x{t_sloop / t_samp:.0f} slower (target >= x10)",
         ),
         (
             "controller + robust test on the check path (fresh process, imports incl.)",
@@ -170,6 +236,10 @@ def main() -> int:
     print(
         f"largest passing bandwidth (automatic q): {sw.largest_passing} Hz; "
         f"python-control ratios agree to {agree:.1e} (relative)"
+    )
+    print(
+        f"sampled loop: python-control radius agrees to {rad_agree:.1e}, phase margin to "
+        f"{pm_agree:.1e} (relative); {int(np.sum(sws.sampled.radius < 1))} of {N_BANDWIDTHS} stable"
     )
     return 0
 

@@ -40,10 +40,13 @@ def _independent(plant: StateSpace, K: StateSpace, fs: float, delay: int,
     Gd = ct.c2d(ct.ss(plant.A, plant.B, plant.C, plant.D), T, "zoh")
     Kd = ct.c2d(ct.ss(K.A, K.B, K.C, K.D), T, "tustin", prewarp_frequency=prewarp)
     L = ct.ss2tf(Gd) * ct.ss2tf(Kd)
+    Lss = Gd * Kd
     if delay:
         L = L * ct.tf([1], [1] + [0] * delay, T)
-    cl = ct.feedback(L, 1)
-    radius = float(np.max(np.abs(ct.poles(cl))))
+        Lss = Lss * ct.ss(np.eye(delay, k=-1), np.eye(delay, 1), np.eye(1, delay, delay - 1),
+                          np.zeros((1, 1)), T)
+    # closed-loop poles from the state-space feedback (eigenvalues, no polynomial roots)
+    radius = float(np.max(np.abs(ct.poles(ct.feedback(Lss, 1)))))
     gm, pm, _, _, wp, _ = ct.stability_margins(L, returnall=True)
     return radius, np.atleast_1d(gm), np.atleast_1d(pm), np.atleast_1d(wp)
 
@@ -80,8 +83,7 @@ def test_fan_sampled_loop_matches_python_control(fan: Design, delay: int) -> Non
     results = Results(design)
     s, c = results["sampled_loop"], results["controller"]
     radius, gm, pm, _ = _independent(s.plant, c.controller, c.sample_rate, delay)
-    # python-control's poles come from transfer-function coefficients: about 1e-6 of rounding
-    assert s.radius == pytest.approx(radius, rel=1e-4)
+    assert s.radius == pytest.approx(radius, rel=1e-6)
     assert s.stable
     assert radius < 1
     low, up = _bracket(gm)
@@ -162,7 +164,7 @@ def test_wide_bandwidth_fails_with_a_remedy(fan: Design) -> None:
     results = Results(design)
     s, c = results["sampled_loop"], results["controller"]
     radius, *_ = _independent(s.plant, c.controller, c.sample_rate, 1)
-    assert s.radius == pytest.approx(radius, rel=1e-4)
+    assert s.radius == pytest.approx(radius, rel=1e-6)
     assert radius > 1
     g = {x.id: x for x in gates.evaluate(design, results)}
     assert not g["closed-loop-stable"].passed
@@ -232,3 +234,50 @@ def test_out_of_range_options_are_design_errors(fan: Design) -> None:
             ltr.ltr_design(G, bandwidth=bad, sample_rate=1e4, frequency=f)
     with pytest.raises(DesignError, match="recovery"):
         ltr.ltr_design(G, bandwidth=50, sample_rate=1e4, frequency=f, recovery=math.inf)
+
+
+def test_sweep_never_calls_stable_what_python_control_finds_unstable(fan: Design) -> None:
+    """Bandwidths from 10 Hz to 3 kHz straddle the sampled loop's stability edge at 10 kHz."""
+    from ambdesign.control import robust
+    from ambdesign.control.digital import balance_stack
+
+    results = Results(fan)
+    plant = results["controller"].plant
+    error = robust.modelling_error(fan, plant, results["frf"])
+    assert error is not None
+    bands = np.geomspace(10.0, 3000.0, 14)
+    grid = ltr.design_frequencies(fan)
+    settings = robust.sampled_settings(fan, results)
+    sweep = robust.evaluate_bandwidths(plant, error, bands, grid=grid, sampled=settings)
+    assert sweep.sampled is not None
+    A, B, C, _ = ltr.batch_designs(ltr.augment(plant), bands, grid=grid, recovery=None,
+                                   recovery_error=fan.controller.recovery_error)
+    A, B, C = balance_stack(A, B, C)
+    independent = np.array([
+        _independent(settings.plant, StateSpace(A[i], B[i], C[i], np.zeros((1, 1))),
+                     fan.controller.sample_rate, fan.controller.delay)[0]
+        for i in range(bands.size)])
+    assert np.any(independent > 1)
+    assert np.any(independent < 1)
+    assert not np.any(sweep.stable & (independent >= 1))
+    assert np.array_equal(sweep.sampled.radius < 1, independent < 1)
+    assert sweep.sampled.radius == pytest.approx(independent, rel=1e-6)
+    # the chosen 50 Hz design's sweep figures are the analysis's
+    one = robust.evaluate_bandwidths(plant, error, np.array([50.0]), grid=grid, sampled=settings)
+    s = results["sampled_loop"]
+    assert one.sampled is not None
+    assert one.sampled.radius[0] == pytest.approx(s.radius, rel=1e-9)
+    assert one.sampled.phase_margin[0] == pytest.approx(s.phase_margin, rel=1e-6)
+
+
+def test_largest_of_run() -> None:
+    b = np.arange(1.0, 8.0)
+    assert robust_largest(b, [False, True, True, False, True, False, False]) == 3.0
+    assert robust_largest(b, [True] * 7) == 7.0
+    assert robust_largest(b, [False] * 7) is None
+
+
+def robust_largest(b: np.ndarray, passed: list[bool]) -> float | None:
+    from ambdesign.control.robust import largest_of_run
+
+    return largest_of_run(b, np.array(passed))

@@ -34,7 +34,9 @@ CONTROL_GATES = (
     "closed-loop-stable",
     "gain-margin",
     "phase-margin",
+    "delay-margin",
     "peak-sensitivity",
+    "numerical-validity",
     "recovery-error",
     "robust-stability",
 )
@@ -65,6 +67,29 @@ def _outcome(design: Design, label: str, only: set[str]) -> tuple[CheckOutcome, 
         results={k: v.to_dict() for k, v in results.computed().items()},
     )
     return outcome, results
+
+
+def _finite_option(name: str, value: float | None, unit: str, *, at_least: float | None = None) -> None:
+    """A located error (exit 2) unless ``value`` is None or a positive finite number (>= ``at_least``)."""
+    from ambdesign.errors import AmbDesignError
+
+    if value is None:
+        return
+    if not (math.isfinite(value) and value > 0):
+        raise AmbDesignError(f"{name}: expected a positive, finite number{unit}, instead received {value!r}")
+    if at_least is not None and value < at_least:
+        raise AmbDesignError(f"{name}: expected a number >= {at_least:g}{unit}, instead received {value!r}")
+
+
+def _below_nyquist(name: str, bandwidth: float, design: Design) -> None:
+    from ambdesign.errors import AmbDesignError
+
+    nyq = 0.5 * design.controller.sample_rate
+    if not bandwidth < nyq:
+        raise AmbDesignError(
+            f"{name}: expected a bandwidth below the Nyquist frequency {nyq:g} Hz of the "
+            f"{2 * nyq:g} Hz sample rate, instead received {bandwidth!r} Hz"
+        )
 
 
 def _with_controller(design: Design, **changes: Any) -> Design:
@@ -98,7 +123,7 @@ def _roots_text(roots: Any) -> str:
     return ", ".join(out) or "-"
 
 
-def _print_design(d: LtrDesign) -> None:
+def _print_design(d: LtrDesign, s: Any = None) -> None:
     from rich.table import Table
 
     t = Table(title=f"LQG/LTR design at a designated {d.bandwidth:g} Hz", title_justify="left")
@@ -137,6 +162,19 @@ def _print_design(d: LtrDesign) -> None:
             + (f", prewarped at {fmt(d.prewarp_frequency)} Hz" if d.prewarp_frequency else ""),
         ),
     ]
+    if s is not None:
+        where = f"sampled loop, {fmt(s.sample_rate)} Hz, delay {s.delay}"
+        if s.stable:
+            rows += [
+                (f"{where}: gain margins",
+                 f"x{fmt(s.gain_margin_lower)} .. x{fmt(s.gain_margin_upper)}"),
+                (f"{where}: phase margin",
+                 f"{math.degrees(s.phase_margin):.1f} deg at {fmt(s.crossover)} Hz"),
+                (f"{where}: delay margin", f"{s.delay_margin * 1e6:.4g} us"),
+                (f"{where}: max|S|", f"{fmt(s.peak_sensitivity)} zone {s.sensitivity_zone}"),
+            ]
+        rows.append((f"{where}: largest |z|",
+                     f"{s.radius:.5f}" + ("" if s.stable else " [bold red]UNSTABLE[/bold red]")))
     for a, b in rows:
         t.add_row(a, b)
     con = console()
@@ -176,7 +214,10 @@ def ltr(
     from ambdesign.io import check_outputs
 
     check_outputs(json_out, plot, export, force=force)
+    _finite_option("--bandwidth", bandwidth, " [Hz]")
+    _finite_option("--recovery", recovery, "")
     design = _with_controller(load_design(spec, frf=frf), bandwidth=bandwidth, recovery=recovery)
+    _below_nyquist("--bandwidth", design.controller.bandwidth, design)
     outcome, results = _outcome(design, spec_label(spec), set(CONTROL_GATES))
     d = results["controller"]
     for w in d.warnings:
@@ -186,7 +227,7 @@ def ltr(
         for w in rob.error.warnings:
             warn(w)
     if json_out != "-":
-        _print_design(d)
+        _print_design(d, results["sampled_loop"])
         print_gates(list(outcome.gates), title=f"controller gates ({outcome.spec})")
         if not rob.available:
             info("robust-stability: no measured FRF and no structural modes: not tested")
@@ -235,6 +276,7 @@ def _run_sweep(
         "recovery": c.recovery,
         "recovery_error": c.recovery_error,
         "safety_factor": safety,
+        "sampled": robust.sampled_settings(design, results),
     }
     show = stdout_is_tty() and not STATE.quiet
     if bisect:
@@ -276,22 +318,30 @@ def _print_sweep(s: Sweep, chosen: float) -> None:
         title=f"small-gain sweep (eq. 11), safety factor {s.safety_factor:g}, {s.method}, {n} designs",
         title_justify="left",
     )
-    for col in ("f_b [Hz]", "q", "stable", "min 1/(|dG||KS|)", "at [Hz]", "verdict"):
+    cols = ["f_b [Hz]", "q", "stable", "min 1/(|dG||KS|)", "at [Hz]"]
+    g = s.sampled
+    if g is not None:
+        cols += ["sampled |z|", "GM", "PM [deg]"]
+    for col in [*cols, "verdict"]:
         t.add_column(col, justify="right")
     for i in sorted(keep):
         verdict = "[green]pass[/green]" if s.passed[i] else "[red]fail[/red]"
-        t.add_row(
+        row = [
             fmt(s.bandwidths[i]),
             f"{s.recovery[i]:.3g}",
             "yes" if s.stable[i] else "[red]no[/red]",
             fmt(s.ratio[i]),
             fmt(s.worst_frequency[i]),
-            verdict,
-        )
+        ]
+        if g is not None:
+            row += [f"{g.radius[i]:.4f}", fmt(g.gain_margin[i]),
+                    f"{math.degrees(g.phase_margin[i]):.1f}"]
+        t.add_row(*row, verdict)
     con = console()
     con.print(t)
     if s.largest_passing is None:
-        con.print("[bold red]no swept bandwidth passes the small-gain test[/bold red]")
+        what = "the small-gain test" + (" and the sampled-loop gates" if g is not None else "")
+        con.print(f"[bold red]no swept bandwidth passes {what}[/bold red]")
     else:
         con.print(f"largest passing designated bandwidth: [bold]{fmt(s.largest_passing)} Hz[/bold]")
 
@@ -326,10 +376,19 @@ def sweep(
     from ambdesign.io import check_outputs
 
     check_outputs(json_out, plot, force=force)
+    _finite_option("--from", low, " [Hz]")
+    _finite_option("--to", high, " [Hz]")
+    _finite_option("--step", step, " [Hz]")
+    _finite_option("--safety-factor", safety_factor, "", at_least=1.0)
     design = _with_controller(load_design(spec, frf=frf), safety_factor=safety_factor)
     c = design.controller
     lo = c.sweep_from if low is None else low
     hi = c.sweep_to if high is None else high
+    if not lo < hi:
+        raise AmbDesignError(
+            f"--to: expected a bandwidth above --from ({lo:g} Hz), instead received {hi!r} Hz"
+        )
+    _below_nyquist("--to", hi, design)
     result = _run_sweep(design, low=lo, high=hi, step=step, bisect=bisect, safety=c.safety_factor)
     outcome, _ = _outcome(design, spec_label(spec), {"robust-stability"})
     passed = outcome.passed and result.largest_passing is not None

@@ -7,8 +7,9 @@ themselves, not read at grid points:
 
 - a grid (the analysis grid, extended to cover every pole of the loop from a
   hundredth to a hundred times its magnitude for a continuous loop, and up to
-  the Nyquist frequency for a discrete one, plus each lightly damped pole's
-  natural frequency and half-power points) brackets the crossings;
+  the Nyquist frequency for a discrete one, plus the natural frequency and
+  half-power points of every pole too lightly damped for the grid,
+  :func:`search_grid`) brackets the crossings;
 - each bracket of ``|L| = 1`` (gain crossover) and ``Im L = 0`` (phase
   crossover) is refined by the Illinois variant of regula falsi on the exact
   response (Dowell and Jarratt 1971), all crossings of all designs at once;
@@ -86,23 +87,24 @@ class Factor:
         return cls(A, B, C, D)
 
     def evaluate(self, x: ComplexArray) -> ComplexArray:
-        """Response at points ``x`` of shape (k, m) (or (m,), shared) -> (k, m)."""
+        """Response at points ``x``: shape (m,) shared by every system, or (k, m) -> (k, m)."""
         k, n = self.A.shape[0], self.A.shape[1]
         x = np.asarray(x, complex)
-        x = np.broadcast_to(x, (k, x.shape[-1])) if x.ndim == 1 else x
+        rows = (k, x.shape[-1])
         if n == 0:
-            return np.broadcast_to(self.D[:, None], x.shape).astype(complex)
+            return np.broadcast_to(self.D[:, None], rows).astype(complex)
         lam, res, good = self._modal()
-        out = np.empty(x.shape, dtype=complex)
+        out = np.empty(rows, dtype=complex)
         if np.any(good):
-            acc = np.zeros((int(good.sum()), x.shape[1]), dtype=complex)
-            xg = x[good]
+            xg = x[None, :] if x.ndim == 1 else x[good]
+            acc = np.zeros((int(good.sum()), x.shape[-1]), dtype=complex)
             for j in range(n):
                 acc += res[good, j : j + 1] / (xg - lam[good, j : j + 1])
             out[good] = acc
         for i in np.flatnonzero(~good):
-            M = x[i][:, None, None] * np.eye(n) - self.A[i]
-            sol = np.linalg.solve(M, np.broadcast_to(self.B[i].astype(complex), (x.shape[1], n, 1)))
+            xi = x if x.ndim == 1 else x[i]
+            M = xi[:, None, None] * np.eye(n) - self.A[i]
+            sol = np.linalg.solve(M, np.broadcast_to(self.B[i].astype(complex), (xi.size, n, 1)))
             out[i] = (self.C[i].astype(complex) @ sol)[:, 0, 0]
         return out + self.D[:, None]
 
@@ -158,16 +160,17 @@ class Loop:
         return np.exp(s * self.dt) if self.dt > 0 else s
 
     def response(self, frequency: FloatArray) -> ComplexArray:
-        """``L`` at ``frequency`` of shape (f,) or (k, f) [Hz] -> (k, f)."""
+        """``L`` at ``frequency`` of shape (f,) (shared) or (k, f) [Hz] -> (k, f)."""
         x = self.points(frequency)
         k = self.size
-        xb = np.broadcast_to(x, (k, x.shape[-1])) if x.ndim == 1 else x
-        out = np.ones(xb.shape, dtype=complex)
+        out: ComplexArray = np.ones((k, x.shape[-1]), dtype=complex)
         for f in self.factors:
-            r = f.evaluate(xb if f.A.shape[0] == k else xb.reshape(1, -1))
-            out = out * r.reshape(xb.shape)
+            if f.A.shape[0] == k or x.ndim == 1:
+                out = out * f.evaluate(x)
+            else:  # one shared system at per-design points
+                out = out * f.evaluate(x.reshape(-1)).reshape(x.shape)
         if self.dt > 0 and self.delay:
-            out = out * xb ** (-self.delay)
+            out = out * x ** (-self.delay)
         return out
 
     def pole_frequencies(self) -> tuple[FloatArray, FloatArray]:
@@ -228,30 +231,53 @@ class Margins:
 
 
 def search_grid(loop: Loop, frequency: FloatArray) -> FloatArray:
-    """The bracketing grid [Hz]: ``frequency`` extended over the loop's poles (module docstring)."""
+    """The bracketing grid [Hz]: ``frequency`` extended over the loop's poles (module docstring).
+
+    Outside the given range it adds :data:`POINTS_PER_DECADE` log-spaced points: down to a
+    hundredth of the slowest pole and up to a hundred times the fastest (continuous), or
+    up to the Nyquist frequency with points crowding towards it (discrete). Inside, a
+    pole so lightly damped that its half-power band ``2 zeta`` is narrower than the grid's
+    relative step gets its natural frequency and half-power points.
+    """
     f = np.asarray(frequency, float)
+    f = f[f > 0]
     fn, zeta = loop.pole_frequencies()
     extra: list[FloatArray] = []
     if loop.dt > 0:
         nyq = 0.5 / loop.dt
         f = f[f < nyq]
-        lo = min(float(f[0]) if f.size else nyq * 1e-4, nyq * 1e-4)
-        extra.append(np.geomspace(lo, nyq, 4 * POINTS_PER_DECADE)[:-1])
+        top = float(f[-1]) if f.size else nyq * 1e-4
+        bottom = float(f[0]) if f.size else nyq * 1e-4
+        lo = min(bottom, nyq * 1e-4)
+        if lo < bottom:
+            extra.append(_decades(lo, bottom))
+        if top < nyq:
+            extra.append(_decades(top, nyq))
         extra.append(nyq * (1 - np.geomspace(1e-6, 1e-2, 20)))
         extra.append(np.array([nyq]))
     else:
         sig = fn[fn > 0]
         if sig.size:
-            lo, hi = min(f[0], 1e-2 * sig.min()), max(f[-1], 1e2 * sig.max())
-            decades = math.log10(hi / lo)
-            extra.append(np.geomspace(lo, hi, max(2, int(decades * POINTS_PER_DECADE / 4))))
-    light = (zeta > 0) & (zeta < 0.2) & (fn > 0)
-    extra.extend(fn[light] * (1 + kk * zeta[light]) for kk in (-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0))
+            lo, hi = 1e-2 * float(sig.min()), 1e2 * float(sig.max())
+            if lo < f[0]:
+                extra.append(_decades(lo, float(f[0])))
+            if hi > f[-1]:
+                extra.append(_decades(float(f[-1]), hi))
+    step = float(np.max(np.diff(np.log(f)))) if f.size > 1 else 1.0
+    light = (zeta > 0) & (2 * zeta < step) & (fn > 0)
+    extra.extend(fn[light] * (1 + kk * zeta[light]) for kk in (-1.0, 0.0, 1.0))
     g = np.unique(np.concatenate([f, *extra]))
     g = g[g > 0]
     if loop.dt > 0:
         g = g[g <= 0.5 / loop.dt]
     return g
+
+
+def _decades(lo: float, hi: float) -> FloatArray:
+    """:data:`POINTS_PER_DECADE` log-spaced points from ``lo`` to ``hi`` [Hz]."""
+    n = max(2, math.ceil(math.log10(hi / lo) * POINTS_PER_DECADE))
+    out: FloatArray = np.geomspace(lo, hi, n)
+    return out
 
 
 def _refine(fun: Any, lo: FloatArray, hi: FloatArray, idx: NDArray[np.intp],
@@ -262,6 +288,7 @@ def _refine(fun: Any, lo: FloatArray, hi: FloatArray, idx: NDArray[np.intp],
     a, b = lo.copy(), hi.copy()
     fa, fb = fun(a, idx), fun(b, idx)
     side = np.zeros(a.size, int)
+    x_prev = b
     for _ in range(iterations):
         with np.errstate(invalid="ignore", divide="ignore"):
             x = b - fb * (b - a) / (fb - fa)
@@ -277,8 +304,9 @@ def _refine(fun: Any, lo: FloatArray, hi: FloatArray, idx: NDArray[np.intp],
         fa_new = np.where(twice & same, 0.5 * fa_new, fa_new)
         side = keep
         a, fa, b, fb = a_new, fa_new, x, fx
-        if np.all(np.abs(b - a) < 1e-13):
+        if np.all((np.abs(b - a) < 1e-13) | (np.abs(x - x_prev) < 1e-12)):
             break
+        x_prev = x
     return b
 
 
@@ -395,7 +423,7 @@ def _peak(loop: Loop, grid: FloatArray, values: FloatArray, fun: Any) -> tuple[F
     d = a + r * (b - a)
     fc = fun(_eval(loop, c, idx))
     fd = fun(_eval(loop, d, idx))
-    for _ in range(40):  # bracket shrinks by 0.618 per step: 40 steps reach 1e-8 of it
+    for _ in range(30):  # bracket shrinks by 0.618 per step: 30 steps reach 5e-7 of it
         left = fc > fd  # the maximum lies in [a, d]
         a, b = np.where(left, a, c), np.where(left, d, b)
         c_new = np.where(left, b - r * (b - a), d)

@@ -233,8 +233,11 @@ class Sweep:
     inverse_ks : ndarray, shape (k, f)
         ``1 / |K S|`` [m/A] of each design.
     largest_passing : float or None
-        Largest bandwidth such that it and every smaller swept one pass [Hz].
+        Top of the first contiguous run of passing bandwidths [Hz] (:func:`largest_of_run`).
     method : {"step", "bisect", "single"}
+    sampled : SampledGates or None
+        The sampled-loop gates of every design (None when not asked for); ``stable``
+        and ``passed`` then include them.
     """
 
     bandwidths: FloatArray
@@ -249,6 +252,7 @@ class Sweep:
     inverse_ks: FloatArray = field(repr=False)
     largest_passing: float | None = None
     method: str = "step"
+    sampled: SampledGates | None = None
 
     @property
     def margin(self) -> FloatArray:
@@ -268,7 +272,127 @@ class Sweep:
             "ratio": self.ratio.tolist(),
             "worst_frequency": self.worst_frequency.tolist(),
             "passed": self.passed.tolist(),
+            "sampled": None if self.sampled is None else self.sampled.to_dict(),
         }
+
+
+@dataclass(frozen=True)
+class SampledSettings:
+    """How the sweep samples each design (:mod:`ambdesign.control.sampled_loop`).
+
+    Attributes
+    ----------
+    plant : StateSpace
+        Continuous loop plant (:func:`ambdesign.control.sampled_loop.loop_plant`).
+    sample_rate : float
+        [Hz].
+    delay : int
+        [samples].
+    prewarp : bool
+        Tustin prewarped at each design's continuous crossover.
+    """
+
+    plant: StateSpace
+    sample_rate: float
+    delay: int = 1
+    prewarp: bool = False
+
+
+@dataclass(frozen=True, eq=False)
+class SampledGates:
+    """Sampled-loop figures of every swept design (shape (k,) each).
+
+    Attributes
+    ----------
+    radius : ndarray
+        Largest closed-loop pole magnitude (< 1 stable).
+    gain_margin : ndarray
+        ``min(upper, 1 / lower)`` (NaN when unstable).
+    phase_margin : ndarray
+        [rad] (NaN when unstable).
+    delay_margin : ndarray
+        [s] (NaN when unstable).
+    peak_sensitivity : ndarray
+        (NaN when unstable).
+    passed : ndarray of bool
+        Stable, gain margin >= 2, phase margin >= 30 deg, delay margin >= one sample,
+        peak sensitivity <= 3 (the gates' defaults).
+    sample_rate : float
+    delay : int
+    """
+
+    radius: FloatArray
+    gain_margin: FloatArray
+    phase_margin: FloatArray
+    delay_margin: FloatArray
+    peak_sensitivity: FloatArray
+    passed: NDArray[np.bool_]
+    sample_rate: float
+    delay: int
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            "sample_rate": self.sample_rate,
+            "delay": self.delay,
+            "radius": self.radius.tolist(),
+            "gain_margin": self.gain_margin.tolist(),
+            "phase_margin": self.phase_margin.tolist(),
+            "delay_margin": self.delay_margin.tolist(),
+            "peak_sensitivity": self.peak_sensitivity.tolist(),
+            "passed": self.passed.tolist(),
+        }
+
+
+#: ISO 14839-3 A/B, the peak-sensitivity gate's default limit.
+PEAK_SENSITIVITY_LIMIT = 3.0
+
+
+def sampled_gates(A_K: FloatArray, B_K: FloatArray, C_K: FloatArray, settings: SampledSettings,
+                  grid: FloatArray) -> SampledGates:
+    """Tustin-discretise ``k`` controllers and judge their sampled loops at once."""
+    from ambdesign.control import sampled_loop as sl
+    from ambdesign.control.digital import balance_stack
+    from ambdesign.control.margins import Factor, Loop, margins
+
+    A, B, C = balance_stack(A_K, B_K, C_K)
+    dt = 1.0 / settings.sample_rate
+    prewarp = None
+    if settings.prewarp:
+        p = settings.plant
+        cont = margins(Loop((Factor.from_matrices(p.A, p.B, p.C, p.D),
+                             Factor.from_matrices(A, B, C, np.zeros(A.shape[0])))), grid)
+        prewarp = 2 * np.pi * cont.crossover
+    Ad, Bd, Cd, Dd = sl.tustin_stack(A, B, C, np.zeros((1, 1, 1)), dt, prewarp=prewarp)
+    radius, _, m = sl.evaluate_discrete(settings.plant, Ad, Bd, Cd, Dd, dt=dt,
+                                        delay=settings.delay, frequency=grid)
+    stable = radius < 1.0
+    with np.errstate(divide="ignore"):
+        gm = np.minimum(m.gain_margin_upper, np.where(m.gain_margin_lower > 0,
+                                                      1.0 / m.gain_margin_lower, np.inf))
+    nan = np.full(radius.shape, np.nan)
+    gm, pm = np.where(stable, gm, nan), np.where(stable, m.phase_margin, nan)
+    dm, ps = np.where(stable, m.delay_margin, nan), np.where(stable, m.peak_sensitivity, nan)
+    with np.errstate(invalid="ignore"):
+        ok = (stable & (gm >= sl.GAIN_MARGIN) & (pm >= sl.PHASE_MARGIN)
+              & (dm >= sl.DELAY_MARGIN_SAMPLES * dt) & (ps <= PEAK_SENSITIVITY_LIMIT))
+    return SampledGates(radius, gm, pm, dm, ps, ok, settings.sample_rate, settings.delay)
+
+
+def largest_of_run(bandwidths: FloatArray, passed: NDArray[np.bool_]) -> float | None:
+    """Top of the first contiguous run of passing bandwidths (increasing), None when none passes.
+
+    The small-gain test fails above a boundary; the sampled loop's lower gain margin can
+    fail below one (a low bandwidth sits close to the unstable pole), so the run need not
+    start at the lowest swept bandwidth.
+    """
+    idx = np.flatnonzero(passed)
+    if idx.size == 0:
+        return None
+    first = int(idx[0])
+    stop = np.flatnonzero(~passed[first:])
+    last = first + (int(stop[0]) - 1 if stop.size else passed.size - first - 1)
+    return float(bandwidths[last])
 
 
 def evaluate_bandwidths(
@@ -280,6 +404,7 @@ def evaluate_bandwidths(
     recovery: float | None = None,
     recovery_error: float = 0.1,
     safety_factor: float = 1.0,
+    sampled: SampledSettings | None = None,
 ) -> Sweep:
     """Design and test every bandwidth at once (vectorised over designs).
 
@@ -297,11 +422,15 @@ def evaluate_bandwidths(
     recovery_error : float
     safety_factor : float
         Factor >= 1 on ``|dG|``.
+    sampled : SampledSettings, optional
+        Also judge each design's sampled loop (:func:`sampled_gates`); ``stable`` and
+        ``passed`` then require it.
 
     Returns
     -------
     Sweep
-        ``largest_passing`` from the contiguous run of passing bandwidths from the lowest.
+        ``largest_passing``: top of the first contiguous run of passing bandwidths
+        (:func:`largest_of_run`).
     """
     if safety_factor < 1:
         raise DesignError(f"expected a safety factor >= 1, instead received {safety_factor!r}")
@@ -330,8 +459,12 @@ def evaluate_bandwidths(
     i = np.argmin(r, axis=1)
     ratio = r[np.arange(k), i]
     passed = stable & (ratio > 1.0)
-    run = np.cumprod(passed).astype(bool)
-    largest = float(b[run][-1]) if run.any() and np.all(np.diff(b) > 0) else None
+    gates = None
+    if sampled is not None:
+        gates = sampled_gates(A_K, B_K, C_K, sampled, grid)
+        stable = stable & (gates.radius < 1.0)
+        passed = passed & gates.passed & stable
+    largest = largest_of_run(b, passed) if np.all(np.diff(b) > 0) else None
     return Sweep(
         bandwidths=b,
         recovery=q,
@@ -345,6 +478,7 @@ def evaluate_bandwidths(
         inverse_ks=inverse_ks,
         largest_passing=largest,
         method="step" if k > 1 else "single",
+        sampled=gates,
     )
 
 
@@ -359,13 +493,16 @@ def bisect_bandwidth(
     recovery_error: float = 0.1,
     safety_factor: float = 1.0,
     tolerance: float = 0.1,
+    sampled: SampledSettings | None = None,
 ) -> Sweep:
     """Largest passing designated bandwidth in ``[low, high]`` by bisection.
 
-    Assumes the test passes below and fails above one boundary (the
-    step sweep shows whether it does). Returns every evaluated design,
-    sorted, with ``largest_passing`` (None when ``low`` fails, ``high``
-    when it passes).
+    A coarse step of 17 bandwidths finds the first passing run
+    (:func:`largest_of_run`; the sampled loop can fail at the lowest
+    bandwidths), then bisection refines its top edge, assuming one boundary
+    between the run's top and the next coarse point. Returns every evaluated
+    design, sorted, with ``largest_passing`` (None when no coarse point
+    passes, ``high`` when the run reaches it).
 
     Parameters
     ----------
@@ -377,15 +514,18 @@ def bisect_bandwidth(
         "recovery": recovery,
         "recovery_error": recovery_error,
         "safety_factor": safety_factor,
+        "sampled": sampled,
     }
-    ends = evaluate_bandwidths(plant, error, np.array([low, high]), **kw)
-    tried = [ends]
-    if not ends.passed[0]:
-        largest: float | None = None
-    elif ends.passed[1]:
-        largest = high
+    coarse_b = np.linspace(low, high, 17)
+    coarse = evaluate_bandwidths(plant, error, coarse_b, **kw)
+    tried = [coarse]
+    top = largest_of_run(coarse_b, coarse.passed)
+    largest: float | None
+    if top is None or top == high:
+        largest = top
     else:
-        lo, hi = low, high
+        lo = top
+        hi = float(coarse_b[np.flatnonzero(coarse_b == top)[0] + 1])
         while hi - lo > tolerance:
             mid = 0.5 * (lo + hi)
             one = evaluate_bandwidths(plant, error, np.array([mid]), **kw)
@@ -409,9 +549,18 @@ def concatenate(
         return np.concatenate([getattr(t, name) for t in parts])[order]
 
     passed = cat("passed")
+    sampled = None
+    if all(t.sampled is not None for t in parts):
+        sg = [t.sampled for t in parts]
+
+        def cat_s(name: str) -> Any:
+            return np.concatenate([getattr(g, name) for g in sg])[order]
+
+        sampled = SampledGates(cat_s("radius"), cat_s("gain_margin"), cat_s("phase_margin"),
+                               cat_s("delay_margin"), cat_s("peak_sensitivity"), cat_s("passed"),
+                               sg[0].sample_rate, sg[0].delay)  # type: ignore[union-attr]
     if largest_passing == "contiguous":
-        run = np.cumprod(passed).astype(bool)
-        largest: float | None = float(b[order][run][-1]) if run.any() else None
+        largest: float | None = largest_of_run(b[order], passed)
     else:
         largest = None if largest_passing is None else float(largest_passing)
     return Sweep(
@@ -427,6 +576,7 @@ def concatenate(
         inverse_ks=np.concatenate([t.inverse_ks for t in parts])[order],
         largest_passing=largest,
         method=method,
+        sampled=sampled,
     )
 
 
@@ -544,10 +694,20 @@ def sweep_design(
         "recovery": c.recovery,
         "recovery_error": c.recovery_error,
         "safety_factor": sf,
+        "sampled": sampled_settings(design, results),
     }
     if method == "bisect":
         return bisect_bandwidth(plant, error, lo, hi, **kw)
     return evaluate_bandwidths(plant, error, sweep_bandwidths(lo, hi, step=step), **kw)
+
+
+def sampled_settings(design: Design, results: Any) -> SampledSettings:
+    """The spec's sampled loop for the sweep: loop plant, sample rate, delay, prewarp."""
+    from ambdesign.control.sampled_loop import loop_plant
+
+    c = design.controller
+    plant, _ = loop_plant(design, results)
+    return SampledSettings(plant, c.sample_rate, c.delay, c.prewarp)
 
 
 @dataclass(frozen=True, eq=False)
