@@ -149,7 +149,9 @@ def test_ltr_json_has_gate_objects_and_fails_at_60_hz(tmp_path: Path) -> None:
         "closed-loop-stable",
         "gain-margin",
         "phase-margin",
+        "delay-margin",
         "peak-sensitivity",
+        "numerical-validity",
         "recovery-error",
         "robust-stability",
     ]
