@@ -196,3 +196,28 @@ def test_tilt_crossing_gate_reads_the_campbell_diagram(fan_fixed: Design, fan_de
     assert g2.value == conical[0].speed
     assert conical[0].branch in g2.explanation
     assert "free model" in g2.explanation
+
+
+def test_fixed_point_tilt_below_mgl_names_the_cause_and_the_tilt_fix(fan_fixed: Design) -> None:
+    """Fixed point, k_t < m g L: cause k_t < m g L; the fix is the missing tilting stiffness, m g L - k_t."""
+    r = fan_fixed.rotor
+    mgl = r.mass * GRAVITY * r.cg_to_pivot
+    b = totals(fan_fixed)
+    L = (b.tilt_stiffness + 1.0) / (r.mass * GRAVITY)  # CG high enough that m g L = k_t + 1 N m/rad
+    d = dataclasses.replace(fan_fixed, rotor=dataclasses.replace(r, cg_to_pivot=L))
+    s = Results(d)["static_stability"]
+    assert mgl < b.tilt_stiffness
+    assert not s.stable
+    assert s.cause == "k_t < m g L"
+    (g,) = evaluate(d, Results(d), only={"static-stability"})
+    assert "add at least 1 N m/rad of tilting stiffness about O" in g.explanation
+    assert "Assumed: fixed-point model" in g.explanation
+
+
+def test_negative_radial_stiffness_is_named(fan_design: Design) -> None:
+    d = with_bearings(fan_design, [(-5000.0, 0.0, 10.0)], L=0.0)
+    s = Results(d)["static_stability"]
+    assert s.cause == "negative radial stiffness"
+    assert s.added_radial == pytest.approx(5000.0, rel=1e-12)  # at least -k_r, at O
+    (g,) = evaluate(d, Results(d), only={"static-stability"})
+    assert "k_r = -5,000 N/m is not positive" in g.explanation

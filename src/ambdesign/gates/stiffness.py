@@ -132,10 +132,10 @@ def static_stability(design: Design, results: Any) -> Measure:
 
 
 def _paper(results: Any) -> str:
-    """How the bound relates to the model in use."""
+    """How the bound relates to the model in use: the end of the gate's sentence(s)."""
     if results["static_stability"].model == "free":
-        return " (the paper's fixed-point bound; the free rotor's crossings: critical-speed-separation)"
-    return assumption(results)
+        return " (the paper's fixed-point bound; the free rotor's crossings: critical-speed-separation)."
+    return "." + assumption(results)
 
 
 @gate(
@@ -160,7 +160,7 @@ def radial_resonance_free(design: Design, results: Any) -> Measure:
             f"k_r is {lim - b.radial_stiffness:,.0f} N/m short of m W_r^2: the radial critical speed "
             f"({crit}) lies below the rated {rated}, the rotor runs supercritical (eq. 1)"
         )
-    return Measure(b.radial_stiffness, b.radial_resonance_free, text + _paper(results) + ".")
+    return Measure(b.radial_stiffness, b.radial_resonance_free, text + _paper(results))
 
 
 @gate(
@@ -187,7 +187,7 @@ def radial_unbalance(design: Design, results: Any) -> Measure:
             f"amplitude at rated speed ({amp}) exceeds {x}"
         )
     return Measure(
-        b.radial_stiffness, b.radial_unbalance, text + " (undamped, eq. 1)" + _paper(results) + "."
+        b.radial_stiffness, b.radial_unbalance, text + " (undamped, eq. 1)" + _paper(results)
     )
 
 
