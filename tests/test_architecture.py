@@ -18,7 +18,7 @@ import pytest
 PKG = Path(__file__).resolve().parents[1] / "src" / "ambdesign"
 
 #: consumers may use presentation and file-format libraries; everything else is model or calculator.
-CONSUMERS = ("cli/", "plots/", "spec/", "io.py", "report/")
+CONSUMERS = ("cli/", "plots/", "spec/", "io.py", "report/", "study/")
 FORBIDDEN = {"typer", "rich", "yaml", "pydantic", "matplotlib", "click"}
 
 
@@ -52,7 +52,8 @@ def _modules_after(code: str) -> set[str]:
 
 def test_help_path_is_light() -> None:
     mods = _modules_after("from ambdesign.cli import app")
-    assert not mods & {"numpy", "scipy", "matplotlib", "control", "magpylib", "pint", "pydantic"}
+    assert not mods & {"numpy", "scipy", "matplotlib", "control", "magpylib", "pint", "pydantic", "dask",
+                       "distributed", "pyarrow"}
 
 
 def test_check_path_avoids_heavy_libraries() -> None:
@@ -62,7 +63,9 @@ def test_check_path_avoids_heavy_libraries() -> None:
         "with contextlib.redirect_stdout(io.StringIO()):\n"
         "    try:\n        main(['check'])\n    except SystemExit:\n        pass"
     )
-    assert not mods & {"matplotlib", "control", "magpylib"}
+    # not "dask" itself: pint imports dask.base when dask is installed and a unit string is parsed
+    # with a cold unit cache (pint.compat); the study's cluster and Parquet code stay off this path
+    assert not mods & {"matplotlib", "control", "magpylib", "distributed", "pyarrow"}
 
 
 # --------------------------------------------------------------------------- the layout

@@ -6,13 +6,17 @@ nothing heavy is imported until an analysis is asked for. ``results`` lets an
 analysis use another (the Campbell diagram uses the bearing totals); each is
 computed once per design.
 
-Adding an analysis is one line in :data:`ANALYSES`.
+Adding an analysis is one line in :data:`ANALYSES`. An analysis that can
+evaluate many variants at once also names its batch entry point
+``fn(designs, results) -> list of results`` in :data:`BATCHED`; its scalar
+entry point is that function on a batch of one, so ``check`` and a study take
+the same code path (:func:`compute_batch`).
 """
 
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from typing import Any, Protocol
 
 from ambdesign.model import Design
@@ -36,6 +40,13 @@ ANALYSES: dict[str, str] = {
     "bandwidth_sweep": "ambdesign.control.robust:analyse_sweep",
     "liftoff": "ambdesign.timedomain.liftoff:analyse",
     "disturbance": "ambdesign.timedomain.disturbance:analyse",
+}
+
+
+#: analysis name -> "module:function" of its batch entry point ``fn(designs, results) -> list``,
+#: which stacks the variants' numbers along a leading axis (STYLE.md: batch over a leading axis).
+BATCHED: dict[str, str] = {
+    "bounds": "ambdesign.rotor.bounds:analyse_batch",
 }
 
 
@@ -90,3 +101,39 @@ def resolve(name: str) -> Callable[[Design, Results], Any]:
     module, _, attr = ANALYSES[name].partition(":")
     fn: Callable[[Design, Results], Any] = getattr(importlib.import_module(module), attr)
     return fn
+
+
+def compute_batch(batch: Sequence[Results], names: Iterable[str] | None = None) -> None:
+    """Compute the batched analyses of many designs at once, in registry order.
+
+    Each :data:`BATCHED` analysis (of ``names``, default all) missing from a
+    member of ``batch`` is computed for all of those members by one call of its
+    batch entry point and stored as if computed lazily; the analyses it uses
+    come from each member's results as usual. Analyses without a batch entry
+    point stay lazy (computed per design when a gate asks).
+
+    Parameters
+    ----------
+    batch : sequence of Results
+        One per design variant.
+    names : iterable of str, optional
+        Batched analyses to compute (default: every one in :data:`BATCHED`).
+    """
+    wanted = set(BATCHED if names is None else names) & set(BATCHED)
+    for name in ANALYSES:
+        if name not in wanted:
+            continue
+        todo = [r for r in batch if name not in r._done]
+        if not todo:
+            continue
+        module, _, attr = BATCHED[name].partition(":")
+        fn = getattr(importlib.import_module(module), attr)
+        for r in todo:
+            r._running.append(name)
+        try:
+            out = fn([r.design for r in todo], todo)
+        finally:
+            for r in todo:
+                r._running.pop()
+        for r, value in zip(todo, out, strict=True):
+            r._done[name] = value

@@ -44,6 +44,12 @@ _DISPLAY: dict[str, tuple[str, float]] = {
 }
 
 
+def display_unit(unit: str) -> tuple[str, float]:
+    """The unit an engineer reads for an SI unit, and the factor from SI (``"m"`` -> ``("um", 1e6)``)."""
+    shown, factor = _DISPLAY.get(unit, (unit, 1.0))
+    return {"1": "", "N*m/rad": "N m/rad"}.get(shown, shown), factor
+
+
 def display(value: float | None, unit: str) -> str:
     """A gate value in the unit an engineer reads (um, rpm, ms), with the unit."""
     if value is None:

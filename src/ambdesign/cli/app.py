@@ -27,6 +27,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "ambdesign.cli.control",
     "ambdesign.cli.simulate",
     "ambdesign.cli.report",
+    "ambdesign.cli.study",
 )
 
 app = typer.Typer(

@@ -28,11 +28,17 @@ and crossings at 3,201 / 1,930 rpm); see docs/validation.md.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
 from ambdesign.constants import GRAVITY
 from ambdesign.model import Design, Rotor
+
+FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -167,28 +173,125 @@ def unbalance_amplitude(rotor: Rotor, radial_stiffness: float, speed: float) -> 
     return math.inf if d == 0 else rotor.mass * rotor.eccentricity * speed**2 / d
 
 
-def stiffness_bounds(rotor: Rotor, *, radial_stiffness: float, tilt_stiffness: float) -> StiffnessBounds:
-    """All bounds of the rotor, and the given totals against them."""
-    fwd, bwd = tilt_crossing_free_bounds(rotor)
-    cf, cb = tilt_crossings(rotor, tilt_stiffness)
-    return StiffnessBounds(
-        radial_resonance_free=radial_resonance_free_bound(rotor),
-        radial_unbalance=radial_unbalance_bound(rotor),
-        tilt_stability=tilt_stability_bound(rotor),
-        tilt_crossing_free_forward=fwd,
-        tilt_crossing_free_backward=bwd,
+def bound_arrays(
+    *,
+    mass: ArrayLike,
+    rated_speed: ArrayLike,
+    eccentricity: ArrayLike,
+    vibration_limit: ArrayLike,
+    cg_to_pivot: ArrayLike,
+    inertia_transverse: ArrayLike,
+    inertia_polar: ArrayLike,
+    radial_stiffness: ArrayLike,
+    tilt_stiffness: ArrayLike,
+) -> dict[str, FloatArray]:
+    """Every bound and the totals against them, broadcast over a leading axis of variants.
+
+    The formulas of :func:`radial_resonance_free_bound`, :func:`radial_unbalance_bound`,
+    :func:`tilt_stability_bound`, :func:`tilt_crossing_free_bounds`,
+    :func:`tilt_crossings` and :func:`unbalance_amplitude` (paper eq. 1-5), in
+    numpy form so that one call serves ``check`` (shape (1,)) and a study
+    (shape (n,)).
+
+    Parameters
+    ----------
+    mass, rated_speed, eccentricity, vibration_limit, cg_to_pivot : array_like, shape (n,)
+        [kg], [rad/s], [m], [m], [m].
+    inertia_transverse, inertia_polar : array_like, shape (n,)
+        [kg m^2].
+    radial_stiffness, tilt_stiffness : array_like, shape (n,)
+        The design totals [N/m], [N m/rad].
+
+    Returns
+    -------
+    dict of ndarray, shape (n,)
+        Keyed by the :class:`StiffnessBounds` field names; NaN marks "None"
+        (no crossing, no radial resonance).
+
+    References
+    ----------
+    Yeh (2015), eq. 1-5 and sec. 2.
+    """
+    m, W, e, X, L, it, ia, kr, kt = (
+        np.asarray(v, dtype=float)
+        for v in (
+            mass, rated_speed, eccentricity, vibration_limit, cg_to_pivot,
+            inertia_transverse, inertia_polar, radial_stiffness, tilt_stiffness,
+        )
+    )
+    w2 = W**2
+    mgl = m * GRAVITY * L
+    K = kt - mgl
+    crossing = K > 0
+    forward_exists = it > ia
+    d = np.abs(kr - m * w2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        amplitude = np.where(d == 0, np.inf, m * e * w2 / np.where(d == 0, 1.0, d))
+        return {
+            "radial_resonance_free": m * w2,
+            "radial_unbalance": m * w2 * (1.0 + e / X),
+            "tilt_stability": mgl,
+            "tilt_crossing_free_forward": np.where(forward_exists, mgl + w2 * (it - ia), 0.0),
+            "tilt_crossing_free_backward": mgl + w2 * (it + ia),
+            "radial_stiffness": kr + 0.0 * m,
+            "tilt_stiffness": kt + 0.0 * m,
+            "crossing_forward": np.where(
+                crossing & forward_exists, np.sqrt(np.where(crossing, K, 0.0) / (it - ia)), np.nan
+            ),
+            "crossing_backward": np.where(crossing, np.sqrt(np.where(crossing, K, 0.0) / (it + ia)), np.nan),
+            "radial_resonance": np.where(kr > 0, np.sqrt(np.where(kr > 0, kr, 0.0) / m), np.nan),
+            "unbalance_amplitude": amplitude,
+        }
+
+
+_OPTIONAL = ("crossing_forward", "crossing_backward", "radial_resonance")
+
+
+def _unstack(arrays: dict[str, FloatArray], i: int) -> StiffnessBounds:
+    row: dict[str, Any] = {k: float(v[i]) for k, v in arrays.items()}
+    for k in _OPTIONAL:
+        if math.isnan(row[k]):
+            row[k] = None
+    return StiffnessBounds(**row)
+
+
+def stiffness_bounds_batch(
+    rotors: Sequence[Rotor], *, radial_stiffness: ArrayLike, tilt_stiffness: ArrayLike
+) -> list[StiffnessBounds]:
+    """:func:`stiffness_bounds` of many rotors in one vectorised evaluation (:func:`bound_arrays`)."""
+    arrays = bound_arrays(
+        **{f: np.array([getattr(r, f) for r in rotors], dtype=float) for f in _ROTOR_FIELDS},
         radial_stiffness=radial_stiffness,
         tilt_stiffness=tilt_stiffness,
-        crossing_forward=cf,
-        crossing_backward=cb,
-        radial_resonance=math.sqrt(radial_stiffness / rotor.mass) if radial_stiffness > 0 else None,
-        unbalance_amplitude=unbalance_amplitude(rotor, radial_stiffness, rotor.rated_speed),
+    )
+    return [_unstack(arrays, i) for i in range(len(rotors))]
+
+
+_ROTOR_FIELDS = (
+    "mass", "rated_speed", "eccentricity", "vibration_limit", "cg_to_pivot",
+    "inertia_transverse", "inertia_polar",
+)
+
+
+def stiffness_bounds(
+    rotor: Rotor, *, radial_stiffness: float, tilt_stiffness: float
+) -> StiffnessBounds:
+    """All bounds of the rotor, and the given totals against them (a batch of one)."""
+    return stiffness_bounds_batch(
+        [rotor], radial_stiffness=[radial_stiffness], tilt_stiffness=[tilt_stiffness]
+    )[0]
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[StiffnessBounds]:
+    """Batch entry point ``bounds`` (:data:`ambdesign.analyses.BATCHED`): one evaluation for all variants."""
+    totals = [r["bearings"] for r in results]
+    return stiffness_bounds_batch(
+        [d.rotor for d in designs],
+        radial_stiffness=np.array([t.radial_stiffness for t in totals], dtype=float),
+        tilt_stiffness=np.array([t.tilt_stiffness for t in totals], dtype=float),
     )
 
 
 def analyse(design: Design, results: Any) -> StiffnessBounds:
-    """Analysis entry point: bounds against the bearing totals."""
-    t = results["bearings"]
-    return stiffness_bounds(
-        design.rotor, radial_stiffness=t.radial_stiffness, tilt_stiffness=t.tilt_stiffness
-    )
+    """Analysis entry point: bounds against the bearing totals (the batch entry point on one design)."""
+    return analyse_batch([design], [results])[0]

@@ -132,9 +132,13 @@ def _build(located: Located, *, base: Path, allow_data_outside: bool = False) ->
     return design
 
 
-def _problems(exc: ValidationError, located: Located) -> list[Problem]:
+def _problems(
+    exc: ValidationError, located: Located, *, model: type[BaseModel] | None = None
+) -> list[Problem]:
+    """One located problem per pydantic error (``model``: the validated class, default the spec)."""
     from ambdesign.spec.schema import Spec
 
+    root = Spec if model is None else model
     out: list[Problem] = []
     seen: set[tuple[Loc, str]] = set()
     for err in exc.errors(include_url=False):
@@ -142,7 +146,7 @@ def _problems(exc: ValidationError, located: Located) -> list[Problem]:
         etype = err["type"]
         if etype == "extra_forbidden":
             key = str(loc[-1])
-            allowed = _fields_at(Spec, loc[:-1])
+            allowed = _fields_at(root, loc[:-1])
             guess = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
             hint = f"; did you mean {guess[0]!r}?" if guess else ""
             msg = (

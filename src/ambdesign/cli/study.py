@@ -1,0 +1,252 @@
+"""``ambdesign study STUDY.yaml``: tolerance yield and design-space exploration.
+
+Evaluates the study's variants in chunks (in-process, ``--workers N`` on a
+local Dask cluster, or ``--scheduler ADDRESS`` on a running one), prints the
+yield per gate and overall with confidence intervals, the parameters that
+drive the failures and the worst samples. Outputs are written only once the
+study has finished, each atomically: Ctrl-C leaves nothing half-written.
+Exit codes: 0, 1 when ``--min-yield`` is not met by the lower confidence
+bound, 2 invalid input, 130 aborted.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import typer
+
+from ambdesign.cli.common import FORCE_OPT, STATE, console, display, info, margin_text, stdout_is_tty
+
+if TYPE_CHECKING:
+    from ambdesign.study.aggregate import StudyResult
+    from ambdesign.study.evaluate import ChunkResult
+    from ambdesign.study.schema import Study
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``study`` to the app."""
+    app.command("study")(study)
+
+
+def study(
+    study_file: Path = typer.Argument(None, metavar="STUDY.yaml", help="The study file.", show_default=False),
+    *,
+    spec: Path = typer.Option(
+        None, "--spec", metavar="SPEC", help="Design spec (overrides the study's spec)."
+    ),
+    json_out: str = typer.Option(
+        None, "--json", metavar="FILE", help="Write the yields as JSON ('-' = stdout)."
+    ),
+    table: Path = typer.Option(
+        None, "--table", metavar="FILE", help="Write every sample: .parquet (pyarrow) or .csv."
+    ),
+    plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Plot the study (.png, .svg, .pdf)."),
+    min_yield: float = typer.Option(
+        None,
+        "--min-yield",
+        metavar="FRACTION",
+        min=0.0,
+        max=1.0,
+        help="Exit 1 when the overall yield's lower confidence bound is below this (CI gate).",
+    ),
+    interval: str = typer.Option("wilson", "--interval", help="Confidence interval: wilson or exact."),
+    workers: int = typer.Option(
+        None, "--workers", min=1, metavar="N", help="Start a local Dask cluster of N worker processes."
+    ),
+    scheduler: str = typer.Option(
+        None, "--scheduler", metavar="ADDRESS", help="Use a running Dask scheduler (tcp://host:8786)."
+    ),
+    schema: bool = typer.Option(False, "--schema", help="Print the study file's JSON Schema and exit."),
+    force: bool = FORCE_OPT,
+) -> None:
+    """Evaluate a tolerance or exploration study; exit 1 below --min-yield."""
+    from ambdesign.errors import AmbDesignError
+    from ambdesign.study.aggregate import combine
+    from ambdesign.study.schema import json_schema, load_study
+
+    if schema:
+        from ambdesign.io import write_json
+
+        write_json(json_out or "-", json_schema(), force=force)
+        raise typer.Exit(0)
+    if study_file is None:
+        raise AmbDesignError("expected a study file (STUDY.yaml), instead received none")
+
+    if interval not in ("wilson", "exact"):
+        raise AmbDesignError(f"--interval: expected wilson or exact, instead received {interval!r}")
+    if workers is not None and scheduler is not None:
+        raise AmbDesignError("expected one of --workers or --scheduler, instead received both")
+    _check_outputs(
+        [p for p in (table, plot) if p is not None]
+        + ([Path(json_out)] if json_out not in (None, "-") else []),
+        force,
+    )
+    s = load_study(study_file, spec=spec)
+    chunks = _run(s, workers=workers, scheduler=scheduler)
+    result = combine(s, chunks, method="wilson" if interval == "wilson" else "exact")
+    _outputs(result, json_out=json_out, table=table, plot=plot, force=force)
+    if json_out != "-":
+        _print(result)
+    overall = result.overall()
+    if min_yield is not None and not overall.low >= min_yield:
+        if json_out != "-":
+            console().print(
+                f"[bold red]FAIL[/bold red] overall yield lower bound {overall.low:.4f} "
+                f"< --min-yield {min_yield:g}"
+            )
+        raise typer.Exit(1)
+    raise typer.Exit(0)
+
+
+def _check_outputs(paths: list[Path], force: bool) -> None:
+    """Refuse existing outputs before the (long) run rather than after it."""
+    from ambdesign.errors import OutputExistsError
+
+    for p in paths:
+        if p.exists() and not force:
+            raise OutputExistsError(f"{p} exists: expected a new file, pass --force to overwrite it")
+
+
+def _run(s: Study, *, workers: int | None, scheduler: str | None) -> list[ChunkResult]:
+    from ambdesign.study.backends import run_chunks
+
+    where = (
+        f"{workers} local Dask worker{'s' if workers != 1 else ''}"
+        if workers
+        else f"Dask scheduler {scheduler}"
+        if scheduler
+        else "in-process"
+    )
+    info(f"{s.samples:,} variants in {s.chunks} chunk{'s' if s.chunks != 1 else ''}, {where}")
+    if not (stdout_is_tty() and not STATE.quiet):
+        return run_chunks(s, workers=workers, scheduler=scheduler)
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    with Progress(
+        TextColumn("chunks"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(), transient=True
+    ) as bar:
+        task = bar.add_task("study", total=s.chunks)
+        return run_chunks(
+            s,
+            workers=workers,
+            scheduler=scheduler,
+            progress=lambda done, total: bar.update(task, completed=done),
+        )
+
+
+def _outputs(
+    result: StudyResult, *, json_out: str | None, table: Path | None, plot: Path | None, force: bool
+) -> None:
+    from ambdesign.io import write_bytes, write_json
+
+    if table is not None:
+        from ambdesign.study.aggregate import table_bytes
+
+        # build both in memory first; each write is atomic
+        data = table_bytes(result, table.suffix.lower())
+    if plot is not None:
+        from ambdesign.plots.study import plot_study
+
+        fig = plot_study(result)
+    if json_out is not None:
+        write_json(json_out, result.to_dict(), force=force)
+    if table is not None:
+        write_bytes(table, data, force=force)
+        info(f"wrote {table}")
+    if plot is not None:
+        from ambdesign.io import save_figure
+
+        save_figure(fig, plot, force=force)
+        info(f"wrote {plot}")
+
+
+def _print(result: StudyResult) -> None:
+    import math
+
+    from rich.markup import escape
+    from rich.table import Table
+
+    from ambdesign.gates import definitions
+
+    s = result.study
+    defs = definitions()
+    pct = f"{s.confidence:.0%}"
+    con = console()
+    t = Table(
+        title=f"study {escape(s.file)}  [dim]({escape(s.spec_label)}, {len(result.index):,} "
+        f"{'samples, ' + s.sampler if s.mode == 'montecarlo' else 'grid points'})[/dim]",
+        title_justify="left",
+    )
+    for col, just in (
+        ("gate", "left"),
+        ("severity", "left"),
+        ("yield", "right"),
+        (f"{pct} interval", "right"),
+        ("passed", "right"),
+        ("worst value", "right"),
+        ("worst margin", "right"),
+    ):
+        t.add_column(col, justify=just, no_wrap=True)  # type: ignore[arg-type]
+    for j, gid in enumerate(s.gates):
+        y = result.gate_yield(j)
+        if y.count == 0:
+            t.add_row(escape(gid), s.severity[j], "n/a", "", "0 / 0", "", "")
+            continue
+        m = result.margin[:, j]
+        have = ~__import__("numpy").isnan(m)
+        k = int(__import__("numpy").nanargmin(m)) if have.any() else None
+        style = "green" if y.value == 1.0 else ("red" if s.severity[j] == "error" else "yellow")
+        t.add_row(
+            escape(gid),
+            s.severity[j],
+            f"[{style}]{y.value:.2%}[/{style}]",
+            f"{y.low:.2%} - {y.high:.2%}",
+            f"{y.passed:,} / {y.count:,}",
+            display(float(result.value[k, j]), defs[gid].unit) if k is not None else "",
+            margin_text(float(m[k])) if k is not None else "",
+        )
+    con.print(t)
+    o = result.overall()
+    style = "green" if o.value == 1.0 else "red"
+    con.print(
+        f"overall yield (every error gate): [bold {style}]{o.value:.2%}[/bold {style}]  "
+        f"{pct} interval {o.low:.2%} - {o.high:.2%}  ({o.passed:,} / {o.count:,}"
+        f"{', interval ' + result.method if result.method != 'wilson' else ''})"
+    )
+    bad = sum(1 for e in result.errors if e)
+    if bad:
+        first = next(e for e in result.errors if e)
+        con.print(
+            f"[red]{bad:,} sample(s) could not be evaluated (counted as failing)[/red], e.g. {escape(first)}"
+        )
+    sens = [x for x in result.sensitivity() if not math.isnan(x["rho"])]
+    if sens:
+        st = Table(
+            title="what drives the worst error-gate margin (Spearman rank correlation)", title_justify="left"
+        )
+        st.add_column("parameter")
+        st.add_column("rho", justify="right")
+        st.add_column("p-value", justify="right")
+        st.add_column("strongest gate", justify="left")
+        for x in sens:
+            gates = {g: r for g, r in x["gates"].items() if not math.isnan(r)}
+            top = max(gates, key=lambda g: abs(gates[g])) if gates else ""
+            st.add_row(
+                escape(x["path"]),
+                f"{x['rho']:+.3f}",
+                f"{x['p_value']:.2g}",
+                f"{escape(top)} ({gates[top]:+.2f})" if top else "",
+            )
+        con.print(st)
+    worst = [w for w in result.worst(3) if not w["passed"]]
+    for w in worst:
+        vals = ", ".join(f"{p.path} = {display(w['values'][p.path], _unit(p.kind))}" for p in s.parameters)
+        why = w["error"] or f"{w['gate']} margin {margin_text(w['margin'])}"
+        con.print(f"[dim]worst sample {w['sample']}: {escape(why)}; {escape(vals)}[/dim]", soft_wrap=True)
+
+
+def _unit(kind: str) -> str:
+    from ambdesign.units import KINDS
+
+    return KINDS[kind].si

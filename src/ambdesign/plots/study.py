@@ -1,0 +1,138 @@
+"""Figures of a design study: yield per gate, margin against the strongest parameter, exploration maps."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ambdesign.display import display_unit
+from ambdesign.plots.style import COLORS, figure
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from ambdesign.study.aggregate import StudyResult
+
+PASS, FAIL = COLORS[2], COLORS[1]
+
+
+def _axis(result: StudyResult, path: str) -> tuple[str, float]:
+    from ambdesign.units import KINDS
+
+    p = next(x for x in result.study.parameters if x.path == path)
+    unit, factor = display_unit(KINDS[p.kind].si)
+    return (f"{path} [{unit}]" if unit else path), factor
+
+
+def _objective_axis(result: StudyResult, of: str) -> tuple[str, float]:
+    if of in result.study.gates:
+        from ambdesign.gates import definitions
+
+        unit, factor = display_unit(definitions()[of].unit)
+        return (f"{of} value [{unit}]" if unit else f"{of} value"), factor
+    return _axis(result, of)
+
+
+def plot_yields(result: StudyResult, *, ax: Axes | None = None) -> Figure:
+    """Yield of every gate and overall, with the confidence intervals as error bars."""
+    fig, ax = figure(ax)
+    s = result.study
+    rows = [(gid, result.gate_yield(j), s.severity[j]) for j, gid in enumerate(s.gates)]
+    rows = [r for r in rows if r[1].count > 0]
+    rows.append(("overall (error gates)", result.overall(), "error"))
+    y = np.arange(len(rows))[::-1]
+    val = np.array([r[1].value for r in rows]) * 100
+    lo = np.array([r[1].low for r in rows]) * 100
+    hi = np.array([r[1].high for r in rows]) * 100
+    colors = [COLORS[0] if sev == "error" else COLORS[4] for _, _, sev in rows]
+    colors[-1] = COLORS[7]
+    ax.barh(y, val, color=colors, alpha=0.8)
+    ax.errorbar(val, y, xerr=[val - lo, hi - val], fmt="none", ecolor="black", capsize=2, linewidth=1)
+    ax.set_yticks(y, [r[0] for r in rows], fontsize=7)
+    ax.set_xlim(0, 100)
+    ax.set_xlabel(f"yield [%] ({s.confidence:.0%} interval; blue: error gates, orange: warnings)")
+    ax.set_title(f"yield per gate, {len(result.index):,} samples")
+    return fig
+
+
+def plot_margin(result: StudyResult, *, ax: Axes | None = None) -> Figure:
+    """Worst error-gate margin of every sample against the parameter that drives it most."""
+    fig, ax = figure(ax)
+    sens = [x for x in result.sensitivity() if np.isfinite(x["rho"])]
+    path = sens[0]["path"] if sens else result.study.parameters[0].path
+    j = [p.path for p in result.study.parameters].index(path)
+    label, factor = _axis(result, path)
+    x = result.values[:, j] * factor
+    m = result.worst_margin
+    ok = result.sample_passed
+    shown = np.isfinite(m)
+    ax.scatter(x[ok & shown], m[ok & shown] * 100, s=6, color=PASS, label="passes every error gate")
+    ax.scatter(x[~ok & shown], m[~ok & shown] * 100, s=6, color=FAIL, label="fails")
+    ax.axhline(0.0, color="black", linewidth=0.8)
+    ax.set_xlabel(label)
+    ax.set_ylabel("worst error-gate margin [%]")
+    rho = f" (Spearman rho {sens[0]['rho']:+.2f})" if sens else ""
+    ax.set_title(f"margin against the strongest parameter{rho}")
+    ax.legend(loc="best")
+    return fig
+
+
+def plot_exploration(result: StudyResult, *, ax: Axes | None = None) -> Figure:
+    """Feasible map over the first two grid parameters, or the Pareto front of the two objectives."""
+    fig, ax = figure(ax)
+    s = result.study
+    ok = result.sample_passed
+    if len(s.objectives) == 2:
+        (a, b) = s.objectives
+        (la, fa), (lb, fb) = _objective_axis(result, a.of), _objective_axis(result, b.of)
+        xa, xb = result.objective(a.of) * fa, result.objective(b.of) * fb
+        front = result.pareto()
+        ax.scatter(xa[~ok], xb[~ok], s=8, marker="x", color=FAIL, label="infeasible")
+        ax.scatter(xa[ok], xb[ok], s=8, color=COLORS[5], label="feasible")
+        order = np.argsort(xa[front])
+        ax.plot(xa[front][order], xb[front][order], "o-", color=COLORS[0], label="Pareto front")
+        ax.set_xlabel(f"{la} ({a.goal}imise)")
+        ax.set_ylabel(f"{lb} ({b.goal}imise)")
+        ax.set_title("feasible designs and their Pareto front")
+        ax.legend(loc="best")
+        return fig
+    if len(s.parameters) == 1:
+        label, factor = _axis(result, s.parameters[0].path)
+        x = result.values[:, 0] * factor
+        m = result.worst_margin * 100
+        ax.plot(x, m, color=COLORS[0])
+        ax.scatter(x[ok], m[ok], s=10, color=PASS, label="feasible")
+        ax.scatter(x[~ok], m[~ok], s=10, color=FAIL, label="infeasible")
+        ax.axhline(0.0, color="black", linewidth=0.8)
+        ax.set_xlabel(label)
+        ax.set_ylabel("worst error-gate margin [%]")
+        ax.legend(loc="best")
+        return fig
+    lx, fx = _axis(result, s.parameters[0].path)
+    ly, fy = _axis(result, s.parameters[1].path)
+    x, y = result.values[:, 0] * fx, result.values[:, 1] * fy
+    ax.scatter(x[ok], y[ok], s=14, color=PASS, marker="s", label="feasible (every error gate)")
+    ax.scatter(x[~ok], y[~ok], s=14, color=FAIL, marker="x", label="infeasible")
+    ax.set_xlabel(lx)
+    ax.set_ylabel(ly)
+    more = (
+        f" (all levels of {len(s.parameters) - 2} more parameter(s) overlaid)"
+        if len(s.parameters) > 2
+        else ""
+    )
+    ax.set_title("feasible map" + more)
+    ax.legend(loc="best")
+    return fig
+
+
+def plot_study(result: StudyResult) -> Figure:
+    """The study figure: yields and margin (Monte Carlo), or yields and the exploration map."""
+    fig, axes = figure(ncols=2, figsize=(12.0, 4.8))
+    plot_yields(result, ax=axes[0])
+    if result.study.mode == "grid":
+        plot_exploration(result, ax=axes[1])
+    else:
+        plot_margin(result, ax=axes[1])
+    return fig

@@ -1,0 +1,97 @@
+"""Run a study's chunks: in-process, on a local Dask cluster, or on an existing one.
+
+The unit of work is :func:`ambdesign.study.evaluate.evaluate_chunk` of one
+chunk index; every backend runs the same function on the same chunks and the
+results are put back in chunk order, so the sample table is identical on any
+backend and worker count. Dask (``dask.distributed``) is imported only for
+``workers``/``scheduler``: the embedded path needs no cluster.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from ambdesign.study.evaluate import ChunkResult, evaluate_chunk
+from ambdesign.study.schema import Study
+
+Progress = Callable[[int, int], None]
+
+
+def run_chunks(
+    study: Study,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: Progress | None = None,
+) -> list[ChunkResult]:
+    """Evaluate every chunk of a study.
+
+    Parameters
+    ----------
+    study : Study
+    workers : int, optional
+        Start a ``dask.distributed.LocalCluster`` of this many single-threaded
+        worker processes for the run (closed afterwards).
+    scheduler : str, optional
+        Address of a running Dask scheduler (``tcp://host:8786``) to submit to.
+    progress : callable, optional
+        ``progress(done, total)`` after every chunk.
+
+    Returns
+    -------
+    list of ChunkResult
+        In chunk order.
+    """
+    total = study.chunks
+    if workers is None and scheduler is None:
+        out = []
+        for k in range(total):
+            out.append(evaluate_chunk(study, k))
+            if progress is not None:
+                progress(k + 1, total)
+        return out
+    return _run_dask(study, workers=workers, scheduler=scheduler, progress=progress)
+
+
+def _run_dask(
+    study: Study, *, workers: int | None, scheduler: str | None, progress: Progress | None
+) -> list[ChunkResult]:
+    from ambdesign.errors import AmbDesignError
+
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise AmbDesignError(
+            "--workers/--scheduler: expected dask.distributed to be installed "
+            "(pip install 'ambdesign[study]'), instead received an ImportError"
+        ) from None
+    cluster = None
+    try:
+        if scheduler is not None:
+            try:
+                client = Client(scheduler, timeout="10s")
+            except OSError as exc:
+                raise AmbDesignError(
+                    "--scheduler: expected a reachable Dask scheduler, "
+                    f"instead received {scheduler!r} ({exc})"
+                ) from None
+        else:
+            assert workers is not None
+            cluster = LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+            )
+            client = Client(cluster)
+        try:
+            shared = client.scatter(study, broadcast=True)
+            futures = {client.submit(evaluate_chunk, shared, k, pure=False): k for k in range(study.chunks)}
+            out: dict[int, ChunkResult] = {}
+            for fut in as_completed(futures):
+                out[futures[fut]] = fut.result()
+                if progress is not None:
+                    progress(len(out), study.chunks)
+            return [out[k] for k in range(study.chunks)]
+        finally:
+            client.close()
+    finally:
+        if cluster is not None:
+            cluster.close()

@@ -1,0 +1,146 @@
+"""Evaluate a chunk of variants: validate, batch the analyses, run the gates of ``check``.
+
+A variant is the study's spec with the sampled values put at the parameters'
+paths, validated and converted exactly like a spec the user wrote (an
+invalid variant, say a negative sampled gap, fails every gate with the
+spec's message). The analyses with a batch entry point
+(:data:`ambdesign.analyses.BATCHED`) are then computed for the whole chunk at
+once along a leading axis of variants (:func:`ambdesign.analyses.compute_batch`);
+the others are computed per variant when a gate asks. The gates are the
+functions of ``check`` (:func:`ambdesign.gates.evaluate`) on each variant's
+results, so a sample gives the same gate values as ``check`` on a spec
+written with its values (tests/test_study.py).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ambdesign.study.sampling import chunk_range, chunk_values
+from ambdesign.study.schema import Study
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class ChunkResult:
+    """The gates of one chunk of variants.
+
+    Attributes
+    ----------
+    start : int
+        Index of the chunk's first sample.
+    values : ndarray, shape (n, p)
+        Parameter values [SI].
+    value, limit, margin : ndarray, shape (n, g)
+        Each gate's value, limit [gate unit, SI] and relative margin (NaN where
+        not evaluated).
+    passed : ndarray, shape (n, g)
+        1 pass, 0 fail (also when the gate could not be evaluated: no evidence),
+        NaN where the gate does not apply to the variant (``check`` leaves it out).
+    errors : tuple of str
+        Per sample: why its gates could not be evaluated ("" when they were).
+    """
+
+    start: int
+    values: FloatArray
+    value: FloatArray
+    limit: FloatArray
+    margin: FloatArray
+    passed: FloatArray
+    errors: tuple[str, ...]
+
+
+def _with_values(
+    data: dict[str, Any], locs: list[tuple[str | int, ...]], values: FloatArray
+) -> dict[str, Any]:
+    """A copy of the spec data with ``values`` (SI numbers) at ``locs``; untouched branches are shared."""
+    out = dict(data)
+    for loc, v in zip(locs, values, strict=True):
+        node: Any = out
+        for part in loc[:-1]:
+            child = node[part]
+            child = dict(child) if isinstance(child, dict) else list(child)
+            node[part] = child
+            node = child
+        node[loc[-1]] = float(v)
+    return out
+
+
+def variant_design(study: Study, values: FloatArray, *, label: str) -> Any:
+    """The design of one variant (raises :class:`~ambdesign.errors.SpecError` when invalid)."""
+    from ambdesign.spec import _build
+    from ambdesign.spec.yamlload import Located
+
+    src = study.spec_data
+    data = _with_values(src.data, [p.loc for p in study.parameters], values)
+    located = Located(data, src.positions, src.key_positions, label)
+    return _build(located, base=study.spec_path.resolve().parent)
+
+
+def variant_spec_text(study: Study, values: FloatArray) -> str:
+    """YAML text of one variant's spec (to check it with ``ambdesign check``)."""
+    import yaml
+
+    data = _with_values(study.spec_data.data, [p.loc for p in study.parameters], values)
+    return yaml.safe_dump(data, sort_keys=False)
+
+
+def evaluate_chunk(study: Study, k: int) -> ChunkResult:
+    """Evaluate chunk ``k`` of a study (the unit of work of every backend).
+
+    Parameters
+    ----------
+    study : Study
+    k : int
+        Chunk index, 0 <= k < ``study.chunks``.
+
+    Returns
+    -------
+    ChunkResult
+    """
+    from ambdesign.analyses import Results, compute_batch
+    from ambdesign.errors import AmbDesignError
+    from ambdesign.gates import evaluate
+
+    start, stop = chunk_range(study, k)
+    values = chunk_values(study, k)
+    n, g = stop - start, len(study.gates)
+    col = {gid: j for j, gid in enumerate(study.gates)}
+    value = np.full((n, g), np.nan)
+    limit = np.full((n, g), np.nan)
+    margin = np.full((n, g), np.nan)
+    passed = np.full((n, g), np.nan)
+    errors = [""] * n
+    designs: list[Any] = [None] * n
+    for i in range(n):
+        try:
+            designs[i] = variant_design(study, values[i], label=f"{study.spec_label} [sample {start + i}]")
+        except AmbDesignError as exc:
+            errors[i] = str(exc).splitlines()[0]
+    ok = [i for i in range(n) if designs[i] is not None]
+    results = {i: Results(designs[i]) for i in ok}
+    try:
+        compute_batch(list(results.values()))
+    except (AmbDesignError, ValueError, ArithmeticError, np.linalg.LinAlgError):
+        # a variant the batch cannot take: every variant falls back to its own lazy analyses
+        results = {i: Results(designs[i]) for i in ok}
+    only = set(study.gates)
+    for i in ok:
+        try:
+            gates = evaluate(designs[i], results[i], only=only)
+        except (AmbDesignError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            errors[i] = f"{type(exc).__name__}: {exc}".splitlines()[0]
+            continue
+        for gate in gates:
+            j = col[gate.id]
+            value[i, j], limit[i, j], margin[i, j] = gate.value, gate.limit, gate.margin
+            passed[i, j] = 1.0 if gate.passed else 0.0
+    for i in range(n):
+        if errors[i]:
+            passed[i, :] = 0.0  # not evaluated: no evidence that it passes
+    return ChunkResult(start, values, value, limit, margin, passed, tuple(errors))

@@ -1,0 +1,396 @@
+"""Design studies: yields against closed forms, one code path with ``check``, reproducibility.
+
+Expected numbers come from closed forms of the stiffness bounds (paper eq. 1:
+no radial resonance below rated speed while W_r < sqrt(k_r / m)) and the
+distributions' CDFs (scipy.stats), never from a previous run.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from ambdesign.cli.app import main
+from ambdesign.errors import SpecError
+from ambdesign.gates.verdict import run_check
+from ambdesign.spec import bundled_spec_path, load_spec
+from ambdesign.study.aggregate import combine, proportion, table_bytes
+from ambdesign.study.backends import run_chunks
+from ambdesign.study.evaluate import evaluate_chunk, variant_spec_text
+from ambdesign.study.sampling import chunk_values
+from ambdesign.study.schema import load_study
+
+RPM = 2 * math.pi / 60
+#: the fan's total radial stiffness: Table 1 (8,000 + 38,000 N/m) plus the active bearing's 1,000 N/m
+K_R = 47_000.0
+
+
+def _study(tmp_path: Path, text: str, name: str = "study.yaml") -> Path:
+    p = tmp_path / name
+    p.write_text(text, encoding="utf-8")
+    return p
+
+
+def _run(path: Path, **kw: object):  # type: ignore[no-untyped-def]
+    s = load_study(path, **kw)  # type: ignore[arg-type]
+    return combine(s, run_chunks(s))
+
+
+@pytest.mark.parametrize("sampler", ["random", "sobol", "lhs"])
+def test_rated_speed_yield_matches_closed_form(tmp_path: Path, sampler: str) -> None:
+    # radial-resonance-free passes while m W_r^2 <= k_r: W_r <= sqrt(k_r / m) = 4,630 rpm for the fan
+    # (m = 0.2 kg). Uniform 3,000-5,000 rpm: yield = (4,630 - 3,000) / 2,000 = 0.815.
+    path = _study(
+        tmp_path,
+        f"""
+samples: 1500
+seed: 11
+sampler: {sampler}
+parameters:
+  - {{path: rotor.rated_speed, distribution: uniform, low: 3000 rpm, high: 5000 rpm}}
+gates: [radial-resonance-free]
+""",
+    )
+    r = _run(path)
+    w_c = math.sqrt(K_R / 0.2) / RPM
+    expected = (w_c - 3000.0) / 2000.0
+    y = r.overall()
+    assert y.count == 1500
+    assert y.low <= expected <= y.high
+    assert r.gate_yield(0).value == y.value  # the only error gate
+    # the samples lie in the range and pass exactly when below the closed-form critical speed
+    speed = r.values[:, 0] / RPM
+    assert speed.min() >= 3000
+    assert speed.max() <= 5000
+    np.testing.assert_array_equal(r.passed[:, 0] == 1.0, speed <= w_c)
+
+
+def test_normal_mass_yield_is_normal_cdf(tmp_path: Path) -> None:
+    # mass ~ N(250 g, 40 g): passes while m <= k_r / W_r^2 (4,000 rpm): P = Phi((m_max - 0.25) / 0.04)
+    path = _study(
+        tmp_path,
+        """
+samples: 2000
+seed: 3
+sampler: random
+parameters:
+  - {path: rotor.mass, distribution: normal, mean: 250 g, std: 40 g}
+gates: [radial-resonance-free]
+""",
+    )
+    r = _run(path)
+    m_max = K_R / (4000 * RPM) ** 2
+    expected = float(stats.norm.cdf((m_max - 0.25) / 0.04))
+    y = r.overall()
+    assert y.low <= expected <= y.high
+    assert abs(y.value - expected) < 0.03  # sampling error: sqrt(p (1 - p) / n) = 0.011
+    # the sample mean and std are the distribution's (4 standard errors)
+    assert r.values[:, 0].mean() == pytest.approx(0.25, abs=4 * 0.04 / math.sqrt(2000))
+    assert r.values[:, 0].std() == pytest.approx(0.04, rel=0.07)
+
+
+def test_percent_std_is_relative_to_nominal(tmp_path: Path) -> None:
+    path = _study(
+        tmp_path,
+        """
+samples: 4
+parameters:
+  - {path: rotor.mass, distribution: normal, std: 2 %}
+  - {path: "passive_bearings[II].stated.radial_stiffness", distribution: uniform, low: -5 %, high: +5 %}
+  - {path: I.stated.tilt_stiffness, distribution: triangular, low: 16 N*m/rad, high: 17 N*m/rad}
+gates: [radial-resonance-free]
+""",
+    )
+    s = load_study(path)
+    mass, k2, kt = s.parameters
+    assert mass.args == pytest.approx((0.2, 0.004))  # fan.yaml: 0.2 kg; 2 % of it
+    assert k2.loc == ("passive_bearings", 1, "stated", "radial_stiffness")
+    assert k2.args == pytest.approx((38000 * 0.95, 38000 * 1.05))  # Table 1: 38,000 N/m
+    assert kt.loc == ("passive_bearings", 0, "stated", "tilt_stiffness")
+    assert kt.args == pytest.approx((16.0, 16.62, 17.0))  # mode: the nominal (Table 1: 16.62)
+
+
+def test_sample_gives_the_gates_of_check(tmp_path: Path) -> None:
+    """One code path: a study sample's gates equal ``check`` on a spec written with its values."""
+    data = bundled_spec_path().parent
+    for name in ("fan-frf.csv", "actuator-force.csv"):
+        shutil.copy(data / name, tmp_path / name)
+    shutil.copy(bundled_spec_path(), tmp_path / "fan.yaml")
+    path = _study(
+        tmp_path,
+        """
+spec: fan.yaml
+samples: 3
+seed: 5
+chunk_size: 2
+parameters:
+  - {path: rotor.mass, distribution: normal, std: 3 %}
+  - {path: active_bearing.nominal_gap, distribution: normal, std: 10 um}
+  - {path: "passive_bearings[II].stated.radial_stiffness", distribution: uniform, low: -6 %, high: 6 %}
+""",
+    )
+    s = load_study(path)
+    r = combine(s, run_chunks(s))
+    i = 2  # in the second chunk
+    values = chunk_values(s, 1)[0]
+    np.testing.assert_array_equal(values, r.values[i])
+    spec = tmp_path / "variant.yaml"
+    spec.write_text(variant_spec_text(s, values), encoding="utf-8")
+    outcome = run_check(load_spec(spec), spec_label="variant", only=set(s.gates))
+    assert len(outcome.gates) == len(s.gates) == 19  # every gate but the time-domain ones
+    for g in outcome.gates:
+        j = s.gates.index(g.id)
+        assert r.value[i, j] == pytest.approx(g.value, rel=1e-12, abs=1e-300), g.id
+        assert r.margin[i, j] == pytest.approx(g.margin, rel=1e-12, abs=1e-300), g.id
+        assert r.passed[i, j] == (1.0 if g.passed else 0.0), g.id
+
+
+def test_same_seed_same_json_bytes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    text = """
+samples: 40
+seed: {seed}
+chunk_size: 16
+parameters:
+  - {{path: rotor.mass, distribution: normal, std: 2 %}}
+  - {{path: active_bearing.nominal_gap, distribution: uniform, low: 0.19 mm, high: 0.21 mm}}
+gates: [radial-resonance-free, tilt-stability, actuator-direction, current-headroom]
+"""
+    path = _study(tmp_path, text.format(seed=7))
+    other = _study(tmp_path, text.format(seed=8), "other.yaml")
+    outs = []
+    for k, p in enumerate((path, path, other)):
+        with pytest.raises(SystemExit) as e:
+            main(["study", str(p), "--json", str(tmp_path / f"{k}.json")])
+        assert e.value.code == 0
+        outs.append((tmp_path / f"{k}.json").read_bytes())
+    assert outs[0] == outs[1]
+    assert outs[0] != outs[2]  # the seed matters
+    import json
+
+    doc = json.loads(outs[0])
+    assert doc["samples"] == 40
+    assert set(doc["yield"]["overall"]) >= {"value", "low", "high"}
+    assert set(doc["yield"]["gates"]) == {
+        "radial-resonance-free",
+        "tilt-stability",
+        "actuator-direction",
+        "current-headroom",
+    }
+
+
+def test_min_yield_gates_on_lower_bound(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _study(
+        tmp_path,
+        """
+samples: 200
+sampler: random
+parameters:
+  - {path: rotor.rated_speed, distribution: uniform, low: 3000 rpm, high: 5000 rpm}
+gates: [radial-resonance-free]
+""",
+    )
+    s = load_study(path)
+    y = combine(s, run_chunks(s)).overall()
+    for threshold, code in ((y.low - 0.01, 0), (y.low + 0.01, 1)):
+        with pytest.raises(SystemExit) as e:
+            main(["study", str(path), "--min-yield", f"{threshold:.4f}"])
+        assert e.value.code == code
+
+
+def test_wilson_interval_closed_form() -> None:
+    # Wilson (1927): (p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n)
+    n, k, z = 50, 45, stats.norm.ppf(0.975)
+    p = k / n
+    centre = (p + z**2 / (2 * n)) / (1 + z**2 / n)
+    half = z * math.sqrt(p * (1 - p) / n + z**2 / (4 * n**2)) / (1 + z**2 / n)
+    y = proportion(k, n, confidence=0.95)
+    assert y.low == pytest.approx(centre - half, rel=1e-12)
+    assert y.high == pytest.approx(centre + half, rel=1e-12)
+    exact = proportion(k, n, confidence=0.95, method="exact")
+    # Clopper-Pearson: beta quantiles
+    assert exact.low == pytest.approx(stats.beta.ppf(0.025, k, n - k + 1), rel=1e-9)
+
+
+def test_exploration_grid_and_table(tmp_path: Path) -> None:
+    path = _study(
+        tmp_path,
+        """
+grid:
+  - {path: rotor.rated_speed, range: [3000 rpm, 5000 rpm], points: 5}
+  - {path: rotor.mass, levels: [0.15 kg, 200 g, 0.25]}
+gates: [radial-resonance-free, tilt-stability]
+objectives:
+  - {of: rotor.rated_speed, goal: max}
+  - {of: rotor.mass, goal: max}
+""",
+    )
+    s = load_study(path)
+    r = combine(s, run_chunks(s))
+    assert len(r.index) == 15
+    speed, mass = r.values[:, 0], r.values[:, 1]
+    np.testing.assert_array_equal(r.sample_passed, mass * speed**2 <= K_R)  # eq. 1, every grid point
+    front = r.pareto()
+    # feasible points not dominated in (speed, mass): the fastest feasible speed of each mass
+    for m in (0.15, 0.2, 0.25):
+        ok = r.sample_passed & np.isclose(mass, m)
+        if ok.any():
+            assert front[np.flatnonzero(ok)[np.argmax(speed[ok])]] or any(
+                front & (mass > m) & (speed >= speed[ok].max())
+            )
+    csv = table_bytes(r, ".csv").decode().splitlines()
+    assert csv[0].startswith("sample,rotor.rated_speed,rotor.mass,radial-resonance-free.value")
+    assert len(csv) == 16
+
+
+def test_invalid_variant_fails_with_the_spec_message(tmp_path: Path) -> None:
+    # a normal gap of 0.2 mm +- 0.2 mm goes negative in about 16 % of samples: no evidence, counted failing
+    path = _study(
+        tmp_path,
+        """
+samples: 64
+sampler: random
+parameters:
+  - {path: active_bearing.nominal_gap, distribution: normal, std: 100 %}
+gates: [actuator-direction]
+""",
+    )
+    s = load_study(path)
+    r = combine(s, [evaluate_chunk(s, k) for k in range(s.chunks)])
+    bad = r.values[:, 0] <= 0
+    assert bad.any()
+    assert all("nominal_gap" in r.errors[i] for i in np.flatnonzero(bad))
+    assert not r.sample_passed[bad].any()
+
+
+@pytest.mark.parametrize(
+    ("text", "where"),
+    [
+        (
+            "samples: 4\nparameters:\n  - {path: rotor.masss, distribution: normal, std: 1 %}\n",
+            "study.yaml:3:12 parameters[0].path: expected a field present in the spec",
+        ),
+        (
+            "samples: 4\nparameters:\n  - {path: rotor.mass, distribution: normal}\n",
+            "study.yaml:3:5 parameters[0]: expected std for a normal distribution",
+        ),
+        (
+            "samples: 4\nparameters:\n  - {path: rotor.mass, distribution: normal, std: 3 mm}\n",
+            "study.yaml:3:5 parameters[0]: std: expected a mass",
+        ),
+        (
+            "samples: 4\nsampler: halton\nparameters:\n"
+            "  - {path: rotor.mass, distribution: normal, std: 1 %}",
+            "study.yaml:2:10 sampler: expected 'random', 'sobol' or 'lhs'",
+        ),
+        (
+            "samples: 4\nparameters:\n  - {path: rotor.mass, distribution: normal, std: 1 %}\n"
+            "gates: [tilt-stabilty]\n",
+            "study.yaml:4:9 gates[0]: expected a gate id, instead received 'tilt-stabilty'; did you mean",
+        ),
+        (
+            "samples: 4\nseeds: 3\nparameters:\n  - {path: rotor.mass, distribution: normal, std: 1 %}\n",
+            "study.yaml:2:1 seeds: expected one of",
+        ),
+        (
+            "samples: 4\nparameters:\n  - {path: passive_bearings, distribution: normal, std: 1 %}\n",
+            "study.yaml:3:12 parameters[0].path: expected a path to a numeric field",
+        ),
+    ],
+)
+def test_study_file_errors_are_located(
+    tmp_path: Path, text: str, where: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = _study(tmp_path, text)
+    with pytest.raises(SpecError) as e:
+        load_study(path, display="study.yaml")
+    assert any(str(p).startswith(where) for p in e.value.problems), [str(p) for p in e.value.problems]
+    with pytest.raises(SystemExit) as ex:
+        main(["study", str(path)])
+    assert ex.value.code == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert "error:" in err
+
+
+def test_outputs_refused_before_the_run_and_written_whole(tmp_path: Path) -> None:
+    path = _study(
+        tmp_path,
+        """
+samples: 8
+parameters:
+  - {path: rotor.mass, distribution: normal, std: 2 %}
+gates: [radial-resonance-free]
+""",
+    )
+    (tmp_path / "t.csv").write_text("keep", encoding="utf-8")
+    with pytest.raises(SystemExit) as e:
+        main(["study", str(path), "--table", str(tmp_path / "t.csv"), "--json", str(tmp_path / "j.json")])
+    assert e.value.code == 2
+    assert (tmp_path / "t.csv").read_text(encoding="utf-8") == "keep"
+    assert not (tmp_path / "j.json").exists()
+    with pytest.raises(SystemExit) as e:
+        main(["study", str(path), "--table", str(tmp_path / "t.parquet"), "--plot", str(tmp_path / "s.png")])
+    assert e.value.code == 0
+    import pyarrow.parquet as pq
+
+    t = pq.read_table(tmp_path / "t.parquet")
+    assert t.num_rows == 8
+    assert "radial-resonance-free.margin" in t.column_names
+    assert (tmp_path / "s.png").stat().st_size > 0
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_interrupt_leaves_no_output(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    path = _study(
+        tmp_path,
+        """
+samples: 8
+chunk_size: 2
+parameters:
+  - {path: rotor.mass, distribution: normal, std: 2 %}
+gates: [radial-resonance-free]
+""",
+    )
+    from ambdesign.study import backends
+
+    real = backends.evaluate_chunk
+
+    def interrupted(study, k):  # type: ignore[no-untyped-def]
+        if k == 2:
+            raise KeyboardInterrupt
+        return real(study, k)
+
+    monkeypatch.setattr(backends, "evaluate_chunk", interrupted)
+    with pytest.raises(SystemExit) as e:
+        main(["study", str(path), "--json", str(tmp_path / "j.json"), "--table", str(tmp_path / "t.csv")])
+    assert e.value.code == 130
+    assert list(tmp_path.iterdir()) == [path]
+
+
+@pytest.mark.slow
+def test_local_cluster_gives_the_in_process_table(tmp_path: Path) -> None:
+    """Two worker processes (a real dask LocalCluster) give the in-process table, sample for sample."""
+    path = _study(
+        tmp_path,
+        """
+samples: 24
+seed: 9
+chunk_size: 5
+parameters:
+  - {path: rotor.mass, distribution: normal, std: 2 %}
+  - {path: active_bearing.nominal_gap, distribution: normal, std: 8 um}
+  - {path: active_bearing.remanence, distribution: uniform, low: -3 %, high: 3 %}
+gates: [radial-resonance-free, tilt-crossing-free, actuator-direction, current-headroom, zero-current-gap]
+""",
+    )
+    s = load_study(path)
+    local = combine(s, run_chunks(s))
+    seen: list[int] = []
+    dist = combine(s, run_chunks(s, workers=2, progress=lambda done, total: seen.append(done)))
+    assert table_bytes(local, ".csv") == table_bytes(dist, ".csv")
+    assert seen == list(range(1, s.chunks + 1))
