@@ -183,7 +183,47 @@ def json_page() -> str:
         out.extend([f"### `results.{name}`", "", f"From `{module_name}.{fn_name}`.", ""])
         if isinstance(ret, type) and dataclasses.is_dataclass(ret):
             out.extend([f"`{ret.__name__}`:", "", "```text", _attributes(ret), "```", ""])
+    out.extend(study_json_section())
     return "\n".join(out).rstrip() + "\n"
+
+
+def study_json_section() -> list[str]:
+    """The JSON of ``ambdesign study --json`` (docs/studies.md)."""
+    from ambdesign.study.aggregate import Yield
+
+    return [
+        "## The JSON of `ambdesign study`",
+        "",
+        "`ambdesign study STUDY.yaml --json FILE` writes one object (docs/studies.md). The same",
+        "study file and seed give byte-identical JSON on every backend and worker count.",
+        "",
+        "| key | meaning |",
+        "|---|---|",
+        "| `ambdesign` | version of ambdesign that wrote it |",
+        "| `study`, `spec` | the study file and the spec as named (the spec relative to the study) |",
+        "| `mode` | `montecarlo` or `grid` |",
+        "| `samples` | number of samples (grid points) N |",
+        "| `sampler`, `seed` | `random`, `sobol`, `lhs` (or `grid`) and the seed |",
+        "| `confidence`, `interval` | confidence level and method (`wilson` or `clopper-pearson`) |",
+        "| `parameters` | list of `{path, kind, nominal, distribution, ...}`: the distribution's "
+        "arguments (`mean`, `std`, `low`, `high`, `mode`) or the grid `levels`, SI |",
+        "| `yield.overall` | yield object: samples passing every error-severity gate |",
+        "| `yield.gates` | gate id -> yield object plus `severity`, `unit`, `sense`, `worst_margin` |",
+        "| `not_evaluated` | samples whose gates could not be evaluated (invalid variant); they count as failing |",
+        "| `worst` | the 5 lowest worst margins: `{sample, gate, margin, passed, error, values}` |",
+        "| `sensitivity` | per parameter, strongest first: `{path, rho, p_value, gates}`: Spearman's rank "
+        "correlation with the worst error-gate margin (and with each gate's margin) |",
+        "| `pareto` | with two `objectives`: `{objectives, samples}`, the samples on the Pareto front |",
+        "",
+        "### Yield object",
+        "",
+        f"`{Yield.__name__}` (`value`, `low`, `high` always present):",
+        "",
+        "```text",
+        _attributes(Yield),
+        "```",
+        "",
+    ]
 
 
 PAGES = {"spec.md": spec_page, "gates.md": gates_page, "json.md": json_page}

@@ -10,6 +10,7 @@ backend and worker count. Dask (``dask.distributed``) is imported only for
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 from ambdesign.study.evaluate import ChunkResult, evaluate_chunk
 from ambdesign.study.schema import Study
@@ -59,7 +60,7 @@ def _run_dask(
     from ambdesign.errors import AmbDesignError
 
     try:
-        from dask.distributed import Client, LocalCluster, as_completed
+        from dask.distributed import Client, LocalCluster
     except ImportError:
         raise AmbDesignError(
             "--workers/--scheduler: expected dask.distributed to be installed "
@@ -82,16 +83,27 @@ def _run_dask(
             )
             client = Client(cluster)
         try:
-            shared = client.scatter(study, broadcast=True)
-            futures = {client.submit(evaluate_chunk, shared, k, pure=False): k for k in range(study.chunks)}
-            out: dict[int, ChunkResult] = {}
-            for fut in as_completed(futures):
-                out[futures[fut]] = fut.result()
-                if progress is not None:
-                    progress(len(out), study.chunks)
-            return [out[k] for k in range(study.chunks)]
+            return run_on_client(client, study, progress=progress)
         finally:
             client.close()
     finally:
         if cluster is not None:
             cluster.close()
+
+
+def run_on_client(client: Any, study: Study, *, progress: Progress | None = None) -> list[ChunkResult]:
+    """Evaluate every chunk on a connected ``dask.distributed.Client``; results in chunk order.
+
+    The study is scattered to every worker once; each chunk is one task
+    (:func:`~ambdesign.study.evaluate.evaluate_chunk`), collected as it completes.
+    """
+    from dask.distributed import as_completed
+
+    shared = client.scatter(study, broadcast=True)
+    futures = {client.submit(evaluate_chunk, shared, k, pure=False): k for k in range(study.chunks)}
+    out: dict[int, ChunkResult] = {}
+    for fut in as_completed(futures):
+        out[futures[fut]] = fut.result()
+        if progress is not None:
+            progress(len(out), study.chunks)
+    return [out[k] for k in range(study.chunks)]

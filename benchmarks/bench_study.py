@@ -1,0 +1,118 @@
+"""Design-study timings: the bundled fan's tolerance study, batched, beside a loop of checks.
+
+Rows (seconds, one run each; the machine has 2 cores):
+
+- the tolerance study of ``configs/fan-tolerance.yaml`` (every gate but the
+  time-domain ones) with ``--samples`` samples, in-process: chunks of
+  variants validated like specs, the batched analyses
+  (``ambdesign.analyses.BATCHED``) computed once per chunk, the rest per
+  variant, the gates of ``check`` per variant;
+- the same variants as a Python loop of in-process ``check``s (spec text
+  written, loaded, ``run_check``) over the first ``--loop`` samples, scaled
+  to the study's sample count: the obvious way, timed in the same run;
+- the same study on a ``dask.distributed.LocalCluster`` of 1 and of 2 worker
+  processes (cluster start-up excluded, the same chunks), with the check
+  that the tables are identical sample for sample;
+- the stiffness-bound gates alone (fully batched) over the same samples.
+
+Run: ``python benchmarks/bench_study.py [--samples 10000] [--loop 20] [--workers-samples 1000]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDY = ROOT / "configs" / "fan-tolerance.yaml"
+BOUNDS = ("radial-resonance-free", "radial-unbalance", "tilt-stability", "tilt-crossing-free")
+
+
+def _timed(fn):  # type: ignore[no-untyped-def]
+    t0 = time.perf_counter()
+    out = fn()
+    return time.perf_counter() - t0, out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--samples", type=int, default=10_000)
+    ap.add_argument("--loop", type=int, default=20, help="checks in the Python-loop baseline")
+    ap.add_argument("--workers-samples", type=int, default=1000, help="samples of the 1-vs-2-worker rows")
+    args = ap.parse_args()
+    sys.path.insert(0, str(ROOT / "src"))
+    from ambdesign.gates.verdict import run_check
+    from ambdesign.spec import load_spec
+    from ambdesign.study.aggregate import combine, table_bytes
+    from ambdesign.study.backends import run_chunks
+    from ambdesign.study.evaluate import variant_spec_text
+    from ambdesign.study.sampling import chunk_values
+    from ambdesign.study.schema import load_study
+
+    base = load_study(STUDY)
+    study = dataclasses.replace(base, samples=args.samples)
+    n_gates = len(study.gates)
+    rows: list[tuple[str, str]] = []
+
+    t_study, chunks = _timed(lambda: run_chunks(study))
+    result = combine(study, chunks)
+    per_study = t_study / args.samples
+    rows.append((f"study, {args.samples:,} samples x {n_gates} gates, in-process", f"{t_study:.2f} s "
+                 f"({per_study * 1e3:.2f} ms/variant)"))
+
+    # the obvious way: one check per variant (spec written, loaded, checked), on the same samples
+    loop_study = dataclasses.replace(base, samples=args.loop, chunk_size=args.loop)
+    values = chunk_values(loop_study, 0)
+    only = set(study.gates)
+    with tempfile.TemporaryDirectory() as tmp:
+        import shutil
+
+        for name in ("fan-frf.csv", "actuator-force.csv"):
+            shutil.copy(ROOT / "configs" / name, Path(tmp) / name)
+
+        def loop() -> None:
+            for i in range(args.loop):
+                p = Path(tmp) / f"v{i}.yaml"
+                p.write_text(variant_spec_text(loop_study, values[i]), encoding="utf-8")
+                run_check(load_spec(p), spec_label=p.name, only=only)
+
+        t_loop, _ = _timed(loop)
+    per_loop = t_loop / args.loop
+    rows.append((f"Python loop of check, {args.loop} variants", f"{t_loop:.2f} s ({per_loop * 1e3:.1f} ms/variant, "
+                 f"{per_loop * args.samples:.0f} s scaled to {args.samples:,})"))
+    rows.append(("speed-up per variant", f"{per_loop / per_study:.1f}x"))
+
+    bounds = dataclasses.replace(study, gates=BOUNDS, severity=tuple(
+        base.severity[base.gates.index(g)] for g in BOUNDS))
+    t_b, _ = _timed(lambda: run_chunks(bounds))
+    rows.append((f"stiffness-bound gates only (batched), {args.samples:,} samples", f"{t_b:.2f} s"))
+
+    small = dataclasses.replace(base, samples=args.workers_samples)
+    t_in, ref = _timed(lambda: run_chunks(small))
+    rows.append((f"{args.workers_samples:,} samples in-process", f"{t_in:.2f} s"))
+    ref_table = table_bytes(combine(small, ref), ".csv")
+    from dask.distributed import Client, LocalCluster
+
+    for n in (1, 2):
+        with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+                Client(cl) as client:
+            from ambdesign.study import backends
+
+            t_w, out = _timed(lambda c=client: backends.run_on_client(c, small))
+        same = table_bytes(combine(small, out), ".csv") == ref_table
+        rows.append((f"{args.workers_samples:,} samples, LocalCluster {n} worker(s)",
+                     f"{t_w:.2f} s (table identical: {same})"))
+    width = max(len(r[0]) for r in rows)
+    for name, value in rows:
+        print(f"{name:<{width}}  {value}")
+    y = result.overall()
+    print(f"overall yield {y.value:.4f} [{y.low:.4f}, {y.high:.4f}]")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
