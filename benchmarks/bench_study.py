@@ -82,8 +82,11 @@ def main() -> int:
 
         t_loop, _ = _timed(loop)
     per_loop = t_loop / args.loop
-    rows.append((f"Python loop of check, {args.loop} variants", f"{t_loop:.2f} s ({per_loop * 1e3:.1f} ms/variant, "
-                 f"{per_loop * args.samples:.0f} s scaled to {args.samples:,})"))
+    rows.append((
+        f"Python loop of check, {args.loop} variants",
+        f"{t_loop:.2f} s ({per_loop * 1e3:.1f} ms/variant, {per_loop * args.samples:.0f} s scaled to "
+        f"{args.samples:,})",
+    ))
     rows.append(("speed-up per variant", f"{per_loop / per_study:.1f}x"))
 
     bounds = dataclasses.replace(study, gates=BOUNDS, severity=tuple(

@@ -209,7 +209,8 @@ def study_json_section() -> list[str]:
         "arguments (`mean`, `std`, `low`, `high`, `mode`) or the grid `levels`, SI |",
         "| `yield.overall` | yield object: samples passing every error-severity gate |",
         "| `yield.gates` | gate id -> yield object plus `severity`, `unit`, `sense`, `worst_margin` |",
-        "| `not_evaluated` | samples whose gates could not be evaluated (invalid variant); they count as failing |",
+        "| `not_evaluated` | samples whose gates could not be evaluated (invalid variant); "
+        "they count as failing |",
         "| `worst` | the 5 lowest worst margins: `{sample, gate, margin, passed, error, values}` |",
         "| `sensitivity` | per parameter, strongest first: `{path, rho, p_value, gates}`: Spearman's rank "
         "correlation with the worst error-gate margin (and with each gate's margin) |",
