@@ -5,6 +5,8 @@
 # and forces (remanence and dimensional tolerances of sintered NdFeB), grams on
 # the mass, tens of micrometres on the actuator gap.
 spec: fan.yaml
+overrides: {rotor.model: fixed-point}   # the paper's model (pivot O held radially); the free rigid rotor
+                                        # with these rings is statically unstable (docs/rotor.md)
 samples: 10000
 seed: 7
 sampler: sobol

@@ -48,6 +48,7 @@ def test_rated_speed_yield_matches_closed_form(tmp_path: Path, sampler: str) -> 
     path = _study(
         tmp_path,
         f"""
+overrides: {{rotor.model: fixed-point}}
 samples: 1500
 seed: 11
 sampler: {sampler}
@@ -75,6 +76,7 @@ def test_normal_mass_yield_is_normal_cdf(tmp_path: Path) -> None:
     path = _study(
         tmp_path,
         """
+overrides: {rotor.model: fixed-point}
 samples: 2000
 seed: 3
 sampler: random
@@ -125,6 +127,7 @@ def test_sample_gives_the_gates_of_check(tmp_path: Path) -> None:
         tmp_path,
         """
 spec: fan.yaml
+overrides: {rotor.model: fixed-point}
 samples: 3
 seed: 5
 chunk_size: 2
@@ -142,7 +145,11 @@ parameters:
     spec = tmp_path / "variant.yaml"
     spec.write_text(variant_spec_text(s, values), encoding="utf-8")
     outcome = run_check(load_spec(spec), spec_label="variant", only=set(s.gates))
-    assert len(outcome.gates) == len(s.gates) == 19  # every gate but the time-domain ones
+    from ambdesign.gates import definitions
+
+    expected = [g for g, d in definitions().items() if d.fn.__module__ != "ambdesign.gates.liftoff"]
+    assert [g.id for g in outcome.gates] == list(s.gates) == expected  # all but the time-domain gates
+    assert np.isfinite(r.value[i]).all()
     for g in outcome.gates:
         j = s.gates.index(g.id)
         assert r.value[i, j] == pytest.approx(g.value, rel=1e-12, abs=1e-300), g.id
@@ -187,6 +194,7 @@ def test_min_yield_gates_on_lower_bound(tmp_path: Path, capsys: pytest.CaptureFi
     path = _study(
         tmp_path,
         """
+overrides: {rotor.model: fixed-point}
 samples: 200
 sampler: random
 parameters:
@@ -220,6 +228,7 @@ def test_exploration_grid_and_table(tmp_path: Path) -> None:
     path = _study(
         tmp_path,
         """
+overrides: {rotor.model: fixed-point}
 grid:
   - {path: rotor.rated_speed, range: [3000 rpm, 5000 rpm], points: 5}
   - {path: rotor.mass, levels: [0.15 kg, 200 g, 0.25]}

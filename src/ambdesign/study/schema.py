@@ -98,6 +98,11 @@ class StudySpec(_Section):
     """The study file."""
 
     spec: str | None = Field(None, description="The design spec, relative to the study file (or --spec).")
+    overrides: dict[str, Any] = Field(
+        default_factory=dict,
+        description="Fixed edits of the spec for every variant: dotted path -> value as in the spec "
+        "(e.g. 'rotor.model: fixed-point').",
+    )
     samples: StrictInt | None = Field(None, ge=1, le=10_000_000, description="Monte Carlo sample count.")
     seed: StrictInt = Field(0, ge=0, le=2**63 - 1, description="Seed of the sampler.")
     sampler: Sampler = Field("sobol", description="random | sobol | lhs (scipy.stats.qmc).")
@@ -261,7 +266,7 @@ def load_study(path: str | Path, *, spec: str | Path | None = None, display: str
     SpecError
         Every problem found, each located in the study (or the spec) file.
     """
-    from ambdesign.spec import _problems, load_spec
+    from ambdesign.spec import _problems
     from ambdesign.units import flush_cache
 
     p = Path(path)
@@ -288,8 +293,25 @@ def load_study(path: str | Path, *, spec: str | Path | None = None, display: str
         from ambdesign.spec import bundled_spec_path
 
         spec_path, label = bundled_spec_path(), "fan.yaml (bundled)"
-    design = load_spec(spec_path, display=label)  # the nominal design must be valid itself
     spec_data = load_yaml_file(spec_path, display=label)
+    if model.overrides:
+        import copy
+
+        from ambdesign.spec.variants import set_path
+
+        data = copy.deepcopy(spec_data.data)
+        for key, value in model.overrides.items():
+            try:
+                set_path(data, key, value)
+            except SpecError as exc:
+                problem(("overrides", key), exc.problems[0].message.replace("--study: ", ""))
+        spec_data = Located(data, spec_data.positions, spec_data.key_positions, spec_data.file)
+    if problems:
+        raise SpecError(problems)
+    from ambdesign.spec import _build
+
+    # the nominal design (with the overrides) must be valid itself
+    design = _build(spec_data, base=spec_path.resolve().parent)
 
     from ambdesign.gates import definitions
 
