@@ -201,6 +201,7 @@ def study_json_section() -> list[str]:
         "|---|---|",
         "| `ambdesign` | version of ambdesign that wrote it |",
         "| `study`, `spec` | the study file and the spec as named (the spec relative to the study) |",
+        "| `overrides` | the study's fixed spec edits, path -> value as written |",
         "| `mode` | `montecarlo` or `grid` |",
         "| `samples` | number of samples (grid points) N |",
         "| `sampler`, `seed` | `random`, `sobol`, `lhs` (or `grid`) and the seed |",

@@ -403,3 +403,50 @@ gates: [radial-resonance-free, tilt-crossing-free, actuator-direction, current-h
     dist = combine(s, run_chunks(s, workers=2, progress=lambda done, total: seen.append(done)))
     assert table_bytes(local, ".csv") == table_bytes(dist, ".csv")
     assert seen == list(range(1, s.chunks + 1))
+
+
+def _small_result(tmp_path: Path):  # type: ignore[no-untyped-def]
+    path = _study(tmp_path, """
+overrides: {rotor.model: fixed-point}
+samples: 64
+sampler: random
+parameters:
+  - {path: rotor.rated_speed, distribution: uniform, low: 3000 rpm, high: 5000 rpm}
+  - {path: rotor.mass, distribution: normal, std: 2 %}
+gates: [radial-resonance-free, tilt-stability, radial-unbalance]
+""")
+    return _run(path)
+
+
+def test_plots_show_the_yields_and_margins(tmp_path: Path) -> None:
+    from ambdesign.plots.study import plot_margin, plot_yields
+
+    r = _small_result(tmp_path)
+    ax = plot_yields(r).axes[0]
+    widths = [p.get_width() for p in ax.patches]
+    expected = [r.gate_yield(j).value * 100 for j in range(3)] + [r.overall().value * 100]
+    assert widths == pytest.approx(expected)
+    ax = plot_margin(r).axes[0]
+    # the rated speed drives the margin (m W^2 against k_r): it is the x axis
+    assert "rotor.rated_speed [rpm]" in ax.get_xlabel()
+    xs = np.concatenate([c.get_offsets()[:, 0] for c in ax.collections])
+    assert sorted(xs) == pytest.approx(sorted(r.values[:, 0] / RPM))
+
+
+def test_report_has_the_study_section(tmp_path: Path) -> None:
+    from ambdesign.report.build import build_report
+    from ambdesign.report.markdown import render_markdown
+
+    r = _small_result(tmp_path)
+    doc = build_report(load_spec(bundled_spec_path()), spec_label="fan", generated="2026-01-01T00:00:00Z",
+                       only=["verdict", "study"], study=r)
+    sec = doc.sections[-1]
+    assert sec.id == "study"
+    o = r.overall()
+    assert f"{o.value:.2%}" in sec.summary
+    yields = next(b for b in sec.blocks if getattr(b, "caption", "") == "Yield per gate")
+    assert [row[0] for row in yields.rows] == [*r.study.gates, "overall (error gates)"]  # type: ignore[attr-defined]
+    assert len(sec.figures) == 1
+    md, files = render_markdown(doc)
+    assert "## Tolerance study" in md
+    assert "figures/study-yield.png" in files

@@ -24,12 +24,17 @@ def register(app: typer.Typer) -> None:
 
 def report(
     spec: Path = SPEC_ARG,
+    *,
     output: Path = typer.Option(
         ..., "--output", "-o", metavar="DIR", help="Folder for report.html, report.md, figures/, check.json."
     ),
     frf: Path = typer.Option(None, "--frf", metavar="CSV", help="Measured plant FRF overriding the spec's."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing report in DIR."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress display (for CI)."),
+    study: Path = typer.Option(
+        None, "--study", metavar="STUDY.yaml",
+        help="Add a design study's section (of SPEC when given, else of the study's own spec).",
+    ),
 ) -> None:
     """Write the design report: self-contained HTML, Markdown with PNG figures, and check.json.
 
@@ -47,8 +52,13 @@ def report(
     stamp = datetime.datetime.now(datetime.UTC).replace(microsecond=0).isoformat()
     stamp = stamp.replace("+00:00", "Z")
     label = spec_label(spec)
+    study_result = None
+    if study is not None:
+        from ambdesign.cli.study import run_study
+
+        study_result = run_study(study, spec=spec)
     if STATE.quiet:
-        doc = build_report(design, spec_label=label, generated=stamp)
+        doc = build_report(design, spec_label=label, generated=stamp, study=study_result)
         written = write_report(doc, output, force=force)
     else:
         from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
@@ -65,7 +75,7 @@ def report(
             def step(label: str) -> None:
                 bar.update(task, description=f"report: {label}")
 
-            doc = build_report(design, spec_label=label, generated=stamp, progress=step)
+            doc = build_report(design, spec_label=label, generated=stamp, progress=step, study=study_result)
             step("writing files")
             written = write_report(doc, output, force=force)
     for o in doc.omitted:

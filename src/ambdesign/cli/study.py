@@ -12,7 +12,7 @@ bound, 2 invalid input, 130 aborted.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import typer
 
@@ -62,8 +62,7 @@ def study(
 ) -> None:
     """Evaluate a tolerance or exploration study; exit 1 below --min-yield."""
     from ambdesign.errors import AmbDesignError
-    from ambdesign.study.aggregate import combine
-    from ambdesign.study.schema import json_schema, load_study
+    from ambdesign.study.schema import json_schema
 
     if schema:
         from ambdesign.io import write_json
@@ -82,9 +81,8 @@ def study(
         + ([Path(json_out)] if json_out not in (None, "-") else []),
         force,
     )
-    s = load_study(study_file, spec=spec)
-    chunks = _run(s, workers=workers, scheduler=scheduler)
-    result = combine(s, chunks, method="wilson" if interval == "wilson" else "exact")
+    result = run_study(study_file, spec=spec, workers=workers, scheduler=scheduler,
+                       method="wilson" if interval == "wilson" else "exact")
     _outputs(result, json_out=json_out, table=table, plot=plot, force=force)
     if json_out != "-":
         _print(result)
@@ -97,6 +95,22 @@ def study(
             )
         raise typer.Exit(1)
     raise typer.Exit(0)
+
+
+def run_study(
+    study_file: Path,
+    *,
+    spec: Path | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    method: Literal["wilson", "exact"] = "wilson",
+) -> StudyResult:
+    """Load a study and evaluate it with the progress bar (shared with ``report --study``)."""
+    from ambdesign.study.aggregate import combine
+    from ambdesign.study.schema import load_study
+
+    s = load_study(study_file, spec=spec)
+    return combine(s, _run(s, workers=workers, scheduler=scheduler), method=method)
 
 
 def _check_outputs(paths: list[Path], force: bool) -> None:

@@ -22,6 +22,7 @@ from ambdesign.report.sections import Context, SectionDef, missing_analysis, sec
 if TYPE_CHECKING:
 
     from ambdesign.model import Design
+    from ambdesign.study.aggregate import StudyResult
 
 
 def build_report(
@@ -31,6 +32,7 @@ def build_report(
     generated: str,
     only: Iterable[str] | None = None,
     progress: Callable[[str], None] | None = None,
+    study: StudyResult | None = None,
 ) -> Report:
     """Build the report of a design.
 
@@ -45,6 +47,8 @@ def build_report(
         Build only these section ids (the rest are not mentioned).
     progress : callable, optional
         Called with a short label before each step (the CLI shows it).
+    study : StudyResult, optional
+        A finished design study (``ambdesign report --study``): adds its section last.
 
     Returns
     -------
@@ -72,6 +76,11 @@ def build_report(
             built.append(one)
         else:
             omitted.append(one)
+    if study is not None and (wanted is None or "study" in wanted):
+        from ambdesign.report.study import study_section
+
+        step("study")
+        built.append(study_section(study))
     return Report(
         title=f"Design report: {design.name}",
         design_name=design.name,

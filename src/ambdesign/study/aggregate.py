@@ -245,6 +245,7 @@ class StudyResult:
             "ambdesign": __version__,
             "study": s.file,
             "spec": s.spec_label,
+            "overrides": dict(s.overrides),
             "mode": s.mode,
             "samples": len(self.index),
             "sampler": s.sampler if s.mode == "montecarlo" else "grid",

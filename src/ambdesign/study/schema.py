@@ -218,6 +218,8 @@ class Study:
     confidence : float
     chunk_size : int
     objectives : tuple of Objective
+    overrides : tuple of (str, str)
+        The study's fixed spec edits (path, value as written).
     """
 
     file: str
@@ -234,6 +236,7 @@ class Study:
     confidence: float
     chunk_size: int
     objectives: tuple[Objective, ...] = ()
+    overrides: tuple[tuple[str, str], ...] = ()
 
     @property
     def chunks(self) -> int:
@@ -384,6 +387,7 @@ def load_study(path: str | Path, *, spec: str | Path | None = None, display: str
         confidence=model.confidence,
         chunk_size=model.chunk_size,
         objectives=tuple(objectives),
+        overrides=tuple((k, str(v)) for k, v in model.overrides.items()),
     )
 
 
