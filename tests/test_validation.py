@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
@@ -31,6 +32,20 @@ def test_enough_rows() -> None:
 def test_row_comes_out_as_the_page_claims(row: rows.Row) -> None:
     """Rows that must agree agree at their stated tolerance; known differences stay differences."""
     assert row.as_expected, f"{row.quantity}: {row.status}, the page claims {row.expect}"
+
+
+@pytest.mark.parametrize("row", ROWS, ids=_id)
+def test_every_row_states_its_expectation(row: rows.Row) -> None:
+    """No row passes by default: each expects to agree, or to differ within the bounds of its reason."""
+    assert row.expect in ("agrees", "differs")
+    assert row.status != "not computed", f"{row.quantity}: not computed for the bundled fan"
+    if row.expect == "differs":
+        assert row.bounds is not None
+        low, high = row.bounds
+        assert low < high
+        assert all(q is not None and math.isfinite(q) for q in row.bounded_quantities)
+    else:
+        assert row.bounds is None
 
 
 @pytest.mark.parametrize("row", ROWS, ids=_id)
@@ -67,13 +82,60 @@ def test_relative_difference_and_kinds() -> None:
     assert r.status == "differs"
     assert not r.as_expected
     r = rows.inequality(
-        "t", "q", "s", limit=1.0, value=2.0, sense="below", unit="", expect="differs", reason="r"
+        "t", "q", "s", limit=1.0, value=2.0, sense="below", unit="", expect="differs", bounds=(1.5, 2.5),
+        reason="r",
     )
     assert r.status == "differs"
     assert r.as_expected
     assert r.relative_difference is None
-    r = rows.within("t", "q", "s", low=1, high=3, values=(2.0, None), unit="", expect=None, reason="r")
+    r = rows.within("t", "q", "s", low=1, high=3, values=(2.0, None), unit="", expect="agrees", reason="r")
     assert r.status == "differs"
+    assert not r.as_expected
+
+
+def _differs(value: float, bounds: tuple[float, float]) -> rows.Row:
+    return rows.equal("t", "q", "s", paper=100.0, value=value, unit="N", tolerance=0.01, expect="differs",
+                      bounds=bounds, reason="r")
+
+
+def test_a_difference_must_stay_within_its_bounds() -> None:
+    """+40 % expected within +35 to +45 %: inside passes, drifting either way fails, agreeing fails."""
+    assert _differs(140.0, (0.35, 0.45)).as_expected
+    assert _differs(135.0, (0.35, 0.45)).as_expected  # on the bound
+    assert not _differs(146.0, (0.35, 0.45)).as_expected
+    assert not _differs(130.0, (0.35, 0.45)).as_expected
+    assert not _differs(100.5, (-0.5, 0.5)).as_expected  # agrees: the known difference vanished
+    below = rows.inequality("t", "q", "s", limit=0.1, value=0.3, sense="below", unit="A", expect="differs",
+                            bounds=(0.29, 0.31), reason="r")
+    assert below.as_expected
+    assert below.bounds_text == "differs, 0.29 to 0.31 A"
+    drifted = rows.inequality("t", "q", "s", limit=0.1, value=0.5, sense="below", unit="A", expect="differs",
+                              bounds=(0.29, 0.31), reason="r")
+    assert drifted.status == "differs"
+    assert not drifted.as_expected
+    inside = rows.within("t", "q", "s", low=2000, high=3000, values=(1930.0, 3201.0), unit="rpm",
+                         expect="differs", bounds=(1925, 3205), reason="r")
+    assert inside.as_expected
+    outside = rows.within("t", "q", "s", low=2000, high=3000, values=(1930.0, 3300.0), unit="rpm",
+                          expect="differs", bounds=(1925, 3205), reason="r")
+    assert not outside.as_expected
+    claimed = rows.claim("t", "q", "s", printed="p", holds=False, value_text="v", expect="differs",
+                         value=0.9, bounds=(0.72, 0.78), reason="r")
+    assert not claimed.as_expected
+    assert _differs(140.0, (0.35, 0.45)).bounds_text == "differs by +35% to +45%"
+
+
+def test_a_row_without_an_expectation_cannot_be_made() -> None:
+    with pytest.raises(ValueError, match=r"needs its difference.s bounds"):
+        rows.equal("t", "q", "s", paper=1.0, value=2.0, unit="", tolerance=0.1, expect="differs", reason="r")
+    with pytest.raises(ValueError, match="expect"):
+        rows.equal("t", "q", "s", paper=1.0, value=2.0, unit="", tolerance=0.1, expect=None,  # type: ignore[arg-type]
+                   reason="r")
+    with pytest.raises(ValueError, match="low < high"):
+        _differs(140.0, (0.45, 0.35))
+    with pytest.raises(ValueError, match="takes no bounds"):
+        rows.equal("t", "q", "s", paper=1.0, value=1.0, unit="", tolerance=0.1, expect="agrees",
+                   bounds=(0.0, 1.0), reason="r")
 
 
 def _table_lines(text: str) -> dict[str, list[str]]:

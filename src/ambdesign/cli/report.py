@@ -148,7 +148,7 @@ def validate(
     unexpected = [r for r in rows if not r.as_expected]
     for r in unexpected:
         err_console().print(
-            f"[bold red]unexpected:[/bold red] {escape(r.quantity)}: {r.status}, expected {r.expect}",
+            f"[bold red]unexpected:[/bold red] {escape(r.quantity)}: {r.status}, expected {r.bounds_text}",
             soft_wrap=True,
         )
     raise typer.Exit(1 if unexpected else 0)

@@ -50,10 +50,16 @@ class Row:
     value_text : str
         ambdesign's value as shown (same unit).
     status : {"agrees", "differs", "not computed"}
-    expect : {"agrees", "differs"} or None
-        What the page claims (None: not asserted, e.g. a designer's choice).
+    expect : {"agrees", "differs"}
+        What the page claims. Every row claims one, so every row can fail.
     reason : str
         Why the row differs, or on what basis it agrees.
+    bounds : (float, float) or None
+        For a row expected to differ: the range its difference must stay in,
+        from its reason (an explained difference that drifts outside it is no
+        longer explained). ``equal`` rows bound the relative difference
+        (value - paper) / |paper|; ``above``, ``below``, ``within`` and
+        ``claim`` rows bound the value(s) [unit]. None for rows expected to agree.
     paper : float or None
         The paper's value [unit] (None for a claim without one number).
     value : float or None
@@ -64,6 +70,8 @@ class Row:
         Relative tolerance of an ``equal`` comparison.
     kind : {"equal", "above", "below", "within", "claim"}
         How the comparison is made.
+    values : tuple of float or None
+        The values of a ``within`` row [unit].
     """
 
     topic: str
@@ -72,13 +80,31 @@ class Row:
     paper_text: str
     value_text: str
     status: Status
-    expect: Expect | None
+    expect: Expect
     reason: str
     paper: float | None = None
     value: float | None = None
     unit: str = ""
     tolerance: float | None = None
     kind: Kind = "equal"
+    bounds: tuple[float, float] | None = None
+    values: tuple[float | None, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.expect not in ("agrees", "differs"):
+            raise ValueError(
+                f"{self.quantity}: expected expect 'agrees' or 'differs', instead received {self.expect!r}"
+            )
+        if self.expect == "differs":
+            if self.bounds is None:
+                raise ValueError(f"{self.quantity}: a row expected to differ needs its difference's bounds")
+            if not self.bounds[0] < self.bounds[1]:
+                raise ValueError(
+                    f"{self.quantity}: expected bounds (low, high) with low < high, "
+                    f"instead received {self.bounds!r}"
+                )
+        elif self.bounds is not None:
+            raise ValueError(f"{self.quantity}: a row expected to agree takes no bounds")
 
     @property
     def relative_difference(self) -> float | None:
@@ -99,9 +125,40 @@ class Row:
         return f"{d:+.2%}" if abs(d) < 0.1 else f"{d:+.0%}"
 
     @property
+    def bounded_quantities(self) -> tuple[float | None, ...]:
+        """What :attr:`bounds` applies to: the relative difference of an ``equal`` row, else the value(s)."""
+        if self.kind == "equal":
+            return (self.relative_difference,)
+        if self.kind == "within":
+            return self.values
+        return (self.value,)
+
+    @property
+    def within_bounds(self) -> bool:
+        """True when a row expected to differ differs by no more than its reason allows."""
+        if self.bounds is None:
+            return False
+        low, high = self.bounds
+        qs = self.bounded_quantities
+        return bool(qs) and all(q is not None and low <= q <= high for q in qs)
+
+    @property
+    def bounds_text(self) -> str:
+        """The expectation for the page: ``agrees``, or ``differs`` with its bounds."""
+        if self.bounds is None:
+            return self.expect
+        low, high = self.bounds
+        if self.kind == "equal":
+            return f"differs by {_pct(low)} to {_pct(high)}"
+        unit = f" {self.unit}" if self.unit else ""
+        return f"differs, {low:,.4g} to {high:,.4g}{unit}"
+
+    @property
     def as_expected(self) -> bool:
-        """True when the status is what the page claims (or nothing is claimed)."""
-        return self.expect is None or self.status == self.expect
+        """True when the status is what the page claims and a difference stays within its bounds."""
+        if self.status != self.expect:
+            return False
+        return self.expect == "agrees" or self.within_bounds
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict."""
@@ -114,6 +171,11 @@ def _num(x: float, digits: int) -> str:
     return fmt(x, digits)
 
 
+def _pct(x: float) -> str:
+    pct = 100.0 * x
+    return f"{pct:+,.0f}%" if abs(pct) >= 1000 else f"{pct:+.3g}%"
+
+
 def equal(
     topic: str,
     quantity: str,
@@ -123,8 +185,9 @@ def equal(
     value: float,
     unit: str,
     tolerance: float,
-    expect: Expect | None,
+    expect: Expect,
     reason: str,
+    bounds: tuple[float, float] | None = None,
     printed: str | None = None,
     digits: int = 4,
 ) -> Row:
@@ -144,6 +207,7 @@ def equal(
         unit=unit,
         tolerance=tolerance,
         kind="equal",
+        bounds=bounds,
     )
 
 
@@ -156,8 +220,9 @@ def inequality(
     value: float,
     sense: Literal["above", "below"],
     unit: str,
-    expect: Expect | None,
+    expect: Expect,
     reason: str,
+    bounds: tuple[float, float] | None = None,
     printed: str | None = None,
     digits: int = 4,
 ) -> Row:
@@ -177,6 +242,7 @@ def inequality(
         value=value,
         unit=unit,
         kind=sense,
+        bounds=bounds,
     )
 
 
@@ -189,8 +255,9 @@ def within(
     high: float,
     values: Iterable[float | None],
     unit: str,
-    expect: Expect | None,
+    expect: Expect,
     reason: str,
+    bounds: tuple[float, float] | None = None,
     printed: str | None = None,
     digits: int = 4,
 ) -> Row:
@@ -209,6 +276,8 @@ def within(
         reason=reason,
         unit=unit,
         kind="within",
+        values=tuple(vals),
+        bounds=bounds,
     )
 
 
@@ -220,10 +289,17 @@ def claim(
     printed: str,
     holds: bool,
     value_text: str,
-    expect: Expect | None,
+    expect: Expect,
     reason: str,
+    bounds: tuple[float, float] | None = None,
+    value: float | None = None,
+    unit: str = "",
 ) -> Row:
-    """A row for a statement of the paper that ambdesign confirms or not."""
+    """A row for a statement of the paper that ambdesign confirms or not.
+
+    ``value`` (in ``unit``) is the number the claim turns on, which ``bounds`` limits when the claim
+    is expected to fail.
+    """
     return Row(
         topic=topic,
         quantity=quantity,
@@ -233,7 +309,10 @@ def claim(
         status="agrees" if holds else "differs",
         expect=expect,
         reason=reason,
+        value=value,
+        unit=unit,
         kind="claim",
+        bounds=bounds,
     )
 
 

@@ -55,8 +55,10 @@ def _actuator_rows(design: Design, results: Any) -> list[Row]:
             unit="N",
             tolerance=5e-5,
             expect="differs",
+            bounds=(-0.0112, -0.0105),
             reason="Inconsistent printed parameter: the paper applies η = 0.946 to eq. 7 but prints F_b "
-            "for η = 1; ambdesign uses η = 0.946 throughout (a modelling choice, the paper's stated one).",
+            "for η = 1; ambdesign uses η = 0.946 throughout (a modelling choice, the paper's stated one). "
+            "F_b ∝ (η a / (z0 + η a))² with a = l / µ_r puts it 1.09 % below (the bounds).",
             digits=5,
         ),
         equal(
@@ -68,10 +70,12 @@ def _actuator_rows(design: Design, results: Any) -> list[Row]:
             unit="N/A",
             tolerance=0.0042,
             expect="differs",
+            bounds=(0.355, 0.375),
             reason="Inconsistent printed parameter: eq. 7 with the printed Table 2 values gives "
             f"{lin.current_gain:.3g} N/A (η = {ab.leakage_factor:g}) or {lin1.current_gain:.3g} (η = 1) "
             "at 0.2 mm; the leakage factor does not account for 30 %. Eq. 9 follows from a 0.5 mm gap "
-            "(next rows).",
+            "(next rows): k_i ∝ η a / (z + η a)² from 0.5 mm, η = 1 to 0.2 mm, η = 0.946 predicts "
+            "+36.5 % (bounds +35.5 to +37.5 %).",
             digits=3,
         ),
         equal(
@@ -83,8 +87,10 @@ def _actuator_rows(design: Design, results: Any) -> list[Row]:
             unit="N/m",
             tolerance=0.0044,
             expect="differs",
+            bounds=(0.065, 0.075),
             reason=f"k_s = {lin.negative_stiffness:,.0f} N/m at 0.2 mm plus Table 1's k_p = {k_p:,.0f} N/m; "
-            "no choice of k_p or η brings both eq. 9 coefficients back at the nominal gap.",
+            "no choice of k_p or η brings both eq. 9 coefficients back at the nominal gap. "
+            "k_s ∝ (η a)² / (z + η a)³ from the 0.5 mm reading predicts +7.0 % (bounds +6.5 to +7.5 %).",
             digits=4,
         ),
         equal(
@@ -182,12 +188,14 @@ def _budget_rows(design: Design, results: Any) -> list[Row]:
             sense="below",
             unit="A",
             expect="differs",
+            bounds=(0.29, 0.31),
             printed="< 0.1 A (measured)",
             reason=f"Modelling choice: with Table 1's forces the actuator must pull {b.required_pull:.2f} N, "
             f"{b.net_force_zero_current:.2f} N more than its magnet bias, which needs "
             f"{abs(b.steady_current):.3f} A at 0.2 mm. A few newtons of error in Table 1's finite-element "
             "forces (or the set-point the paper actually used) account for it; the paper says the "
-            "current can be reduced by moving the gap (next row).",
+            "current can be reduced by moving the gap (next row). Bounds: eq. 6 solved for the current "
+            "at Table 1's 49.44 - 21.2 N less the 1.96 N weight, 0.298 A.",
         ),
         claim(
             t,
@@ -223,9 +231,10 @@ def _plant_rows(design: Design, results: Any) -> list[Row]:
             unit="m/A",
             tolerance=0.006,
             expect="differs",
+            bounds=(0.26, 0.29),
             printed="11.9 / 114,000 = 1.044e-4 m/A",
             reason="Follows from the k_i and k_s + k_p rows: eq. 9 was linearised at 0.5 mm, ambdesign "
-            "linearises at the nominal 0.2 mm.",
+            "linearises at the nominal 0.2 mm; 1.365 / 1.070 - 1 = +27.6 % (bounds +26 to +29 %).",
         ),
         equal(
             t,
@@ -236,8 +245,10 @@ def _plant_rows(design: Design, results: Any) -> list[Row]:
             unit="rad/s",
             tolerance=0.003,
             expect="differs",
+            bounds=(0.030, 0.039),
             printed="√(114,000 / 0.2) = 755 rad/s",
-            reason="As above (k_s at 0.2 mm is larger than at 0.5 mm).",
+            reason="As above (k_s at 0.2 mm is larger than at 0.5 mm): √1.070 - 1 = +3.5 % "
+            "(bounds +3.0 to +3.9 %).",
         ),
     ]
     if p.identified_dcgain is not None:
@@ -276,8 +287,11 @@ def _plant_rows(design: Design, results: Any) -> list[Row]:
                 holds=abs(p.gain_ratio - 1.0) < 0.1 and abs(p.pole_ratio - 1.0) < 0.1,
                 value_text=f"gain ratio {p.gain_ratio:.3f}, pole ratio {p.pole_ratio:.3f} (physics at z0)",
                 expect="differs",
+                value=p.gain_ratio,
+                bounds=(0.72, 0.78),
                 reason="True against the paper's own eq. 9 (gain 0.96, pole 0.91), not against eq. 8 at "
-                "the nominal gap with the printed parameters (25 % in gain): see the eq. 9 rows.",
+                "the nominal gap with the printed parameters (25 % in gain: identified 1e-4 m/A over "
+                "the physics 1.33e-4, bounds on the gain ratio 0.72 to 0.78): see the eq. 9 rows.",
             ),
         ]
     return rows

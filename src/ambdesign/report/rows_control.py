@@ -94,9 +94,11 @@ def _controller_rows(design: Design, results: Any) -> list[Row]:
             unit="rad/s",
             tolerance=0.05,
             expect="differs",
+            bounds=(-6.0, -1.0),
             reason="Modelling choice: this zero depends on the fictitious-noise intensity and the recovery "
             "weight; the paper prints neither in SI, and ambdesign's recovery weight is the smallest "
-            "meeting its recovery-error limit.",
+            "meeting its recovery-error limit. It must stay below the crossover and above the paper's "
+            "zero: 2 to 7 times the paper's (the bounds).",
         ),
         equal(
             t,
@@ -107,8 +109,10 @@ def _controller_rows(design: Design, results: Any) -> list[Row]:
             unit="rad/s",
             tolerance=0.05,
             expect="differs",
+            bounds=(3.0, 20.0),
             reason="Modelling choice: the regulator poles move out as the recovery weight q grows; "
-            f"ambdesign's automatic q = {c.recovery:.2g} is not the paper's (unprinted) one.",
+            f"ambdesign's automatic q = {c.recovery:.2g} is not the paper's (unprinted) one: 4 to 21 times "
+            "the paper's fastest pole (the bounds), beyond the crossover yet below the 10 kHz sampling.",
         ),
         equal(
             t,
@@ -119,9 +123,11 @@ def _controller_rows(design: Design, results: Any) -> list[Row]:
             unit="A/m",
             tolerance=0.05,
             expect="differs",
+            bounds=(float(1e4 / paper_k - 1), float(1e6 / paper_k - 1)),
             reason="Unstated units: eq. 12 has a small fraction of the gain that stabilises eq. 10 in SI "
             "(A per m), presumably a sensor or amplifier gain the paper does not state; a structural "
-            "reference only.",
+            "reference only. A stabilising gain must exceed 1 / |G(0)| = 1e4 A/m (eq. 10) and a loop "
+            "crossing near 200 Hz stays below 100 times that: bounds 1e4 to 1e6 A/m.",
         ),
     ]
 
@@ -158,7 +164,7 @@ def _robust_rows(design: Design, results: Any) -> list[Row]:
                 paper_text="50 Hz adopted, 60 Hz touches at 200 Hz",
                 value_text="-",
                 status="not computed",
-                expect=None,
+                expect="agrees",  # the page claims the bandwidth story; not computing it is not as expected
                 reason="The spec names no measured frequency response and no structural modes.",
                 kind="claim",
             )
@@ -215,6 +221,7 @@ def _liftoff_rows(design: Design, results: Any) -> list[Row]:
     t = "liftoff"
     if lo is None:
         return []
+    steady = results["budget"].steady_current  # the static force balance, an independent method
     return [
         inequality(
             t,
@@ -224,10 +231,11 @@ def _liftoff_rows(design: Design, results: Any) -> list[Row]:
             value=lo.settling_time,
             sense="below",
             unit="s",
-            expect=None,
+            expect="agrees",
             printed="within 0.3 s",
-            reason="Modelling choice: the reference trajectory's time constant and the settling band are "
-            "assumed in the spec (the paper gives neither).",
+            reason="The paper's Fig. 11 shows the lift-off settled within 0.3 s; the reference "
+            "trajectory's time constant and the settling band are assumed in the spec (the paper gives "
+            "neither).",
         ),
         inequality(
             t,
@@ -237,7 +245,7 @@ def _liftoff_rows(design: Design, results: Any) -> list[Row]:
             value=lo.peak_current,
             sense="below",
             unit="A",
-            expect=None,
+            expect="agrees",
             printed="< 2.5 A",
             reason="Modelling choice: depends on the assumed time constant, touchdown gap and amplifier "
             "limit, and on the controller's gain in SI (eq. 12's units are not stated).",
@@ -250,9 +258,11 @@ def _liftoff_rows(design: Design, results: Any) -> list[Row]:
             value=abs(lo.steady_current),
             sense="below",
             unit="A",
-            expect=None,
+            expect="differs",
+            bounds=(0.98 * abs(steady), 1.02 * abs(steady)),
             printed="< 0.1 A",
-            reason="Set by the static axial budget (Table 1 forces), see the budget rows.",
+            reason="Set by the static axial budget (Table 1 forces), see the budget rows: once settled, the "
+            f"current is the static force balance's {abs(steady):.3f} A (bounds ± 2 %).",
         ),
     ]
 

@@ -26,7 +26,8 @@ if TYPE_CHECKING:
     from ambdesign.model import Design
 
 _GARBLED_IA = (
-    "Inconsistent printed parameter: with the printed I_a = 1.4e-4 kg m^2 the bound is this; "
+    "Inconsistent printed parameter: with the printed I_a = 1.4e-4 kg m^2 the bound is this "
+    "(eq. 5 by hand: m g L + Ω_r² (I_t ∓ I_a) = 28.1 forward, 77.2 backward, hence the bounds); "
     "the paper's figure follows from I_a = 1.4e-5 kg m^2 (next rows), an exponent lost or "
     "mistyped in print."
 )
@@ -88,6 +89,7 @@ def _bounds_rows(design: Design, results: Any) -> list[Row]:
             unit="N m/rad",
             tolerance=0.01,
             expect="differs",
+            bounds=(77.15 / 55 - 1, 77.25 / 55 - 1),
             reason=_GARBLED_IA,
             digits=3,
         ),
@@ -101,6 +103,7 @@ def _bounds_rows(design: Design, results: Any) -> list[Row]:
             unit="N m/rad",
             tolerance=0.01,
             expect="differs",
+            bounds=(28.05 / 55 - 1, 28.15 / 55 - 1),
             reason=_GARBLED_IA,
             digits=3,
         ),
@@ -200,9 +203,11 @@ def _crossing_rows(design: Design, results: Any) -> list[Row]:
             unit="rpm",
             tolerance=0.05,
             expect="differs",
+            bounds=(1_925 / 2_200 - 1, 1_935 / 2_200 - 1),
             reason="Inconsistent printed parameter: with I_a = 1.4e-4 the crossings are "
             f"{b:,.0f} rpm (backward) and {f:,.0f} rpm (forward); the paper's 2,200 follows "
-            "from I_a = 1.4e-5 (next row).",
+            "from I_a = 1.4e-5 (next row). Bounds: eq. 5's backward root by hand with the printed "
+            "I_a, √(K / (I_t + I_a)) = 1,930 rpm.",
         ),
         equal(
             t,
@@ -226,9 +231,11 @@ def _crossing_rows(design: Design, results: Any) -> list[Row]:
             values=(b, f),
             unit="rpm",
             expect="differs",
+            bounds=(1_925.0, 3_205.0),
             printed="peak between 2,000 and 3,000 rpm",
-            reason="With the printed I_a the forward crossing (3,201 rpm) falls outside the "
-            "measured band: the printed I_a is inconsistent with the experiment too.",
+            reason="With the printed I_a the crossings (1,930 and 3,201 rpm, eq. 5 by hand, hence the "
+            "bounds) fall outside the measured band: the printed I_a is inconsistent with the "
+            "experiment too.",
         ),
         within(
             t,
@@ -376,6 +383,8 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
                 unit="N/m",
                 tolerance=0.05,
                 expect="agrees" if b.name == "II" else "differs",
+                # bearing I: 2 x 8,000 against 26,300, Table 1 arithmetic
+                bounds=None if b.name == "II" else (16_000 / 26_300 - 1.001, 16_000 / 26_300 - 0.999),
                 printed=f"{st.axial_instability:,.0f} N/m",
                 reason="Earnshaw's theorem, exact for rigid magnets without iron, makes a coaxial pair's "
                 "axial instability twice its radial stiffness (gate earnshaw-consistency). Bearing II "
@@ -396,6 +405,7 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
         assert st is not None
         for key, label, unit in _TABLE1:
             forced = b.name == "I" and key == "axial_instability"
+            force_ii = b.name == "II" and key == "axial_force"
             rows.append(
                 equal(
                     t,
@@ -405,14 +415,21 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
                     value=getattr(g, key),
                     unit=unit,
                     tolerance=0.05,
-                    expect="differs" if forced else None,
+                    expect="differs" if forced or force_ii else "agrees",
+                    # I: 2 k_r with k_r within 5 % of 8,000 N/m; II: what the stiffness-matched rings give
+                    bounds=(2 * 8_000 * 0.95 / 26_300 - 1, 2 * 8_000 * 1.05 / 26_300 - 1) if forced
+                    else (-0.35, -0.15) if force_ii else None,
                     reason=(
                         "Earnshaw: rigid magnets give exactly 2 k_r, so no geometry reaches Table 1's "
-                        "26,300 N/m with 8,000 N/m radial."
+                        "26,300 N/m with 8,000 N/m radial (bounds: 2 k_r with k_r within 5 % of 8,000)."
                         if forced
+                        else "Modelling choice: the rings are chosen for bearing II's radial and tilting "
+                        "stiffness; the rigid-magnet pair (no iron) that gives them repels 15 to 35 % more "
+                        "than the finite-element force of Table 1 (the bounds)."
+                        if force_ii
                         else "Modelling choice: the paper gives no dimensions; the spec's rings are chosen "
-                        "so the coaxial rigid-magnet model (no iron) comes near Table 1 (tolerance 5 %, "
-                        "docs/passive.md); finite elements with iron need not be reachable."
+                        "so the coaxial rigid-magnet model (no iron) comes within 5 % of Table 1 "
+                        "(docs/passive.md)."
                     ),
                     digits=4,
                 )
@@ -442,9 +459,11 @@ def _ring_count_rows() -> list[Row]:
             value=radial[label],
             unit="N/m",
             tolerance=0.05,
-            expect=None,
+            expect="differs",
+            bounds=(0.05, 0.20),
             reason="Modelling choice: the study varies the ring counts of the chosen geometry (rigid "
-            "magnets, no iron); the paper's finite-element geometry is not published.",
+            "magnets, no iron), matched to the paper at 3+4; the paper's finite-element geometry is "
+            "not published. The rigid stacks come out 5 to 20 % stiffer than the paper's (the bounds).",
             digits=5,
         )
         for label in ("3+3", "4+4")
@@ -475,7 +494,7 @@ def _not_computed(topic: str, quantity: str, reason: str) -> Row:
         paper_text="-",
         value_text="-",
         status="not computed",
-        expect=None,
+        expect="agrees",  # the page claims the row; not computing it is not as expected
         reason=reason,
         kind="claim",
     )

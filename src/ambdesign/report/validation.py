@@ -4,8 +4,9 @@ Each :class:`Row` holds the paper's value as printed, where it is printed,
 ambdesign's value, the relative difference, whether they agree at the
 tolerance the printed figure supports, and the reason for every difference
 (extraction garbling, an inconsistent printed parameter, a modelling
-choice). ``expect`` records what the page claims; the tests and
-``ambdesign validate`` fail when a row comes out otherwise.
+choice). ``expect`` records what the page claims for every row, and a
+row expected to differ carries the ``bounds`` its reason allows; the tests
+and ``ambdesign validate`` fail when a row comes out otherwise.
 
 Numbers come from the owning modules' public functions and analysis
 results, never re-derived here. Rows are grouped by topic providers
@@ -68,7 +69,7 @@ def validation_rows(design: Design | None = None) -> list[Row]:
                     paper_text="-",
                     value_text="-",
                     status="not computed",
-                    expect=None,
+                    expect="agrees",  # the page claims the topic; a missing module is not as expected
                     reason=f"{missing} is not part of this ambdesign build yet.",
                     kind="claim",
                 )
@@ -101,8 +102,9 @@ def render_markdown(rows: list[Row]) -> str:
         "",
         f"**{n} rows: {n_agree} agree, {n_differ} differ**"
         + (f", {n_missing} not computed" if n_missing else "")
-        + ". The tests (`tests/test_validation.py`) assert the status of every row the page "
-        "claims; `ambdesign validate` exits 1 when one comes out otherwise.",
+        + ". Every row states what it expects: to agree, or to differ by no more than the bounds "
+        "its reason gives (column *expected*). The tests (`tests/test_validation.py`) assert every "
+        "row; `ambdesign validate` exits 1 when one comes out otherwise.",
         "",
     ]
     topics: dict[str, list[Row]] = {}
@@ -112,8 +114,10 @@ def render_markdown(rows: list[Row]) -> str:
     for topic, trs in topics.items():
         title = registry.PROVIDERS[topic].title if topic in registry.PROVIDERS else topic
         lines += [f"## {title}", ""]
-        lines.append("| # | quantity | paper | source | ambdesign | rel. diff. | status | reason |")
-        lines.append("|---:|---|---:|---|---:|---:|---|---|")
+        lines.append(
+            "| # | quantity | paper | source | ambdesign | rel. diff. | status | expected | reason |"
+        )
+        lines.append("|---:|---|---:|---|---:|---:|---|---|---|")
         for r in trs:
             i += 1
             status = {"agrees": "agrees", "differs": "**differs**"}.get(r.status, r.status)
@@ -129,6 +133,7 @@ def render_markdown(rows: list[Row]) -> str:
                         r.value_text,
                         r.difference_text,
                         status,
+                        r.bounds_text,
                         r.reason,
                     )
                 )
