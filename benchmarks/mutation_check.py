@@ -1,0 +1,271 @@
+"""Mutation check of the test suite: plant one-line bugs, run the tests that should see them.
+
+Each mutant below replaces one exact snippet of one source file by a
+plausible wrong version (a factor lost, a sign flipped, a comparison made
+strict, a Runge-Kutta stage taken from the wrong point ...) and names the
+test files that cover that code. For every mutant the script copies the
+repository's ``src``, ``tests``, ``configs``, ``docs`` and ``pyproject.toml``
+into one temporary folder (once), writes the mutated file there, runs those
+tests with ``pytest -x`` against the copy and restores the file. The
+working tree is never written: a planted bug cannot be left behind.
+
+A mutant is *killed* when the tests fail, *survives* when they pass, and is
+*stale* when its snippet no longer occurs exactly once (the code moved on:
+update the list). Not part of CI; run it after changing tests or physics::
+
+    python benchmarks/mutation_check.py               # every mutant (about 15 min on one core)
+    python benchmarks/mutation_check.py --list        # the list, nothing run
+    python benchmarks/mutation_check.py units-hz gate-min-boundary   # some of them
+
+Exit status 0 when every mutant was killed, 1 when any survived or is stale.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+COPIED = ("src", "tests", "configs", "docs", "pyproject.toml", "README.md")
+
+
+@dataclass(frozen=True)
+class Mutant:
+    """One planted bug: ``old`` (exactly once in ``path``) becomes ``new``; ``tests`` should fail."""
+
+    id: str
+    path: str
+    old: str
+    new: str
+    tests: tuple[str, ...]
+    why: str
+
+
+def _m(id: str, path: str, old: str, new: str, tests: str, why: str) -> Mutant:  # noqa: PLR0917 - a table row
+    return Mutant(id, "src/ambdesign/" + path, old, new, tuple(f"tests/{t}.py" for t in tests.split()), why)
+
+
+SPEC = "test_spec test_units test_spec_fuzz"
+GATES = "test_gate_boundaries test_cli_check"
+LIFTOFF = "test_integrators test_simulate"
+PASSIVE = "test_passive test_bearings"
+ROTOR = "test_rotor test_campbell"
+ACTUATOR = "test_actuator test_budget"
+CONTROL = "test_ltr test_robust"
+
+MUTANTS: tuple[Mutant, ...] = (
+    # --- the three survivors of the issue-17 audit
+    _m("units-hz", "units.py", "value *= 2.0 * math.pi", "value *= math.pi", SPEC,
+       "a rotation rate in Hz converted with pi instead of 2 pi"),
+    _m("gate-min-boundary", "gates/__init__.py", "passed = measure.value >= limit if",
+       "passed = measure.value > limit if", GATES, "a min gate failing on its limit"),
+    _m("rk4-stage4-continuous", "timedomain/integrator.py",
+       "g4, v4 = (g, 0.0) if held else (g + h * v3, v + h * a3)",
+       "g4, v4 = (g, 0.0) if held else (g + h * v2, v + h * a2)", LIFTOFF,
+       "the fourth RK4 stage evaluated from the second slope"),
+    # --- units and gates
+    _m("units-rad-per-s-as-hz", "units.py", "value /= 2.0 * math.pi", "value /= math.pi", SPEC,
+       "rad/s read as a frequency with pi instead of 2 pi"),
+    _m("gate-max-boundary", "gates/__init__.py", "else measure.value <= limit", "else measure.value < limit",
+       GATES, "a max gate failing on its limit"),
+    _m("gate-margin-signed-scale", "gates/__init__.py", "scale = abs(limit) if limit != 0 else 1.0",
+       "scale = limit if limit != 0 else 1.0", GATES, "the margin divided by a negative limit"),
+    _m("constants-mu0", "constants.py", "MU_0: Final = 1.25663706127e-6", "MU_0: Final = 1.2566370614e-6",
+       "test_constants test_actuator", "the pre-2019 exact mu_0 (4 pi 1e-7)"),
+    # --- lift-off integrator
+    _m("rk4-stage4-discrete", "timedomain/integrator.py", "g4, v4 = g + h * v3, v + h * a3",
+       "g4, v4 = g + half * v3, v + half * a3", LIFTOFF, "the sampled loop's fourth stage at half a step"),
+    _m("rk4-controller-weights", "timedomain/integrator.py",
+       "x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)",
+       "x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k3)", LIFTOFF,
+       "the controller state's RK4 update reuses the third slope"),
+    _m("rk4-coil-stage4", "timedomain/integrator.py", "c4 = _coil_rate(amp, ihold, ic + h * c3)",
+       "c4 = _coil_rate(amp, ihold, ic + half * c3)", LIFTOFF, "the coil's fourth stage at half a step"),
+    _m("settling-band-absolute", "timedomain/integrator.py", "tol = band * abs(target - start)", "tol = band",
+       LIFTOFF, "the settling band not scaled by the travel"),
+    _m("overshoot-direction", "timedomain/integrator.py",
+       "past = np.sign(travel) * (np.asarray(value) - target)", "past = np.asarray(value) - target",
+       LIFTOFF, "overshoot of a downward manoeuvre measured upward"),
+    _m("coil-model-gain", "timedomain/sampled.py",
+       "return StateSpace(np.full((1, 1), -r), np.full((1, 1), r), np.ones((1, 1)), np.zeros((1, 1)))",
+       "return StateSpace(np.full((1, 1), -r), np.full((1, 1), 1.0), np.ones((1, 1)), np.zeros((1, 1)))",
+       "test_simulate test_disturbance", "the coil lag r / (s + r) without its gain r"),
+    _m("zoh-loop-sign", "timedomain/sampled.py", "top = np.hstack([Ad - Bd @ Dk @ C, -Bd @ Ck])",
+       "top = np.hstack([Ad + Bd @ Dk @ C, -Bd @ Ck])", "test_simulate",
+       "the sampled loop closed with positive feed-through"),
+    # --- passive magnets
+    _m("rings-mutual-inductance", "magnets/rings.py",
+       "return np.asarray(np.sqrt(s2) * ((1.0 - 0.5 * m) * k - e), dtype=float)",
+       "return np.asarray(np.sqrt(s2) * ((1.0 - m) * k - e), dtype=float)", PASSIVE,
+       "Maxwell's mutual inductance of two loops with (1 - m) for (1 - m/2)"),
+    _m("rings-radial-stiffness", "magnets/rings.py", "radial = float((-0.5 * c * d_p).sum())",
+       "radial = float((-c * d_p).sum())", PASSIVE, "the radial stiffness twice too large"),
+    _m("elliptic-rj-series", "magnets/elliptic.py", "e2 = X * Y - 6.0 * Z * Z", "e2 = X * Y - 5.0 * Z * Z",
+       PASSIVE, "a wrong coefficient in Carlson's R_J series"),
+    # --- rotor
+    _m("bounds-radial-eccentricity", "rotor/bounds.py",
+       "return rotor.mass * rotor.rated_speed**2 * (1.0 + rotor.eccentricity / rotor.vibration_limit)",
+       "return rotor.mass * rotor.rated_speed**2 * (1.0 - rotor.eccentricity / rotor.vibration_limit)",
+       "test_bounds test_validation", "k_r >= m W^2 (1 - e/X): the unbalance bound below resonance"),
+    _m("bounds-forward-crossing", "rotor/bounds.py", "fwd = math.sqrt(K / (it - ia)) if it > ia else None",
+       "fwd = math.sqrt(K / (it + ia)) if it > ia else None", "test_bounds test_validation",
+       "the forward crossing computed with the backward inertia"),
+    _m("bounds-mgl", "rotor/bounds.py", "return rotor.mass * GRAVITY * rotor.cg_to_pivot",
+       "return rotor.mass * rotor.cg_to_pivot", "test_bounds", "m g L without g"),
+    _m("rigid-gyroscopic-sign", "rotor/rigid.py", "g[1, 1] = -1j * self.inertia_polar",
+       "g[1, 1] = 1j * self.inertia_polar", ROTOR, "forward and backward whirl swapped"),
+    _m("campbell-amplification", "rotor/campbell.py",
+       "core = 17.0 * (1.0 - 1.0 / (amplification - 1.5))",
+       "core = 17.0 * (1.0 - 1.0 / (amplification - 2.5))",
+       "test_campbell", "API 684's separation margin with the wrong offset"),
+    _m("unbalance-force-speed", "rotor/unbalance.py", "f = model.unbalance[None, :] * (w[:, :, 0] ** 2)",
+       "f = model.unbalance[None, :] * (w[:, :, 0] ** 2 + 1.0)", "test_runup",
+       "the unbalance force with a spurious static part"),
+    _m("runup-phase", "rotor/runup.py", "phase = w_start[None, :] ** 2 / (2 * acc[:, None])",
+       "phase = w_start[None, :] ** 2 / acc[:, None]", "test_runup test_integrators",
+       "the unbalance phase of a ramp W^2 / alpha instead of W^2 / (2 alpha)"),
+    _m("runup-angular-acceleration-force", "rotor/runup.py",
+       "amp = (w_mid[None, :] ** 2 - 1j * acc[:, None]) * np.exp(1j * phase)",
+       "amp = (w_mid[None, :] ** 2 + 1j * acc[:, None]) * np.exp(1j * phase)", "test_runup test_integrators",
+       "the tangential (alpha) part of the unbalance force with the wrong sign"),
+    # --- axial actuator and budget
+    _m("actuator-current-gain", "axial/actuator.py", "current_gain=2.0 * c * kN * mmf0 / u**2,",
+       "current_gain=c * kN * mmf0 / u**2,", ACTUATOR, "k_i of eq. 7 without the factor 2"),
+    _m("actuator-negative-stiffness", "axial/actuator.py", "negative_stiffness=2.0 * bias / u,",
+       "negative_stiffness=3.0 * bias / u,", ACTUATOR, "k_s = 3 F_b / u instead of 2 F_b / u"),
+    _m("actuator-leakage", "axial/actuator.py", "a = eta * active.magnet_thickness / active.magnet_mu_r",
+       "a = active.magnet_thickness / active.magnet_mu_r", ACTUATOR, "the leakage factor eta dropped"),
+    _m("budget-weight", "axial/budget.py", "weight = -design.rotor.mass * GRAVITY",
+       "weight = -design.rotor.mass", ACTUATOR, "the weight in kg instead of N"),
+    _m("budget-net-force", "axial/budget.py", "net0 = required - lin.bias_force",
+       "net0 = required + lin.bias_force", ACTUATOR, "the magnet's bias pull counted upward"),
+    _m("plant-instability-sign", "axial/plant.py",
+       "A = np.array([[0.0, 1.0], [total_stiffness / mass, 0.0]])",
+       "A = np.array([[0.0, 1.0], [-total_stiffness / mass, 0.0]])", "test_plant test_ltr",
+       "the unstable axial plant made a stable oscillator"),
+    # --- control
+    _m("ltr-low-frequency-noise", "control/ltr.py", "L_L = 1.0 / dc", "L_L = dc", CONTROL,
+       "the LTR noise shaping L_L = G(0) instead of G(0)^-1"),
+    _m("ltr-kalman-gain", "control/ltr.py", "H = S @ aug.C.T / k.reshape(-1, 1, 1)",
+       "H = S @ aug.C.T * k.reshape(-1, 1, 1)", CONTROL, "H = S C' mu instead of S C' / mu"),
+    _m("loop-phase-margin", "control/loop.py", "pm = np.angle(-np.exp(1j * phase))",
+       "pm = np.angle(np.exp(1j * phase))", CONTROL, "the phase margin not measured from -180 deg"),
+    _m("loop-lower-gain-margin", "control/loop.py", "lower = float(np.max(k[k < 1.0])) if",
+       "lower = float(np.min(k[k < 1.0])) if", CONTROL, "the lower gain margin from the wrong crossing"),
+    _m("loop-sensitivity", "control/loop.py", "S = 1.0 / (1.0 + loop)", "S = 1.0 / (1.0 - loop)", CONTROL,
+       "the sensitivity of positive feedback"),
+    _m("tustin-factor", "control/loop.py", "k = 2.0 / dt", "k = 1.0 / dt",
+       "test_ltr test_simulate test_export",
+       "Tustin's s = (z - 1) / (dt (z + 1)) without the 2"),
+    _m("robust-mode-damping", "control/robust.py", "A[2 * i + 1, 2 * i + 1] = -2 * m.damping_ratio * w",
+       "A[2 * i + 1, 2 * i + 1] = -m.damping_ratio * w", "test_robust",
+       "a structural mode with half its damping"),
+    _m("fit-rms", "control/fitting.py", "return float(np.sqrt(np.mean(rel**2))), float(np.median(rel))",
+       "return float(np.mean(rel)), float(np.median(rel))", "test_fit",
+       "the rms misfit reported as the mean"),
+    _m("disturbance-stiffness", "timedomain/disturbance.py",
+       "return np.asarray(-current_gain / t_d, dtype=np.complex128)",
+       "return np.asarray(current_gain / t_d, dtype=np.complex128)", "test_disturbance",
+       "the disturbance stiffness with the wrong sign"),
+    _m("disturbance-negative-stiffness", "timedomain/disturbance.py", "k_s = -float(f[2] - f[3]) / (2 * dg)",
+       "k_s = -float(f[2] - f[3]) / dg", "test_disturbance", "a central difference over half its span"),
+    # --- the validation page
+    _m("rows-tolerance", "report/rows.py", "agrees = abs(value - paper) <= tolerance * abs(paper)",
+       "agrees = abs(value - paper) <= 2 * tolerance * abs(paper)", "test_validation",
+       "validation rows compared at twice their tolerance"),
+)
+
+
+def _copy_tree(dest: Path) -> None:
+    for name in COPIED:
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+        elif src.exists():
+            shutil.copy2(src, dest / name)
+
+
+def _run_tests(copy: Path, tests: tuple[str, ...], timeout: float) -> tuple[bool, float, str]:
+    """(passed, seconds, last line) of pytest on the copy."""
+    env = dict(os.environ, PYTHONPATH=str(copy / "src"), PYTHONDONTWRITEBYTECODE="1")
+    env.pop("AMBDESIGN_NO_CACHE", None)
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
+    start = time.perf_counter()
+    try:
+        proc = subprocess.run(cmd, cwd=copy, env=env, capture_output=True, text=True, timeout=timeout,
+                              check=False)
+    except subprocess.TimeoutExpired:
+        return False, time.perf_counter() - start, "timed out (counted as killed)"
+    lines = [ln for ln in proc.stdout.splitlines() if ln.strip()]
+    failed = [ln.split(" - ")[0] for ln in lines if ln.startswith(("FAILED", "ERROR"))]
+    last = lines[-1] if lines else proc.stderr[-200:]
+    return proc.returncode == 0, time.perf_counter() - start, (failed[0] if failed else last)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the mutants named on the command line (all by default) and print the verdicts."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("ids", nargs="*", help="mutant ids (default: all)")
+    parser.add_argument("--list", action="store_true", help="list the mutants and exit")
+    parser.add_argument("--timeout", type=float, default=600.0, help="seconds per mutant")
+    parser.add_argument("--baseline", action="store_true", help="first run every named test file unmutated")
+    args = parser.parse_args(argv)
+    known = {m.id: m for m in MUTANTS}
+    unknown = [i for i in args.ids if i not in known]
+    if unknown:
+        parser.error(f"unknown mutant ids {unknown}; --list shows them")
+    chosen = [known[i] for i in args.ids] if args.ids else list(MUTANTS)
+    if args.list:
+        for m in chosen:
+            print(f"{m.id:34s} {m.path.removeprefix('src/ambdesign/'):28s} {m.why}")
+        return 0
+
+    killed: list[str] = []
+    survived: list[str] = []
+    stale: list[str] = []
+    with tempfile.TemporaryDirectory(prefix="ambdesign-mutants-") as tmp:
+        copy = Path(tmp)
+        _copy_tree(copy)
+        if args.baseline:
+            files = tuple(sorted({t for m in chosen for t in m.tests if (copy / t).is_file()}))
+            ok, secs, last = _run_tests(copy, files, args.timeout)
+            print(f"baseline ({len(files)} files): {'green' if ok else 'RED'} in {secs:.0f} s: {last}")
+            if not ok:
+                return 1
+        for m in chosen:
+            target = copy / m.path
+            original = target.read_text(encoding="utf-8")
+            if original.count(m.old) != 1:
+                stale.append(m.id)
+                print(f"STALE     {m.id}: snippet found {original.count(m.old)} times in {m.path}")
+                continue
+            tests = tuple(t for t in m.tests if (copy / t).is_file())
+            if not tests:
+                survived.append(m.id)
+                print(f"SURVIVED  {m.id:34s}     0 s  none of {', '.join(m.tests)} exists", flush=True)
+                continue
+            target.write_text(original.replace(m.old, m.new), encoding="utf-8")
+            try:
+                ok, secs, last = _run_tests(copy, tests, args.timeout)
+            finally:
+                target.write_text(original, encoding="utf-8")
+            (survived if ok else killed).append(m.id)
+            print(f"{'SURVIVED' if ok else 'killed  '}  {m.id:34s} {secs:5.0f} s  {last}", flush=True)
+    total = len(chosen)
+    print(f"\n{len(killed)} of {total} killed, {len(survived)} survived, {len(stale)} stale")
+    if survived:
+        print("survivors: " + ", ".join(survived))
+    if stale:
+        print("stale: " + ", ".join(stale))
+    return 0 if not survived and not stale else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
