@@ -355,12 +355,15 @@ def _rotor_model_rows(design: Design, results: Any) -> list[Row]:
             sense="above",
             unit="N m/rad",
             expect="differs",
+            # k_θ - c²/k_r = 18.0 - 1,058² / 47,000 = -5.8 N m/rad; bounds: c²/k_r from 20 to 28 N m/rad
+            bounds=(-10.0, -2.0),
             printed="k_θ > m g L: stable",
             reason=f"Table 1 stiffnesses at the force centres of the chosen rings (coupling c = "
             f"{free.coupling:,.0f} N/rad, vanishing {free.coupling_free_point * 1e3:.1f} mm above O): the "
             "coupling outweighs k_r (k_θ - m g L), the stiffness matrix is indefinite and the rotor "
             "diverges. The paper's unprinted geometry is not this one; these rings reproduce Table 1 "
-            "about O but cannot hold the rotor without O being held.",
+            "about O but cannot hold the rotor without O being held. Bounds: k_θ - c²/k_r between "
+            "-10 and -2 N m/rad (c²/k_r = 24 against k_θ = 18).",
         )
     )
     return rows
