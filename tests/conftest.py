@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Iterator
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -15,20 +17,36 @@ ROOT = Path(__file__).resolve().parents[1]
 FAN = ROOT / "configs" / "fan.yaml"
 
 
-@pytest.fixture(scope="session", autouse=True)
-def _hermetic_home(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+_SAVED_ENV: dict[str, str | None] = {}
+_HOME: list[Path] = []
+
+
+def pytest_configure(config: pytest.Config) -> None:
     """No test reads or writes the user's home or cache folders (STYLE.md: tests are hermetic).
 
-    HOME, XDG_CACHE_HOME and MPLCONFIGDIR point into the session's temporary
-    folder, also for the subprocesses the CLI tests start.
+    HOME, XDG_CACHE_HOME and MPLCONFIGDIR point into a temporary folder of the
+    session, also for the subprocesses the CLI tests start. Set here, before
+    the test modules are collected: matplotlib fixes its folders when it is
+    first imported, which a test module may do at import time.
     """
-    home = tmp_path_factory.mktemp("home")
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("HOME", str(home))
-        mp.setenv("XDG_CACHE_HOME", str(home / ".cache"))
-        mp.setenv("MPLCONFIGDIR", str(home / ".config" / "matplotlib"))
-        mp.delenv("AMBDESIGN_NO_CACHE", raising=False)
-        yield
+    home = Path(tempfile.mkdtemp(prefix="ambdesign-tests-home-"))
+    _HOME.append(home)
+    env = {"HOME": home, "XDG_CACHE_HOME": home / ".cache", "MPLCONFIGDIR": home / ".config" / "matplotlib"}
+    for key, value in env.items():
+        _SAVED_ENV[key] = os.environ.get(key)
+        os.environ[key] = str(value)
+    _SAVED_ENV["AMBDESIGN_NO_CACHE"] = os.environ.pop("AMBDESIGN_NO_CACHE", None)
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    """Give the environment back and remove the session's home folder."""
+    for key, value in _SAVED_ENV.items():
+        if value is None:
+            os.environ.pop(key, None)
+        else:
+            os.environ[key] = value
+    for home in _HOME:
+        shutil.rmtree(home, ignore_errors=True)
 
 
 @pytest.fixture(autouse=True)
@@ -67,8 +85,6 @@ def write_spec() -> object:
 
 def _write_spec(folder: Path, text: str, name: str = "spec.yaml") -> Path:
     """Write a spec into ``folder`` beside copies of the fan's data files (paths are relative)."""
-    import shutil
-
     for data in FAN.parent.glob("*.csv"):
         shutil.copy(data, folder / data.name)
     path = folder / name

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -94,16 +95,24 @@ def test_a_stale_cache_entry_is_not_trusted_across_versions(
 
 
 def test_the_tests_never_see_the_users_home(tmp_path_factory: pytest.TempPathFactory) -> None:
-    """HOME, the unit cache and matplotlib's folders all lie in pytest's temporary folder."""
+    """HOME, the unit cache and matplotlib's folders lie in the session's temporary home, not the user's."""
+    import pwd
+
     import matplotlib
 
-    base = tmp_path_factory.getbasetemp().resolve()
-    inside = [
-        Path.home(),
-        Path(os.environ["XDG_CACHE_HOME"]),
-        units._cache_path(),
-        Path(matplotlib.get_configdir()),
-        Path(matplotlib.get_cachedir()),
-    ]
-    for path in inside:
-        assert base in Path(path).resolve().parents, f"{path} is outside the test's temporary folder"
+    real_home = Path(pwd.getpwuid(os.getuid()).pw_dir).resolve()
+    home = Path(os.environ["HOME"]).resolve()
+    assert home != real_home
+    assert Path(tempfile.gettempdir()).resolve() in home.parents
+    inside = {
+        "Path.home()": Path.home(),
+        "XDG_CACHE_HOME": Path(os.environ["XDG_CACHE_HOME"]),
+        "the unit cache": units._cache_path(),
+        "matplotlib's config folder": Path(matplotlib.get_configdir()),
+        "matplotlib's cache folder": Path(matplotlib.get_cachedir()),
+    }
+    temporary = {home, tmp_path_factory.getbasetemp().resolve()}
+    for what, path in inside.items():
+        resolved = Path(path).resolve()
+        assert real_home not in resolved.parents, f"{what} is in the user's home: {resolved}"
+        assert temporary & {resolved, *resolved.parents}, f"{what} is outside the test's folders: {resolved}"
