@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import dataclasses
 
+import scipy.constants
+
 from ambdesign.model import (
     ActiveBearing,
     Analysis,
@@ -78,3 +80,35 @@ def fan_design(*, plant: Plant | None = None, **active_changes: float) -> Design
         ),
         plant=plant if plant is not None else Plant(source="identified", identified=EQ10),
     )
+
+
+# --- the paper's force law written out, independent of ambdesign.axial.actuator ---------------------
+# Yeh et al. (2015), eq. 6: F(i, z) = A2 (mu0 kappa N i + Br a)^2 / (2 mu0 (z + a)^2 (1 + A2/A1)),
+# a = eta l / mu_r; eq. 7 (its linearisation at i = 0): F_b = F(0, z0), k_i = 2 mu0 kappa N F_b / (Br a),
+# k_s = 2 F_b / (z0 + a). Tests derive their expected numbers from these lines.
+
+MU0 = scipy.constants.mu_0  # CODATA, as scipy publishes it
+G0 = scipy.constants.g  # standard gravity [m/s^2]
+
+
+def eq6_force(ab: ActiveBearing, i: float, z: float) -> float:
+    """Eq. 6: the actuator's downward pull [N] at current i [A] and gap z [m]."""
+    a = ab.leakage_factor * ab.magnet_thickness / ab.magnet_mu_r
+    mmf = MU0 * ab.current_factor * ab.turns * i + ab.remanence * a
+    ratio = ab.pole_area_outer / ab.pole_area_inner
+    return ab.pole_area_outer * mmf**2 / (2 * MU0 * (z + a) ** 2 * (1 + ratio))
+
+
+def eq6_current(ab: ActiveBearing, force: float, z: float) -> float:
+    """Eq. 6 solved for the current [A] that pulls ``force`` [N] at gap z [m] (the root with mmf > 0)."""
+    a = ab.leakage_factor * ab.magnet_thickness / ab.magnet_mu_r
+    c = ab.pole_area_outer / (2 * MU0 * (1 + ab.pole_area_outer / ab.pole_area_inner))
+    return float(((z + a) * (force / c) ** 0.5 - ab.remanence * a) / (MU0 * ab.current_factor * ab.turns))
+
+
+def eq7(ab: ActiveBearing, z: float | None = None) -> tuple[float, float, float]:
+    """Eq. 7 at gap z (default z0): (F_b [N], k_i [N/A], k_s [N/m])."""
+    z = ab.nominal_gap if z is None else z
+    a = ab.leakage_factor * ab.magnet_thickness / ab.magnet_mu_r
+    fb = eq6_force(ab, 0.0, z)
+    return fb, 2 * MU0 * ab.current_factor * ab.turns * fb / (ab.remanence * a), 2 * fb / (z + a)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,7 @@ from ambdesign.axial import actuator
 from ambdesign.axial import actuator_data as actuator_io
 from ambdesign.errors import DataError
 from ambdesign.model import MeasuredData
-from axial_fixtures import active_bearing, fan_design
+from axial_fixtures import active_bearing, eq6_force, eq7, fan_design
 
 # --- tier 1: closed forms -------------------------------------------------------------------
 
@@ -60,17 +61,18 @@ def test_bias_force_printed_value_follows_only_from_unit_leakage() -> None:
     unity = actuator.linearise(active_bearing(leakage_factor=1.0))
     corrected = actuator.linearise(active_bearing())
     assert unity.bias_force == pytest.approx(printed, abs=5e-4)
-    assert corrected.bias_force == pytest.approx(21.15, abs=5e-3)
+    assert corrected.bias_force == pytest.approx(eq7(active_bearing())[0], rel=1e-12)  # 21.153 N
     assert abs(corrected.bias_force - printed) > 0.2
 
 
 def test_current_gain_and_stiffness_at_nominal_gap() -> None:
-    unity = actuator.linearise(active_bearing(leakage_factor=1.0))
-    corrected = actuator.linearise(active_bearing())
-    assert unity.current_gain == pytest.approx(15.54, abs=5e-3)
-    assert corrected.current_gain == pytest.approx(16.25, abs=5e-3)
-    assert unity.negative_stiffness == pytest.approx(20_496, rel=1e-4)
-    assert corrected.negative_stiffness == pytest.approx(21_314, rel=1e-4)
+    # eq. 7 below the paper's eq. 7, written out in tests/axial_fixtures.py: 15.54 and 16.25 N/A,
+    # 20,496 and 21,314 N/m for eta = 1 and 0.946
+    for eta in (1.0, 0.946):
+        lin = actuator.linearise(active_bearing(leakage_factor=eta))
+        _, k_i, k_s = eq7(active_bearing(leakage_factor=eta))
+        assert lin.current_gain == pytest.approx(k_i, rel=1e-12)
+        assert lin.negative_stiffness == pytest.approx(k_s, rel=1e-12)
 
 
 def test_eq9_coefficients_follow_from_unit_leakage_at_half_a_millimetre() -> None:
@@ -78,11 +80,15 @@ def test_eq9_coefficients_follow_from_unit_leakage_at_half_a_millimetre() -> Non
     lin = actuator.linearise(active_bearing(leakage_factor=1.0), gap=0.5e-3)
     assert lin.current_gain == pytest.approx(11.9, rel=5e-3)
     assert lin.negative_stiffness + 26_300 + 74_400 == pytest.approx(114_000, rel=5e-3)
-    # while at the nominal 0.2 mm neither leakage factor does
-    for eta in (1.0, 0.946):
+    # while at the nominal 0.2 mm neither leakage factor does: k_i is 31 % / 37 % and k_s + k_p
+    # 6 % / 7 % above eq. 9 (eq. 7's 1 / (z + a)^2 and 1 / (z + a)^3 scaling, tests/axial_fixtures.py)
+    for eta, gain_ratio, stiffness_ratio in ((1.0, 1.3057, 1.0631), (0.946, 1.3652, 1.0703)):
         nominal = actuator.linearise(active_bearing(leakage_factor=eta))
-        assert nominal.current_gain / 11.9 > 1.3
-        assert (nominal.negative_stiffness + 100_700) / 114_000 > 1.06
+        _, k_i, k_s = eq7(active_bearing(leakage_factor=eta))
+        assert nominal.current_gain / 11.9 == pytest.approx(k_i / 11.9, rel=1e-12)
+        assert k_i / 11.9 == pytest.approx(gain_ratio, abs=1e-4)
+        assert (k_s + 100_700) / 114_000 == pytest.approx(stiffness_ratio, abs=1e-4)
+        assert (nominal.negative_stiffness + 100_700) / 114_000 == pytest.approx(stiffness_ratio, abs=1e-4)
 
 
 # --- tier 2: invariants -----------------------------------------------------------------------
@@ -142,13 +148,28 @@ def _synthetic(eta: float, kappa: float = 1.0, noise: float = 0.01, seed: int = 
     return actuator.ForceData(i.ravel(), z.ravel(), f.ravel(), source="synthetic")
 
 
+def _leakage_sigma(data: actuator.ForceData, eta: float, noise: float) -> float:
+    """Standard deviation of a least-squares eta under relative noise ``noise``, from the Fisher information.
+
+    sigma = noise / sqrt(sum_k (d ln F_k / d eta)^2), the derivative by central differences of eq. 6
+    written out (tests/axial_fixtures.py): independent of the fit and of its own error estimate.
+    """
+    d = 1e-6
+    up, down = active_bearing(leakage_factor=eta + d), active_bearing(leakage_factor=eta - d)
+    slope = [(math.log(eq6_force(up, i, z)) - math.log(eq6_force(down, i, z))) / (2 * d)
+             for i, z in zip(data.current, data.gap, strict=True)]
+    return noise / math.sqrt(sum(x * x for x in slope))
+
+
 @pytest.mark.parametrize("seed", [0, 5])  # 5: the F-test alone would (wrongly) keep kappa
 def test_fit_recovers_known_leakage_factor_from_noisy_data(seed: int) -> None:
     data = _synthetic(0.946, noise=0.01, seed=seed)
     start = active_bearing(leakage_factor=1.0)
     fit = actuator.fit_force(start, data)
     assert fit.correction == "none"  # eq. 6 data do not ask for the coil factor
-    assert fit.leakage_factor == pytest.approx(0.946, abs=3 * fit.leakage_factor_std)
+    sigma = _leakage_sigma(data, 0.946, 0.01)  # 0.0016 for these 40 points
+    assert fit.leakage_factor == pytest.approx(0.946, abs=3 * sigma)
+    assert 0.5 * sigma < fit.leakage_factor_std < 2 * sigma  # the fit's own error estimate is right
     assert fit.leakage_factor == pytest.approx(0.946, abs=5e-3)
     assert fit.max_error < 0.04  # 1 % noise over 40 points
     assert fit.max_error_design > fit.max_error  # eta = 1 was worse
@@ -235,7 +256,8 @@ def test_shipped_data_fit_gives_back_the_generating_leakage_factor() -> None:
     assert data.gap.max() == pytest.approx(1e-3)
     fit = actuator.fit_force(active_bearing(leakage_factor=1.0), data)
     assert fit.correction == "none"
-    assert fit.leakage_factor == pytest.approx(0.946, abs=3 * fit.leakage_factor_std)
+    sigma = _leakage_sigma(data, 0.946, 0.01)  # the generator's 1 % noise (the CSV header)
+    assert fit.leakage_factor == pytest.approx(0.946, abs=3 * sigma)
     assert fit.max_error < 0.03  # the paper's "less than 3 %"
 
 

@@ -16,7 +16,25 @@ from ambdesign.axial import actuator, budget
 from ambdesign.errors import OutputExistsError
 from ambdesign.gates import evaluate
 from ambdesign.model import Design, GateConfig, PassiveBearing, StatedBearingProperties
-from axial_fixtures import fan_design
+from axial_fixtures import G0, eq6_current, eq6_force, eq7, fan_design
+
+# The fan's numbers, derived here from Table 1 and eq. 6-7 written out (tests/axial_fixtures.py):
+AB = fan_design().active_bearing
+F_B, K_I, K_S = eq7(AB)  # 21.153 N, 16.246 N/A, 21,314 N/m at z0 = 0.2 mm, eta = 0.946
+K_P = 26_300.0 + 74_400.0  # Table 1 axial instabilities
+REQUIRED_PULL = 49.44 - 21.2 - 0.2 * G0  # Table 1 forces less the weight: 26.279 N
+STEADY_CURRENT = eq6_current(AB, REQUIRED_PULL, AB.nominal_gap)  # 0.2984 A
+
+
+def _gap_where(current: float, *, passive_moves: bool = True) -> float:
+    """The gap [m] where eq. 6 at ``current`` balances the required pull (and the passive slope k_p)."""
+    from scipy.optimize import brentq
+
+    def residual(z: float) -> float:
+        need = REQUIRED_PULL + (K_P * (z - AB.nominal_gap) if passive_moves else 0.0)
+        return eq6_force(AB, current, z) - need
+
+    return float(brentq(residual, 1e-6, 1e-3, xtol=1e-15, rtol=1e-14))
 
 AXIAL = {"actuator-direction", "steady-current", "coil-power", "current-headroom", "zero-current-gap"}
 
@@ -44,7 +62,7 @@ def test_every_force_is_listed_with_its_direction(fan: budget.AxialBudget) -> No
     assert forces["passive I"] == 49.44
     assert forces["passive II"] == -21.2
     assert forces["weight"] == pytest.approx(-0.2 * g, rel=1e-15)
-    assert forces["actuator magnet bias (i = 0)"] == pytest.approx(-21.153, abs=1e-3)
+    assert forces["actuator magnet bias (i = 0)"] == pytest.approx(-F_B, rel=1e-12)
     assert fan.net_force_zero_current == pytest.approx(sum(forces.values()), rel=1e-14)
 
 
@@ -52,7 +70,7 @@ def test_every_stiffness_is_listed_destabilising_positive(fan: budget.AxialBudge
     k = {s.name: s.stiffness for s in fan.stiffnesses}
     assert k["passive I"] == 26_300.0
     assert k["passive II"] == 74_400.0
-    assert k["actuator negative stiffness"] == pytest.approx(21_314, rel=1e-4)
+    assert k["actuator negative stiffness"] == pytest.approx(K_S, rel=1e-12)
     assert fan.passive_stiffness == 100_700.0
     assert fan.total_stiffness == pytest.approx(sum(k.values()), rel=1e-14)
 
@@ -62,13 +80,15 @@ def test_every_stiffness_is_listed_destabilising_positive(fan: budget.AxialBudge
 
 def test_fan_steady_current_power_and_headroom(fan: budget.AxialBudget) -> None:
     # 49.44 - 21.2 - m g = 26.279 N of pull against a 21.153 N magnet bias
-    assert fan.required_pull == pytest.approx(26.2787, abs=1e-4)
+    assert fan.required_pull == pytest.approx(REQUIRED_PULL, rel=1e-14)
     assert fan.pulls_one_way
-    assert fan.steady_current == pytest.approx(0.2984, abs=1e-4)
-    assert fan.steady_current_linear == pytest.approx(0.3155, abs=1e-4)  # eq. 7 overestimates by 6 %
-    assert fan.coil_power == pytest.approx(0.2984**2 * 2.0, rel=1e-3)
-    assert fan.current_headroom == pytest.approx(3.0 - fan.steady_current, rel=1e-14)
-    assert fan.headroom_fraction == pytest.approx(0.9005, abs=1e-4)
+    assert fan.steady_current == pytest.approx(STEADY_CURRENT, rel=1e-9)
+    assert fan.steady_current == pytest.approx(0.2984, abs=5e-5)  # the value printed on the validation page
+    # eq. 7's straight line overestimates the current by 6 %: (F_req - F_b) / k_i
+    assert fan.steady_current_linear == pytest.approx((REQUIRED_PULL - F_B) / K_I, rel=1e-12)
+    assert fan.coil_power == pytest.approx(STEADY_CURRENT**2 * 2.0, rel=1e-9)  # I^2 R, R = 2 ohm
+    assert fan.current_headroom == pytest.approx(3.0 - STEADY_CURRENT, rel=1e-9)
+    assert fan.headroom_fraction == pytest.approx((3.0 - STEADY_CURRENT) / 3.0, rel=1e-9)
 
 
 def test_steady_current_closes_the_budget(fan: budget.AxialBudget) -> None:
@@ -80,8 +100,9 @@ def test_steady_current_closes_the_budget(fan: budget.AxialBudget) -> None:
 
 def test_zero_current_gap(fan: budget.AxialBudget) -> None:
     ab = fan_design().active_bearing
-    assert fan.zero_current_gap == pytest.approx(0.15823e-3, abs=1e-8)
-    assert fan.zero_current_shift == pytest.approx(-41.77e-6, abs=1e-8)
+    expected = _gap_where(0.0)  # 0.158 mm: eq. 6 at i = 0 against the pull and k_p (scipy brentq)
+    assert fan.zero_current_gap == pytest.approx(expected, rel=1e-9)
+    assert fan.zero_current_shift == pytest.approx(expected - ab.nominal_gap, rel=1e-7)
     assert float(budget.residual_force(fan, ab, 0.0, fan.zero_current_gap)) == pytest.approx(0, abs=1e-9)
     # linear estimate -net / (k_s + k_p) is within 1 um
     assert fan.zero_current_shift == pytest.approx(
@@ -95,7 +116,8 @@ def test_gap_that_brings_the_steady_current_below_the_papers_tenth_of_an_ampere(
     ab = fan_design().active_bearing
     lo, hi = fan.target_gap_range
     assert fan.target_current == 0.1
-    assert hi == pytest.approx(0.17206e-3, abs=1e-8)
+    assert hi == pytest.approx(_gap_where(0.1), rel=1e-9)  # 0.172 mm
+    assert lo == pytest.approx(_gap_where(-0.1), rel=1e-9)
     assert fan.target_gap_shift == pytest.approx(hi - fan.gap, rel=1e-14)
     assert fan.target_gap_shift == pytest.approx(-27.9e-6, abs=0.1e-6)
     np.testing.assert_allclose(budget.steady_current_at(fan, ab, [lo, hi]), [-0.1, 0.1], atol=1e-10)
@@ -104,7 +126,7 @@ def test_gap_that_brings_the_steady_current_below_the_papers_tenth_of_an_ampere(
     # shimming the stator alone (rotor and passive forces fixed) would need a gap of 64 um
     flo, fhi = fan.target_gap_range_fixed_passive
     np.testing.assert_allclose(actuator.force(ab, [-0.1, 0.1], [flo, fhi]), fan.required_pull, rtol=1e-12)
-    assert fhi == pytest.approx(64.3e-6, abs=0.1e-6)
+    assert fhi == pytest.approx(_gap_where(0.1, passive_moves=False), rel=1e-9)  # 64 um
 
 
 # --- invariants and limits ---------------------------------------------------------------------------
@@ -125,8 +147,9 @@ def test_equilibrium_gap_is_nan_when_no_gap_balances() -> None:
 
 
 def test_linear_and_nonlinear_current_agree_for_a_small_imbalance() -> None:
-    # bearing I trimmed so that only 0.05 N is left for the coil
-    d = _with_bearing_I_force(49.44 - 5.125742 + 0.05)
+    # bearing I trimmed so that only 0.05 N is left for the coil: the zero-current net force is
+    # 49.44 - 21.2 - m g - F_b, so bearing I gives 49.44 - (that) + 0.05
+    d = _with_bearing_I_force(49.44 - (REQUIRED_PULL - F_B) + 0.05)
     b = Results(d)["budget"]
     assert b.net_force_zero_current == pytest.approx(0.05, abs=1e-5)
     assert b.steady_current == pytest.approx(b.steady_current_linear, rel=2e-3)
@@ -162,7 +185,7 @@ def test_fan_gates_tell_the_truth() -> None:
     assert not steady.passed
     assert steady.severity == "warning"
     assert not steady.blocking
-    assert steady.value == pytest.approx(0.2984, abs=1e-4)
+    assert steady.value == pytest.approx(STEADY_CURRENT, rel=1e-9)
     assert "-27.9 um" in steady.explanation
 
 
@@ -181,7 +204,7 @@ def test_budget_to_dict_is_json_ready(fan: budget.AxialBudget) -> None:
 
     doc = json.loads(dumps_json(fan.to_dict()))
     assert doc["forces"][0]["direction"] == "up"
-    assert doc["linearisation"]["current_gain"] == pytest.approx(16.246, abs=1e-3)
+    assert doc["linearisation"]["current_gain"] == pytest.approx(K_I, rel=1e-12)
 
 
 # --- the bundled spec and the CLI -------------------------------------------------------------------
@@ -208,7 +231,7 @@ def test_cli_budget_table_and_json(tmp_path: Path) -> None:
     out = tmp_path / "budget.json"
     assert runner.invoke(app, ["budget", "--json", str(out)]).exit_code == 0
     doc = json.loads(out.read_text())
-    assert doc["budget"]["steady_current"] == pytest.approx(0.2984, abs=1e-4)
+    assert doc["budget"]["steady_current"] == pytest.approx(STEADY_CURRENT, rel=1e-9)
     assert {g["id"] for g in doc["gates"]} == AXIAL
     again = runner.invoke(app, ["budget", "--json", str(out)])
     assert isinstance(again.exception, OutputExistsError)  # main() turns it into exit 2

@@ -13,7 +13,7 @@ from ambdesign.axial import actuator, plant
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace
 from ambdesign.model import Plant, TransferFunction
-from axial_fixtures import EQ10, active_bearing, fan_design
+from axial_fixtures import EQ10, active_bearing, eq7, fan_design
 
 
 @pytest.fixture(scope="module")
@@ -34,11 +34,12 @@ def test_physics_plant_is_eq8(fan: plant.PlantResult) -> None:
 
 
 def test_fan_physics_numbers(fan: plant.PlantResult) -> None:
-    # eta = 0.946 at 0.2 mm, k_p = 26,300 + 74,400
-    assert fan.current_gain == pytest.approx(16.246, abs=1e-3)
-    assert fan.total_stiffness == pytest.approx(122_014, abs=1)
-    assert fan.physics_unstable_pole == pytest.approx(781.07, abs=0.01)
-    assert fan.physics_dcgain == pytest.approx(1.3315e-4, rel=1e-4)
+    # eta = 0.946 at 0.2 mm (eq. 7 written out in tests/axial_fixtures.py), k_p = 26,300 + 74,400
+    _, k_i, k_s = eq7(fan_design().active_bearing)
+    assert fan.current_gain == pytest.approx(k_i, rel=1e-12)  # 16.246 N/A
+    assert fan.total_stiffness == pytest.approx(k_s + 100_700, rel=1e-12)  # 122,014 N/m
+    assert fan.physics_unstable_pole == pytest.approx(math.sqrt((k_s + 100_700) / 0.2), rel=1e-12)
+    assert fan.physics_dcgain == pytest.approx(k_i / (k_s + 100_700), rel=1e-12)  # 1.33e-4 m/A
 
 
 def test_identified_eq10_is_compared_and_sign_aligned(fan: plant.PlantResult) -> None:
@@ -49,7 +50,7 @@ def test_identified_eq10_is_compared_and_sign_aligned(fan: plant.PlantResult) ->
     assert fan.identified.dcgain() == pytest.approx(1e-4, rel=1e-9)
     assert fan.identified_unstable_pole == pytest.approx(math.sqrt(100_000 / 0.21), rel=1e-9)  # 690.07
     assert fan.gain_ratio == pytest.approx(1e-4 / fan.physics_dcgain, rel=1e-12)  # 0.751
-    assert fan.pole_ratio == pytest.approx(690.066 / 781.069, rel=1e-5)
+    assert fan.pole_ratio == pytest.approx(math.sqrt(100_000 / 0.21) / fan.physics_unstable_pole, rel=1e-9)
     assert fan.response_difference is not None
     assert fan.response_difference > 0.2
 

@@ -15,7 +15,6 @@ from typer.testing import CliRunner
 
 from ambdesign.cli.app import app, main
 from ambdesign.errors import DesignError
-from ambdesign.gates.verdict import run_check
 from ambdesign.io import dumps_json
 from ambdesign.model import Design
 from ambdesign.report import build, document, sections
@@ -67,24 +66,70 @@ def test_every_section_states_assumptions_and_equations(fan_report: document.Rep
         assert s.equations, s.id
 
 
-def test_verdict_is_the_check_document(fan_design: Design, fan_report: document.Report) -> None:
-    """The report's check.json equals `ambdesign check --json` for the same spec."""
-    expected = run_check(fan_design, spec_label="fan.yaml (bundled)").to_dict()
-    assert fan_report.check == expected
-    assert fan_report.passed == expected["passed"]
+def test_verdict_holds_the_gates_with_independent_numbers(
+    fan_design: Design, fan_report: document.Report
+) -> None:
+    """The report's check document: every gate decided by its own rule, and numbers from closed forms.
+
+    Expected values: Table 1 forces less the weight (49.44 - 21.2 - m g), eq. 6 solved for the
+    steady current (tests/axial_fixtures.py), I^2 R, the 3 A limit; m W^2, m W^2 (1 + e/X) and m g L
+    (Yeh 2015 sec. 2).
+    """
+    import math
+
+    from scipy.constants import g as gravity
+
+    from ambdesign.gates import definitions
+    from axial_fixtures import eq6_current
+
+    doc = fan_report.check
+    gates = {gt["id"]: gt for gt in doc["gates"]}
+    order = list(definitions())
+    assert [gt["id"] for gt in doc["gates"]] == sorted(gates, key=order.index)  # report order, no repeats
+    for gt in doc["gates"]:
+        value, limit = (float(gt[k]) for k in ("value", "limit"))
+        rule = value >= limit if gt["sense"] == "min" else value <= limit
+        assert gt["passed"] is (rule and not math.isnan(value)), gt["id"]
+    blocking = [gt["id"] for gt in doc["gates"] if gt["severity"] == "error" and not gt["passed"]]
+    assert doc["passed"] is (not blocking)
+    assert fan_report.passed is doc["passed"]
+
+    r, ab = fan_design.rotor, fan_design.active_bearing
+    pull = 49.44 - 21.2 - r.mass * gravity
+    current = eq6_current(ab, pull, ab.nominal_gap)
+    assert gates["actuator-direction"]["value"] == pytest.approx(pull, rel=1e-12)
+    assert gates["steady-current"]["value"] == pytest.approx(current, rel=1e-9)
+    assert gates["coil-power"]["value"] == pytest.approx(current**2 * ab.coil_resistance, rel=1e-9)
+    assert gates["current-headroom"]["value"] == pytest.approx((3.0 - current) / 3.0, rel=1e-9)
+    assert gates["radial-resonance-free"]["limit"] == pytest.approx(r.mass * r.rated_speed**2, rel=1e-12)
+    assert gates["radial-unbalance"]["limit"] == pytest.approx(
+        r.mass * r.rated_speed**2 * (1 + r.eccentricity / r.vibration_limit), rel=1e-12
+    )
+    assert gates["tilt-stability"]["limit"] == pytest.approx(r.mass * gravity * r.cg_to_pivot, rel=1e-12)
 
 
 def test_bounds_section_shows_the_bounds_result(fan_design: Design, fan_report: document.Report) -> None:
-    """Numbers in the section are the bounds analysis' values, formatted (not recomputed)."""
-    from ambdesign.analyses import Results
+    """Each bound of the section read back as a number equals its closed form (Yeh 2015 sec. 2, eq. 5)."""
+    from scipy.constants import g as gravity
 
-    b = Results(fan_design)["bounds"]
+    r = fan_design.rotor
+    w2 = r.rated_speed**2
+    mgl = r.mass * gravity * r.cg_to_pivot
+    expected = {
+        "radial, resonance-free": (r.mass * w2, "N/m"),
+        "radial, unbalance amplitude": (r.mass * w2 * (1 + r.eccentricity / r.vibration_limit), "N/m"),
+        "tilt, static stability": (mgl, "N m/rad"),
+        "tilt, crossing-free (forward)": (mgl + w2 * (r.inertia_transverse - r.inertia_polar), "N m/rad"),
+        "tilt, crossing-free (backward)": (mgl + w2 * (r.inertia_transverse + r.inertia_polar), "N m/rad"),
+    }
     sec = next(s for s in fan_report.sections if s.id == "bounds")
     table = next(x for x in sec.blocks if isinstance(x, document.Table) and x.caption.startswith("Bounds"))
-    cells = [c for row in table.rows for c in row]
-    assert sections.q(b.radial_resonance_free, "N/m") in cells
-    assert sections.q(b.tilt_crossing_free_backward, "N m/rad") in cells
-    assert "35,092 N/m" in cells
+    rows = {row[0]: row for row in table.rows}
+    for label, (value, unit) in expected.items():
+        number, _, shown_unit = rows[label][2].partition(" ")
+        assert shown_unit == unit, label
+        assert float(number.replace(",", "")) == pytest.approx(value, rel=5e-4), label  # 4 digits shown
+    assert rows["radial, resonance-free"][2] == "35,092 N/m"  # the paper's printed figure
 
 
 def test_spec_section_shows_display_units(fan_report: document.Report) -> None:

@@ -1,11 +1,18 @@
-"""Property test: any generated or mutated spec gives a Design or a SpecError, never another exception."""
+"""Property test: any generated or mutated spec gives a Design or a SpecError, never another exception.
+
+An accepted spec must also be a physical design (positive masses, inertias, gaps, limits; finite
+numbers everywhere), so that a spec wrongly accepted is seen, not only one wrongly crashing.
+"""
 
 from __future__ import annotations
 
 import copy
+import dataclasses
+import math
 from pathlib import Path
 from typing import Any
 
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -68,6 +75,39 @@ def mutated(draw: st.DrawFn) -> dict[str, Any]:
     return data
 
 
+#: fields the physics needs strictly positive (model.py docstrings; the paper's Tables 1-2 and sec. 2)
+POSITIVE = {
+    "rotor": ("mass", "inertia_transverse", "inertia_polar", "rated_speed", "bearing_gap", "vibration_limit"),
+    "active_bearing": ("pole_area_inner", "pole_area_outer", "turns", "remanence", "magnet_thickness",
+                       "magnet_mu_r", "leakage_factor", "nominal_gap", "coil_resistance", "current_limit"),
+}
+
+
+def _numbers(obj: Any, where: str = "design") -> list[tuple[str, float]]:
+    """Every float in a design's dataclass tree, with where it sits."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        fields = dataclasses.fields(obj)
+        return [n for f in fields for n in _numbers(getattr(obj, f.name), f"{where}.{f.name}")]
+    if isinstance(obj, (list, tuple)):
+        return [n for i, v in enumerate(obj) for n in _numbers(v, f"{where}[{i}]")]
+    if isinstance(obj, dict):
+        return [n for k, v in obj.items() for n in _numbers(v, f"{where}[{k!r}]")]
+    if isinstance(obj, float) and not isinstance(obj, bool):
+        return [(where, obj)]
+    return []
+
+
+def _assert_physical(design: Design) -> None:
+    """What an accepted spec must give: no NaN or infinity, and the positive fields positive."""
+    for where, x in _numbers(design):
+        assert math.isfinite(x), f"accepted a non-finite {where} = {x}"
+    for part, names in POSITIVE.items():
+        for name in names:
+            value = getattr(getattr(design, part), name)
+            assert value > 0, f"accepted {part}.{name} = {value!r}"
+    assert design.rotor.eccentricity >= 0
+
+
 def _check(text: str) -> None:
     problems: tuple[object, ...] = ()
     try:
@@ -80,6 +120,7 @@ def _check(text: str) -> None:
         assert all(str(p).startswith("fuzz.yaml") for p in problems)
     else:
         assert isinstance(result, Design)
+        _assert_physical(result)
 
 
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -98,3 +139,22 @@ def test_text_edits(pos: int, insert: str, delete: int) -> None:
 @given(st.dictionaries(st.text(max_size=10), values, max_size=5))
 def test_arbitrary_documents(data: dict[str, Any]) -> None:
     _check(yaml.safe_dump(data, allow_unicode=True))
+
+
+bad_numbers = st.one_of(
+    st.floats(max_value=0.0),
+    st.sampled_from([math.nan, math.inf, -math.inf, "0 kg", "-1 mm", "nan mm", "inf A", "-3 mm", "0"]),
+)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.sampled_from([(part, name) for part, names in POSITIVE.items() for name in names]), bad_numbers)
+def test_a_non_positive_physical_value_is_never_accepted(field: tuple[str, str], value: object) -> None:
+    """The property above can see a wrong acceptance: here every spec must be refused, and located."""
+    part, name = field
+    data = copy.deepcopy(FAN)
+    data[part][name] = value
+    text = yaml.safe_dump(data, allow_unicode=True)
+    with pytest.raises(SpecError) as info:
+        load_spec_text(text, file="fuzz.yaml", base=CONFIGS)
+    assert any(name in str(p) for p in info.value.problems), info.value.problems
