@@ -62,6 +62,17 @@ def test_paper_form_on_the_synthetic_measurement() -> None:
     assert r.median_relative_error < 0.05
 
 
+@pytest.mark.parametrize("form", ["paper", "rational"])
+def test_reported_errors_are_the_rms_and_median_of_the_misfit(form: str) -> None:
+    """rms = sqrt(mean(r^2)) and median(r) of r = |fit - data| / |data|, read from the model handed back."""
+    data = frf_io.read_frf(CSV)
+    r = fitting.fit(data.frequency, data.response, form=form, **({"order": 5} if form == "rational" else {}))
+    rel = np.abs(r.evaluate(data.frequency) - data.response) / np.abs(data.response)
+    assert np.ptp(rel) > 0.01  # a misfit that varies: rms, mean and median differ
+    assert r.rms_relative_error == pytest.approx(np.sqrt(np.mean(rel**2)), rel=1e-9)
+    assert r.median_relative_error == pytest.approx(np.median(rel), rel=1e-9)
+
+
 def test_vector_fitting_recovers_an_unstable_rational_model() -> None:
     s = 2j * np.pi * F
     poles = np.array([690.0, -900.0 + 300j, -900.0 - 300j])

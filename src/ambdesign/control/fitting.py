@@ -336,6 +336,9 @@ def fit_rational(
             i += 2
     nz = np.flatnonzero(np.abs(num) > 1e-12 * np.abs(num).max())
     num = num[nz[0] :] if nz.size else np.zeros(1)
+    # the errors of the model handed back (num / den), not of its pole-residue form: the two
+    # differ by the rounding of the conversion (0.1 % of the error on the fan's response)
+    fitted = np.polyval(num, s) / np.polyval(den, s)
     rms, med = _errors(fitted, g)
     zeros = np.roots(num) if num.size > 1 else np.zeros(0, complex)
     return FitResult(
