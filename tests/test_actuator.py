@@ -321,7 +321,7 @@ def test_cli_actuator_with_fit_json_and_plot(tmp_path: Path) -> None:
     assert "21.15 N" in result.output
     assert "leakage factor eta" in result.output
     doc = json.loads(out.read_text())
-    assert doc["actuator"]["bias_force"] == pytest.approx(21.153, abs=1e-3)
+    assert doc["actuator"]["bias_force"] == pytest.approx(eq7(active_bearing())[0], rel=1e-9)  # 21.153 N
     assert doc["plant"]["identified_sign_flipped"] is True
     assert doc["fit"]["leakage_factor"] == pytest.approx(0.946, abs=0.01)
     assert png.read_text().lstrip().startswith("<?xml")

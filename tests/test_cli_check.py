@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -51,7 +52,10 @@ def test_check_json_schema_and_determinism(tmp_path: Path, fan_fixed_path: Path)
     assert doc["model"]["note"].startswith("Assumed: fixed-point model")
     for g in doc["gates"]:
         assert {"id", "title", "passed", "severity", "value", "limit", "unit"} <= set(g)
-    assert doc["results"]["bounds"]["radial_resonance_free"] == pytest.approx(35_091.93, abs=0.01)
+    # m W_r^2 = 0.2 kg (4000 rpm)^2 = 35,091.93 N/m (Yeh 2015 sec. 2 prints 35,092)
+    assert doc["results"]["bounds"]["radial_resonance_free"] == pytest.approx(
+        0.2 * (4000 * 2 * math.pi / 60) ** 2, rel=1e-12
+    )
 
 
 def test_check_json_to_stdout() -> None:

@@ -102,15 +102,45 @@ def test_speed_does_not_enter(fan_design: Design, result: disturbance.Disturbanc
     assert np.array_equal(other.stiffness, result.stiffness)
 
 
-def test_fan_against_the_paper(result: disturbance.DisturbanceResult) -> None:
+def _stiffness_by_hand(results: Results, frequency: np.ndarray) -> np.ndarray:
+    """|k(j w)| = |k_i (1 + K G) / G| evaluated here: K and G from their state-space matrices by a
+    linear solve per frequency (not through lti.freqresp or feedback_negative)."""
+
+    def response(sys: object, s: complex) -> complex:
+        A, B, C, D = (np.asarray(getattr(sys, n), dtype=float) for n in "ABCD")
+        return complex((C @ np.linalg.solve(s * np.eye(len(A)) - A, B) + D)[0, 0])
+
+    K = results["controller"].controller
+    G = results["plant"].nominal
+    k_i = float(results["actuator"].current_gain)
+    out = []
+    for f in frequency:
+        s = 2j * np.pi * f
+        g, k = response(G, s), response(K, s)
+        out.append(abs(k_i * (1 + k * g) / g))
+    return np.array(out)
+
+
+def test_fan_against_the_paper(results: Results, result: disturbance.DisturbanceResult) -> None:
     """Paper sec. 5: "static axial stiffness is greater than 10^7 N/m" -- only below 0.73 Hz here.
 
-    ambdesign: 7.33e6 N/m at 1 Hz, 1e7 N/m at 0.733 Hz, minimum 2.63e5 N/m near 52 Hz.
+    The expected numbers are k = -k_i / T_d, T_d = G / (1 + K G), evaluated independently
+    (``_stiffness_by_hand``); ambdesign gave 7.33e6 N/m at 1 Hz, 1e7 N/m at 0.733 Hz and a minimum
+    of 2.63e5 N/m near 52 Hz when this test was written.
     """
-    assert result.static_stiffness == pytest.approx(7.33e6, rel=0.01)
-    assert result.paper_stiffness_frequency == pytest.approx(0.733, rel=0.01)
-    assert result.minimum_stiffness == pytest.approx(2.63e5, rel=0.02)
-    assert 40.0 < result.minimum_frequency < 65.0
+    from scipy.optimize import brentq
+
+    (at_1hz,) = _stiffness_by_hand(results, np.array([1.0]))
+    assert result.static_frequency == 1.0
+    assert result.static_stiffness == pytest.approx(at_1hz, rel=1e-6)
+    assert result.static_stiffness < 1e7  # the paper's claim holds only below 1 Hz
+    crossing = brentq(lambda f: _stiffness_by_hand(results, np.array([f]))[0] - 1e7, 1e-3, 1.0, xtol=1e-9)
+    assert result.paper_stiffness_frequency == pytest.approx(crossing, rel=2e-3)  # log interpolation
+    grid = result.frequency
+    by_hand = _stiffness_by_hand(results, grid)
+    np.testing.assert_allclose(result.stiffness, by_hand, rtol=1e-6)
+    assert result.minimum_stiffness == pytest.approx(by_hand.min(), rel=1e-6)
+    assert result.minimum_frequency == grid[np.argmin(by_hand)]
 
 
 def test_sine_dwell_matches_the_frequency_response(fan_design: Design, results: Results) -> None:

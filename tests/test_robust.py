@@ -341,5 +341,7 @@ def test_check_with_frf_override_runs_the_robust_gate() -> None:
     doc = json.loads(res.stdout)
     (g,) = [g for g in doc["gates"] if g["id"] == "robust-stability"]
     assert g["passed"]
+    # regression pin: the small-gain ratio at the designated 50 Hz on the synthetic response (no closed
+    # form; docs/validation.md's robust rows state the paper's claim it supports: just above 1)
     assert g["value"] == pytest.approx(1.014, abs=0.003)
     assert doc["results"]["frf"]["points"] == 601

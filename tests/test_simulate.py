@@ -87,9 +87,12 @@ def test_reference_is_critically_damped_second_order() -> None:
     slope = np.gradient(ref, t)
     assert abs(slope[0]) < 1e-3 * abs(target - start) / tau  # zero initial rate
     assert np.all(np.diff(ref) <= 0)  # monotonic: critically damped, no overshoot
-    # 2 % band: (1 + x) exp(-x) = 0.02 at x = 5.8339
+    # 2 % band: the root of (1 + x) exp(-x) = 0.02, x = 5.8339
+    from scipy.optimize import brentq
+
+    x = brentq(lambda x: (1 + x) * math.exp(-x) - 0.02, 1.0, 20.0, xtol=1e-12)
     ts = integrator.settling_time(t, ref, start=start, target=target, band=0.02)
-    assert ts == pytest.approx(5.8339 * tau, rel=1e-3)
+    assert ts == pytest.approx(x * tau, abs=t[1])  # to one sample of the grid
     step = integrator.reference_gap(t, start=start, target=target, time_constant=0.0)
     assert step[0] == start
     assert np.all(step[1:] == target)
@@ -295,16 +298,21 @@ def test_bad_inputs_raise(fan_lag: Design, lag_results: Results) -> None:
 # --------------------------------------------------------------------------- the paper
 
 
-def test_fan_liftoff_against_the_paper(lag_liftoff: simulate.LiftOffResult) -> None:
+def test_fan_liftoff_against_the_paper(fan_lag: Design, lag_liftoff: simulate.LiftOffResult) -> None:
     """Paper sec. 5, Fig. 11-12: settles within 0.3 s, peak current < 2.5 A, steady current < 0.1 A.
 
     The first two reproduce; the steady current does not: Table 1's forces leave 5.1 N for the
     actuator at the nominal gap, 0.30 A (docs/simulate.md).
     """
+    from axial_fixtures import eq6_current
+
     r = lag_liftoff
     assert r.settling_time < 0.3
     assert r.peak_current < 2.5
-    assert r.steady_current == pytest.approx(0.2986, abs=2e-3)
+    # settled at the nominal gap, the current is eq. 6 solved for Table 1's pull less the weight
+    # (0.298 A), the static force balance: an independent method
+    pull = 49.44 - 21.2 - fan_lag.rotor.mass * 9.80665
+    assert r.steady_current == pytest.approx(eq6_current(fan_lag.active_bearing, pull, 0.2e-3), rel=2e-3)
     assert r.overshoot < 0.01
 
 
