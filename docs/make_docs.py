@@ -147,7 +147,9 @@ def json_page() -> str:
         "| `passed` | true when no error-severity gate fails |",
         "| `model` | the rotor model the rotor gates ran on: `rotor` (`free` or `fixed-point`) and `note` "
         "(which model and, for the fixed-point one, the assumption and why) |",
-        "| `gates` | list of gate objects, in report order (below) |",
+        "| `gates` | list of gate objects, one for every gate ambdesign knows, in report order (below) |",
+        "| `warnings` | problems with the spec's gate settings that do not change the verdict "
+        "(a relaxation of a gate that did not run) |",
         "| `results` | the analyses the gates used, by name; SI values (below) |",
         "",
         "## Gate object",
@@ -156,14 +158,18 @@ def json_page() -> str:
         "|---|---|",
         "| `id` | stable identifier (docs/gates.md) |",
         "| `title` | short title |",
-        "| `passed` | value on the right side of the limit |",
+        "| `status` | `pass`, `fail` or `not-run` (the gate could not be evaluated, or the spec "
+        "disables it: `not_run_reason` says which) |",
+        "| `passed` | value on the right side of the limit (false when not run) |",
         "| `severity` | `error` or `warning` (after the spec's override) |",
-        "| `value`, `limit` | measured value and limit, in `unit` (SI) |",
+        "| `value`, `limit` | measured value and limit, in `unit` (SI); `value` is null when not "
+        "run, `limit` too unless the spec sets one |",
         "| `unit` | SI unit of value and limit |",
         "| `sense` | `min` (value >= limit) or `max` (value <= limit) |",
-        "| `margin` | relative margin, positive when passing |",
+        "| `margin` | relative margin, positive when passing (null when not run) |",
         "| `explanation` | one sentence on what the numbers mean |",
         "| `reason` | the spec's reason when the gate was relaxed, else null |",
+        "| `not_run_reason` | why the gate did not run (null when it ran) |",
         "",
         "## Results by analysis",
         "",

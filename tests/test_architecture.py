@@ -83,11 +83,15 @@ LAYERS: tuple[str, ...] = (
     "study",
     "plots",
     "report",
+    "api",
     "cli",
 )
 GROUND_FLOOR = {"analyses", "constants", "display", "errors", "io", "lti", "model", "units"}
 #: the package itself (version, public API facade) and ``python -m ambdesign`` stand outside the layers.
 ENTRY_POINTS = {"ambdesign", "ambdesign.__main__"}
+#: names of the package root that are plain constants: reading one is no dependency on the root's
+#: lazily re-exported API (``ambdesign.api``, imported on first attribute access, PEP 562).
+ROOT_CONSTANTS = {"__version__"}
 
 
 def _module_name(path: Path) -> str:
@@ -125,6 +129,8 @@ def _ambdesign_imports(path: Path, *, runtime_only: bool) -> set[str]:
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
             if node.module.split(".")[0] != "ambdesign":
                 continue
+            if node.module == "ambdesign" and {a.name for a in node.names} <= ROOT_CONSTANTS:
+                continue  # a constant of the package root, which imports nothing when first imported
             for alias in node.names:
                 sub = f"{node.module}.{alias.name}"
                 found.add(sub if sub in MODULES else node.module)

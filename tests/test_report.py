@@ -137,7 +137,7 @@ def test_spec_section_shows_display_units(fan_report: document.Report) -> None:
     rotor = next(x for x in sec.blocks if isinstance(x, document.Table) and x.caption == "Rotor")
     values = dict(rotor.rows)
     assert values["rated_speed"] == "4,000 rpm"
-    assert values["eccentricity"] == "85 µm"
+    assert values["eccentricity"] == "85 um"
     assert values["cg_to_pivot"] == "22 mm"
     assert values["inertia_polar"] == "0.00014 kg m²"
 

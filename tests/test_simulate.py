@@ -331,7 +331,9 @@ def test_gates_on_the_fan(fan_lag: Design, lag_results: Results,
     assert not gates["liftoff-steady-current"].passed
     assert gates["liftoff-steady-current"].severity == "warning"
     no_liftoff = dataclasses.replace(fan_lag, liftoff=None)
-    assert evaluate(no_liftoff, Results(no_liftoff), only={"liftoff-settling"}) == []
+    (skipped,) = evaluate(no_liftoff, Results(no_liftoff), only={"liftoff-settling"})
+    assert skipped.status == "not-run"
+    assert "liftoff:" in (skipped.not_run or "")
 
 
 def test_liftoff_result_is_json_ready(lag_liftoff: simulate.LiftOffResult) -> None:

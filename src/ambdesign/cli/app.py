@@ -16,7 +16,7 @@ from typing import Any
 import typer
 
 from ambdesign import __version__
-from ambdesign.cli.common import STATE, err_console
+from ambdesign.cli.common import STATE, PipeSafe, err_console, with_quiet
 
 #: command modules, in --help order.
 COMMAND_MODULES: tuple[str, ...] = (
@@ -38,7 +38,7 @@ app = typer.Typer(
         "Every SPEC argument defaults to the bundled 127 mm fan of Yeh (2015)."
     ),
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,  # --install-completion, --show-completion (typer's, for bash/zsh/fish/pwsh)
     pretty_exceptions_enable=False,
     rich_markup_mode=None,  # plain click help: rich's help formatter costs ~0.1 s of start-up
     context_settings={"help_option_names": ["-h", "--help"]},
@@ -54,7 +54,9 @@ def _version(value: bool) -> None:
 @app.callback()
 def _root(
     debug: bool = typer.Option(False, "--debug", help="Show tracebacks of errors."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress or info messages."),
+    quiet: bool = typer.Option(
+        False, "--quiet", "-q", help="No progress or info lines on stderr (also after any command)."
+    ),
     allow_data_outside: bool = typer.Option(
         False,
         "--allow-data-outside",
@@ -71,6 +73,19 @@ def _root(
 
 for _name in COMMAND_MODULES:
     importlib.import_module(_name).register(app)
+
+
+def _add_quiet(typer_app: typer.Typer) -> None:
+    """Give every command (and sub-command) its own ``-q/--quiet``."""
+    for info in typer_app.registered_commands:
+        if info.callback is not None:
+            info.callback = with_quiet(info.callback)
+    for group in typer_app.registered_groups:
+        if group.typer_instance is not None:
+            _add_quiet(group.typer_instance)
+
+
+_add_quiet(app)
 
 
 def _click_exceptions() -> tuple[Any, ...]:
@@ -106,6 +121,8 @@ def main(argv: list[str] | None = None) -> None:
     STATE.debug = "--debug" in args
     handled = _click_exceptions()
     previous = _on_signals()
+    stdout = sys.stdout
+    sys.stdout = PipeSafe(stdout)  # `ambdesign check | head` exits as usual
     try:
         with warnings.catch_warnings():
             # numpy's overflow and division warnings (and any other runtime warning of the
@@ -145,6 +162,8 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(143 if terminated else 130)
     finally:
         _restore_signals(previous)
+        sys.stdout.flush()
+        sys.stdout = stdout
     sys.exit(rv if isinstance(rv, int) else 0)
 
 

@@ -18,6 +18,7 @@ from ambdesign.cli.common import (
     print_gates,
     spec_label,
 )
+from ambdesign.cli.common import warn as print_warning
 
 if TYPE_CHECKING:
     from ambdesign.gates.verdict import CheckOutcome
@@ -115,7 +116,9 @@ def _error(line: str) -> None:
 def _print_outcome(outcome: CheckOutcome) -> None:
     from rich.markup import escape
 
-    con = console()
+    if STATE.quiet:  # -q: the verdict line and the gates that decide it, nothing else
+        _print_verdict(outcome, prefix=f"{escape(outcome.spec)}: ")
+        return
     print_gates(
         outcome.gates,
         title=f"{escape(outcome.name)}  [dim]({escape(outcome.spec)})[/dim]",
@@ -123,14 +126,30 @@ def _print_outcome(outcome: CheckOutcome) -> None:
         explain="failed",
     )
     _print_key_results(outcome)
+    _print_verdict(outcome)
+
+
+def _print_verdict(outcome: CheckOutcome, *, prefix: str = "") -> None:
+    from rich.markup import escape
+
+    con = console()
     n_err = sum(1 for g in outcome.gates if g.blocking)
-    n_warn = sum(1 for g in outcome.gates if not g.passed and g.severity == "warning")
+    n_warn = sum(1 for g in outcome.gates if g.ran and not g.passed and g.severity == "warning")
+    n_skip = sum(1 for g in outcome.gates if not g.ran)
     if outcome.passed:
         verdict = "[bold green]PASS[/bold green]"
     else:
         verdict = f"[bold red]FAIL[/bold red] ({n_err} error gate{'s' if n_err != 1 else ''})"
     warn = f", {n_warn} warning{'s' if n_warn != 1 else ''}" if n_warn else ""
-    con.print(f"verdict: {verdict}  {len(outcome.gates)} gates{warn}\n")
+    skip = f", {n_skip} not run" if n_skip else ""
+    for line in outcome.warnings:
+        print_warning(line)
+    if prefix:
+        failed = ", ".join(escape(g.id) for g in outcome.gates if g.blocking)
+        con.print(f"{prefix}{verdict}  {len(outcome.gates)} gates{warn}{skip}"
+                  + (f"; failing: {failed}" if failed else ""), soft_wrap=True)
+        return
+    con.print(f"verdict: {verdict}  {len(outcome.gates)} gates{warn}{skip}\n")
 
 
 def _print_key_results(outcome: CheckOutcome) -> None:
@@ -146,9 +165,9 @@ def _print_key_results(outcome: CheckOutcome) -> None:
         caption=outcome.model["note"] or None,
         caption_justify="left",
     )
-    t.add_column("quantity")
-    t.add_column("bound", justify="right")
-    t.add_column("design", justify="right")
+    t.add_column("quantity", overflow="fold")  # fold, never cut, in a narrow terminal
+    t.add_column("bound", justify="right", overflow="fold")
+    t.add_column("design", justify="right", overflow="fold")
     t.add_row(
         "radial, resonance-free  m W_r^2",
         f"{fmt(b['radial_resonance_free'])} N/m",

@@ -6,7 +6,9 @@ matplotlib, no pydantic at import time.
 
 from __future__ import annotations
 
+import contextlib
 import sys
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -25,6 +27,9 @@ import typer
 SPEC_ARG = typer.Argument(None, help="Spec file (default: the bundled fan).", show_default=False)
 JSON_OPT = typer.Option(None, "--json", metavar="FILE", help="Write results as JSON ('-' = stdout).")
 FORCE_OPT = typer.Option(False, "--force", help="Overwrite existing output files.")
+QUIET_OPT = typer.Option(
+    False, "--quiet", "-q", help="No progress or info lines on stderr (results and warnings stay)."
+)
 
 
 @dataclass
@@ -50,8 +55,9 @@ def console() -> Console:
 
         from rich.console import Console
 
-        # Wide enough for the gate table when piped (CI logs), the terminal's width otherwise.
-        width = None if sys.stdout.isatty() else max(shutil.get_terminal_size((120, 24)).columns, 120)
+        # The terminal's width; when piped, COLUMNS if set (CI logs, `COLUMNS=80 ambdesign check | less`),
+        # else 120 (get_terminal_size falls back to it when stdout is no terminal).
+        width = None if sys.stdout.isatty() else shutil.get_terminal_size((120, 24)).columns
         _console = Console(highlight=False, soft_wrap=False, width=width, emoji=False)
     return _console
 
@@ -138,11 +144,191 @@ def stdout_is_tty() -> bool:
     return sys.stdout.isatty()
 
 
-def gate_mark(passed: bool, severity: str) -> str:
-    """``pass`` / ``FAIL`` / ``warn`` in rich markup."""
+def show_progress() -> bool:
+    """Whether to draw progress: stderr is a terminal and not --quiet."""
+    return not STATE.quiet and err_console().is_terminal
+
+
+@contextlib.contextmanager
+def progress(description: str, total: int | None = None) -> Iterator[Callable[..., None]]:
+    """A transient rich progress line on stderr (terminal only, not --quiet).
+
+    Yields ``step(label=None, advance=1)``: ``label`` replaces the description,
+    ``advance`` moves a bar of ``total`` steps (``total`` None: a spinner with
+    the elapsed time). A no-op when progress is not shown.
+    """
+    if not show_progress():
+        yield lambda label=None, advance=1: None
+        return
+    from rich.progress import BarColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    columns: list[Any] = [SpinnerColumn(), TextColumn("{task.description}")]
+    if total is not None:
+        columns += [BarColumn(), TextColumn("{task.completed}/{task.total}")]
+    columns.append(TimeElapsedColumn())
+    with Progress(*columns, console=err_console(), transient=True) as bar:
+        task = bar.add_task(description, total=total)
+
+        def step(label: str | None = None, advance: int = 1) -> None:
+            if label is not None:
+                bar.update(task, description=f"{description}: {label}")
+            if total is not None and advance:
+                bar.advance(task, advance)
+
+        yield step
+
+
+class PipeSafe:
+    """A text stream around stdout for which a closed reader (``check | head``) is not an error.
+
+    The first write or flush that meets a broken pipe points the file
+    descriptor at the null device and drops the rest of the output, so the
+    command finishes and exits with its own code and Python's flush at exit
+    stays quiet.
+    """
+
+    def __init__(self, stream: Any) -> None:
+        self._stream = stream
+        self.closed_reader = False
+
+    def _drop(self) -> None:
+        import os
+
+        self.closed_reader = True
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self._stream.fileno())
+            os.close(devnull)
+        except (OSError, ValueError, AttributeError):  # no file descriptor (captured stream)
+            pass
+
+    def write(self, text: str) -> int:
+        if self.closed_reader:
+            return len(text)
+        try:
+            return int(self._stream.write(text))
+        except BrokenPipeError:
+            self._drop()
+            return len(text)
+
+    def flush(self) -> None:
+        if self.closed_reader:
+            return
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            self._drop()
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+def with_quiet(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """``fn`` with a ``-q/--quiet`` option (every command has one; the same as ``ambdesign -q``)."""
+    import functools
+    import inspect
+
+    sig = inspect.signature(fn)
+    if "quiet" in sig.parameters:
+        return fn
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, quiet: bool = False, **kwargs: Any) -> Any:
+        if quiet:
+            STATE.quiet = True
+        return fn(*args, **kwargs)
+
+    param = inspect.Parameter("quiet", inspect.Parameter.KEYWORD_ONLY, default=QUIET_OPT, annotation=bool)
+    wrapper.__signature__ = sig.replace(parameters=[*sig.parameters.values(), param])  # type: ignore[attr-defined]
+    wrapper.__annotations__ = {**getattr(fn, "__annotations__", {}), "quiet": bool}
+    return wrapper
+
+
+def gate_mark(passed: bool, severity: str, *, ran: bool = True) -> str:
+    """``pass`` / ``FAIL`` / ``warn`` / ``n/a`` (not run) in rich markup."""
+    if not ran:
+        return "[dim]n/a[/dim]"
     if passed:
         return "[green]pass[/green]"
     return "[bold red]FAIL[/bold red]" if severity == "error" else "[yellow]warn[/yellow]"
+
+
+def _gate_cells(g: Any) -> tuple[str, str, str, str, str]:
+    """result, gate id, value, limit, margin of one gate (plain text but the result's markup)."""
+    from rich.markup import escape
+
+    sense = ">=" if g.sense == "min" else "<="
+    ran = getattr(g, "not_run", None) is None
+    if not ran:
+        limit = "" if g.limit != g.limit else f"{sense} {display(g.limit, g.unit)}"  # NaN: no limit set
+        return gate_mark(False, g.severity, ran=False), escape(g.id), "not run", escape(limit), ""
+    return (
+        gate_mark(g.passed, g.severity),
+        escape(g.id),
+        escape(display(g.value, g.unit)),
+        escape(f"{sense} {display(g.limit, g.unit)}"),
+        escape(margin_text(g.margin, limit=g.limit, unit=g.unit)),
+    )
+
+
+def gate_table(gates: Any, *, title: str, titles: bool, width: int) -> Any:
+    """The gate table laid out for ``width`` columns; never cuts a gate id or a number.
+
+    Three layouts, the first that fits: the boxed table (with the gates' titles
+    as a last, folding column when ``titles``); a borderless table of the
+    numbers, one line per gate (the titles left out: ``check`` at 80
+    columns); one block of lines per gate (stacked), titles included.
+    """
+    from rich import box
+    from rich.console import Group
+    from rich.markup import escape
+    from rich.table import Table
+    from rich.text import Text
+
+    rows = [_gate_cells(g) for g in gates]
+    heads = ("result", "gate", "value", "limit", "margin")
+
+    def longest(i: int) -> int:
+        return max([len(heads[i])] + [Text.from_markup(r[i]).cell_len for r in rows])
+
+    widths = [longest(i) for i in range(5)]
+    # boxed: 5 (or 6) columns, each padded by 1 on both sides, plus the borders
+    boxed = sum(widths) + 3 * 5 + 1
+    if titles and boxed + 20 + 3 > width:
+        titles = False  # the titles' column would be squeezed under 20 characters: leave it out
+    if boxed <= width:
+        t = Table(title=title, title_justify="left")
+        t.add_column("result", no_wrap=True)
+        t.add_column("gate", no_wrap=True)
+        for col in ("value", "limit", "margin"):
+            t.add_column(col, justify="right", no_wrap=True)
+        if titles:
+            t.add_column("what it checks", overflow="fold", ratio=1, min_width=20)
+        for g, r in zip(gates, rows, strict=True):
+            t.add_row(*r, *([f"[dim]{escape(g.title)}[/dim]"] if titles else []))
+        return t
+    compact = sum(widths) + 4 * 2
+    if compact <= width:
+        t = Table(
+            title=title, title_justify="left", box=box.SIMPLE_HEAD, show_edge=False,
+            pad_edge=False, padding=(0, 1), collapse_padding=True,
+        )
+        t.add_column("result", no_wrap=True)
+        t.add_column("gate", no_wrap=True)
+        for col in ("value", "limit", "margin"):
+            t.add_column(col, justify="right", no_wrap=True)
+        for r in rows:
+            t.add_row(*r)
+        return t
+    parts: list[Any] = [Text.from_markup(title)]
+    for g, r in zip(gates, rows, strict=True):
+        parts.append(Text.from_markup(f"{r[0]}  [bold]{r[1]}[/bold]"))
+        for label, cell in (("value", r[2]), ("limit", r[3]), ("margin", r[4])):
+            if cell:
+                parts.append(Text.from_markup(f"  {label:6} {cell}"))
+        if titles:
+            parts.append(Text.from_markup(f"  [dim]{escape(g.title)}[/dim]"))
+    return Group(*parts)
 
 
 def print_gates(gates: Any, *, title: str = "gates", titles: bool = False, explain: str = "all") -> None:
@@ -154,41 +340,24 @@ def print_gates(gates: Any, *, title: str = "gates", titles: bool = False, expla
     title : str
         Table title.
     titles : bool
-        Add the gates' titles as a last column (``check``).
+        Add the gates' titles as a last column (``check``) when the terminal
+        is wide enough for it (:func:`gate_table`).
     explain : {"all", "failed", "none"}
-        Which gates' one-sentence explanations (and relaxation reasons) follow the table.
+        Which gates' one-sentence explanations (and relaxation reasons) follow
+        the table; ``failed`` includes the gates that did not run.
     """
     from rich.markup import escape
-    from rich.table import Table
 
-    t = Table(title=title, title_justify="left")
-    t.add_column("result", no_wrap=True)
-    t.add_column("gate", no_wrap=True)
-    for col in ("value", "limit", "margin"):
-        t.add_column(col, justify="right", no_wrap=True)
-    if titles:
-        t.add_column("what it checks", overflow="fold", ratio=1, min_width=20)
-    for g in gates:
-        sense = ">=" if g.sense == "min" else "<="
-        cells = [
-            gate_mark(g.passed, g.severity),
-            escape(g.id),
-            display(g.value, g.unit),
-            f"{sense} {display(g.limit, g.unit)}",
-            margin_text(g.margin, limit=g.limit, unit=g.unit),
-        ]
-        if titles:
-            cells.append(f"[dim]{escape(g.title)}[/dim]")
-        t.add_row(*cells)
     con = console()
-    con.print(t)
+    con.print(gate_table(gates, title=title, titles=titles, width=con.width))
     for g in gates:
-        if explain == "none" or (explain == "failed" and g.passed):
+        ran = getattr(g, "not_run", None) is None
+        if explain == "none" or (explain == "failed" and g.passed and ran):
             continue
-        style = "dim" if g.passed else ("red" if g.severity == "error" else "yellow")
-        con.print(f"[{style}]{escape(g.id)}[/{style}]: {escape(g.explanation)}", soft_wrap=True)
+        style = "dim" if (g.passed or not ran) else ("red" if g.severity == "error" else "yellow")
+        con.print(f"[{style}]{escape(g.id)}[/{style}]: {escape(g.explanation)}", soft_wrap=False)
         if g.reason:
-            con.print(f"  [dim]relaxed: {escape(g.reason)}[/dim]", soft_wrap=True)
+            con.print(f"  [dim]relaxed: {escape(g.reason)}[/dim]", soft_wrap=False)
 
 
 def reset_consoles() -> None:

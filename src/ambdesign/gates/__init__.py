@@ -4,9 +4,11 @@ A gate is a function decorated with :func:`gate` in one of the topic modules
 listed in :data:`GATE_MODULES`; adding a gate is writing that one function.
 It receives the design and the lazy :class:`~ambdesign.analyses.Results` and
 returns a :class:`Measure` (value, default limit, one sentence of
-explanation). The framework applies the user's settings from the spec
-(enabled, severity, limit, reason), decides pass/fail by the gate's sense
-(``min``: value >= limit, ``max``: value <= limit) and computes the margin.
+explanation), or :class:`NotRun` with the reason when the design lacks what it
+needs (a gate that cannot be evaluated is reported, never left out). The
+framework applies the user's settings from the spec (enabled, severity,
+limit, reason), decides pass/fail by the gate's sense (``min``: value >=
+limit, ``max``: value <= limit) and computes the margin.
 
 Gate modules import only light modules at top level; heavy calculators are
 reached through ``results``.
@@ -55,6 +57,27 @@ class Measure:
 
 
 @dataclass(frozen=True)
+class NotRun:
+    """What a gate function returns when the gate cannot be evaluated for this design.
+
+    Attributes
+    ----------
+    reason : str
+        What is missing, in the spec's terms (``"no runup: section in the spec"``).
+    """
+
+    reason: str
+
+
+GateFn = Callable[[Design, Any], "Measure | NotRun | None"]
+
+#: the reason given for a gate whose function returns None (says nothing more specific).
+NOT_APPLICABLE = "does not apply to this design"
+
+GateStatus = Literal["pass", "fail", "not-run"]
+
+
+@dataclass(frozen=True)
 class GateDef:
     """Static description of a gate.
 
@@ -71,7 +94,7 @@ class GateDef:
     severity : {"error", "warning"}
         Default severity.
     fn : callable
-        ``fn(design, results) -> Measure`` (or None when not applicable).
+        ``fn(design, results) -> Measure``, or :class:`NotRun` (None: not applicable).
     """
 
     id: str
@@ -79,7 +102,7 @@ class GateDef:
     unit: str
     sense: Sense
     severity: Severity
-    fn: Callable[[Design, Any], Measure | None]
+    fn: GateFn
 
 
 @dataclass(frozen=True)
@@ -91,9 +114,10 @@ class Gate:
     id, title, unit : str
         From the definition.
     value, limit : float
-        Measured value and the limit applied [unit].
+        Measured value and the limit applied [unit] (NaN when the gate did not
+        run; the limit is then the spec's, when it sets one).
     passed : bool
-        Whether the value is on the right side of the limit.
+        Whether the value is on the right side of the limit (False when not run).
     margin : float
         Relative margin: (value - limit) / |limit| for ``min`` gates,
         (limit - value) / |limit| for ``max`` gates; positive when passing.
@@ -104,6 +128,8 @@ class Gate:
         One sentence.
     reason : str or None
         The spec's reason when the gate was relaxed or its limit changed.
+    not_run : str or None
+        Why the gate was not evaluated (None when it ran).
     """
 
     id: str
@@ -117,17 +143,47 @@ class Gate:
     sense: Sense
     explanation: str
     reason: str | None = None
+    not_run: str | None = None
+
+    @property
+    def ran(self) -> bool:
+        """Whether the gate was evaluated."""
+        return self.not_run is None
+
+    @property
+    def status(self) -> GateStatus:
+        """``pass``, ``fail`` or ``not-run``."""
+        if self.not_run is not None:
+            return "not-run"
+        return "pass" if self.passed else "fail"
 
     @property
     def blocking(self) -> bool:
-        """True when this gate fails the design (error severity, not passed)."""
-        return self.severity == "error" and not self.passed
+        """True when this gate fails the design (error severity, evaluated, not passed)."""
+        return self.severity == "error" and self.ran and not self.passed
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict."""
+        """JSON-ready dict (``value`` and ``margin`` are null for a gate that did not run)."""
+        if self.not_run is not None:
+            return {
+                "id": self.id,
+                "title": self.title,
+                "status": "not-run",
+                "passed": False,
+                "severity": self.severity,
+                "value": None,
+                "limit": None if math.isnan(self.limit) else _json_float(self.limit),
+                "unit": self.unit,
+                "sense": self.sense,
+                "margin": None,
+                "explanation": self.explanation,
+                "reason": self.reason,
+                "not_run_reason": self.not_run,
+            }
         return {
             "id": self.id,
             "title": self.title,
+            "status": self.status,
             "passed": self.passed,
             "severity": self.severity,
             "value": _json_float(self.value),
@@ -137,6 +193,7 @@ class Gate:
             "margin": _json_float(self.margin),
             "explanation": self.explanation,
             "reason": self.reason,
+            "not_run_reason": None,
         }
 
 
@@ -149,10 +206,10 @@ _REGISTRY: dict[str, GateDef] = {}
 
 def gate(
     id: str, *, title: str, unit: str, sense: Sense, severity: Severity = "error"
-) -> Callable[[Callable[[Design, Any], Measure | None]], Callable[[Design, Any], Measure | None]]:
+) -> Callable[[GateFn], GateFn]:
     """Register a gate function (decorator)."""
 
-    def deco(fn: Callable[[Design, Any], Measure | None]) -> Callable[[Design, Any], Measure | None]:
+    def deco(fn: GateFn) -> GateFn:
         if id in _REGISTRY and _REGISTRY[id].fn is not fn:
             raise RuntimeError(f"gate id {id!r} registered twice")
         _REGISTRY[id] = GateDef(id, title, unit, sense, severity, fn)
@@ -202,6 +259,36 @@ def apply(defn: GateDef, measure: Measure, config: GateConfig | None) -> Gate:
     )
 
 
+def not_run(defn: GateDef, reason: str, config: GateConfig | None) -> Gate:
+    """The row of a gate that was not evaluated (it neither passes nor blocks)."""
+    cfg = config or GateConfig()
+    return Gate(
+        id=defn.id,
+        title=defn.title,
+        value=math.nan,
+        limit=math.nan if cfg.limit is None else cfg.limit,
+        unit=defn.unit,
+        passed=False,
+        margin=math.nan,
+        severity=cfg.severity or defn.severity,
+        sense=defn.sense,
+        explanation=f"not run: {reason}.",
+        reason=cfg.reason,
+        not_run=reason,
+    )
+
+
+def relaxed(config: GateConfig | None, defn: GateDef) -> bool:
+    """Whether the spec relaxes a gate (a reason, a limit, or a lower severity)."""
+    if config is None:
+        return False
+    return (
+        config.reason is not None
+        or config.limit is not None
+        or (config.severity is not None and config.severity != defn.severity)
+    )
+
+
 def evaluate(design: Design, results: Any, *, only: set[str] | None = None) -> list[Gate]:
     """Evaluate every enabled gate of ``design``.
 
@@ -216,8 +303,9 @@ def evaluate(design: Design, results: Any, *, only: set[str] | None = None) -> l
     Returns
     -------
     list of Gate
-        In report order; gates that do not apply to the design (their
-        function returns None) are left out.
+        Every known gate (of ``only``), in report order; a gate disabled in the
+        spec, or one that cannot be evaluated (its function returns
+        :class:`NotRun` or None), is a ``not-run`` row with the reason.
     """
     out: list[Gate] = []
     for gid, defn in definitions().items():
@@ -225,9 +313,12 @@ def evaluate(design: Design, results: Any, *, only: set[str] | None = None) -> l
             continue
         cfg = design.gates.get(gid)
         if cfg is not None and not cfg.enabled:
+            out.append(not_run(defn, f"disabled in the spec (gates.{gid}.enabled: false)", cfg))
             continue
         measure = defn.fn(design, results)
-        if measure is None:
+        if measure is None or isinstance(measure, NotRun):
+            reason = NOT_APPLICABLE if measure is None else measure.reason
+            out.append(not_run(defn, reason, cfg))
             continue
         out.append(apply(defn, measure, cfg))
     return out

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ambdesign.gates import Measure, gate
+from ambdesign.gates import Measure, NotRun, gate
 from ambdesign.model import Design
 
 #: Default smallest gain margin, as a factor in either direction (6 dB).
@@ -181,10 +181,13 @@ def recovery_error(design: Design, results: Any) -> Measure:
     unit="1",
     sense="min",
 )
-def robust_stability(design: Design, results: Any) -> Measure | None:
+def robust_stability(design: Design, results: Any) -> Measure | NotRun:
     r = results["robust"]
     if not r.available or r.test is None:
-        return None
+        return NotRun(
+            "no modelling error to test against: the spec gives neither measured.frf "
+            "nor plant.structural_modes"
+        )
     t = r.test
     ratio = float(t.ratio[0])
     source = "measured response" if r.error.source == "measured" else "structural modes"

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ambdesign.gates import Measure, gate
+from ambdesign.gates import Measure, NotRun, gate
 from ambdesign.model import Design
 
 #: Paper sec. 5: "the controller can inhibit the transiency to within 0.3 sec" [s].
@@ -22,10 +22,10 @@ PAPER_PEAK_CURRENT = 2.5
 
 
 @gate("liftoff-settling", title="Lift-off settles in time", unit="s", sense="max")
-def liftoff_settling(design: Design, results: Any) -> Measure | None:
+def liftoff_settling(design: Design, results: Any) -> Measure | NotRun:
     """Settling time of the simulated lift-off into the settling band (paper: within 0.3 s)."""
     if design.liftoff is None:
-        return None
+        return NotRun("no liftoff: section in the spec")
     r = results["liftoff"]
     rate = f"{r.sample_rate / 1e3:g} kHz" if r.sample_rate else "continuous"
     cfg = design.gates.get("liftoff-settling")
@@ -46,10 +46,10 @@ def liftoff_settling(design: Design, results: Any) -> Measure | None:
 
 
 @gate("liftoff-peak-current", title="Lift-off peak coil current", unit="A", sense="max")
-def liftoff_peak_current(design: Design, results: Any) -> Measure | None:
+def liftoff_peak_current(design: Design, results: Any) -> Measure | NotRun:
     """Peak coil current of the lift-off (paper: below 2.5 A); when clipped, the peak command."""
     if design.liftoff is None:
-        return None
+        return NotRun("no liftoff: section in the spec")
     r = results["liftoff"]
     limit = min(PAPER_PEAK_CURRENT, r.current_limit)
     if r.saturated_time > 0:
@@ -65,12 +65,12 @@ def liftoff_peak_current(design: Design, results: Any) -> Measure | None:
 
 @gate("liftoff-steady-current", title="Steady coil current after lift-off", unit="A", sense="max",
       severity="warning")
-def liftoff_steady_current(design: Design, results: Any) -> Measure | None:
+def liftoff_steady_current(design: Design, results: Any) -> Measure | NotRun:
     """Mean current over the last 10 % of the simulated lift-off: the steady current the integrator finds."""
     from ambdesign.axial.budget import PAPER_STEADY_CURRENT
 
     if design.liftoff is None:
-        return None
+        return NotRun("no liftoff: section in the spec")
     r = results["liftoff"]
     return Measure(
         abs(r.steady_current), PAPER_STEADY_CURRENT,

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ambdesign.gates import Measure, gate
+from ambdesign.gates import Measure, NotRun, gate
 from ambdesign.model import Design
 
 
@@ -24,7 +24,7 @@ from ambdesign.model import Design
     sense="max",
     severity="warning",
 )
-def earnshaw_consistency(design: Design, results: Any) -> Measure | None:
+def earnshaw_consistency(design: Design, results: Any) -> Measure | NotRun:
     """Largest |k_p - 2 k_r| / k_p over bearings with stated values."""
     worst: tuple[float, str] | None = None
     for b in design.passive_bearings:
@@ -35,7 +35,7 @@ def earnshaw_consistency(design: Design, results: Any) -> Measure | None:
         if worst is None or dev > worst[0]:
             worst = (dev, b.name)
     if worst is None:
-        return None
+        return NotRun("no passive bearing states both radial_stiffness and axial_instability")
     dev, name = worst
     return Measure(
         value=dev,

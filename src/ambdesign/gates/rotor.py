@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ambdesign.gates import Measure, gate
+from ambdesign.gates import Measure, NotRun, gate
 from ambdesign.gates.stiffness import UNSTABLE, assumption, limit_of, unstable
 from ambdesign.gates.stiffness import rpm_text as _rpm
 from ambdesign.gates.stiffness import um_text as _um
@@ -159,7 +159,7 @@ def unbalance_amplitude(design: Design, results: Any) -> Measure:
     unit="m",
     sense="max",
 )
-def runup_amplitude(design: Design, results: Any) -> Measure | None:
+def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
     r = results["runup"]
     if not r.stable:
         if r.acceleration is None and not design.runup:
@@ -179,7 +179,10 @@ def runup_amplitude(design: Design, results: Any) -> Measure | None:
             if cs.unbalance_excited and cs.speed < design.rotor.rated_speed
         ]
         if not crossed:
-            return None
+            return NotRun(
+                "no runup: acceleration or motor torque in the spec, and no unbalance-excited "
+                "critical speed below rated speed to pass"
+            )
         return Measure(
             math.nan,
             r.limit,

@@ -27,12 +27,16 @@ class CheckOutcome:
     gates : tuple of Gate
     results : dict
         Analysis name -> JSON-ready dict (SI).
+    warnings : tuple of str
+        Problems with the spec's gate settings that do not change the verdict
+        (a gate relaxed in the spec that did not run).
     """
 
     spec: str
     name: str
     gates: tuple[Gate, ...]
     results: dict[str, Any]
+    warnings: tuple[str, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -54,6 +58,7 @@ class CheckOutcome:
             "passed": self.passed,
             "model": self.model,
             "gates": [g.to_dict() for g in self.gates],
+            "warnings": list(self.warnings),
             "results": self.results,
         }
 
@@ -105,18 +110,27 @@ def run_check(
     fresh one is made. The verdict records the analyses computed by then.
     """
     from ambdesign.analyses import Results
-    from ambdesign.gates import evaluate
+    from ambdesign.gates import definitions, evaluate, relaxed
 
     if results is None:
         results = Results(design)
     results["bounds"]  # always reported, even with every gate disabled
     results["static_stability"]  # names the rotor model (and its assumption) in every verdict
     gates = evaluate(design, results, only=only)
+    defs = definitions()
+    warnings = tuple(
+        f"gates.{g.id} relaxes a gate that did not run ({g.not_run}); the relaxation has no effect"
+        for g in gates
+        if g.not_run is not None
+        and not g.not_run.startswith("disabled in the spec")
+        and relaxed(design.gates.get(g.id), defs[g.id])
+    )
     return CheckOutcome(
         spec=spec_label,
         name=design.name,
         gates=tuple(gates),
         results={k: v.to_dict() for k, v in results.computed().items()},
+        warnings=warnings,
     )
 
 
@@ -126,7 +140,8 @@ def junit_xml(outcomes: Sequence[CheckOutcome | CheckError]) -> str:
     A failing error gate is a ``<failure>`` carrying the explanation; a failing
     warning gate is ``<skipped>`` with the explanation and the spec's reason; a
     spec that could not be checked is one testcase ``spec`` with an ``<error>``
-    carrying its messages.
+    carrying its messages; a gate that did not run is ``<skipped>`` with why it
+    did not.
     """
     root = ET.Element("testsuites", name="ambdesign")
     total = failures = skipped = errors = 0
@@ -145,6 +160,13 @@ def junit_xml(outcomes: Sequence[CheckOutcome | CheckError]) -> str:
         nf = ns = 0
         for g in o.gates:
             case = ET.SubElement(suite, "testcase", classname=f"ambdesign.{o.spec}", name=g.id)
+            if not g.ran:
+                s = ET.SubElement(case, "skipped", message=f"not run: {g.not_run}")
+                s.text = f"{g.title}: not run: {g.not_run}." + (
+                    f" Relaxed: {g.reason}" if g.reason else ""
+                )
+                ns += 1
+                continue
             msg = (
                 f"{g.title}: value {g.value:.6g} {g.unit}, limit {g.limit:.6g} {g.unit} "
                 f"({'>=' if g.sense == 'min' else '<='}), margin {g.margin:+.2%}"

@@ -36,7 +36,7 @@ def _budget(ctx: Context) -> Body:
         (
             "zero-current gap",
             f"{q(b.zero_current_gap, 'mm', scale=1e3)} "
-            f"({q(b.zero_current_shift, 'µm', scale=1e6)} from nominal)",
+            f"({q(b.zero_current_shift, 'um', scale=1e6)} from nominal)",
         ),
         (
             f"gap range with |steady current| <= {q(b.target_current, 'A')}",

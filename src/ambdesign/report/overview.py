@@ -36,17 +36,20 @@ def _rings_table(title: str, rings: Sequence[Any]) -> Table:
 def _verdict(ctx: Context) -> Body:
     o = ctx.outcome
     n_err = sum(1 for g in o.gates if g.blocking)
-    warned = [g for g in o.gates if not g.passed and g.severity == "warning"]
+    warned = [g for g in o.gates if g.ran and not g.passed and g.severity == "warning"]
+    skipped = [g for g in o.gates if not g.ran]
     verdict = "PASS" if o.passed else f"FAIL ({n_err} error gate{'s' if n_err != 1 else ''})"
     blocks: list[Block] = [
         Paragraph(
-            f"Verdict: {verdict}. {len(o.gates)} gates evaluated, "
-            f"{sum(g.passed for g in o.gates)} pass, {len(warned)} fail at warning severity. "
+            f"Verdict: {verdict}. {len(o.gates) - len(skipped)} gates evaluated, "
+            f"{sum(g.passed for g in o.gates)} pass, {len(warned)} fail at warning severity"
+            + (f", {len(skipped)} not run (each with its reason)" if skipped else "")
+            + ". "
             "A design passes when no gate of error severity fails; a failing warning gate "
             "is reported without failing the design, and a gate the spec relaxed shows the "
             "designer's reason beside it."
         ),
-        gates_table(o.gates, caption="Every enabled gate (the same list as ambdesign check)"),
+        gates_table(o.gates, caption="Every gate (the same list as ambdesign check)"),
     ]
     for g in warned:
         if g.reason:

@@ -81,7 +81,7 @@ def _bounds(ctx: Context) -> Body:
         (
             "radial unbalance amplitude at rated speed (undamped)",
             "m e Ω² / |k_r - m Ω²|",
-            q(b.unbalance_amplitude, "µm", scale=1e6),
+            q(b.unbalance_amplitude, "um", scale=1e6),
         ),
     )
     blocks: list[Block] = [
@@ -248,12 +248,12 @@ def _unbalance(ctx: Context) -> Body:
     if not u.stable:
         return _unstable_body(ctx, "unbalance-amplitude", "no steady unbalance response exists")
     rows = [
-        ("eccentricity e", q(r.eccentricity, "µm", scale=1e6)),
-        ("vibration limit X", q(u.limit, "µm", scale=1e6)),
-        ("largest amplitude at rated speed", q(u.at_rated, "µm", scale=1e6)),
+        ("eccentricity e", q(r.eccentricity, "um", scale=1e6)),
+        ("vibration limit X", q(u.limit, "um", scale=1e6)),
+        ("largest amplitude at rated speed", q(u.at_rated, "um", scale=1e6)),
         (
             "largest amplitude over the operating range outside transient bands",
-            f"{q(u.worst, 'µm', scale=1e6)} at {rpm(u.worst_speed)}, plane {u.worst_plane}",
+            f"{q(u.worst, 'um', scale=1e6)} at {rpm(u.worst_speed)}, plane {u.worst_plane}",
         ),
     ]
     rows += [
@@ -280,8 +280,8 @@ def _unbalance(ctx: Context) -> Body:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"{q(u.at_rated, 'µm', scale=1e6, digits=3)} at rated speed against "
-        f"{q(u.limit, 'µm', scale=1e6, digits=3)}.",
+        summary=f"{q(u.at_rated, 'um', scale=1e6, digits=3)} at rated speed against "
+        f"{q(u.limit, 'um', scale=1e6, digits=3)}.",
         assumptions=(
             "Unbalance as a static eccentricity at the CG; the forcing m e Ω² rotates with the rotor.",
             f"Modal damping ratio {r.damping_ratio:g} (the paper gives none; undamped amplitudes are "
@@ -305,11 +305,11 @@ def _runup(ctx: Context) -> Body | Omit:
         ("ramp time 0 to rated", q(u.duration, "s")),
         (
             "peak displacement",
-            f"{q(u.peak_displacement, 'µm', scale=1e6)} at {rpm(u.peak_speed)}, plane {u.peak_plane}",
+            f"{q(u.peak_displacement, 'um', scale=1e6)} at {rpm(u.peak_speed)}, plane {u.peak_plane}",
         ),
-        ("peak radial amplitude of O", q(u.peak_radial, "µm", scale=1e6)),
+        ("peak radial amplitude of O", q(u.peak_radial, "um", scale=1e6)),
         ("peak tilt", q(u.peak_tilt, "mrad", scale=1e3)),
-        ("run-up limit", q(u.limit, "µm", scale=1e6)),
+        ("run-up limit", q(u.limit, "um", scale=1e6)),
         ("minimum acceleration keeping the peak within the limit", q(m.acceleration, "rad/s²")),
     )
     blocks: list[Block] = [
@@ -333,8 +333,8 @@ def _runup(ctx: Context) -> Body | Omit:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"peak {q(u.peak_displacement, 'µm', scale=1e6, digits=3)} against "
-        f"{q(u.limit, 'µm', scale=1e6, digits=3)}; "
+        summary=f"peak {q(u.peak_displacement, 'um', scale=1e6, digits=3)} against "
+        f"{q(u.limit, 'um', scale=1e6, digits=3)}; "
         f"minimum acceleration {q(m.acceleration, 'rad/s²', digits=3)}.",
         assumptions=(
             "Constant spin acceleration (or motor torque / polar inertia), starting at rest.",

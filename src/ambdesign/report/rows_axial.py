@@ -204,7 +204,7 @@ def _budget_rows(design: Design, results: Any) -> list[Row]:
             printed="'can be further reduced by slightly modifying the nominal air gap'",
             holds=math.isfinite(lo) and math.isfinite(hi),
             value_text=f"steady current <= {b.target_current:g} A for z0 from {lo * 1e3:.3f} to "
-            f"{hi * 1e3:.3f} mm ({b.target_gap_shift * 1e6:+.1f} µm)",
+            f"{hi * 1e3:.3f} mm ({b.target_gap_shift * 1e6:+.1f} um)",
             expect="agrees",
             reason="The budget solved on the nonlinear force law, the passive forces moving with the gap.",
         ),

@@ -285,9 +285,9 @@ def _unbalance_rows(design: Design, results: Any) -> list[Row]:
             limit=design.rotor.bearing_gap / 2 * 1e6,
             value=u.at_rated * 1e6,
             sense="below",
-            unit="µm",
+            unit="um",
             expect="agrees",
-            printed="< 250 µm (half the 0.5 mm gap)",
+            printed="< 250 um (half the 0.5 mm gap)",
             reason=f"Damped steady response (modal damping {design.rotor.damping_ratio:g}, assumed) with "
             "47,000 N/m: just inside, as the paper's 'just enough' says.",
         )

@@ -211,16 +211,18 @@ def gates_table(gates: Sequence[Any], *, caption: str) -> Table:
     """Rows of evaluated gates: result, id, value, limit, margin, severity, explanation."""
     rows = []
     for g in gates:
+        ran = getattr(g, "not_run", None) is None
         mark = "pass" if g.passed else ("FAIL" if g.severity == "error" else "warn")
         sense = ">=" if g.sense == "min" else "<="
         text = g.explanation + (f" Relaxed: {g.reason}" if g.reason else "")
+        limit = f"{sense} {display(g.limit, g.unit)}" if g.limit == g.limit else ""  # NaN: none set
         rows.append(
             (
-                mark,
+                mark if ran else "not run",
                 g.id,
-                display(g.value, g.unit),
-                f"{sense} {display(g.limit, g.unit)}",
-                margin_text(g.margin, limit=g.limit, unit=g.unit),
+                display(g.value, g.unit) if ran else "-",
+                limit,
+                margin_text(g.margin, limit=g.limit, unit=g.unit) if ran else "-",
                 g.severity,
                 text,
             )
@@ -252,7 +254,7 @@ _FIELD_UNITS: dict[str, tuple[str, float]] = {
     "inertia_transverse": ("kg m²", 1.0),
     "inertia_polar": ("kg m²", 1.0),
     "cg_to_pivot": ("mm", 1e3),
-    "eccentricity": ("µm", 1e6),
+    "eccentricity": ("um", 1e6),
     "balance_grade": ("mm/s", 1e3),
     "rated_speed": ("rpm", RPM),
     "bearing_gap": ("mm", 1e3),
@@ -287,7 +289,7 @@ _FIELD_UNITS: dict[str, tuple[str, float]] = {
     "touchdown_gap": ("mm", 1e3),
     "time_constant": ("ms", 1e3),
     "duration": ("s", 1.0),
-    "sensor_noise": ("µm", 1e6),
+    "sensor_noise": ("um", 1e6),
     "settling_band": ("", 1.0),
     "acceleration": ("rad/s²", 1.0),
     "motor_torque": ("mN m", 1e3),

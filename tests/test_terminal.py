@@ -1,0 +1,122 @@
+"""The terminal (issue 16): 80-column gate table, COLUMNS when piped, completion, -q, closed stdout."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from ambdesign.gates import gate_ids
+
+HEAVY = Path(__file__).resolve().parent / "data" / "heavy_rings.yaml"
+
+
+def _run(*args: str, columns: int | None = None) -> subprocess.CompletedProcess[str]:
+    env = dict(os.environ)
+    env.pop("COLUMNS", None)
+    if columns is not None:
+        env["COLUMNS"] = str(columns)
+    return subprocess.run(
+        [sys.executable, "-m", "ambdesign", *args], capture_output=True, text=True, env=env, check=False
+    )
+
+
+@pytest.mark.parametrize("columns", [80, 60, 40])
+@pytest.mark.parametrize("spec", [None, HEAVY], ids=["fan", "heavy"])
+def test_gate_table_fits_the_width_and_keeps_every_id_whole(columns: int, spec: Path | None) -> None:
+    """Must show: `COLUMNS=80 ambdesign check` prints no line over 80 characters and every gate id whole."""
+    proc = _run("check", *([str(spec)] if spec else []), columns=columns)
+    assert proc.returncode in (0, 1), proc.stderr
+    lines = proc.stdout.splitlines()
+    assert max(len(line) for line in lines) <= columns
+    tokens = {tok for line in lines for tok in line.split()}
+    missing = [g for g in gate_ids() if g not in tokens]
+    assert not missing, f"gate ids cut or missing at {columns} columns: {missing}"
+    assert "…" not in proc.stdout  # rich's ellipsis: nothing truncated
+
+
+def test_numbers_are_whole_at_80_columns() -> None:
+    """Every value, limit and margin of the JSON appears in the 80-column table as the wide table shows it."""
+    wide = _run("check", columns=200).stdout
+    narrow = _run("check", columns=80).stdout
+    rows = [line for line in wide.splitlines() if line.startswith("│") and "│" in line[1:]]
+    cells = [c.strip() for line in rows for c in line.strip("│").split("│")[2:5]]
+    cells = [c for c in cells if c]
+    assert len(cells) >= 3 * 20
+    for c in cells:
+        assert c in narrow, f"{c!r} is cut at 80 columns"
+
+
+def test_piped_output_follows_columns() -> None:
+    assert max(len(x) for x in _run("check", columns=100).stdout.splitlines()) == 100
+    assert max(len(x) for x in _run("check").stdout.splitlines()) <= 120  # piped without COLUMNS: 120
+
+
+def test_show_completion_prints_a_bash_script() -> None:
+    proc = _run("--show-completion", "bash")
+    assert proc.returncode == 0, proc.stderr
+    assert "complete" in proc.stdout
+    assert "_AMBDESIGN_COMPLETE" in proc.stdout
+    assert "--install-completion" in _run("--help").stdout
+
+
+def test_every_command_takes_quiet() -> None:
+    import typer
+
+    from ambdesign.cli.app import app
+
+    root = typer.main.get_command(app)
+
+    def commands(cmd: object, path: tuple[str, ...] = ()) -> list[tuple[tuple[str, ...], object]]:
+        subs = getattr(cmd, "commands", None)
+        if not subs:
+            return [(path, cmd)]
+        return [c for name, sub in subs.items() for c in commands(sub, (*path, name))]
+
+    found = commands(root)
+    assert len(found) >= 15
+    for path, cmd in found:
+        opts = {o for p in cmd.params for o in getattr(p, "opts", [])}  # type: ignore[attr-defined]
+        assert {"-q", "--quiet"} <= opts, f"ambdesign {' '.join(path)} has no -q/--quiet"
+
+
+def test_quiet_check_prints_only_the_verdict(tmp_path: Path) -> None:
+    proc = _run("check", "-q")
+    assert proc.returncode == 0
+    assert proc.stdout.splitlines() == ["fan.yaml (bundled): PASS  23 gates, 7 warnings"]
+    assert proc.stderr == ""
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    loud = _run("init", str(tmp_path / "a" / "fan.yaml"))
+    assert "wrote" in loud.stderr
+    quiet = _run("init", str(tmp_path / "b" / "fan.yaml"), "-q")
+    assert quiet.returncode == 0
+    assert quiet.stderr == ""
+    assert quiet.stdout == ""
+
+
+def test_closed_stdout_is_not_an_error() -> None:
+    """`ambdesign check | head -1`: the reader closes the pipe early; the exit code stays the verdict's.
+
+    Twelve specs print ~150 kB, more than a pipe buffers (64 kB on Linux), so
+    the writer does meet the closed pipe.
+    """
+    fan = str(Path(__file__).resolve().parents[1] / "configs" / "fan.yaml")
+    with subprocess.Popen(
+        [sys.executable, "-m", "ambdesign", "check", *[fan] * 12],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    ) as proc:
+        assert proc.stdout is not None
+        assert proc.stderr is not None
+        first = proc.stdout.readline()
+        proc.stdout.close()  # like head after one line
+        err = proc.stderr.read()
+        code = proc.wait(timeout=120)
+    assert first.startswith("Yeh (2015)")
+    assert len(_run("check", *[fan] * 12).stdout) > 65536
+    assert code == 0, err
+    assert "Traceback" not in err
+    assert "BrokenPipe" not in err
