@@ -80,9 +80,13 @@ def test_example_verdict_is_the_clis(example_namespace: dict[str, Any]) -> None:
     assert out.returncode == (0 if cli["passed"] else 1)
     assert [(g.id, g.status) for g in outcome.gates] == [(g["id"], g["status"]) for g in cli["gates"]]
     for g, c in zip(outcome.gates, cli["gates"], strict=True):
-        if c["value"] is not None:
-            assert g.value == pytest.approx(c["value"], rel=1e-12)
-            assert g.limit == pytest.approx(c["limit"], rel=1e-12)
+        for mine, theirs in ((g.value, c["value"]), (g.limit, c["limit"])):
+            if theirs is None:  # not run
+                assert g.status == "not-run"
+            elif theirs == "nan":  # JSON has no NaN: a gate with no value (an unstable rotor)
+                assert np.isnan(mine)
+            else:
+                assert mine == pytest.approx(float(theirs), rel=1e-12)
     assert "verdict:" in example_namespace["_printed"]
 
 

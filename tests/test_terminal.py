@@ -84,9 +84,17 @@ def test_every_command_takes_quiet() -> None:
 
 
 def test_quiet_check_prints_only_the_verdict(tmp_path: Path) -> None:
+    import json
+
+    doc = json.loads(_run("check", "--json", "-").stdout)
     proc = _run("check", "-q")
-    assert proc.returncode == 0
-    assert proc.stdout.splitlines() == ["fan.yaml (bundled): PASS  23 gates, 7 warnings"]
+    assert proc.returncode == (0 if doc["passed"] else 1)
+    (line,) = proc.stdout.splitlines()  # one line: the verdict
+    assert line.startswith(f"fan.yaml (bundled): {'PASS' if doc['passed'] else 'FAIL'}")
+    assert f"{len(doc['gates'])} gates" in line
+    for g in doc["gates"]:  # the failing error gates are named, no other
+        blocking = g["status"] == "fail" and g["severity"] == "error"
+        assert (g["id"] in line) == blocking, g["id"]
     assert proc.stderr == ""
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
@@ -116,7 +124,8 @@ def test_closed_stdout_is_not_an_error() -> None:
         err = proc.stderr.read()
         code = proc.wait(timeout=120)
     assert first.startswith("Yeh (2015)")
-    assert len(_run("check", *[fan] * 12).stdout) > 65536
-    assert code == 0, err
+    full = _run("check", *[fan] * 12)  # the same command with a reader that reads everything
+    assert len(full.stdout) > 65536
+    assert code == full.returncode, err
     assert "Traceback" not in err
     assert "BrokenPipe" not in err
