@@ -326,6 +326,7 @@ def test_stack_needs_exactly_one_of_z_and_bottom(extra: str) -> None:
 
 def test_earnshaw_gate_on_the_papers_stated_values() -> None:
     from ambdesign.analyses import Results
+    from ambdesign.gates import NotRun
     from ambdesign.gates.passive import earnshaw_consistency
 
     d = load_spec(FAN)
@@ -335,7 +336,9 @@ def test_earnshaw_gate_on_the_papers_stated_values() -> None:
     assert "bearing I" in m.explanation
     stripped = dataclasses.replace(
         d, passive_bearings=tuple(dataclasses.replace(b, stated=None) for b in d.passive_bearings))
-    assert earnshaw_consistency(stripped, Results(stripped)) is None
+    skipped = earnshaw_consistency(stripped, Results(stripped))
+    assert isinstance(skipped, NotRun)  # nothing stated to compare: the gate does not run, and says why
+    assert "radial_stiffness and axial_instability" in skipped.reason
 
 
 def test_cli_passive_table_study_json_and_plot(tmp_path: Path) -> None:

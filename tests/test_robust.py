@@ -199,7 +199,9 @@ def test_robust_gate_absent_without_error_model(fan_design) -> None:  # type: ig
         measured=dataclasses.replace(fan_design.measured, frf=None),
         plant=dataclasses.replace(fan_design.plant, structural_modes=()),
     )
-    assert gates.evaluate(d, Results(d), only={"robust-stability"}) == []
+    (skipped,) = gates.evaluate(d, Results(d), only={"robust-stability"})
+    assert skipped.status == "not-run"
+    assert "measured.frf" in (skipped.not_run or "")
 
 
 def test_robust_gate_fails_at_60_hz(fan_design) -> None:  # type: ignore[no-untyped-def]
