@@ -128,7 +128,7 @@ KINDS: dict[str, Kind] = {
         _k("power", "W", "1.5 W", (1e-15, 1e9), mass=1, length=2, time=-3),
         _k("compliance", "m/N", "1e-7 m/N", (1e-15, 1e3), mass=-1, time=2),
         _k("current_gain", "N/A", "16 N/A", (1e-12, 1e9), mass=1, length=1, time=-2, current=-1),
-        _k("receptance", "m/A", "1e-4 m/A", (1e-15, 1e3), mass=-1, time=2, current=1),
+        _k("receptance", "m/A", "1e-4 m/A", (1e-15, 1e3), length=1, current=-1),
     )
 }
 

@@ -1,8 +1,11 @@
 # ambdesign spec: a second, different design for the figure tests (tests/test_figures.py):
-# a heavier, faster rotor whose passive bearings are computed from their ring
-# geometry (no stated Table 1 values), with the physics plant (no identified
-# model) and no measured data (robust-stability does not run). Not a real machine:
-# every value is chosen to exercise other ranges than the bundled fan's.
+# a heavier (0.5 kg), faster (9,000 rpm) rotor whose three passive bearings are
+# computed from their ring geometry (no stated Table 1 values; a third stack 40 mm
+# below O keeps the free rotor statically stable), an identified plant of the
+# paper's eq. 10 form scaled to the heavier rotor, two structural modes (given
+# with units, "2e-5 m/A") and no measured data. Not a real machine: it fails
+# check on purpose (too little radial stiffness for 9,000 rpm) and exists to draw
+# every figure for other ranges than the bundled fan's.
 name: heavier, faster rotor on computed rings (figure-test fixture)
 
 rotor:
@@ -33,6 +36,12 @@ passive_bearings:
                   bottom: 21.865 mm, first: up, alternating: true}
     stator_stack: {count: 3, inner_radius: 16.031 mm, outer_radius: 18.031 mm, height: 2 mm,
                   bottom: 22.065 mm, first: up, alternating: true}
+  - name: III
+    remanence: 1.23 T
+    rotor_stack: {count: 4, inner_radius: 13 mm, outer_radius: 15 mm, height: 2 mm,
+                  bottom: -40 mm, first: up, alternating: true}
+    stator_stack: {count: 4, inner_radius: 16.031 mm, outer_radius: 18.031 mm, height: 2 mm,
+                  bottom: -40 mm, first: up, alternating: true}
 
 active_bearing:
   pole_area_inner: 3.14e-4 m^2
@@ -50,7 +59,13 @@ active_bearing:
   tilt_stiffness: 0.01 N*m/rad
 
 plant:
-  source: physics
+  source: identified
+  identified:
+    num: [[16], [1.98926e-4, 1]]
+    den: [[0.5, 0, -2.2e5], [1.061571e-3, 1]]
+  structural_modes:
+    - {frequency: 260 Hz, damping_ratio: 0.02, gain: "2e-5 m/A"}
+    - {frequency: 900 Hz, damping_ratio: 0.01, gain: "5e-6 m/A"}
 
 controller:
   bandwidth: 50 Hz

@@ -69,6 +69,19 @@ def _outcome(design: Design, label: str, only: set[str]) -> tuple[CheckOutcome, 
     return outcome, results
 
 
+def _frequency_option(name: str, text: str | None) -> float | None:
+    """A frequency option: a number (Hz, SI) or a quantity string (``"50 Hz"``, ``"0.1 kHz"``)."""
+    if text is None:
+        return None
+    from ambdesign.errors import AmbDesignError
+    from ambdesign.units import UnitError, to_si
+
+    try:
+        return float(to_si(text, "frequency"))
+    except UnitError as exc:
+        raise AmbDesignError(f"{name}: {exc}") from None
+
+
 def _finite_option(name: str, value: float | None, unit: str, *, at_least: float | None = None) -> None:
     """A located error (exit 2) unless ``value`` is None or a positive finite number (>= ``at_least``)."""
     from ambdesign.errors import AmbDesignError
@@ -187,8 +200,9 @@ def _print_design(d: LtrDesign, s: Any = None) -> None:
 def ltr(
     spec: Path = SPEC_ARG,
     *,
-    bandwidth: float = typer.Option(
-        None, "--bandwidth", metavar="HZ", help="Designated bandwidth f_b [Hz] (default: the spec's)."
+    bandwidth_text: str = typer.Option(
+        None, "--bandwidth", metavar="FREQ",
+        help="Designated bandwidth f_b: '50 Hz', or a number in Hz (default: the spec's).",
     ),
     recovery: float = typer.Option(
         None, "--recovery", metavar="Q", help="LTR recovery weight q (default: the spec's or automatic)."
@@ -214,6 +228,7 @@ def ltr(
     from ambdesign.io import check_outputs
 
     check_outputs(json_out, plot, export, force=force)
+    bandwidth = _frequency_option("--bandwidth", bandwidth_text)
     _finite_option("--bandwidth", bandwidth, " [Hz]")
     _finite_option("--recovery", recovery, "")
     design = _with_controller(load_design(spec, frf=frf), bandwidth=bandwidth, recovery=recovery)
@@ -349,13 +364,15 @@ def _print_sweep(s: Sweep, chosen: float) -> None:
 def sweep(
     spec: Path = SPEC_ARG,
     *,
-    low: float = typer.Option(
-        None, "--from", metavar="HZ", help="Lowest bandwidth [Hz] (default: the spec's)."
+    low_text: str = typer.Option(
+        None, "--from", metavar="FREQ", help="Lowest bandwidth, '10 Hz' or Hz (default: the spec's)."
     ),
-    high: float = typer.Option(
-        None, "--to", metavar="HZ", help="Highest bandwidth [Hz] (default: the spec's)."
+    high_text: str = typer.Option(
+        None, "--to", metavar="FREQ", help="Highest bandwidth, '100 Hz' or Hz (default: the spec's)."
     ),
-    step: float = typer.Option(None, "--step", metavar="HZ", help="Step of the sweep [Hz] (default 1)."),
+    step_text: str = typer.Option(
+        None, "--step", metavar="FREQ", help="Step of the sweep, '1 Hz' or Hz (default 1 Hz)."
+    ),
     bisect: bool = typer.Option(False, "--bisect", help="Bisect for the largest passing bandwidth instead."),
     safety_factor: float = typer.Option(
         None, "--safety-factor", metavar="X", help="Factor >= 1 on |dG| (default: the spec's)."
@@ -371,11 +388,14 @@ def sweep(
     from ambdesign.errors import AmbDesignError
     from ambdesign.io import save_figure, write_json
 
-    if bisect and step is not None:
+    if bisect and step_text is not None:
         raise AmbDesignError("expected either --step or --bisect, instead received both")
     from ambdesign.io import check_outputs
 
     check_outputs(json_out, plot, force=force)
+    low = _frequency_option("--from", low_text)
+    high = _frequency_option("--to", high_text)
+    step = _frequency_option("--step", step_text)
     _finite_option("--from", low, " [Hz]")
     _finite_option("--to", high, " [Hz]")
     _finite_option("--step", step, " [Hz]")

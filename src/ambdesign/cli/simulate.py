@@ -115,9 +115,11 @@ def liftoff(
         }, force=force)
     if plot is not None:
         from ambdesign.io import save_figure
+        from ambdesign.plots.limits import reference_limits
         from ambdesign.plots.simulate import plot_liftoff
 
-        save_figure(plot_liftoff(main, others=others), plot, force=force)
+        limits = reference_limits(design, LIFTOFF_GATES)
+        save_figure(plot_liftoff(main, others=others, limits=limits), plot, force=force)
         info(f"wrote {plot}")
     if any(g.blocking for g in gates):
         raise typer.Exit(1)
@@ -212,9 +214,11 @@ def disturbance(
         }, force=force)
     if plot is not None:
         from ambdesign.io import save_figure
+        from ambdesign.plots.limits import reference_limits
         from ambdesign.plots.simulate import plot_stiffness
 
-        save_figure(plot_stiffness(r, dwell=check), plot, force=force)
+        limits = reference_limits(design, STIFFNESS_GATES)
+        save_figure(plot_stiffness(r, dwell=check, limits=limits), plot, force=force)
         info(f"wrote {plot}")
     if any(g.blocking for g in gates):
         raise typer.Exit(1)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 from ambdesign.plots.style import COLORS, figure
@@ -12,6 +12,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+    from ambdesign.plots.limits import ReferenceLimit
     from ambdesign.timedomain.disturbance import DisturbanceResult, SineDwellResult
     from ambdesign.timedomain.liftoff import LiftOffResult
 
@@ -29,6 +30,7 @@ def plot_liftoff(
     *,
     ax: Sequence[Axes] | None = None,
     others: Sequence[LiftOffResult] = (),
+    limits: Mapping[str, ReferenceLimit] | None = None,
 ) -> Figure:
     """Gap and coil current against time during lift-off.
 
@@ -40,6 +42,9 @@ def plot_liftoff(
         (gap axes, current axes); a new two-panel figure when omitted.
     others : sequence of LiftOffResult
         Further runs (e.g. the continuous controller) drawn as thin lines.
+    limits : mapping of gate id to ReferenceLimit, optional
+        Limit lines to draw (:func:`ambdesign.plots.limits.reference_limits`:
+        the paper's only on the paper's fan, or the spec's); none by default.
 
     Returns
     -------
@@ -67,7 +72,10 @@ def plot_liftoff(
     if math.isfinite(result.settling_time):
         ax_gap.axvline(result.settling_time, color=COLORS[2], lw=1.0, ls=":",
                        label=f"settled {result.settling_time * 1e3:.0f} ms")
-    ax_gap.axvline(0.3, color=COLORS[4], lw=1.2, ls="-.", label="paper: within 0.3 s")
+    limits = limits or {}
+    if "liftoff-settling" in limits:
+        lim_t = limits["liftoff-settling"]
+        ax_gap.axvline(lim_t.value, color=COLORS[4], lw=1.2, ls="-.", label=lim_t.label)
     ax_gap.set_ylabel("actuator gap [mm]")
     ax_gap.set_title(f"lift-off from the {result.stop_side} stop "
                      f"({result.touchdown_gap * 1e3:g} mm to {g0:g} mm)")
@@ -75,8 +83,9 @@ def plot_liftoff(
     lim = result.current_limit
     ax_cur.axhline(lim, color=COLORS[7], lw=0.8, ls=":", label=f"amplifier limit ±{lim:g} A")
     ax_cur.axhline(-lim, color=COLORS[7], lw=0.8, ls=":")
-    ax_cur.axhline(2.5, color=COLORS[4], lw=1.2, ls="-.", label="paper: peak < 2.5 A")
-    ax_cur.axhline(0.1, color=COLORS[3], lw=1.2, ls="-.", label="paper: steady < 0.1 A")
+    for gid, colour in (("liftoff-peak-current", COLORS[4]), ("liftoff-steady-current", COLORS[3])):
+        if gid in limits:
+            ax_cur.axhline(limits[gid].value, color=colour, lw=1.2, ls="-.", label=limits[gid].label)
     ax_cur.set_xlabel("time [s]")
     ax_cur.set_ylabel("coil current [A]")
     ax_cur.legend(loc="best")
@@ -88,6 +97,7 @@ def plot_stiffness(
     *,
     ax: Axes | None = None,
     dwell: SineDwellResult | None = None,
+    limits: Mapping[str, ReferenceLimit] | None = None,
 ) -> Figure:
     """Dynamic axial stiffness against frequency (the paper's Figure 13).
 
@@ -97,6 +107,8 @@ def plot_stiffness(
     ax : Axes, optional
     dwell : SineDwellResult, optional
         Sine-dwell points of the time simulation, drawn as markers.
+    limits : mapping of gate id to ReferenceLimit, optional
+        The ``static-stiffness`` limit line, when given (see :func:`plot_liftoff`).
 
     Returns
     -------
@@ -111,7 +123,9 @@ def plot_stiffness(
     if dwell is not None:
         a.loglog(dwell.frequency, dwell.stiffness_time, ls="none", marker="o", mfc="none",
                  color=COLORS[1], label="sine dwell (nonlinear time simulation)")
-    a.axhline(1e7, color=COLORS[7], lw=1.0, ls="-.", label="paper: static > 1e7 N/m")
+    if limits and "static-stiffness" in limits:
+        a.axhline(limits["static-stiffness"].value, color=COLORS[7], lw=1.0, ls="-.",
+                  label=limits["static-stiffness"].label)
     a.plot([result.static_frequency], [result.static_stiffness], ls="none", marker="s",
            color=COLORS[2], label=f"{result.static_frequency:g} Hz: {result.static_stiffness:.3g} N/m")
     a.plot([result.minimum_frequency], [result.minimum_stiffness], ls="none", marker="v",
@@ -119,6 +133,6 @@ def plot_stiffness(
            label=f"minimum {result.minimum_stiffness:.3g} N/m at {result.minimum_frequency:.3g} Hz")
     a.set_xlabel("frequency [Hz]")
     a.set_ylabel("dynamic axial stiffness |k| [N/m]")
-    a.set_title("disturbance rejection: force (injected current x k_i) to position")
+    a.set_title("disturbance rejection: dynamic stiffness |F / z| (force injected as current x k_i)")
     a.legend(loc="upper center", fontsize=8)
     return fig

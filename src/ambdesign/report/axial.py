@@ -388,6 +388,7 @@ def _liftoff(ctx: Context) -> Body | Omit:
         ctx.plot(
             "ambdesign.plots.simulate:plot_liftoff",
             lo,
+            limits=_reference_limits(ctx, LIFTOFF_LIMITS),
             name="liftoff",
             caption="Lift-off: gap and reference (top) and coil current (bottom) against time "
             "(the paper's Figures 11 and 12).",
@@ -433,6 +434,7 @@ def _disturbance(ctx: Context) -> Body:
         ctx.plot(
             "ambdesign.plots.simulate:plot_stiffness",
             d,
+            limits=_reference_limits(ctx, ("static-stiffness",)),
             name="stiffness",
             caption="Dynamic axial stiffness |F/z| against frequency (the paper's Figure 13).",
         ),
@@ -460,3 +462,14 @@ def _disturbance(ctx: Context) -> Body:
             "Magnetic Bearings (2009), sec. 7.3.",
         ),
     )
+
+
+#: the gates whose limits the lift-off figure can draw
+LIFTOFF_LIMITS = ("liftoff-settling", "liftoff-peak-current", "liftoff-steady-current")
+
+
+def _reference_limits(ctx: Any, gate_ids: tuple[str, ...]) -> Any:
+    """The limit lines the figure may draw (the paper's only on the paper's fan)."""
+    from ambdesign.plots.limits import reference_limits
+
+    return reference_limits(ctx.design, gate_ids)
