@@ -180,7 +180,7 @@ def test_json_does_not_depend_on_install_location() -> None:
 
 
 @pytest.mark.parametrize(
-    "args", [("check", "--nope"), ("nope",), ("ltr", "--bandwidth", "abc"), ("check", "--quiet=3")]
+    "args", [("check", "--nope"), ("nope",), ("ltr", "--recovery", "abc"), ("check", "--quiet=3")]
 )
 def test_usage_errors_exit_2_without_traceback(args: tuple[str, ...]) -> None:
     code, _, err = run(*args)
