@@ -15,7 +15,8 @@ Rows (seconds, one run each; the machine has 2 cores):
   that the tables are identical sample for sample;
 - the stiffness-bound gates alone (fully batched) over the same samples.
 
-Run: ``python benchmarks/bench_study.py [--samples 10000] [--loop 20] [--workers-samples 1000]``.
+Run: ``python benchmarks/bench_study.py [--samples 10000] [--full-samples 10000] [--loop 20]
+[--workers-samples 1000]``.
 """
 
 from __future__ import annotations
@@ -40,7 +41,9 @@ def _timed(fn):  # type: ignore[no-untyped-def]
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--samples", type=int, default=10_000)
+    ap.add_argument("--samples", type=int, default=10_000, help="samples of the batched-bounds row")
+    ap.add_argument("--full-samples", type=int, default=10_000,
+                    help="samples of the every-gate study (reported scaled to 10,000 too)")
     ap.add_argument("--loop", type=int, default=20, help="checks in the Python-loop baseline")
     ap.add_argument("--workers-samples", type=int, default=1000, help="samples of the 1-vs-2-worker rows")
     args = ap.parse_args()
@@ -54,15 +57,15 @@ def main() -> int:
     from ambdesign.study.schema import load_study
 
     base = load_study(STUDY)
-    study = dataclasses.replace(base, samples=args.samples)
+    study = dataclasses.replace(base, samples=args.full_samples)
     n_gates = len(study.gates)
     rows: list[tuple[str, str]] = []
 
     t_study, chunks = _timed(lambda: run_chunks(study))
     result = combine(study, chunks)
-    per_study = t_study / args.samples
-    rows.append((f"study, {args.samples:,} samples x {n_gates} gates, in-process", f"{t_study:.2f} s "
-                 f"({per_study * 1e3:.2f} ms/variant)"))
+    per_study = t_study / args.full_samples
+    rows.append((f"study, {args.full_samples:,} samples x {n_gates} gates, in-process", f"{t_study:.2f} s "
+                 f"({per_study * 1e3:.2f} ms/variant, {per_study * 10_000:.0f} s scaled to 10,000)"))
 
     # the obvious way: one check per variant (spec written, loaded, checked), on the same samples
     loop_study = dataclasses.replace(base, samples=args.loop, chunk_size=args.loop)
@@ -84,12 +87,11 @@ def main() -> int:
     per_loop = t_loop / args.loop
     rows.append((
         f"Python loop of check, {args.loop} variants",
-        f"{t_loop:.2f} s ({per_loop * 1e3:.1f} ms/variant, {per_loop * args.samples:.0f} s scaled to "
-        f"{args.samples:,})",
+        f"{t_loop:.2f} s ({per_loop * 1e3:.1f} ms/variant, {per_loop * 10_000:.0f} s scaled to 10,000)",
     ))
     rows.append(("speed-up per variant", f"{per_loop / per_study:.1f}x"))
 
-    bounds = dataclasses.replace(study, gates=BOUNDS, severity=tuple(
+    bounds = dataclasses.replace(base, samples=args.samples, gates=BOUNDS, severity=tuple(
         base.severity[base.gates.index(g)] for g in BOUNDS))
     t_b, _ = _timed(lambda: run_chunks(bounds))
     rows.append((f"stiffness-bound gates only (batched), {args.samples:,} samples", f"{t_b:.2f} s"))

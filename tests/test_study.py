@@ -450,3 +450,20 @@ def test_report_has_the_study_section(tmp_path: Path) -> None:
     md, files = render_markdown(doc)
     assert "## Tolerance study" in md
     assert "figures/study-yield.png" in files
+
+
+@pytest.mark.slow  # waits out the client's 5 s connection timeout
+def test_unreachable_scheduler_is_a_located_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _study(tmp_path, """
+samples: 2
+parameters:
+  - {path: rotor.mass, distribution: normal, std: 2 %}
+gates: [radial-resonance-free]
+""")
+    with pytest.raises(SystemExit) as e:
+        main(["study", str(path), "--scheduler", "tcp://127.0.0.1:9", "--json", str(tmp_path / "j.json")])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert "--scheduler: expected a reachable Dask scheduler" in err
+    assert "Traceback" not in err
+    assert not (tmp_path / "j.json").exists()

@@ -70,7 +70,7 @@ def _run_dask(
     try:
         if scheduler is not None:
             try:
-                client = Client(scheduler, timeout="10s")
+                client = Client(scheduler, timeout="5s")
             except OSError as exc:
                 raise AmbDesignError(
                     "--scheduler: expected a reachable Dask scheduler, "
