@@ -256,7 +256,10 @@ def _print(result: StudyResult) -> None:
     worst = [w for w in result.worst(3) if not w["passed"]]
     for w in worst:
         vals = ", ".join(f"{p.path} = {display(w['values'][p.path], _unit(p.kind))}" for p in s.parameters)
-        why = w["error"] or f"{w['gate']} margin {margin_text(w['margin'])}"
+        why = w["error"] or (
+            f"{w['gate']} margin {margin_text(w['margin'])}" if math.isfinite(w["margin"])
+            else f"{w['gate']} fails without a value (see its explanation in check)"
+        )
         con.print(f"[dim]worst sample {w['sample']}: {escape(why)}; {escape(vals)}[/dim]", soft_wrap=True)
 
 

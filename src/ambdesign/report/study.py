@@ -85,7 +85,14 @@ def study_section(result: StudyResult) -> Section:
     wrows = []
     for w in worst:
         vals = ", ".join(f"{p.path} = {display(w['values'][p.path], KINDS[p.kind].si)}" for p in s.parameters)
-        why = w["error"] or (f"{w['gate']} {margin_text(w['margin'])}" if w["gate"] else "-")
+        if w["error"]:
+            why = w["error"]
+        elif not w["gate"]:
+            why = "-"
+        elif math.isfinite(w["margin"]):
+            why = f"{w['gate']} {margin_text(w['margin'])}"
+        else:
+            why = f"{w['gate']} fails without a value"
         wrows.append((str(w["sample"]), "pass" if w["passed"] else "FAIL", why, vals))
     blocks.append(Table(("sample", "result", "worst gate", "values"), tuple(wrows),
                         caption="The samples with the lowest worst margin",

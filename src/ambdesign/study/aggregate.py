@@ -115,13 +115,19 @@ class StudyResult:
         out: NDArray[np.bool_] = ok & np.array([not e for e in self.errors], dtype=bool)
         return out
 
+    def _error_margins(self) -> FloatArray:
+        """Margins of the error gates; a gate failing without a margin (NaN value) is -inf, n/a is +inf."""
+        m = self.margin[:, self.error_columns]
+        p = self.passed[:, self.error_columns]
+        return np.where(np.isnan(m), np.where(p == 0.0, -np.inf, np.inf), m)
+
     @property
     def worst_margin(self) -> FloatArray:
-        """Per sample: the smallest margin over the error gates (-inf when not evaluated)."""
-        m = self.margin[:, self.error_columns]
-        if m.shape[1] == 0:
+        """Per sample: the smallest margin over the error gates (-inf when one fails without a margin
+        or the sample could not be evaluated, +inf when no error gate applies)."""
+        filled = self._error_margins()
+        if filled.shape[1] == 0:
             return np.full(len(self.index), np.inf)
-        filled = np.where(np.isnan(m), np.inf, m)
         worst = filled.min(axis=1)
         worst[np.array([bool(e) for e in self.errors], dtype=bool)] = -np.inf
         return np.asarray(worst)
@@ -181,10 +187,10 @@ class StudyResult:
         err = self.error_columns
         ids = [g for g, e in zip(self.study.gates, err, strict=True) if e]
         out = []
+        margins = self._error_margins()
         for i in order:
-            m = self.margin[i, err]
-            filled = np.where(np.isnan(m), np.inf, m)
-            gate = ids[int(np.argmin(filled))] if ids and np.isfinite(filled.min()) else None
+            filled = margins[i]
+            gate = ids[int(np.argmin(filled))] if ids and filled.min() < np.inf else None
             out.append(
                 {
                     "sample": int(self.index[i]),
