@@ -9,12 +9,17 @@ import tempfile
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from ambdesign.model import Design
 from ambdesign.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 FAN = ROOT / "configs" / "fan.yaml"
+
+# The long fuzz run of docs/security.md: ``--hypothesis-profile=fuzz-long`` (tests/test_fuzz_cli.py
+# takes its case count from it; tests that set max_examples themselves keep theirs).
+settings.register_profile("fuzz-long", max_examples=1500, deadline=None)
 
 
 _SAVED_ENV: dict[str, str | None] = {}

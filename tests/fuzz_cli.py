@@ -27,9 +27,10 @@ ROOT = Path(__file__).resolve().parents[1]
 FAN = ROOT / "configs" / "fan.yaml"
 FAN_DATA = yaml.safe_load(FAN.read_text(encoding="utf-8"))
 
-#: per-case wall-clock bound [s]: a bundled-fan check takes ~0.2 s in-process; 20 s on a
-#: shared 2-core machine means a hang, not a slow case
-CASE_SECONDS = 20.0
+#: per-case wall-clock bound [s]: a bundled-fan check takes ~0.3 s in-process and the
+#: slowest a spec may ask (five simulations at MAX_STEPS) a few seconds; 30 s on a shared
+#: 2-core machine means a hang, not a slow case
+CASE_SECONDS = 30.0
 
 #: sections the schema lets a spec leave out
 OPTIONAL = (

@@ -144,7 +144,8 @@ def test_power_tower_unit_string_is_refused_at_once(tmp_path: Path) -> None:
     [
         ("coil_inductance: 2.12 mH", "coil_inductance: 1 nH", "active_bearing.coil_inductance"),
         ("coil_resistance: 2.0 ohm", "coil_resistance: 20000 ohm", "active_bearing.coil_inductance"),
-        ("duration: 0.5 s", "duration: 60 s", "liftoff.duration"),
+        ("duration: 0.5 s", "duration: 20 s", "liftoff.duration"),
+        ("sample_rate: 10 kHz", "sample_rate: 1 MHz", "liftoff.duration"),
     ],
 )
 def test_simulation_work_is_capped_with_a_located_error(
@@ -379,9 +380,9 @@ def test_interrupted_report_into_an_existing_report_keeps_it(tmp_path: Path) -> 
 
 
 def test_ctrl_c_during_check_prints_aborted(tmp_path: Path) -> None:
-    # a 30 s lift-off (300,000 RK4 steps, several seconds): still running when Ctrl-C comes
-    spec = spec_with(tmp_path, "duration: 0.5 s", "duration: 30 s")
-    done = _interrupt(["check", str(spec), "--json", "v.json"], signal.SIGINT, tmp_path, after=2.5)
+    # twelve specs, about 0.5 s each after start-up: still running when Ctrl-C comes
+    spec = spec_with(tmp_path, "name: Yeh", "name: Yeh")
+    done = _interrupt(["check", *[str(spec)] * 12, "--json", "v.json"], signal.SIGINT, tmp_path, after=2.5)
     assert done.returncode == 130
     assert done.stderr.strip().splitlines()[-1] == "aborted"
     assert not (tmp_path / "v.json").exists()

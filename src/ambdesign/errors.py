@@ -128,5 +128,14 @@ def numerical_error(exc: BaseException) -> NumericalError:
     )
 
 
-#: exceptions that :func:`numerical_error` turns into a message
+#: exceptions that :func:`numerical_error` turns into a message (see :func:`numerical_types`)
 NUMERICAL = (ArithmeticError, RuntimeWarning, UserWarning)
+
+
+def numerical_types() -> tuple[type[BaseException], ...]:
+    """:data:`NUMERICAL` plus numpy's LinAlgError once numpy is loaded (it is not imported here)."""
+    import sys
+
+    linalg = sys.modules.get("numpy.linalg")
+    extra = (linalg.LinAlgError,) if linalg is not None else ()
+    return (*NUMERICAL, *extra)

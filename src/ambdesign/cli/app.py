@@ -115,7 +115,7 @@ def main(argv: list[str] | None = None) -> None:
     """
     import warnings
 
-    from ambdesign.errors import NUMERICAL, AmbDesignError, Interrupted, numerical_error
+    from ambdesign.errors import AmbDesignError, Interrupted, numerical_error, numerical_types
 
     args = sys.argv[1:] if argv is None else argv
     STATE.debug = "--debug" in args
@@ -131,7 +131,7 @@ def main(argv: list[str] | None = None) -> None:
             warnings.simplefilter("error", UserWarning)
             try:
                 rv = app(args=args, standalone_mode=False, prog_name="ambdesign")
-            except NUMERICAL as exc:
+            except numerical_types() as exc:
                 if STATE.debug:
                     raise
                 raise numerical_error(exc) from exc

@@ -48,7 +48,7 @@ def check(
 ) -> None:
     """Check designs against every gate; exit 0 pass, 1 fail, 2 invalid input."""
     from ambdesign.cli.common import located
-    from ambdesign.errors import NUMERICAL, AmbDesignError, LimitError, SpecError, numerical_error
+    from ambdesign.errors import AmbDesignError, LimitError, SpecError, numerical_error, numerical_types
     from ambdesign.gates.verdict import CheckError, run_check
     from ambdesign.io import check_outputs
 
@@ -65,7 +65,7 @@ def check(
             try:
                 design = load_design(path, frf=frf)
                 outcome = run_check(design, spec_label=label)
-            except NUMERICAL as exc:
+            except numerical_types() as exc:
                 if STATE.debug:
                     raise
                 raise numerical_error(exc) from exc

@@ -195,6 +195,13 @@ def to_design(
     if ecc is None:
         assert grade is not None
         ecc = grade / r.rated_speed  # ISO 21940-11: e_per = G / Omega
+    if r.inertia_transverse <= r.mass * r.cg_to_pivot**2:
+        ctx.problem(
+            ("rotor", "inertia_transverse"),
+            "expected a transverse inertia about the pivot above m L^2 = "
+            f"{r.mass * r.cg_to_pivot**2:.4g} kg*m^2 (parallel-axis theorem: the inertia about the "
+            f"CG, I_t - m L^2, is positive), instead received {r.inertia_transverse:.4g} kg*m^2",
+        )
     rotor = m.Rotor(
         mass=r.mass,
         inertia_transverse=r.inertia_transverse,

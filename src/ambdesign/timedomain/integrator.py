@@ -46,9 +46,10 @@ _STEP_FRACTION = 0.25
 _MAX_STEP = 1.0e-4
 #: Most RK4 sub-steps per controller sample (or record period); the fan needs 1.
 MAX_SUBSTEPS = 100
-#: Most RK4 steps of one simulation, about 10 s of work; the fan's lift-off takes 5,000
-#: (docs/security.md).
-MAX_STEPS = 500_000
+#: Most RK4 steps of one simulation, a few seconds of work: 2.4 times the most the bundled
+#: fan asks (42,000, a 200 Hz sine dwell recorded at 40 kHz; its lift-off takes 5,000);
+#: a check runs at most five simulations (docs/security.md).
+MAX_STEPS = 100_000
 
 
 #: Finite-difference increments of the per-step force expansion.
