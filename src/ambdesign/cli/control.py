@@ -243,7 +243,9 @@ def ltr(
             warn(w)
     if json_out != "-":
         _print_design(d, results["sampled_loop"])
-        print_gates(list(outcome.gates), title=f"controller gates ({outcome.spec})")
+        from rich.markup import escape
+
+        print_gates(list(outcome.gates), title=f"controller gates ({escape(outcome.spec)})")
         if not rob.available:
             info("robust-stability: no measured FRF and no structural modes: not tested")
     if json_out is not None:

@@ -86,7 +86,9 @@ def report(
     )
     verdict = "[bold green]PASS[/bold green]" if doc.passed else "[bold red]FAIL[/bold red]"
     if not STATE.quiet:
-        console().print(f"verdict: {verdict}  report: {written[0]}")
+        from rich.markup import escape
+
+        console().print(f"verdict: {verdict}  report: {escape(str(written[0]))}")
     raise typer.Exit(0 if doc.passed else 1)
 
 

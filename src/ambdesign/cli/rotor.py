@@ -182,7 +182,7 @@ def _print_campbell(result: Any, spec: Path | None) -> None:
             if div
             else "a whirl mode grows (an eigenvalue has a positive real part)"
         )
-        con.print(f"[bold red]unstable:[/bold red] {why}")
+        con.print(f"[bold red]unstable:[/bold red] {escape(why)}")
 
 
 def unbalance(
@@ -326,7 +326,8 @@ def _print_runup(r: Any, spec: Path | None) -> None:
         t.add_row("peak radial (O)", f"{fmt(r.peak_radial * 1e6)} um", "translation of the pivot")
         t.add_row("peak tilt", f"{fmt(r.peak_tilt * 1e3)} mrad", "")
         for i, name in enumerate(r.plane_names):
-            t.add_row(f"peak at plane {name}", f"{fmt(float(r.displacement[:, i].max()) * 1e6)} um", "")
+            peak = fmt(float(r.displacement[:, i].max()) * 1e6)
+            t.add_row(f"peak at plane {escape(name)}", f"{peak} um", "")
         t.add_row(
             "peak (all planes)",
             f"{fmt(r.peak_displacement * 1e6)} um",
