@@ -80,11 +80,15 @@ LEAVES = numeric_leaves(FAN_DATA)
 
 
 def perturb(value: Any, decades: int, sign: int) -> Any:
-    """``value`` times ``sign * 10**decades``, keeping its unit."""
+    """``value`` times ``sign * 10**decades``, keeping its unit (a non-number, e.g. a special
+    value put there by an earlier edit, stays as it is)."""
     if isinstance(value, str):
         m = _NUMBER.match(value)
-        assert m
+        if m is None:
+            return value
         return f"{sign * float(m.group(1)) * 10.0**decades:g}{m.group(2)}"
+    if isinstance(value, bool) or not isinstance(value, int | float) or abs(value) > 1e300:
+        return value
     return sign * float(value) * 10.0**decades
 
 

@@ -229,6 +229,15 @@ def test_frf_row_count_is_bounded(tmp_path: Path) -> None:
     out = cli("check", str(spec))
     assert out.code == 2
     assert f"expected at most {MAX_POINTS:,} data rows" in out.err
+    # the case: a 1e6-row FRF (650 MB once parsed) is refused by its size, unread
+    (tmp_path / "long.csv").write_text(
+        "frequency_hz,magnitude,phase_deg\n" + "".join(f"{i + 1},1,0\n" for i in range(1_000_000))
+    )
+    t0 = time.perf_counter()
+    out = cli("check", str(spec))
+    assert time.perf_counter() - t0 < 5
+    assert out.code == 2
+    assert "expected a frequency-response CSV file of at most 10,000,000 bytes" in out.err
 
 
 # --- tracebacks that were exit 1 ---------------------------------------------------------------
