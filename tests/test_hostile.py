@@ -379,7 +379,9 @@ def test_interrupted_report_leaves_nothing(tmp_path: Path, sig: int, code: int, 
 
 def test_interrupted_report_into_an_existing_report_keeps_it(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    assert cli("report", "-o", str(out), "-q", seconds=120).code in (0, 1)  # the verdict's
+    (out / "figures").mkdir(parents=True)
+    for name in ("report.html", "report.md", "check.json", "figures/campbell.png"):
+        (out / name).write_text(f"an earlier report's {name}")
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     done = _interrupt(["report", "-o", "out", "-q", "--force"], signal.SIGTERM, tmp_path, after=3.0)
     assert done.returncode == 143
