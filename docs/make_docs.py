@@ -280,7 +280,8 @@ def security_page() -> str:
         "",
         "| input | limit |",
         "|---|---|",
-        f"| spec file | {yamlload.MAX_BYTES:,} bytes, {yamlload.MAX_NODES:,} YAML nodes after alias expansion |",
+        f"| spec file | {yamlload.MAX_BYTES:,} bytes, {yamlload.MAX_NODES:,} YAML nodes after alias "
+        "expansion |",
         f"| FRF CSV | {frf_data.MAX_BYTES:,} bytes, {frf_data.MAX_POINTS:,} rows, "
         f"{frf_data.MAX_LINE_CHARS:,} characters a line |",
         f"| actuator force CSV | {actuator_data.MAX_BYTES:,} bytes, {actuator_data.MAX_POINTS:,} rows, "
@@ -385,7 +386,9 @@ def security_page() -> str:
     return "\n".join(out) + "\n"
 
 
-PAGES = {"spec.md": spec_page, "gates.md": gates_page, "json.md": json_page, "security.md": security_page}
+PAGES = {
+    "spec.md": spec_page, "gates.md": gates_page, "json.md": json_page, "security.md": security_page,
+}
 
 README = DOCS.parent / "README.md"
 START, END = "<!-- check-output:start -->", "<!-- check-output:end -->"
