@@ -225,8 +225,9 @@ def study_json_section() -> list[str]:
         "| `not_evaluated` | samples whose gates could not be evaluated (invalid variant); "
         "they count as failing |",
         "| `worst` | the 5 lowest worst margins: `{sample, gate, margin, passed, error, values}` |",
-        "| `sensitivity` | per parameter, strongest first: `{path, rho, p_value, gates}`: Spearman's rank "
-        "correlation with the worst error-gate margin (and with each gate's margin) |",
+        "| `sensitivity` | per parameter, strongest first: `{path, rho, p_value, gates, drives}`: Spearman's "
+        "rank correlation with the worst error-gate margin, with each gate's margin, and the gate some "
+        "sample fails that it moves most |",
         "| `pareto` | with two `objectives`: `{objectives, samples}`, the samples on the Pareto front |",
         "",
         "### Yield object",

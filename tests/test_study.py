@@ -69,6 +69,10 @@ gates: [radial-resonance-free]
     assert speed.min() >= 3000
     assert speed.max() <= 5000
     np.testing.assert_array_equal(r.passed[:, 0] == 1.0, speed <= w_c)
+    # the margin k_r / (m W^2) - 1 falls monotonically with speed: rank correlation exactly -1
+    sens = r.sensitivity()[0]
+    assert sens["rho"] == pytest.approx(-1.0)
+    assert sens["drives"] == "radial-resonance-free"
 
 
 def test_normal_mass_yield_is_normal_cdf(tmp_path: Path) -> None:

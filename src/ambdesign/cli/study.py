@@ -242,10 +242,10 @@ def _print(result: StudyResult) -> None:
         st.add_column("parameter")
         st.add_column("rho", justify="right")
         st.add_column("p-value", justify="right")
-        st.add_column("strongest gate", justify="left")
+        st.add_column("failing gate it moves most", justify="left")
         for x in sens:
             gates = {g: r for g, r in x["gates"].items() if not math.isnan(r)}
-            top = max(gates, key=lambda g: abs(gates[g])) if gates else ""
+            top = x["drives"] or ""
             st.add_row(
                 escape(x["path"]),
                 f"{x['rho']:+.3f}",

@@ -75,10 +75,11 @@ def study_section(result: StudyResult) -> Section:
         srows = []
         for x in sens:
             gates = {g: r for g, r in x["gates"].items() if not math.isnan(r)}
-            top = max(gates, key=lambda g: abs(gates[g])) if gates else "-"
+            top = x["drives"]
             srows.append((x["path"], f"{x['rho']:+.3f}", f"{x['p_value']:.2g}",
-                          f"{top} ({gates[top]:+.2f})" if gates else "-"))
-        blocks.append(Table(("parameter", "Spearman rho", "p-value", "gate it moves most"), tuple(srows),
+                          f"{top} ({gates[top]:+.2f})" if top else "-"))
+        blocks.append(Table(("parameter", "Spearman rho", "p-value", "failing gate it moves most"),
+                            tuple(srows),
                             caption="What drives the worst error-gate margin (rank correlation)",
                             numeric=(False, True, True, False)))
     worst = result.worst(5)

@@ -151,7 +151,8 @@ class StudyResult:
         Returns
         -------
         list of dict
-            ``{"path", "rho", "p_value", "gates": {id: rho}}``, strongest first;
+            ``{"path", "rho", "p_value", "gates": {id: rho}, "drives": id}``, strongest first
+            (``drives``: the gate some sample fails that the parameter moves most, or None);
             rho is NaN when a parameter or the margin does not vary.
         """
         from scipy.stats import spearmanr
@@ -172,14 +173,22 @@ class StudyResult:
             return float(r.statistic), float(r.pvalue)
 
         out: list[dict[str, Any]] = []
+        failing_ids = self._failing_gates()
         for j, p in enumerate(self.study.parameters):
             r, pv = rho(self.values[:, j], worst)
             gates = {
                 gid: rho(self.values[:, j], self.margin[:, g])[0] for g, gid in enumerate(self.study.gates)
             }
-            out.append({"path": p.path, "rho": r, "p_value": pv, "gates": gates})
+            # the failing gate (some sample fails it) this parameter moves most: what it drives
+            failing = {g: v for g, v in gates.items() if not math.isnan(v) and g in failing_ids}
+            drives = max(failing, key=lambda g: abs(failing[g])) if failing else None
+            out.append({"path": p.path, "rho": r, "p_value": pv, "gates": gates, "drives": drives})
         out.sort(key=lambda d: -abs(float(d["rho"])) if math.isfinite(float(d["rho"])) else 1.0)
         return out
+
+    def _failing_gates(self) -> set[str]:
+        """Gates that some sample fails."""
+        return {gid for j, gid in enumerate(self.study.gates) if (self.passed[:, j] == 0.0).any()}
 
     def worst(self, count: int = 5) -> list[dict[str, Any]]:
         """The samples with the lowest worst margin: sample, gate, margin, values [SI]."""
