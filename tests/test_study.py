@@ -488,3 +488,23 @@ gates: [radial-resonance-free]
     assert r.overall().passed == 0
     assert np.isneginf(r.worst_margin).all()
     assert r.worst(1)[0]["gate"] == "radial-resonance-free"
+
+
+def test_variants_with_one_plant_share_one_controller_design(fan_design) -> None:  # type: ignore[no-untyped-def]
+    """The controller's batch entry point designs once per distinct (plant, settings, grid)."""
+    import dataclasses as dc
+
+    from ambdesign.analyses import Results, compute_batch
+
+    heavier = dc.replace(fan_design, rotor=dc.replace(fan_design.rotor, mass=0.21))
+    faster = dc.replace(fan_design, controller=dc.replace(fan_design.controller, bandwidth=40.0))
+    batch = [Results(d) for d in (fan_design, heavier, faster)]
+    compute_batch(batch, ["controller"])
+    a, b, c = (r["controller"] for r in batch)
+    assert a is b  # the identified plant (eq. 10) does not depend on the rotor's mass
+    assert c is not a
+    # and each equals what check computes for that design on its own
+    for r, d in zip(batch, (fan_design, heavier, faster), strict=True):
+        alone = Results(d)["controller"]
+        assert alone.bandwidth == r["controller"].bandwidth
+        np.testing.assert_array_equal(alone.discrete.A, r["controller"].discrete.A)

@@ -47,6 +47,7 @@ ANALYSES: dict[str, str] = {
 #: which stacks the variants' numbers along a leading axis (STYLE.md: batch over a leading axis).
 BATCHED: dict[str, str] = {
     "bounds": "ambdesign.rotor.bounds:analyse_batch",
+    "controller": "ambdesign.control.ltr:analyse_batch",
 }
 
 

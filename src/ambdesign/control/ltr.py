@@ -51,6 +51,7 @@ References
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -512,15 +513,47 @@ def nominal_plant(design: Design, results: Any) -> StateSpace:
 
 
 def analyse(design: Design, results: Any) -> LtrDesign:
-    """Analysis ``controller``: the LQG/LTR design at the spec's bandwidth."""
-    c = design.controller
-    return ltr_design(
-        nominal_plant(design, results),
-        bandwidth=c.bandwidth,
-        sample_rate=c.sample_rate,
-        frequency=design_frequencies(design),
-        recovery=c.recovery,
-        recovery_error=c.recovery_error,
-        prewarp=c.prewarp,
-        zone_limits=c.sensitivity_zones,
+    """Analysis ``controller``: the LQG/LTR design at the spec's bandwidth (the batch entry point on one)."""
+    return analyse_batch([design], [results])[0]
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[LtrDesign]:
+    """Batch entry point ``controller``: one LQG/LTR design per distinct set of inputs.
+
+    The design is a function of the nominal plant, the controller settings
+    and the frequency grid alone (the arguments of :func:`ltr_design`), so the
+    variants of a study that share them share one design: an identified plant
+    (the fan's eq. 10) does not change with the rotor's mass or the magnets'
+    tolerances. Variants with different plants are designed one by one.
+    """
+    out: list[LtrDesign] = []
+    done: list[tuple[tuple[StateSpace, Any, FloatArray], LtrDesign]] = []
+    for design, res in zip(designs, results, strict=True):
+        c = design.controller
+        inputs = (nominal_plant(design, res), c, design_frequencies(design))
+        shared = next((d for key, d in done if _same_inputs(key, inputs)), None)
+        if shared is None:
+            shared = ltr_design(
+                inputs[0],
+                bandwidth=c.bandwidth,
+                sample_rate=c.sample_rate,
+                frequency=inputs[2],
+                recovery=c.recovery,
+                recovery_error=c.recovery_error,
+                prewarp=c.prewarp,
+                zone_limits=c.sensitivity_zones,
+            )
+            done.append((inputs, shared))
+        out.append(shared)
+    return out
+
+
+def _same_inputs(a: tuple[StateSpace, Any, FloatArray], b: tuple[StateSpace, Any, FloatArray]) -> bool:
+    """Exactly equal plants (matrices and sample time), controller settings and frequency grids."""
+    pa, pb = a[0], b[0]
+    return (
+        pa.dt == pb.dt
+        and all(np.array_equal(getattr(pa, m), getattr(pb, m)) for m in ("A", "B", "C", "D"))
+        and a[1] == b[1]
+        and np.array_equal(a[2], b[2])
     )

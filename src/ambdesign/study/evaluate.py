@@ -14,6 +14,7 @@ written with its values (tests/test_study.py).
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 from typing import Any
 
@@ -124,15 +125,23 @@ def evaluate_chunk(study: Study, k: int) -> ChunkResult:
             errors[i] = str(exc).splitlines()[0]
     ok = [i for i in range(n) if designs[i] is not None]
     results = {i: Results(designs[i]) for i in ok}
+    only = set(study.gates)
+    gate_lists: dict[int, Any] = {}
+    # the first variant's gates say which analyses the study needs (a batch of one, as in check) ...
+    for i in ok[:1]:
+        # when it raises, the loop below evaluates it again and records why
+        with contextlib.suppress(AmbDesignError, ValueError, ArithmeticError, np.linalg.LinAlgError):
+            gate_lists[i] = evaluate(designs[i], results[i], only=only)
+    # ... and those with a batch entry point are computed for the rest of the chunk at once
+    needed = set(results[ok[0]].computed()) if ok else set()
     try:
-        compute_batch(list(results.values()))
+        compute_batch([results[i] for i in ok[1:]], needed)
     except (AmbDesignError, ValueError, ArithmeticError, np.linalg.LinAlgError):
         # a variant the batch cannot take: every variant falls back to its own lazy analyses
-        results = {i: Results(designs[i]) for i in ok}
-    only = set(study.gates)
+        results = {i: results[i] if i in gate_lists else Results(designs[i]) for i in ok}
     for i in ok:
         try:
-            gates = evaluate(designs[i], results[i], only=only)
+            gates = gate_lists[i] if i in gate_lists else evaluate(designs[i], results[i], only=only)
         except (AmbDesignError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             errors[i] = f"{type(exc).__name__}: {exc}".splitlines()[0]
             continue
