@@ -96,4 +96,8 @@ def test_hostile_specs_end_cleanly(
         doc = json.loads(out_json.read_text())
         assert doc["spec"] == str(spec)
         assert doc["passed"] is (out.code == 0)
-        assert ("error" in doc) is (out.code == 2)
+        # invalid input (2) is an error entry; so is a design no calculation can handle
+        # (DesignError, 1: e.g. overlapping rings), while a failing gate (1) has a verdict
+        assert "error" in doc or out.code != 2
+        if "error" in doc:
+            assert doc["error"]["exit_code"] == out.code
