@@ -147,7 +147,9 @@ def passive(
         from ambdesign.io import save_figure
         from ambdesign.plots.passive import plot_tradeoff
 
-        fig = plot_tradeoff(study_result if study_result is not None else _nominal_study(rows))
+        fig = plot_tradeoff(
+            study_result if study_result is not None else _nominal_study(rows), design=design
+        )
         save_figure(fig, plot, force=force)
         info(f"wrote {plot}")
 

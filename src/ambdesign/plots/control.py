@@ -50,7 +50,7 @@ def plot_loop(design: LtrDesign, *, ax: Any = None) -> Figure:
     mag.set_ylim(-60, 60)
     mag.legend(loc="upper right", ncols=2)
     mag.set_title(
-        f"LQG/LTR loop, designated {design.bandwidth:g} Hz: crossover {design.crossover:.0f} Hz, "
+        f"LQG/LTR loop, designated {design.bandwidth:g} Hz:\ncrossover {design.crossover:.0f} Hz, "
         f"PM {np.degrees(design.phase_margin):.0f} deg, max|S| {design.peak_sensitivity:.2f}"
     )
     phase = np.degrees(np.unwrap(np.angle(L)))
@@ -78,12 +78,20 @@ def plot_robust(sweep: Sweep, *, chosen: float | None = None, curves: int = 5, a
         Number of bandwidths drawn (spread over the sweep, the chosen one and
         the largest passing one always included).
     ax : Axes, optional
+        Draw the curves into this Axes (without the zoom panel); by default a
+        figure with a second panel: the small-gain ratio near the frequency
+        where the decisive designs touch the error.
 
     Returns
     -------
     Figure
     """
-    fig, ax = figure(ax)
+    zoom = None
+    if ax is None:
+        fig, axes = figure(nrows=2, ncols=1, figsize=(7.0, 6.4), height_ratios=(2.2, 1.0))
+        ax, zoom = axes[0], axes[1]
+    else:
+        fig, ax = figure(ax)
     b = sweep.bandwidths
     picks = set(np.unique(np.linspace(0, b.size - 1, min(curves, b.size)).round().astype(int)).tolist())
     if chosen is not None:
@@ -121,23 +129,30 @@ def plot_robust(sweep: Sweep, *, chosen: float | None = None, curves: int = 5, a
         title += f"\nlargest passing designated bandwidth {sweep.largest_passing:g} Hz"
     ax.set_title(title)
     ax.legend(loc="lower left", fontsize=8)
-    # zoom on the worst frequency of the first failing (or last) design: where the curves touch
+    # zoom on the worst frequency of the first failing (or last) design, in a panel of its own
+    # (an inset would hide the curves): the small-gain ratio 1 / (|dG| |K S|) against 1, where
+    # neighbouring bandwidths that coincide on the magnitude plot fall either side of the limit
     fails = np.flatnonzero(~sweep.passed)
     j0 = float(sweep.worst_frequency[fails[0] if fails.size else -1])
-    sel = (f > j0 / 1.25) & (f < j0 * 1.25)
-    if np.count_nonzero(sel) > 3:
-        inset = ax.inset_axes((0.64, 0.42, 0.34, 0.36))
-        um = 1e6  # the inset in um/A keeps its tick labels short
-        peak = float(np.max(sweep.error_magnitude[sel] * sweep.safety_factor)) * um
-        inset.plot(f[sel], sweep.error_magnitude[sel] * sweep.safety_factor * um, color="0.15", lw=1.2)
+    sel = (f > j0 / 1.08) & (f < j0 * 1.08)
+    if zoom is not None and np.count_nonzero(sel) > 3:
+        dg = sweep.error_magnitude[sel] * sweep.safety_factor
+        lowest = []
         for k, i in enumerate(sorted(picks)):
-            inset.plot(f[sel], sweep.inverse_ks[i][sel] * um, color=COLORS[k % (len(COLORS) - 1)], lw=1.0)
-        inset.set_ylim(peak / 1.15, peak * 1.1)
-        inset.set_xlim(j0 / 1.08, j0 * 1.08)
-        inset.set_xlabel("frequency [Hz]", fontsize=7)
-        inset.set_ylabel("[um/A]", fontsize=7)
-        inset.tick_params(labelsize=7, which="both")
-        inset.grid(True, alpha=0.3, which="both")
+            ratio = sweep.inverse_ks[i][sel] / dg
+            lowest.append(float(ratio.min()))
+            zoom.plot(f[sel], ratio, color=COLORS[k % (len(COLORS) - 1)],
+                      lw=2.2 if chosen is not None and i == int(np.argmin(np.abs(b - chosen))) else 1.2)
+        zoom.axhline(1.0, color="0.15", lw=1.0, ls="--", label="limit 1 (eq. 11)")
+        lo, hi = min([*lowest, 1.0]), max([*lowest, 1.0])
+        span = max(hi - lo, 0.02)
+        zoom.set_ylim(lo - 0.3 * span, hi + 0.6 * span)  # the minima of the drawn designs around 1
+        zoom.set_xlim(float(f[sel][0]), float(f[sel][-1]))
+        zoom.set_xlabel("frequency [Hz]")
+        zoom.set_ylabel("small-gain ratio\n1 / (|dG| |K S|)")
+        zoom.legend(loc="upper right", fontsize=8)
+    elif zoom is not None:
+        zoom.set_visible(False)
     return fig
 
 

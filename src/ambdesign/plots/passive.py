@@ -2,29 +2,41 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import textwrap
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ambdesign.plots.style import COLORS, figure
+from ambdesign.plots.style import COLORS, figure, place_labels
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
     from ambdesign.magnets.rings import PassiveStudy
+    from ambdesign.model import Design
 
 
-def plot_tradeoff(study: PassiveStudy, *, ax: Axes | None = None) -> Figure:
+def plot_tradeoff(study: PassiveStudy, *, design: Design | None = None, ax: Axes | None = None) -> Figure:
     """Radial stiffness against axial instability for every bearing over the study's variants.
 
-    One series per bearing (points labelled by variant) and the Earnshaw line
-    k_p = 2 k_r that rigid magnets without iron lie on.
+    One series per bearing (points labelled by variant), the Earnshaw line
+    k_p = 2 k_r that rigid magnets without iron lie on (the computed values
+    sit on it by construction), and, when ``design`` gives them, the stated
+    values (Table 1 of the paper for the fan) with their distance from that
+    line: the finding the figure is for.
+
+    A study along one option (the values of one ``--study``, in order) is a
+    sequence and drawn as a line; a grid of several options is not, and is
+    drawn as points only.
 
     Parameters
     ----------
     study : PassiveStudy
-        From :func:`ambdesign.magnets.rings.study` (or the nominal design as one point).
+        From :func:`ambdesign.magnets.rings.study` (or the nominal design as one point);
+        may hold no point with ring geometry (a spec of stated values only).
+    design : Design, optional
+        Draws the stated values of its bearings.
     ax : Axes, optional
         Draw into this Axes.
     """
@@ -35,44 +47,52 @@ def plot_tradeoff(study: PassiveStudy, *, ax: Axes | None = None) -> Figure:
             studied = not study.parameters or b.name in study.studied
             if b.name not in names and studied:
                 names.append(b.name)
-    kmax = 0.0
+    # spec/variants.py joins the values of separate --study options with " / ": a grid, no sequence
+    grid = any(" / " in p.label for p in study.points)
     xs: list[float] = []
     ys: list[float] = []
+    labels: list[tuple[float, float, str, dict[str, Any]]] = []
     for i, name in enumerate(names):
+        colour = COLORS[i % len(COLORS)]
         pts = [(p.label, b) for p in study.points for b in p.bearings if b.name == name]
         x = [b.axial_instability for _, b in pts]
         y = [b.radial_stiffness for _, b in pts]
-        kmax = max([kmax, *x])
         xs += x
         ys += y
-        ax.plot(
-            x,
-            y,
-            marker="o",
-            color=COLORS[i % len(COLORS)],
-            label=f"bearing {name}",
-            linestyle="-" if len(pts) > 1 else "none",
+        ax.plot(x, y, marker="o", color=colour, label=f"bearing {name} (rings)",
+                linestyle="-" if len(pts) > 1 and not grid else "none")
+        if study.parameters:  # a study: each point says which variant it is
+            labels += [
+                (xi, yi, label, {"fontsize": 7, "color": colour})
+                for (label, _b), xi, yi in zip(pts, x, y, strict=True)
+            ]
+    stated = [] if design is None else [b for b in design.passive_bearings if b.stated is not None]
+    for k, b in enumerate(stated):
+        s = b.stated
+        assert s is not None
+        i = names.index(b.name) if b.name in names else len(names) + k
+        colour = COLORS[i % len(COLORS)]
+        ax.plot([s.axial_instability], [s.radial_stiffness], marker="s", ms=8, mfc="none", mew=1.6,
+                color=colour, linestyle="none", label=f"bearing {b.name} stated")
+        xs.append(s.axial_instability)
+        ys.append(s.radial_stiffness)
+        if s.axial_instability:
+            off = (s.axial_instability - 2.0 * s.radial_stiffness) / abs(s.axial_instability)
+            text = f"{b.name} stated: k_p {off:+.0%} from 2 k_r"
+            style = {"fontsize": 8, "color": colour}
+            labels.insert(0, (s.axial_instability, s.radial_stiffness, text, style))
+    if not xs:
+        raise ValueError(
+            "expected at least one bearing with ring geometry or stated values, instead received none"
         )
-        for k, ((label, _b), xi, yi) in enumerate(zip(pts, x, y, strict=True)):
-            if label != "nominal":
-                ax.annotate(
-                    label,
-                    (xi, yi),
-                    textcoords="offset points",
-                    fontsize=8,
-                    xytext=(-6, 8) if k % 2 == 0 else (6, -12),
-                    ha="right" if k % 2 == 0 else "left",
-                )
-    # zoom on the variants (they sit far from the origin), the Earnshaw line across the view
     x_lo, x_hi = _padded(xs)
     y_lo, y_hi = _padded(ys)
-    if kmax > 0:
-        line = np.linspace(min(x_lo, 2 * y_lo), max(x_hi, 2 * y_hi), 2)
-        ax.plot(line, line / 2.0, color="0.5", linestyle=":", linewidth=1.0, label="Earnshaw $k_p = 2 k_r$")
+    line = np.linspace(min(x_lo, 2 * y_lo), max(x_hi, 2 * y_hi), 2)
+    ax.plot(line, line / 2.0, color="0.5", linestyle=":", linewidth=1.0, label="Earnshaw $k_p = 2 k_r$")
     ax.set_xlabel("axial instability $k_p = dF_z/dz$ [N/m]")
     ax.set_ylabel("radial stiffness $k_r$ [N/m]")
-    title = ", ".join(study.parameters) if study.parameters else "passive bearings"
-    ax.set_title(f"radial stiffness vs axial instability: {title}")
+    what = ", ".join(study.parameters) if study.parameters else "passive bearings"
+    ax.set_title("\n".join(textwrap.wrap(f"radial stiffness vs axial instability: {what}", 70)))
     ax.set_xlim(x_lo, x_hi)
     ax.set_ylim(y_lo, y_hi)
     from matplotlib.ticker import FuncFormatter
@@ -80,7 +100,8 @@ def plot_tradeoff(study: PassiveStudy, *, ax: Axes | None = None) -> Figure:
     thousands = FuncFormatter(lambda v, _pos: f"{v:,.0f}")
     ax.xaxis.set_major_formatter(thousands)
     ax.yaxis.set_major_formatter(thousands)
-    ax.legend(loc="upper left")
+    ax.legend(loc="upper left", fontsize=8)
+    place_labels(ax, labels)
     return fig
 
 

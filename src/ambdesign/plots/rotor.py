@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Any
 
-from ambdesign.plots.style import COLORS, figure
+from ambdesign.plots.style import COLORS, figure, place_labels
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -105,20 +105,13 @@ def plot_campbell(result: Campbell, *, ax: Axes | None = None) -> Figure:
         merged.setdefault((round(x), round(y)), [x, y, [], colour])[2].append(
             direction[0:3].replace("for", "fwd").replace("bac", "bwd")
         )
+    labels = []
     for x, y, dirs, colour in merged.values():
         ax.plot([x], [y], "o", ms=6, mfc="white", mec=colour, mew=1.5, zorder=5)
-        fwd_only = dirs == ["fwd"]
-        ax.annotate(
-            f"{x:,.0f} rpm {'+'.join(dirs)}",
-            (x, y),
-            xytext=(8, -10) if fwd_only else (-8, 6),
-            ha="left" if fwd_only else "right",
-            textcoords="offset points",
-            fontsize=8,
-            color=colour,
-            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8},
-            zorder=6,
-        )
+        labels.append((x, y, f"{x:,.0f} rpm {'+'.join(dirs)}", {
+            "fontsize": 8, "color": colour, "zorder": 6,
+            "bbox": {"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8},
+        }))
     ax.set_xlim(speed[0], speed[-1])
     ax.set_ylim(0, max(top, speed[-1] * max(result.harmonics)) * 1.05)
     ax.set_xlabel("spin speed [rpm]")
@@ -126,7 +119,13 @@ def plot_campbell(result: Campbell, *, ax: Axes | None = None) -> Figure:
     sec = ax.secondary_yaxis("right", functions=(_rpm_to_hz, _hz_to_rpm))
     sec.set_ylabel("whirl frequency [Hz]")
     ax.set_title(f"Campbell diagram ({result.assembly} rotor model)")
+    from matplotlib.patches import Patch
+
+    handles.append(Patch(color="0.5", alpha=0.08 * 2, lw=0, label="operating range"))  # the shading
     ax.legend(handles=handles, loc="upper left", fontsize=8, framealpha=0.9)
+    # critical-speed labels inside the axes, clear of each other, the legend and the 1x lines
+    excitation = tuple(ln for ln in ax.get_lines() if str(ln.get_label()).endswith("x excitation"))
+    place_labels(ax, labels, avoid=excitation)
     return fig
 
 
@@ -221,13 +220,6 @@ def plot_runup(result: RunUp, *, ax: Axes | None = None) -> Figure:
     if t.size:
         k = int(result.displacement.max(axis=1).argmax())
         ax.plot([t[k]], [result.peak_displacement * UM], "o", mfc="white", mec="black", zorder=5)
-        ax.annotate(
-            f"peak {result.peak_displacement * UM:,.0f} um\nat {result.peak_speed * RPM:,.0f} rpm",
-            (t[k], result.peak_displacement * UM),
-            xytext=(8, 0),
-            textcoords="offset points",
-            fontsize=8,
-        )
         ax.set_xlim(0, float(t[-1]))
         sp = ax.twinx()
         sp.plot(t, result.speed * RPM, color="0.45", lw=1.0, ls="-.", label="spin speed")
@@ -249,6 +241,18 @@ def plot_runup(result: RunUp, *, ax: Axes | None = None) -> Figure:
         else f"{result.acceleration:,.4g} rad/s^2"
     )
     ax.set_title(f"Run-up 0 to {result.rated_speed * RPM:,.0f} rpm at {acc}")
+    if t.size:
+        # the peak's label clear of the limit lines and, where it can be, of every curve
+        limits = tuple(ln for ln in ax.get_lines() if "limit" in str(ln.get_label()))
+        curves = tuple(ln for ln in [*ax.get_lines(), *sp.get_lines()] if ln not in limits)
+        place_labels(
+            ax,
+            [(float(t[k]), result.peak_displacement * UM,
+              f"peak {result.peak_displacement * UM:,.0f} um\nat {result.peak_speed * RPM:,.0f} rpm",
+              {"fontsize": 8})],
+            avoid=limits,
+            prefer_clear=curves,
+        )
     if not result.stable:
         _unstable_text(ax, "no run-up peak, no minimum acceleration")
     return fig

@@ -133,6 +133,6 @@ def plot_stiffness(
            label=f"minimum {result.minimum_stiffness:.3g} N/m at {result.minimum_frequency:.3g} Hz")
     a.set_xlabel("frequency [Hz]")
     a.set_ylabel("dynamic axial stiffness |k| [N/m]")
-    a.set_title("disturbance rejection: dynamic stiffness |F / z| (force injected as current x k_i)")
+    a.set_title("disturbance rejection: dynamic stiffness |F / z|\n(force injected as current x k_i)")
     a.legend(loc="upper center", fontsize=8)
     return fig

@@ -62,3 +62,88 @@ def apply_style(ax: Axes) -> None:
     for side in ("top", "right"):
         ax.spines[side].set_visible(False)
     ax.tick_params(labelsize=RC["font.size"] - 1)
+
+
+def renderer_of(fig: Figure) -> Any:
+    """A renderer for measuring text, after laying the figure out (Agg, as savefig would)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    canvas.draw()
+    return canvas.get_renderer()
+
+
+#: label offsets tried in turn [points]: beside, above, below, then further out
+_OFFSETS = tuple(
+    (dx * k, dy * k, ha, va)
+    for k in (1, 2, 3)
+    for dx, dy, ha, va in (
+        (7, 5, "left", "bottom"), (-7, 5, "right", "bottom"), (7, -5, "left", "top"),
+        (-7, -5, "right", "top"), (0, 9, "center", "bottom"), (0, -9, "center", "top"),
+        (10, 0, "left", "center"), (-10, 0, "right", "center"),
+    )
+)
+
+
+def place_labels(
+    ax: Axes,
+    items: list[tuple[float, float, str, dict[str, Any]]],
+    *,
+    avoid: tuple[Any, ...] = (),
+    prefer_clear: tuple[Any, ...] = (),
+) -> list[Any]:
+    """Annotate points so that no label overlaps another, the legend or a given line, or leaves the axes.
+
+    Each label is tried at the offsets of :data:`_OFFSETS` in turn and kept at
+    the first free one (measured with the renderer's text extents); a label
+    with no free place is left out rather than printed over another.
+
+    Parameters
+    ----------
+    items : list of (x, y, text, annotate keyword options)
+        Points in data coordinates.
+    avoid : tuple of Line2D
+        Lines a label must never cross (limit lines).
+    prefer_clear : tuple of Line2D
+        Lines a label should not cross when a place clear of them exists (the curves).
+
+    Returns
+    -------
+    list of Annotation
+        The labels placed.
+    """
+    from matplotlib.path import Path
+
+    fig = ax.get_figure()
+    assert fig is not None
+    renderer = renderer_of(fig)  # type: ignore[arg-type]
+    abox = ax.get_window_extent(renderer)
+    taken = []
+    legend = ax.get_legend()
+    if legend is not None:
+        taken.append(legend.get_window_extent(renderer))
+
+    def paths(lines: tuple[Any, ...]) -> list[Any]:
+        return [Path(ln.get_transform().transform(ln.get_xydata())) for ln in lines]
+
+    must, nice = paths(avoid), paths(prefer_clear)
+    placed = []
+    for x, y, text, kw in items:
+        for obstacles in (must + nice, must):
+            ann = None
+            for dx, dy, ha, va in _OFFSETS:
+                ann = ax.annotate(
+                    text, (x, y), xytext=(dx, dy), textcoords="offset points", ha=ha, va=va, **kw
+                )
+                bb = ann.get_window_extent(renderer)
+                inside = bb.x0 >= abox.x0 and bb.x1 <= abox.x1 and bb.y0 >= abox.y0 and bb.y1 <= abox.y1
+                free = not any(bb.overlaps(t) for t in taken)
+                if inside and free and not any(p.intersects_bbox(bb, filled=False) for p in obstacles):
+                    taken.append(bb)
+                    placed.append(ann)
+                    break
+                ann.remove()
+                ann = None
+            if ann is not None:
+                break
+    return placed

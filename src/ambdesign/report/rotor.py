@@ -483,8 +483,10 @@ def _passive_extras(ctx: Context) -> list[Block]:
         ctx.plot(
             "ambdesign.plots.passive:plot_tradeoff",
             nominal,
+            design=ctx.design,
             name="tradeoff",
             caption="Radial stiffness against axial instability computed from the ring geometry, "
-            "with Earnshaw's line k_z = 2 k_r (the price of radial stiffness).",
+            "with Earnshaw's line k_z = 2 k_r (the price of radial stiffness) and the stated "
+            "values, where the spec gives them, with their distance from that line.",
         )
     ]
