@@ -1,7 +1,7 @@
 # Lets a repository of design specs gate its changes with ambdesign:
 #   repos:
 #     - repo: <this repository>
-#       rev: v0.1.0
+#       rev: v0.1.0            # the release tag (docs/releasing.md)
 #       hooks:
 #         - id: ambdesign-check
 #           files: ^specs/.*\.ya?ml$
