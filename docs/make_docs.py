@@ -87,6 +87,23 @@ def spec_page() -> str:
     table("Spec (top level)", schema)
     for name in sorted(defs):
         table(name, defs[name])
+    from ambdesign.gates import definitions
+
+    out.extend([
+        "## Gate ids",
+        "",
+        "The keys of `gates:`. A `limit` is in the gate's unit: a number in SI, or a string with",
+        "units of the same dimension (`limit: \"0.2 A\"`). What each gate checks and where its",
+        "default limit comes from: [gates.md](gates.md).",
+        "",
+        "| gate id | unit (SI) | passes when | default severity | title |",
+        "|---|---|---|---|---|",
+    ])
+    for gid, d in definitions().items():
+        passes = "value >= limit" if d.sense == "min" else "value <= limit"
+        unit = "1 (ratio)" if d.unit == "1" else d.unit
+        out.append(f"| `{gid}` | {unit} | {passes} | {d.severity} | {d.title} |")
+    out.append("")
     return "\n".join(out).rstrip() + "\n"
 
 

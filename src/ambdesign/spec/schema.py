@@ -90,7 +90,10 @@ else:
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    # a docstring under a field is its description (in the JSON Schema and docs/spec.md)
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, populate_by_name=True, use_attribute_docstrings=True
+    )
 
 
 class UnbalanceSpec(_Section):
@@ -119,6 +122,7 @@ class RotorSpec(_Section):
     inertia_polar: InertiaGt0 = Field(description="Polar inertia I_a.")
     cg_to_pivot: Length = Field(description="CG to pivot distance L, positive when the CG is above O.")
     unbalance: UnbalanceSpec
+    """Mass unbalance of the rotor."""
     rated_speed: SpeedGt0 = Field(description="Rated spin speed.")
     bearing_gap: LengthGt0 = Field(description="Radial bearing clearance.")
     vibration_limit: LengthGt0 | None = Field(
@@ -145,7 +149,9 @@ class RunUpSpec(_Section):
     """Run-up: a constant acceleration, or the motor torque (acceleration = torque / I_a)."""
 
     acceleration: AngularAccelerationGt0 | None = None
+    """Constant angular acceleration of the run-up."""
     motor_torque: TorqueGt0 | None = None
+    """Net motor torque; the acceleration is torque / polar inertia."""
 
     @model_validator(mode="after")
     def _one(self) -> RunUpSpec:
@@ -173,12 +179,18 @@ class RingSpec(_Section):
     """One axially magnetised ring (z = mid-plane in the rotor frame, pivot O at 0, up +)."""
 
     inner_radius: LengthGe0
+    """Inner radius of the ring."""
     outer_radius: LengthGt0
+    """Outer radius of the ring."""
     height: LengthGt0
+    """Axial height of the ring."""
     z: Length
+    """Axial position of the ring's mid-plane in the rotor frame (pivot O at 0, up +)."""
     magnetization: Magnetization
+    """Axial magnetisation direction: up or down."""
     remanence: FluxDensityGt0 | None = Field(None, description="Br (default: the bearing's).")
     mu_r: NumGe1Le100 = 1.0
+    """Relative permeability of the magnet (1 for the rigid-magnet model)."""
 
     @model_validator(mode="after")
     def _radii(self) -> RingSpec:
@@ -199,9 +211,13 @@ class StackSpec(_Section):
     """
 
     count: Annotated[StrictInt, Field(ge=1, le=50)]
+    """Number of rings in the stack."""
     inner_radius: LengthGe0
+    """Inner radius of every ring of the stack."""
     outer_radius: LengthGt0
+    """Outer radius of every ring of the stack."""
     height: LengthGt0
+    """Axial height of every ring of the stack."""
     pitch: LengthGt0 | None = Field(None, description="Centre-to-centre spacing (default: height).")
     # None until validated when ``bottom`` is given; always a float afterwards
     z: Length = Field(None, description="Axial position of the stack's centre (or give bottom).")  # type: ignore[assignment]
@@ -210,8 +226,11 @@ class StackSpec(_Section):
     )
     first: Magnetization = Field("up", description="Magnetisation of the lowest ring.")
     alternating: StrictBool = True
+    """Whether neighbouring rings alternate their magnetisation."""
     remanence: FluxDensityGt0 | None = None
+    """Remanence of the stack's rings (default: the bearing's remanence)."""
     mu_r: NumGe1Le100 = 1.0
+    """Relative permeability of the stack's magnets."""
 
     @model_validator(mode="after")
     def _geometry(self) -> StackSpec:
@@ -243,16 +262,23 @@ class PassiveBearingSpec(_Section):
     """A passive permanent-magnet bearing: stated properties, ring geometry, or both."""
 
     name: str = Field(min_length=1, max_length=40)
+    """Name of the bearing (referred to by --study and in tables)."""
     stated: StatedSpec | None = None
+    """Stiffnesses and force as stated (e.g. the paper's Table 1, finite elements)."""
     remanence: FluxDensityGt0 | None = Field(None, description="Default Br of its rings.")
     rotor_rings: list[RingSpec] = Field(default_factory=list)
+    """Rings on the rotor, one by one."""
     stator_rings: list[RingSpec] = Field(default_factory=list)
+    """Rings on the stator, one by one."""
     rotor_stack: StackSpec | None = None
+    """The rotor's rings as a regular stack."""
     stator_stack: StackSpec | None = None
+    """The stator's rings as a regular stack."""
     position: Length | None = Field(
         None, description="Axial position of its radial force (free-rotor model)."
     )
     radial_damping: DampingGe0 = 0.0
+    """Radial damping of the bearing (eddy currents, air)."""
     use: Literal["stated", "geometry"] | None = Field(
         None,
         description="Properties the analyses use (default: geometry when given, else stated); "
@@ -283,6 +309,7 @@ class ActiveBearingSpec(_Section):
     pole_area_inner: AreaGt0 = Field(description="A1, inner circular pole face.")
     pole_area_outer: AreaGt0 = Field(description="A2, outer annular pole face.")
     turns: Annotated[StrictInt, Field(ge=1, le=100_000)]
+    """Number of coil turns N (Table 2)."""
     remanence: FluxDensityGt0 = Field(description="Thrust-disk magnet Br.")
     magnet_thickness: LengthGt0 = Field(description="Magnet thickness l.")
     magnet_mu_r: NumGe1Le100 = Field(description="Magnet relative permeability.")
@@ -292,7 +319,9 @@ class ActiveBearingSpec(_Section):
     )
     nominal_gap: LengthGt0 = Field(description="Nominal air gap z0.")
     coil_resistance: ResistanceGt0
+    """Coil resistance R."""
     coil_inductance: InductanceGe0 = 0.0
+    """Coil inductance L (0: the current follows the command at once)."""
     current_limit: CurrentGt0 = Field(description="Amplifier current limit.")
     current_loop_bandwidth: FrequencyGe0 = Field(
         0.0,
@@ -300,19 +329,26 @@ class ActiveBearingSpec(_Section):
         "(0: the current lags the command with the coil's L/R).",
     )
     supply_voltage: VoltageGt0 | None = None
+    """Amplifier supply voltage (limits di/dt with the inductance; none: unlimited)."""
     radial_stiffness: Stiffness = 0.0
+    """Radial stiffness the active bearing adds (finite elements, sec. 4.1)."""
     tilt_stiffness: TiltStiffness = 0.0
+    """Tilting stiffness the active bearing adds about O."""
     position: Length = 0.0
+    """Axial position of the active bearing's plane in the rotor frame."""
 
 
-Coefficients = list[float | list[float]]
+#: coefficients (highest power first), or a list of factor polynomials
+Coefficients = list[float] | list[list[float]]
 
 
 class TransferFunctionSpec(_Section):
     """A transfer function in s: coefficient lists (highest power first), or lists of factors."""
 
     num: Coefficients
+    """Numerator: coefficients in s, highest power first, or a list of factor polynomials."""
     den: Coefficients
+    """Denominator: coefficients in s, highest power first, or a list of factor polynomials."""
 
     @field_validator("num", "den")
     @classmethod
@@ -337,16 +373,22 @@ class StructuralModeSpec(_Section):
     """A structural mode added to the nominal plant: gain w^2 / (s^2 + 2 zeta w s + w^2)."""
 
     frequency: FrequencyGt0
+    """Natural frequency of the mode."""
     damping_ratio: NumGt0Lt1
+    """Modal damping ratio."""
     gain: Receptance
+    """Static gain of the mode, a receptance ("1e-4 m/A")."""
 
 
 class PlantSpec(_Section):
     """Which axial plant the controller is designed on."""
 
     source: Literal["physics", "identified"] = "physics"
+    """Design plant: the physics model (eq. 8) or the identified transfer function."""
     identified: TransferFunctionSpec | None = None
+    """The identified transfer function (eq. 10 form), coil current [A] to position [m]."""
     structural_modes: list[StructuralModeSpec] = Field(default_factory=list)
+    """Structural modes added to the nominal plant (the modelling error when no FRF is measured)."""
 
     @model_validator(mode="after")
     def _source(self) -> PlantSpec:
@@ -366,7 +408,9 @@ class SweepSpec(_Section):
     """Bandwidth sweep range."""
 
     from_: FrequencyGt0 = Field(10.0, alias="from")
+    """Lowest designated bandwidth of the sweep."""
     to: FrequencyGt0 = 100.0
+    """Highest designated bandwidth of the sweep."""
 
     @model_validator(mode="after")
     def _order(self) -> SweepSpec:
@@ -381,14 +425,19 @@ class ControllerSpec(_Section):
     bandwidth: FrequencyGt0 = Field(description="Designated bandwidth f_b.")
     recovery: NumGt0 | None = Field(None, description="LTR recovery weight q (null: automatic).")
     recovery_error: NumGt0Lt1 = 0.1
+    """Target LTR recovery error at crossover when the recovery weight is automatic."""
     sample_rate: FrequencyGt0
+    """Sample rate of the digital controller."""
     delay: Annotated[StrictInt, Field(ge=0, le=100)] = Field(
         1, description="Computation delay in whole samples (1: the command is written at the next "
         "interrupt; 0: within the same sample)."
     )
     prewarp: StrictBool = False
+    """Tustin discretisation prewarped at the achieved crossover."""
     safety_factor: NumGe1 = 1.0
+    """Factor >= 1 on the modelling error |dG| in the small-gain test."""
     sweep: SweepSpec = Field(default_factory=SweepSpec)
+    """Range of designated bandwidths for `ambdesign sweep`."""
     sensitivity_zones: Annotated[list[NumGt0], Field(min_length=3, max_length=3)] = Field(
         default_factory=lambda: [3.0, 4.0, 5.0],
         description="ISO 14839-3 peak-sensitivity zone limits A/B, B/C, C/D.",
@@ -408,10 +457,15 @@ class LiftOffSpec(_Section):
     """Lift-off simulation settings (paper Figures 11-12)."""
 
     touchdown_gap: LengthGt0
+    """Actuator gap with the rotor resting on its stop, where lift-off starts."""
     time_constant: TimeGt0
+    """Time constant of the critically damped reference trajectory."""
     duration: TimeGt0Le60 = 0.5
+    """Simulated time."""
     sensor_noise: LengthGe0 = 0.0
+    """RMS position-sensor noise."""
     settling_band: NumGt0Lt1 = 0.02
+    """Settling band, a fraction of the travel."""
 
 
 SpeedPair = Annotated[list[SpeedGe0], Field(min_length=2, max_length=2)]
@@ -423,11 +477,16 @@ class AnalysisSpec(_Section):
 
     speed_range: SpeedPair | None = Field(None, description="Default [0, 1.25 x rated].")
     speed_points: Annotated[StrictInt, Field(ge=2, le=100_000)] = 400
+    """Number of speeds of the Campbell diagram and unbalance response."""
     operating_range: SpeedPair | None = Field(None, description="Default [0, rated].")
     harmonics: list[NumGt0Le100] = Field(default_factory=lambda: [1.0])
+    """Excitation orders drawn and checked (1 = once per revolution)."""
     frequency_range: FrequencyPair = Field(default_factory=lambda: [1.0, 10_000.0])
+    """Frequency range of the loop analyses [low, high]."""
     frequency_points: Annotated[StrictInt, Field(ge=10, le=100_000)] = 2000
+    """Number of frequencies of the loop analyses."""
     disturbance_speeds: list[SpeedGe0] = Field(default_factory=list)
+    """Spin speeds of the disturbance-rejection analysis (paper Fig. 13)."""
 
     @field_validator("speed_range", "operating_range", "frequency_range")
     @classmethod
@@ -441,7 +500,9 @@ class GateSpec(_Section):
     """Settings of one gate: enable, severity, limit (in the gate's unit), and why."""
 
     enabled: StrictBool = True
+    """false: the gate does not run (it is listed as not run, with the reason)."""
     severity: Literal["error", "warning"] | None = None
+    """error (fails the design) or warning (reported only); lowering needs a reason."""
     limit: float | str | None = Field(
         None, description="Limit in the gate's unit (number in SI or string with units)."
     )
@@ -470,16 +531,27 @@ class Spec(_Section):
     """An ambdesign design spec."""
 
     name: str = Field(min_length=1, max_length=200)
+    """Name of the design (reports, JSON, JUnit)."""
     rotor: RotorSpec
+    """The rotor: mass properties, unbalance, speeds and clearances."""
     runup: RunUpSpec | None = None
+    """The run-up from rest to rated speed (without it the run-up gate has no acceleration)."""
     passive_bearings: list[PassiveBearingSpec] = Field(default_factory=list, max_length=20)
+    """The passive permanent-magnet bearings (radial and tilt axes)."""
     active_bearing: ActiveBearingSpec
+    """The active axial bearing: the thrust actuator with its coil (paper sec. 4, eq. 6, Table 2)."""
     plant: PlantSpec = Field(default_factory=PlantSpec)
+    """The axial plant the controller is designed on, and its structural modes."""
     measured: MeasuredSpec = Field(default_factory=MeasuredSpec)
+    """Measured data files, relative to the spec file."""
     controller: ControllerSpec
+    """The LQG/LTR controller of the active bearing (paper sec. 4.2)."""
     liftoff: LiftOffSpec | None = None
+    """The lift-off simulation (paper sec. 5; without it the lift-off gates do not run)."""
     analysis: AnalysisSpec = Field(default_factory=AnalysisSpec)
+    """Grids and ranges of the analyses."""
     gates: dict[str, GateSpec] = Field(default_factory=dict)
+    """Per-gate settings by gate id (docs/gates.md): enabled, severity, limit, reason."""
 
     @model_validator(mode="after")
     def _names(self) -> Spec:
