@@ -129,3 +129,47 @@ def test_closed_stdout_is_not_an_error() -> None:
     assert code == full.returncode, err
     assert "Traceback" not in err
     assert "BrokenPipe" not in err
+
+
+def test_progress_draws_on_a_terminal_only(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The shared progress line: drawn on a terminal (stderr), silent when piped or with --quiet."""
+    import io
+
+    from rich.console import Console
+
+    from ambdesign.cli import common
+
+    buf = io.StringIO()
+    monkeypatch.setattr(common, "_err_console", Console(file=buf, force_terminal=True, width=80))
+    monkeypatch.setattr(common.STATE, "quiet", False)
+    with common.progress("magpylib reference", total=2) as step:
+        step("bearing I", advance=0)
+        step()
+        step()
+    assert "magpylib reference" in buf.getvalue()
+    buf.truncate(0)
+    monkeypatch.setattr(common.STATE, "quiet", True)
+    with common.progress("magpylib reference", total=2) as step:
+        step()
+    assert buf.getvalue() == ""
+    monkeypatch.setattr(common, "_err_console", Console(file=buf, force_terminal=False))
+    monkeypatch.setattr(common.STATE, "quiet", False)
+    with common.progress("fit") as step:
+        step()
+    assert buf.getvalue() == ""
+
+
+@pytest.mark.parametrize(
+    ("module", "needle"),
+    [
+        ("passive", 'progress(f"passive bearings ({method})"'),
+        ("simulate", 'progress("lift-off"'),
+        ("simulate", 'progress("disturbance"'),
+        ("report", 'progress("validate'),
+        ("control", 'progress("fit")'),
+    ],
+)
+def test_slow_commands_report_progress(module: str, needle: str) -> None:
+    """The commands of issue 16's list (over a second) draw the shared progress line."""
+    src = Path(__file__).resolve().parents[1] / "src" / "ambdesign" / "cli" / f"{module}.py"
+    assert needle in src.read_text(encoding="utf-8")

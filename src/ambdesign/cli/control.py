@@ -459,9 +459,12 @@ def fit(
 
     check_outputs(json_out, plot, force=force)
     data = read_frf(frf)
-    result = fitting.fit(
-        data.frequency, data.response, form="rational" if order is not None else "paper", order=order
-    )
+    from ambdesign.cli.common import progress
+
+    with progress("fit"):
+        result = fitting.fit(
+            data.frequency, data.response, form="rational" if order is not None else "paper", order=order
+        )
     if json_out != "-":
         con = console()
         con.print(result.spec_yaml(), markup=False, highlight=False, end="")

@@ -165,7 +165,21 @@ def _is_number(text: str) -> bool:
 def _bearing_rows(
     design: Design, method: str, pivot: float
 ) -> list[tuple[dict[str, Any], PassiveBearingResult | None]]:
-    """Per bearing: a JSON-ready dict (values, source, stated, difference) and the result."""
+    """Per bearing: a JSON-ready dict (values, source, stated, difference) and the result.
+
+    Progress per bearing on a terminal (the magpylib reference takes seconds to minutes each).
+    """
+    from ambdesign.cli.common import progress
+
+    n_geometry = sum(1 for b in design.passive_bearings if b.has_geometry)
+    with progress(f"passive bearings ({method})", total=n_geometry) as step:
+        return _rows(design, method, pivot, step)
+
+
+def _rows(
+    design: Design, method: str, pivot: float, step: Any
+) -> list[tuple[dict[str, Any], PassiveBearingResult | None]]:
+    """The rows of :func:`_bearing_rows`; ``step(label)`` after each computed bearing (progress)."""
     from dataclasses import asdict
 
     from ambdesign.magnets.bearings import uses_geometry
@@ -175,7 +189,9 @@ def _bearing_rows(
     for b in design.passive_bearings:
         stated = asdict(b.stated) if b.stated is not None else None
         if b.has_geometry:
+            step(f"bearing {b.name}", advance=0)
             r = compute_bearing(b, method=method, pivot=pivot)  # type: ignore[arg-type]
+            step()
             values = r.to_dict()
             diff = (
                 {k: (values[k] - v) / abs(v) if v else None for k, v in stated.items()}

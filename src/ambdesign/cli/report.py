@@ -114,7 +114,10 @@ def validate(
     from ambdesign.report.validation import render_markdown, validation_rows
 
     check_outputs(output, force=force)
-    rows = validation_rows()
+    from ambdesign.cli.common import progress
+
+    with progress("validate: every number of the paper"):
+        rows = validation_rows()
     if output == "-":
         typer.echo(render_markdown(rows), nl=False)
     else:

@@ -95,10 +95,16 @@ def liftoff(
     bw = _quantity(current_loop_bandwidth, "frequency", "--current-loop-bandwidth")
     results = Results(design)
     kw: dict[str, Any] = {"sample_rate": fs, "duration": t_end, "seed": seed, "current_loop_bandwidth": bw}
-    main = run_liftoff(design, results, mode="discrete" if discrete else "continuous", **kw)
-    others = []
-    if compare:
-        others.append(run_liftoff(design, results, mode="continuous" if discrete else "discrete", **kw))
+    from ambdesign.cli.common import progress
+
+    with progress("lift-off", total=2 if compare else 1) as step:
+        step("discrete" if discrete else "continuous", advance=0)
+        main = run_liftoff(design, results, mode="discrete" if discrete else "continuous", **kw)
+        step("continuous" if discrete else "discrete")
+        others = []
+        if compare:
+            others.append(run_liftoff(design, results, mode="continuous" if discrete else "discrete", **kw))
+            step()
     gate_results = Results(design, overrides={"liftoff": main})
     gates = evaluate(design, gate_results, only=set(LIFTOFF_GATES))
     radius = _loop_radii(design, results, [main, *others], bw)
@@ -198,8 +204,14 @@ def disturbance(
     check_outputs(json_out, plot, force=force)
     design = load_design(spec)
     results = Results(design)
-    r = results["disturbance"]
-    check = sine_dwell(design, results) if dwell else None
+    from ambdesign.cli.common import progress
+
+    with progress("disturbance", total=2 if dwell else 1) as step:
+        step("closed-loop stiffness", advance=0)
+        r = results["disturbance"]
+        step("sine dwell (nonlinear time simulation)")
+        check = sine_dwell(design, results) if dwell else None
+        step()
     gates = evaluate(design, results, only=set(STIFFNESS_GATES))
     if json_out != "-":
         _print_disturbance(r, check, gates, spec)

@@ -66,19 +66,19 @@ def plot_tradeoff(study: PassiveStudy, *, design: Design | None = None, ax: Axes
                 (xi, yi, label, {"fontsize": 7, "color": colour})
                 for (label, _b), xi, yi in zip(pts, x, y, strict=True)
             ]
-    stated = [] if design is None else [b for b in design.passive_bearings if b.stated is not None]
-    for k, b in enumerate(stated):
-        s = b.stated
+    stated = [] if design is None else [pb for pb in design.passive_bearings if pb.stated is not None]
+    for k, pb in enumerate(stated):
+        s = pb.stated
         assert s is not None
-        i = names.index(b.name) if b.name in names else len(names) + k
+        i = names.index(pb.name) if pb.name in names else len(names) + k
         colour = COLORS[i % len(COLORS)]
         ax.plot([s.axial_instability], [s.radial_stiffness], marker="s", ms=8, mfc="none", mew=1.6,
-                color=colour, linestyle="none", label=f"bearing {b.name} stated")
+                color=colour, linestyle="none", label=f"bearing {pb.name} stated")
         xs.append(s.axial_instability)
         ys.append(s.radial_stiffness)
         if s.axial_instability:
             off = (s.axial_instability - 2.0 * s.radial_stiffness) / abs(s.axial_instability)
-            text = f"{b.name} stated: k_p {off:+.0%} from 2 k_r"
+            text = f"{pb.name} stated: k_p {off:+.0%} from 2 k_r"
             style = {"fontsize": 8, "color": colour}
             labels.insert(0, (s.axial_instability, s.radial_stiffness, text, style))
     if not xs:

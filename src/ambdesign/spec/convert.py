@@ -21,7 +21,8 @@ def _sign(magnetization: str) -> float:
     return 1.0 if magnetization == "up" else -1.0
 
 
-def _polymul(factors: list[float | list[float]]) -> tuple[float, ...]:
+def _polymul(factors: list[float] | list[list[float]]) -> tuple[float, ...]:
+    """One coefficient list as it stands, or the product of a list of factor polynomials."""
     if not any(isinstance(f, list) for f in factors):
         return tuple(float(x) for x in factors)  # type: ignore[arg-type]
     out = [1.0]
