@@ -1,7 +1,8 @@
 """Packaging truth (issue 16): the wheel carries the bundled spec and data, the README's CI job runs as shown.
 
-The wheel is built as a user builds it (``pip wheel . --no-deps``; pip
-fetches the build backend named in pyproject.toml), installed into a fresh
+The wheel is built as a user builds it (``pip wheel . --no-deps``), but
+without build isolation, with the build backend the ``test`` extra installs,
+so that the suite needs no network; it is installed into a fresh
 virtual environment, and the README's CI steps are run in it as written, with
 the one install line pointed at the wheel instead of the repository URL.
 """
@@ -33,7 +34,8 @@ def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("wheel")
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     proc = subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "-w", str(out), "-q"],
+        [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "--no-build-isolation",
+         "-w", str(out), "-q"],
         capture_output=True, text=True, env=env, check=False, timeout=600,
     )
     assert proc.returncode == 0, proc.stderr
