@@ -308,6 +308,45 @@ class MeasuredData:
 
 
 @dataclass(frozen=True)
+class GivenController:
+    """A controller the designer already has, evaluated instead of the LQG/LTR design.
+
+    Used as ``u = -K y`` (input rotor position [m], output coil current [A]),
+    the project's sign convention (:mod:`ambdesign.axial.plant`).
+
+    Attributes
+    ----------
+    form : {"pid", "tf", "ss"}
+        ``pid``: ``K(s) = kp + ki / s + kd s / (tf s + 1)``; ``tf``: ``num / den``;
+        ``ss``: ``(A, B, C, D)``.
+    domain : {"continuous", "discrete"}
+        ``discrete``: ``tf`` in z (highest power first) or ``ss`` at the
+        controller's sample time (not for ``pid``).
+    kp, ki, kd : float
+        [A/m], [A/(m s)], [A s/m].
+    tf : float
+        Derivative filter time constant [s] (> 0 when ``kd != 0``).
+    num, den : tuple of float
+        Coefficients, highest power first.
+    A, B, C, D : tuple of tuple of float
+        State-space matrices (SISO).
+    """
+
+    form: Literal["pid", "tf", "ss"]
+    domain: Literal["continuous", "discrete"] = "continuous"
+    kp: float = 0.0
+    ki: float = 0.0
+    kd: float = 0.0
+    tf: float = 0.0
+    num: tuple[float, ...] = ()
+    den: tuple[float, ...] = ()
+    A: tuple[tuple[float, ...], ...] = ()
+    B: tuple[tuple[float, ...], ...] = ()
+    C: tuple[tuple[float, ...], ...] = ()
+    D: tuple[tuple[float, ...], ...] = ()
+
+
+@dataclass(frozen=True)
 class Controller:
     """The LQG/LTR controller settings.
 
@@ -332,6 +371,11 @@ class Controller:
     delay : int
         Computation delay of the DSP loop [whole samples]: 1 = the command computed
         from one sample is written at the next interrupt; 0 = within the same sample.
+    type : {"ltr", "pid", "tf", "ss"}
+        ``ltr``: design the LQG/LTR controller (``bandwidth`` is then its f_b);
+        otherwise evaluate ``given``.
+    given : GivenController or None
+        The designer's controller when ``type`` is not ``ltr``.
     """
 
     bandwidth: float
@@ -344,6 +388,8 @@ class Controller:
     sweep_to: float = 100.0
     sensitivity_zones: tuple[float, float, float] = (3.0, 4.0, 5.0)
     delay: int = 1
+    type: Literal["ltr", "pid", "tf", "ss"] = "ltr"
+    given: GivenController | None = None
 
 
 @dataclass(frozen=True)

@@ -139,23 +139,32 @@ def _roots_text(roots: Any) -> str:
 def _print_design(d: LtrDesign, s: Any = None) -> None:
     from rich.table import Table
 
-    t = Table(title=f"LQG/LTR design at a designated {d.bandwidth:g} Hz", title_justify="left")
+    is_ltr = hasattr(d, "recovery_automatic")
+    title = (f"LQG/LTR design at a designated {d.bandwidth:g} Hz" if is_ltr
+             else f"given controller ({getattr(d, 'form', '?')}, {getattr(d, 'domain', '?')})")
+    t = Table(title=title, title_justify="left")
     t.add_column("quantity")
     t.add_column("value", justify="right")
-    how = "automatic" if d.recovery_automatic else "given"
-    p = ", ".join(f"{z.real:.4g}" for z in d.unstable_poles) or "none"
-    rows = [
-        ("designated bandwidth f_b (mu = 1/(2 pi f_b)^2)", f"{fmt(d.bandwidth)} Hz"),
-        ("unstable plant pole p", f"{p} rad/s"),
-        ("target crossover (Kalman loop G_KF)", f"{fmt(d.target_crossover)} Hz"),
-        ("estimate (1/sqrt(mu) + 2p) / 2 pi", f"{fmt(d.crossover_estimate)} Hz"),
+    rows: list[tuple[str, str]] = []
+    if is_ltr:
+        how = "automatic" if d.recovery_automatic else "given"
+        p = ", ".join(f"{z.real:.4g}" for z in d.unstable_poles) or "none"
+        rows += [
+            ("designated bandwidth f_b (mu = 1/(2 pi f_b)^2)", f"{fmt(d.bandwidth)} Hz"),
+            ("unstable plant pole p", f"{p} rad/s"),
+            ("target crossover (Kalman loop G_KF)", f"{fmt(d.target_crossover)} Hz"),
+            ("estimate (1/sqrt(mu) + 2p) / 2 pi", f"{fmt(d.crossover_estimate)} Hz"),
+            (f"recovery weight q ({how})", f"{d.recovery:.4g}"),
+            ("recovery error at target crossover", f"{fmt(d.recovery_error)}"),
+        ]
+    up_db = 20 * math.log10(d.gain_margin_upper) if 0 < d.gain_margin_upper < math.inf else math.inf
+    low_db = 20 * math.log10(d.gain_margin_lower) if d.gain_margin_lower > 0 else -math.inf
+    rows += [
         ("achieved crossover (L = G K)", f"{fmt(d.crossover)} Hz"),
-        (f"recovery weight q ({how})", f"{d.recovery:.4g}"),
-        ("recovery error at target crossover", f"{fmt(d.recovery_error)}"),
         (
             "gain margins (stable for gain factors)",
             f"x{fmt(d.gain_margin_lower)} .. x{fmt(d.gain_margin_upper)}  "
-            f"({d.gain_margin_lower_db:+.1f} / {d.gain_margin_upper_db:+.1f} dB)",
+            f"({low_db:+.1f} / {up_db:+.1f} dB)",
         ),
         ("phase margin", f"{d.phase_margin_deg:.1f} deg"),
         (
@@ -232,7 +241,13 @@ def ltr(
     _finite_option("--bandwidth", bandwidth, " [Hz]")
     _finite_option("--recovery", recovery, "")
     design = _with_controller(load_design(spec, frf=frf), bandwidth=bandwidth, recovery=recovery)
-    _below_nyquist("--bandwidth", design.controller.bandwidth, design)
+    if design.controller.type == "ltr":
+        _below_nyquist("--bandwidth", design.controller.bandwidth, design)
+    elif bandwidth is not None or recovery is not None:
+        raise AmbDesignError(
+            f"--bandwidth/--recovery: expected controller.type 'ltr', instead received "
+            f"{design.controller.type!r} (a given controller has neither)"
+        )
     outcome, results = _outcome(design, spec_label(spec), set(CONTROL_GATES))
     d = results["controller"]
     for w in d.warnings:
@@ -261,7 +276,7 @@ def ltr(
     if plot is not None:
         from ambdesign.plots.control import plot_loop
 
-        save_figure(plot_loop(d), plot, force=force)
+        save_figure(plot_loop(d, sampled=results["sampled_loop"]), plot, force=force)
         info(f"wrote {plot}")
     raise typer.Exit(0 if outcome.passed else 1)
 

@@ -512,12 +512,16 @@ def nominal_plant(design: Design, results: Any) -> StateSpace:
     return tf2ss(tf.num, tf.den)
 
 
-def analyse(design: Design, results: Any) -> LtrDesign:
-    """Analysis ``controller``: the LQG/LTR design at the spec's bandwidth (the batch entry point on one)."""
+def analyse(design: Design, results: Any) -> Any:
+    """Analysis ``controller``: the LQG/LTR design at the spec's bandwidth (the batch entry point on one).
+
+    With ``controller.type`` pid, tf or ss: the given controller instead
+    (:class:`ambdesign.control.given.GivenDesign`, the same fields the gates read).
+    """
     return analyse_batch([design], [results])[0]
 
 
-def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[LtrDesign]:
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Any]:
     """Batch entry point ``controller``: one LQG/LTR design per distinct set of inputs.
 
     The design is a function of the nominal plant, the controller settings
@@ -526,10 +530,15 @@ def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Ltr
     (the fan's eq. 10) does not change with the rotor's mass or the magnets'
     tolerances. Variants with different plants are designed one by one.
     """
-    out: list[LtrDesign] = []
+    out: list[Any] = []
     done: list[tuple[tuple[StateSpace, Any, FloatArray], LtrDesign]] = []
     for design, res in zip(designs, results, strict=True):
         c = design.controller
+        if c.type != "ltr":  # a given controller: nothing to design
+            from ambdesign.control import given
+
+            out.append(given.analyse(design, res))
+            continue
         inputs = (nominal_plant(design, res), c, design_frequencies(design))
         shared = next((d for key, d in done if _same_inputs(key, inputs)), None)
         if shared is None:

@@ -637,7 +637,7 @@ class Robustness:
         t = self.test
         return {
             "available": self.available,
-            "bandwidth": self.bandwidth,
+            "bandwidth": self.bandwidth if math.isfinite(self.bandwidth) else None,
             "safety_factor": self.safety_factor,
             "error": None if self.error is None else self.error.to_dict(),
             "ratio": None if t is None else float(t.ratio[0]),
@@ -648,12 +648,20 @@ class Robustness:
 
 
 def analyse(design: Design, results: Any) -> Robustness:
-    """Analysis ``robust``: the small-gain test (eq. 11) at the chosen bandwidth."""
+    """Analysis ``robust``: the small-gain test (eq. 11) of the chosen controller.
+
+    An LQG/LTR design is re-evaluated through the batched path (its bandwidth and q);
+    a given controller through :func:`evaluate_controller`.
+    """
     c = design.controller
     chosen = results["controller"]
     error = modelling_error(design, chosen.plant, results["frf"])
     if error is None:
         return Robustness(None, None, c.bandwidth, c.safety_factor)
+    if c.type != "ltr":
+        test = evaluate_controller(chosen.plant, error, chosen.controller,
+                                   safety_factor=c.safety_factor)
+        return Robustness(error, test, math.nan, c.safety_factor)
     test = evaluate_bandwidths(
         chosen.plant,
         error,
@@ -663,6 +671,32 @@ def analyse(design: Design, results: Any) -> Robustness:
         safety_factor=c.safety_factor,
     )
     return Robustness(error, test, c.bandwidth, c.safety_factor)
+
+
+def evaluate_controller(plant: StateSpace, error: ModellingError, K: StateSpace, *,
+                        safety_factor: float = 1.0) -> Sweep:
+    """The small-gain test (eq. 11) of one given continuous controller, as a one-row :class:`Sweep`.
+
+    ``bandwidths`` and ``recovery`` are NaN (no LQG/LTR design).
+    """
+    if safety_factor < 1:
+        raise DesignError(f"expected a safety factor >= 1, instead received {safety_factor!r}")
+    from ambdesign.lti import feedback_negative
+
+    stable = bool(np.all(feedback_negative(plant, K).poles().real < 0))
+    k = loop.freqresp(K, error.frequency)
+    inverse_ks = 1.0 / np.abs(k / (1.0 + error.nominal * k))
+    dg = np.abs(error.error)
+    with np.errstate(divide="ignore"):
+        r = inverse_ks / (safety_factor * dg)
+    i = int(np.argmin(r))
+    nan = np.array([math.nan])
+    return Sweep(
+        bandwidths=nan, recovery=nan, stable=np.array([stable]), ratio=np.array([r[i]]),
+        worst_frequency=np.array([error.frequency[i]]), passed=np.array([stable and r[i] > 1.0]),
+        safety_factor=safety_factor, frequency=error.frequency, error_magnitude=dg,
+        inverse_ks=inverse_ks[None, :], largest_passing=None, method="single",
+    )
 
 
 def sweep_design(

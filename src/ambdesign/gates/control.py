@@ -164,7 +164,9 @@ def numerical_validity(design: Design, results: Any) -> Measure | None:
 
 
 @gate("recovery-error", title="LTR recovery error at crossover", unit="1", sense="max")
-def recovery_error(design: Design, results: Any) -> Measure:
+def recovery_error(design: Design, results: Any) -> Measure | None:
+    if design.controller.type != "ltr":
+        return None  # a given controller has no loop-transfer recovery
     c = results["controller"]
     how = "chosen automatically" if c.recovery_automatic else "from the spec"
     return Measure(
@@ -192,16 +194,17 @@ def robust_stability(design: Design, results: Any) -> Measure | NotRun:
     ratio = float(t.ratio[0])
     source = "measured response" if r.error.source == "measured" else "structural modes"
     sf = f" x {r.safety_factor:g} safety factor" if r.safety_factor != 1 else ""
+    who = (f"the {r.bandwidth:g} Hz design" if math.isfinite(r.bandwidth) else "the given controller")
     if not bool(t.stable[0]):
         return Measure(
             0.0,
             1.0,
-            f"the {r.bandwidth:g} Hz design does not stabilise the nominal plant: the small-gain "
-            "test does not apply.",
+            f"{who} does not stabilise the nominal plant: the small-gain test does not apply.",
         )
+    at = f"at a designated {r.bandwidth:g} Hz" if math.isfinite(r.bandwidth) else "for the given controller"
     return Measure(
         ratio,
         1.0,
-        f"at a designated {r.bandwidth:g} Hz, min 1 / (|dG|{sf} |K S|) = {ratio:.3f} at "
+        f"{at}, min 1 / (|dG|{sf} |K S|) = {ratio:.3f} at "
         f"{float(t.worst_frequency[0]):.0f} Hz against the {source} (> 1 passes).",
     )

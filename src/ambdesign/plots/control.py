@@ -17,12 +17,15 @@ if TYPE_CHECKING:
     from ambdesign.control.robust import Sweep
 
 
-def plot_loop(design: LtrDesign, *, ax: Any = None) -> Figure:
+def plot_loop(design: LtrDesign, *, sampled: Any = None, ax: Any = None) -> Figure:
     """Open-loop ``|L|``, target ``|G_KF|``, ``|S|``, ``|T|`` and the phase of ``L``.
 
     Parameters
     ----------
-    design : LtrDesign
+    design : LtrDesign or GivenDesign
+        (no target loop for a given controller).
+    sampled : SampledLoop, optional
+        Adds the sampled loop ``L(e^{j w T})`` (delay and ZOH included) up to Nyquist.
     ax : array of two Axes, optional
         Magnitude and phase axes.
 
@@ -39,7 +42,14 @@ def plot_loop(design: LtrDesign, *, ax: Any = None) -> Figure:
     S = 1 / (1 + L)
     db = lambda x: 20 * np.log10(np.abs(x))  # noqa: E731
     mag.semilogx(f, db(L), color=COLORS[0], label="loop L = G K")
-    mag.semilogx(f, db(design.target_loop), "--", color=COLORS[0], lw=1.0, label="target G_KF")
+    target = getattr(design, "target_loop", None)
+    if target is not None:
+        mag.semilogx(f, db(target), "--", color=COLORS[0], lw=1.0, label="target G_KF")
+    if sampled is not None and sampled.frequency.size:
+        mag.semilogx(sampled.frequency, db(sampled.response), color=COLORS[3], lw=1.0,
+                     label=f"sampled L, {sampled.sample_rate / 1e3:g} kHz, delay {sampled.delay}")
+        mag.semilogx(sampled.frequency, db(1 / (1 + sampled.response)), ":", color=COLORS[3],
+                     lw=1.0, label="sampled S")
     mag.semilogx(f, db(S), color=COLORS[1], label="sensitivity S")
     mag.semilogx(f, db(L * S), color=COLORS[2], label="complementary T")
     mag.axhline(0, color="0.3", lw=0.7)
@@ -49,10 +59,19 @@ def plot_loop(design: LtrDesign, *, ax: Any = None) -> Figure:
     mag.set_ylabel("magnitude [dB]")
     mag.set_ylim(-60, 60)
     mag.legend(loc="upper right", ncols=2)
+    what = (f"LQG/LTR loop, designated {design.bandwidth:g} Hz" if design.bandwidth
+            else "given controller")
     mag.set_title(
-        f"LQG/LTR loop, designated {design.bandwidth:g} Hz:\ncrossover {design.crossover:.0f} Hz, "
+        f"{what}:\ncrossover {design.crossover:.0f} Hz, "
         f"PM {np.degrees(design.phase_margin):.0f} deg, max|S| {design.peak_sensitivity:.2f}"
+        + (f"; sampled PM {np.degrees(sampled.phase_margin):.0f} deg" if sampled is not None
+           and sampled.stable else "")
     )
+    if sampled is not None and sampled.frequency.size:
+        sp = np.degrees(np.unwrap(np.angle(sampled.response)))
+        j = int(np.argmin(np.abs(sampled.frequency - design.crossover)))
+        sp -= 360.0 * np.round((sp[j] + 180.0) / 360.0)
+        ph.semilogx(sampled.frequency, sp, color=COLORS[3], lw=1.0, label="phase of sampled L")
     phase = np.degrees(np.unwrap(np.angle(L)))
     # show the phase around -180 deg, where the margin is read (a multiple of 360 deg is arbitrary)
     i_c = int(np.argmin(np.abs(f - design.crossover)))

@@ -212,16 +212,30 @@ def _poly(coeffs: Sequence[float] | None) -> str:
     return "[" + ", ".join(f"{c:.4g}" for c in coeffs) + "]"
 
 
-@section("controller", title="Controller and margins", analyses=("controller",))
+@section("controller", title="Controller and margins", analyses=("controller", "sampled_loop"))
 def _controller(ctx: Context) -> Body:
     c = ctx.results["controller"]
+    s = ctx.results["sampled_loop"]
     deg = 180.0 / math.pi
-    rows = (
+    is_ltr = ctx.design.controller.type == "ltr"
+    ltr_rows = (
         ("designated bandwidth", q(c.bandwidth, "Hz")),
         ("fictitious noise intensity µ", f"{c.mu:.4g}"),
         ("recovery weight q", f"{c.recovery:.3g} ({'automatic' if c.recovery_automatic else 'spec'})"),
         ("recovery error at crossover", f"{c.recovery_error:.3g} (limit {c.recovery_error_limit:g})"),
         ("target-loop crossover", q(c.target_crossover, "Hz")),
+    ) if is_ltr else (("given controller", f"{c.form} ({c.domain})"),)
+    sampled_rows = (
+        (f"sampled loop ({q(s.sample_rate, 'Hz')}, delay {s.delay}): largest |z|",
+         f"{s.radius:.5f} ({'stable' if s.stable else 'UNSTABLE'})"),
+    ) + ((
+        ("sampled loop: gain margins", f"x{s.gain_margin_lower:.3g} to x{s.gain_margin_upper:.3g}"),
+        ("sampled loop: phase margin", q(s.phase_margin * deg, "deg", digits=3)),
+        ("sampled loop: delay margin", q(s.delay_margin * 1e6, "us", digits=3)),
+        ("sampled loop: peak sensitivity", f"{s.peak_sensitivity:.3g}, zone {s.sensitivity_zone}"),
+    ) if s.stable else ((("sampled loop: remedy", s.remedy()),)))
+    rows = (
+        *ltr_rows,
         ("achieved crossover", q(c.crossover, "Hz")),
         (
             "gain margin, upper",
@@ -240,6 +254,8 @@ def _controller(ctx: Context) -> Body:
         ("peak complementary sensitivity", f"{c.peak_complementary_sensitivity:.3g}"),
         ("closed loop", "stable" if c.closed_loop_stable else "UNSTABLE"),
         ("sample rate, discretisation", f"{q(c.sample_rate, 'Hz')}, {c.discretisation}"),
+        ("sampled-loop plant", s.plant_note),
+        *sampled_rows,
     )
     zpk = (
         ("zeros [rad/s]", ", ".join(_complex(z) for z in c.controller_zeros)),
@@ -250,7 +266,8 @@ def _controller(ctx: Context) -> Body:
         ("closed-loop poles [rad/s]", ", ".join(_complex(p) for p in c.closed_loop_poles)),
     )
     blocks: list[Block] = [
-        Table(("design", "value"), rows, caption="LQG/LTR design"),
+        Table(("design", "value"), rows,
+              caption="LQG/LTR design" if is_ltr else "Given controller"),
         Table(
             ("controller K(s), u = -K y", "value"),
             zpk,
@@ -262,21 +279,26 @@ def _controller(ctx: Context) -> Body:
     loop = ctx.plot(
         "ambdesign.plots.control:plot_loop",
         c,
+        sampled=s,
         name="loop",
         caption="Loop L = G K beside the Kalman-filter target loop, with the sensitivity S and "
         "the complementary sensitivity T (top); phase of L (bottom).",
     )
     blocks.insert(0, loop)
     gt = ctx.gate_table(
-        ("closed-loop-stable", "gain-margin", "phase-margin", "peak-sensitivity", "recovery-error"),
-        caption="Controller gates",
+        ("closed-loop-stable", "gain-margin", "phase-margin", "delay-margin", "peak-sensitivity",
+         "numerical-validity", "recovery-error"),
+        caption="Controller gates (the sampled loop; continuous figures in each explanation)",
     )
     if gt is not None:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"{q(c.bandwidth, 'Hz', digits=3)} designated, crossover {q(c.crossover, 'Hz', digits=3)}, "
-        f"phase margin {q(c.phase_margin * deg, 'deg', digits=3)}, peak |S| {c.peak_sensitivity:.3g}.",
+        summary=(f"{q(c.bandwidth, 'Hz', digits=3)} designated" if is_ltr else f"given {c.form}")
+        + f", crossover {q(c.crossover, 'Hz', digits=3)}, "
+        f"phase margin {q(c.phase_margin * deg, 'deg', digits=3)} continuous"
+        + (f", {q(s.phase_margin * deg, 'deg', digits=3)} sampled" if s.stable
+           else ", sampled loop UNSTABLE") + f", peak |S| {c.peak_sensitivity:.3g}.",
         assumptions=(
             "Integrator at the plant input; LQG/LTR with the fictitious noise shaped so the target loop "
             "is 1/s at the designated bandwidth 1/√µ.",

@@ -8,6 +8,7 @@ did-you-mean) and gate limits (parsed in each gate's unit).
 from __future__ import annotations
 
 import difflib
+import math
 from pathlib import Path
 
 from ambdesign import model as m
@@ -306,8 +307,22 @@ def to_design(
 
         measured = dataclasses.replace(measured, quote_content=False)
     c = spec.controller
+    given = None
+    if c.type != "ltr":
+
+        def rows(v: list[list[float]] | None) -> tuple[tuple[float, ...], ...]:
+            return tuple(tuple(float(x) for x in r) for r in (v or []))
+
+        given = m.GivenController(
+            form=c.type, domain=c.domain, kp=c.kp, ki=c.ki, kd=c.kd, tf=c.tf,
+            num=_polymul(c.num) if c.num is not None else (),
+            den=_polymul(c.den) if c.den is not None else (),
+            A=rows(c.A), B=rows(c.B), C=rows(c.C), D=rows(c.D),
+        )
     controller = m.Controller(
-        bandwidth=c.bandwidth,
+        type=c.type,
+        given=given,
+        bandwidth=c.bandwidth if c.bandwidth is not None else math.nan,
         sample_rate=c.sample_rate,
         recovery=c.recovery,
         recovery_error=c.recovery_error,
@@ -322,7 +337,7 @@ def to_design(
             c.sensitivity_zones[2],
         ),
     )
-    if c.bandwidth >= c.sample_rate / 2:
+    if c.bandwidth is not None and c.bandwidth >= c.sample_rate / 2:
         ctx.problem(
             ("controller", "bandwidth"),
             f"expected a bandwidth below the Nyquist frequency ({c.sample_rate / 2:g} Hz), "

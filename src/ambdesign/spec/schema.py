@@ -36,6 +36,7 @@ if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
     LengthGe0 = float
     LengthGt0 = float
     MassGt0 = float
+    NumAny = float
     NumGe0Lt1 = float
     NumGe1 = float
     NumGe1Le100 = float
@@ -49,6 +50,7 @@ if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
     SpeedGt0 = float
     Stiffness = float
     TiltStiffness = float
+    TimeGe0 = float
     TimeGt0 = float
     TimeGt0Le60 = float
     TorqueGt0 = float
@@ -69,6 +71,7 @@ else:
     LengthGe0 = Quantity("length", ge=0)
     LengthGt0 = Quantity("length", gt=0)
     MassGt0 = Quantity("mass", gt=0)
+    NumAny = Number()
     NumGe0Lt1 = Number(ge=0, lt=1)
     NumGe1 = Number(ge=1)
     NumGe1Le100 = Number(ge=1, le=100)
@@ -82,6 +85,7 @@ else:
     SpeedGt0 = Quantity("speed", gt=0)
     Stiffness = Quantity("stiffness")
     TiltStiffness = Quantity("tilt_stiffness")
+    TimeGe0 = Quantity("time", ge=0)
     TimeGt0 = Quantity("time", gt=0)
     TimeGt0Le60 = Quantity("time", gt=0, le=60)
     TorqueGt0 = Quantity("torque", gt=0)
@@ -419,10 +423,30 @@ class SweepSpec(_Section):
         return self
 
 
-class ControllerSpec(_Section):
-    """LQG/LTR controller settings (paper sec. 4.2)."""
+Matrix = list[list[float]]
 
-    bandwidth: FrequencyGt0 = Field(description="Designated bandwidth f_b.")
+
+class ControllerSpec(_Section):
+    """LQG/LTR controller settings (paper sec. 4.2), or a controller the designer already has."""
+
+    type: Literal["ltr", "pid", "tf", "ss"] = Field(
+        "ltr", description="ltr: design LQG/LTR; pid, tf, ss: evaluate the given controller "
+        "(u = -K y, position [m] in, coil current [A] out)."
+    )
+    domain: Literal["continuous", "discrete"] = Field(
+        "continuous", description="Of a given tf or ss: in s, or in z at sample_rate."
+    )
+    kp: NumAny = Field(0.0, description="PID proportional gain [A/m].")
+    ki: NumAny = Field(0.0, description="PID integral gain [A/(m s)].")
+    kd: NumAny = Field(0.0, description="PID derivative gain [A s/m].")
+    tf: TimeGe0 = Field(0.0, description="PID derivative filter time constant: kd s / (tf s + 1).")
+    num: Coefficients | None = Field(None, description="Given transfer function numerator.")
+    den: Coefficients | None = Field(None, description="Given transfer function denominator.")
+    A: Matrix | None = None
+    B: Matrix | None = None
+    C: Matrix | None = None
+    D: Matrix | None = None
+    bandwidth: FrequencyGt0 | None = Field(None, description="Designated bandwidth f_b (ltr).")
     recovery: NumGt0 | None = Field(None, description="LTR recovery weight q (null: automatic).")
     recovery_error: NumGt0Lt1 = 0.1
     """Target LTR recovery error at crossover when the recovery weight is automatic."""
@@ -442,6 +466,50 @@ class ControllerSpec(_Section):
         default_factory=lambda: [3.0, 4.0, 5.0],
         description="ISO 14839-3 peak-sensitivity zone limits A/B, B/C, C/D.",
     )
+
+    @model_validator(mode="after")
+    def _given(self) -> ControllerSpec:
+        import math
+
+        if self.type == "ltr" and self.bandwidth is None:
+            raise ValueError("expected controller.bandwidth for type 'ltr', instead received none")
+        if self.type == "pid":
+            if self.domain != "continuous":
+                raise ValueError("expected a continuous pid (kp, ki, kd, tf in s), instead received "
+                                 "domain 'discrete': give a discrete PID as tf or ss")
+            if self.kd != 0 and not self.tf > 0:
+                raise ValueError(f"expected a derivative filter tf > 0 with kd = {self.kd:g}, "
+                                 f"instead received tf = {self.tf!r}")
+            if self.kp == 0 and self.ki == 0 and self.kd == 0:
+                raise ValueError("expected a non-zero kp, ki or kd, instead received all zero")
+        if self.type == "tf" and (self.num is None or self.den is None):
+            raise ValueError("expected controller.num and controller.den for type 'tf', instead "
+                             "received " + ("no num" if self.num is None else "no den"))
+        if self.type == "tf":
+            TransferFunctionSpec(num=self.num, den=self.den)  # finite, non-zero, consistent
+        if self.type == "ss":
+            mats = {"A": self.A, "B": self.B, "C": self.C, "D": self.D}
+            missing = [k for k, v in mats.items() if v is None]
+            if missing:
+                raise ValueError(f"expected controller.{', '.join(missing)} for type 'ss', "
+                                 "instead received none")
+            for k, v in mats.items():
+                if v is None:
+                    continue
+                if any(len(row) != len(v[0]) for row in v) or not v or not v[0]:
+                    raise ValueError(f"expected controller.{k} as a non-empty rectangular list of "
+                                     f"rows, instead received {v!r}")
+                if any(not math.isfinite(x) for row in v for x in row):
+                    raise ValueError(f"expected finite numbers in controller.{k}, instead received {v!r}")
+            a, b, c, d = (self.A or [[]]), (self.B or [[]]), (self.C or [[]]), (self.D or [[]])
+            n = len(a)
+            if (len(a[0]) != n or len(b) != n or len(b[0]) != 1 or len(c) != 1
+                    or len(c[0]) != n or len(d) != 1 or len(d[0]) != 1):
+                raise ValueError(
+                    f"expected a SISO state space (A n x n, B n x 1, C 1 x n, D 1 x 1), instead "
+                    f"received A {n} x {len(a[0])}, B {len(b)} x {len(b[0])}, "
+                    f"C {len(c)} x {len(c[0])}, D {len(d)} x {len(d[0])}")
+        return self
 
     @model_validator(mode="after")
     def _zones(self) -> ControllerSpec:
