@@ -48,6 +48,7 @@ from ambdesign.control.loop import (
     tustin,
     zpk,
 )
+from ambdesign.control.lqg import design_frequencies, nominal_plant
 from ambdesign.control.margins import Factor, Loop, margins
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace, feedback_negative, tf2ss
@@ -258,8 +259,6 @@ def given_design(plant: StateSpace, given: GivenController, *, sample_rate: floa
 
 def analyse(design: Design, results: Any) -> GivenDesign:
     """Analysis ``controller`` for ``controller.type`` pid, tf or ss."""
-    from ambdesign.control.ltr import design_frequencies, nominal_plant
-
     c = design.controller
     if c.given is None:
         raise DesignError(f"expected the given controller of type {c.type!r}, instead received none")

@@ -18,7 +18,8 @@ from numpy.typing import NDArray
 from ambdesign.control.loop import modal_response
 from ambdesign.control.riccati import solve_care
 from ambdesign.errors import DesignError
-from ambdesign.lti import StateSpace
+from ambdesign.lti import StateSpace, tf2ss
+from ambdesign.model import Design
 
 # numpy dtype generics are not tracked precisely by mypy here; shapes and units are in the docs.
 FloatArray = NDArray[Any]
@@ -398,3 +399,27 @@ def batch_designs(
     return A_K, B_K, C_K, q
 
 
+def design_frequencies(design: Design) -> FloatArray:
+    """The analysis frequency grid [Hz] (log-spaced)."""
+    a = design.analysis
+    return np.geomspace(a.frequency_min, a.frequency_max, a.frequency_points)
+
+
+def nominal_plant(design: Design, results: Any) -> StateSpace:
+    """The design plant: ``results["plant"].nominal`` when that analysis exists.
+
+    Falls back to the spec's identified transfer function (``plant.identified``)
+    while no plant analysis is registered.
+    """
+    from ambdesign.analyses import ANALYSES
+
+    if "plant" in ANALYSES:
+        nominal: StateSpace = results["plant"].nominal
+        return nominal
+    tf = design.plant.identified
+    if tf is None:
+        raise DesignError(
+            "expected plant.identified in the spec (no plant analysis is available), "
+            "instead received none"
+        )
+    return tf2ss(tf.num, tf.den)

@@ -73,7 +73,9 @@ from ambdesign.control.lqg import (
     augment,
     batch_designs,
     compensator_matrices,
+    design_frequencies,
     kalman_gain,
+    nominal_plant,
     recovery_errors,
     regulator_gain,
     smallest_recovery,
@@ -81,7 +83,7 @@ from ambdesign.control.lqg import (
 )
 from ambdesign.control.margins import Factor, Loop, margins
 from ambdesign.errors import DesignError
-from ambdesign.lti import StateSpace, feedback_negative, tf2ss
+from ambdesign.lti import StateSpace, feedback_negative
 from ambdesign.model import Design
 
 __all__ = [
@@ -332,12 +334,6 @@ class LtrDesign:
         }
 
 
-def design_frequencies(design: Design) -> FloatArray:
-    """The analysis frequency grid [Hz] (log-spaced)."""
-    a = design.analysis
-    return np.geomspace(a.frequency_min, a.frequency_max, a.frequency_points)
-
-
 def ltr_design(
     plant: StateSpace,
     *,
@@ -490,26 +486,6 @@ def ltr_design(
         controller_response=k_resp,
         warnings=tuple(warnings),
     )
-
-
-def nominal_plant(design: Design, results: Any) -> StateSpace:
-    """The design plant: ``results["plant"].nominal`` when that analysis exists.
-
-    Falls back to the spec's identified transfer function (``plant.identified``)
-    while no plant analysis is registered.
-    """
-    from ambdesign.analyses import ANALYSES
-
-    if "plant" in ANALYSES:
-        nominal: StateSpace = results["plant"].nominal
-        return nominal
-    tf = design.plant.identified
-    if tf is None:
-        raise DesignError(
-            "expected plant.identified in the spec (no plant analysis is available), "
-            "instead received none"
-        )
-    return tf2ss(tf.num, tf.den)
 
 
 def analyse(design: Design, results: Any) -> Any:
