@@ -75,8 +75,9 @@ def test_continuous_passes_where_the_sampled_loop_fails(fan_design: Design) -> N
     design = _given(fan_design, PID)
     r = Results(design)
     g = {x.id: x for x in gates.evaluate(design, r)}
-    assert "recovery-error" not in g  # no recovery for a given controller
-    assert "numerical-validity" not in g
+    # no recovery and no separation principle for a given controller: reported as not run
+    assert g["recovery-error"].not_run is not None
+    assert g["numerical-validity"].not_run is not None
     assert r["controller"].phase_margin_deg >= 30.0  # continuous: would pass
     assert not g["phase-margin"].passed  # the loop that runs does not
     assert "continuous loop 30" in g["phase-margin"].explanation
