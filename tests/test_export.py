@@ -74,22 +74,23 @@ def test_sections_reproduce_the_discrete_controller(design: ltr.LtrDesign) -> No
 
 def test_c_header_compiles_and_matches_state_space(design: ltr.LtrDesign, tmp_path: Path) -> None:
     cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler on this machine")
-    header = export.c_header(design, name="fan_axial")
+    assert cc is not None, "a C compiler is part of the test environment"
+    header = export.c_header(design, name="fan_axial", current_limit=3.0, delay=1)
     (tmp_path / "fan_axial.h").write_text(header)
     (tmp_path / "main.c").write_text(
         '#include <stdio.h>\n#include "fan_axial.h"\n'
         "int main(void) {\n"
-        "  double st[FAN_AXIAL_SECTIONS][2] = {{0}};\n"
+        "  fan_axial_state st;\n"
+        "  fan_axial_init(&st);\n"
         "  for (int k = 0; k < 200; ++k) {\n"
         "    double y = (k == 0) ? 1e-6 : 0.0;\n"
-        '    printf("%.17g\\n", fan_axial_step(st, y));\n'
+        '    printf("%.17g\\n", fan_axial_step(&st, y));\n'
         "  }\n  return 0;\n}\n"
     )
     exe = tmp_path / "run"
     subprocess.run(
-        [cc, "-std=c99", "-Wall", "-Werror", "-O1", "-o", str(exe), str(tmp_path / "main.c")], check=True
+        [cc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-O1", "-o", str(exe), str(tmp_path / "main.c")],
+        check=True,
     )
     out = np.array(
         [
@@ -109,8 +110,8 @@ def test_c_header_compiles_and_matches_state_space(design: ltr.LtrDesign, tmp_pa
 
 
 def test_header_names_are_c_identifiers(design: ltr.LtrDesign) -> None:
-    text = export.c_header(design, name="2-fan axial")
-    assert "static const double c_2_fan_axial_sos" in text
+    text = export.c_header(design, name="2-fan axial", current_limit=3.0)
+    assert "static inline c_2_fan_axial_real c_2_fan_axial_step(c_2_fan_axial_state *s" in text
     assert "#ifndef C_2_FAN_AXIAL_H" in text
 
 

@@ -224,12 +224,17 @@ def ltr(
         None, "--json", metavar="FILE", help="Write gates and results as JSON ('-' = stdout)."
     ),
     plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Loop Bode plot (.png/.svg/.pdf)."),
+    precision: str = typer.Option(
+        "double", "--precision", metavar="TYPE", help="C header arithmetic: double or float."
+    ),
     force: bool = FORCE_OPT,
 ) -> None:
-    """Design the LQG/LTR axial controller; print margins and the controller; export it."""
+    """Design the LQG/LTR axial controller (or evaluate the given one); print margins; export it."""
     from ambdesign.errors import AmbDesignError
     from ambdesign.io import save_figure, write_json, write_text
 
+    if precision not in ("double", "float"):
+        raise AmbDesignError(f"--precision: expected double or float, instead received {precision!r}")
     if export is not None and export.suffix.lower() not in (".json", ".h"):
         raise AmbDesignError(
             f"--export: expected a file ending in .json or .h, instead received {str(export)!r}"
@@ -268,10 +273,15 @@ def ltr(
     if export is not None:
         from ambdesign.control import export as exp
 
+        limit = design.active_bearing.current_limit
+        delay = design.controller.delay
         if export.suffix.lower() == ".json":
-            write_json(export, exp.controller_export(d), force=force)
+            write_json(export, exp.controller_export(d, current_limit=limit, delay=delay), force=force)
         else:
-            write_text(export, exp.c_header(d, name=export.stem, source=outcome.spec), force=force)
+            write_text(export, exp.c_header(d, name=export.stem, source=outcome.spec,
+                                            current_limit=limit, delay=delay,
+                                            precision=precision),  # type: ignore[arg-type]
+                       force=force)
         info(f"wrote {export}")
     if plot is not None:
         from ambdesign.plots.control import plot_loop
@@ -371,6 +381,8 @@ def _print_sweep(s: Sweep, chosen: float) -> None:
         t.add_row(*row, verdict)
     con = console()
     con.print(t)
+    if s.evidence is not None:
+        con.print(f"[dim]evidence: {s.evidence.summary()}[/dim]")
     if s.largest_passing is None:
         what = "the small-gain test" + (" and the sampled-loop gates" if g is not None else "")
         con.print(f"[bold red]no swept bandwidth passes {what}[/bold red]")
@@ -427,8 +439,20 @@ def sweep(
         )
     _below_nyquist("--to", hi, design)
     result = _run_sweep(design, low=lo, high=hi, step=step, bisect=bisect, safety=c.safety_factor)
-    outcome, _ = _outcome(design, spec_label(spec), {"robust-stability"})
-    passed = outcome.passed and result.largest_passing is not None
+    outcome, results = _outcome(design, spec_label(spec), {"robust-stability"})
+    import dataclasses
+
+    from ambdesign.control import ltr as ltr_mod
+    from ambdesign.control import robust
+
+    plant = ltr_mod.nominal_plant(design, results)
+    err = robust.modelling_error(design, plant, results["frf"])
+    assert err is not None  # _run_sweep raised otherwise
+    ev = robust.sweep_evidence(design, plant, err, lo, hi)
+    result = dataclasses.replace(result, evidence=ev)
+    if not ev.ok:
+        warn(f"the sweep's small-gain test cannot pass on this evidence: {ev.problem()} ({ev.summary()})")
+    passed = outcome.passed and result.largest_passing is not None and ev.ok
     if json_out != "-":
         _print_sweep(result, c.bandwidth)
         print_gates(list(outcome.gates), title=f"chosen bandwidth {c.bandwidth:g} Hz")

@@ -19,6 +19,7 @@ paper's Figure 9.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -27,9 +28,20 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ambdesign.control import loop, ltr
+from ambdesign.control.evidence import Evidence, evidence, loop_band
+from ambdesign.control.sweep_sampled import SampledGates, SampledSettings, sampled_gates
 from ambdesign.errors import DataError, DesignError
 from ambdesign.lti import StateSpace
 from ambdesign.model import Design, StructuralMode
+
+__all__ = [
+    "Evidence",
+    "SampledGates",
+    "SampledSettings",
+    "evidence",
+    "loop_band",
+    "sampled_gates",
+]
 
 # numpy dtype generics are not tracked precisely by mypy here; shapes and units are in the docs.
 FloatArray = NDArray[Any]
@@ -253,6 +265,7 @@ class Sweep:
     largest_passing: float | None = None
     method: str = "step"
     sampled: SampledGates | None = None
+    evidence: Evidence | None = None
 
     @property
     def margin(self) -> FloatArray:
@@ -273,110 +286,8 @@ class Sweep:
             "worst_frequency": self.worst_frequency.tolist(),
             "passed": self.passed.tolist(),
             "sampled": None if self.sampled is None else self.sampled.to_dict(),
+            "evidence": None if self.evidence is None else self.evidence.to_dict(),
         }
-
-
-@dataclass(frozen=True)
-class SampledSettings:
-    """How the sweep samples each design (:mod:`ambdesign.control.sampled_loop`).
-
-    Attributes
-    ----------
-    plant : StateSpace
-        Continuous loop plant (:func:`ambdesign.control.sampled_loop.loop_plant`).
-    sample_rate : float
-        [Hz].
-    delay : int
-        [samples].
-    prewarp : bool
-        Tustin prewarped at each design's continuous crossover.
-    """
-
-    plant: StateSpace
-    sample_rate: float
-    delay: int = 1
-    prewarp: bool = False
-
-
-@dataclass(frozen=True, eq=False)
-class SampledGates:
-    """Sampled-loop figures of every swept design (shape (k,) each).
-
-    Attributes
-    ----------
-    radius : ndarray
-        Largest closed-loop pole magnitude (< 1 stable).
-    gain_margin : ndarray
-        ``min(upper, 1 / lower)`` (NaN when unstable).
-    phase_margin : ndarray
-        [rad] (NaN when unstable).
-    delay_margin : ndarray
-        [s] (NaN when unstable).
-    peak_sensitivity : ndarray
-        (NaN when unstable).
-    passed : ndarray of bool
-        Stable, gain margin >= 2, phase margin >= 30 deg, delay margin >= one sample,
-        peak sensitivity <= 3 (the gates' defaults).
-    sample_rate : float
-    delay : int
-    """
-
-    radius: FloatArray
-    gain_margin: FloatArray
-    phase_margin: FloatArray
-    delay_margin: FloatArray
-    peak_sensitivity: FloatArray
-    passed: NDArray[np.bool_]
-    sample_rate: float
-    delay: int
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        return {
-            "sample_rate": self.sample_rate,
-            "delay": self.delay,
-            "radius": self.radius.tolist(),
-            "gain_margin": self.gain_margin.tolist(),
-            "phase_margin": self.phase_margin.tolist(),
-            "delay_margin": self.delay_margin.tolist(),
-            "peak_sensitivity": self.peak_sensitivity.tolist(),
-            "passed": self.passed.tolist(),
-        }
-
-
-#: ISO 14839-3 A/B, the peak-sensitivity gate's default limit.
-PEAK_SENSITIVITY_LIMIT = 3.0
-
-
-def sampled_gates(A_K: FloatArray, B_K: FloatArray, C_K: FloatArray, settings: SampledSettings,
-                  grid: FloatArray) -> SampledGates:
-    """Tustin-discretise ``k`` controllers and judge their sampled loops at once."""
-    from ambdesign.control import sampled_loop as sl
-    from ambdesign.control.digital import balance_stack
-    from ambdesign.control.margins import Factor, Loop, margins
-
-    A, B, C = balance_stack(A_K, B_K, C_K)
-    dt = 1.0 / settings.sample_rate
-    prewarp = None
-    if settings.prewarp:
-        p = settings.plant
-        cont = margins(Loop((Factor.from_matrices(p.A, p.B, p.C, p.D),
-                             Factor.from_matrices(A, B, C, np.zeros(A.shape[0])))), grid)
-        prewarp = 2 * np.pi * cont.crossover
-    Ad, Bd, Cd, Dd = sl.tustin_stack(A, B, C, np.zeros((1, 1, 1)), dt, prewarp=prewarp)
-    radius, _, m = sl.evaluate_discrete(settings.plant, Ad, Bd, Cd, Dd, dt=dt,
-                                        delay=settings.delay, frequency=grid)
-    stable = radius < 1.0
-    with np.errstate(divide="ignore"):
-        gm = np.minimum(m.gain_margin_upper, np.where(m.gain_margin_lower > 0,
-                                                      1.0 / m.gain_margin_lower, np.inf))
-    nan = np.full(radius.shape, np.nan)
-    gm, pm = np.where(stable, gm, nan), np.where(stable, m.phase_margin, nan)
-    dm, ps = np.where(stable, m.delay_margin, nan), np.where(stable, m.peak_sensitivity, nan)
-    with np.errstate(invalid="ignore"):
-        ok = (stable & (gm >= sl.GAIN_MARGIN) & (pm >= sl.PHASE_MARGIN)
-              & (dm >= sl.DELAY_MARGIN_SAMPLES * dt) & (ps <= PEAK_SENSITIVITY_LIMIT))
-    return SampledGates(radius, gm, pm, dm, ps, ok, settings.sample_rate, settings.delay)
 
 
 def largest_of_run(bandwidths: FloatArray, passed: NDArray[np.bool_]) -> float | None:
@@ -616,6 +527,7 @@ class Robustness:
     test: Sweep | None
     bandwidth: float
     safety_factor: float
+    evidence: Evidence | None = None
 
     @property
     def available(self) -> bool:
@@ -644,6 +556,7 @@ class Robustness:
             "margin": None if t is None else float(t.ratio[0] - 1.0),
             "worst_frequency": None if t is None else float(t.worst_frequency[0]),
             "passed": None if t is None else bool(t.passed[0]),
+            "evidence": None if self.evidence is None else self.evidence.to_dict(),
         }
 
 
@@ -658,10 +571,11 @@ def analyse(design: Design, results: Any) -> Robustness:
     error = modelling_error(design, chosen.plant, results["frf"])
     if error is None:
         return Robustness(None, None, c.bandwidth, c.safety_factor)
+    ev = evidence(error, loop_band(chosen.frequency, chosen.loop))
     if c.type != "ltr":
         test = evaluate_controller(chosen.plant, error, chosen.controller,
                                    safety_factor=c.safety_factor)
-        return Robustness(error, test, math.nan, c.safety_factor)
+        return Robustness(error, test, math.nan, c.safety_factor, ev)
     test = evaluate_bandwidths(
         chosen.plant,
         error,
@@ -670,7 +584,7 @@ def analyse(design: Design, results: Any) -> Robustness:
         recovery=chosen.recovery,
         safety_factor=c.safety_factor,
     )
-    return Robustness(error, test, c.bandwidth, c.safety_factor)
+    return Robustness(error, test, c.bandwidth, c.safety_factor, ev)
 
 
 def evaluate_controller(plant: StateSpace, error: ModellingError, K: StateSpace, *,
@@ -731,8 +645,25 @@ def sweep_design(
         "sampled": sampled_settings(design, results),
     }
     if method == "bisect":
-        return bisect_bandwidth(plant, error, lo, hi, **kw)
-    return evaluate_bandwidths(plant, error, sweep_bandwidths(lo, hi, step=step), **kw)
+        out = bisect_bandwidth(plant, error, lo, hi, **kw)
+    else:
+        out = evaluate_bandwidths(plant, error, sweep_bandwidths(lo, hi, step=step), **kw)
+    return dataclasses.replace(out, evidence=sweep_evidence(design, plant, error, lo, hi))
+
+
+def sweep_evidence(design: Design, plant: StateSpace, error: ModellingError, low: float,
+                   high: float) -> Evidence:
+    """The evidence of a sweep: the loop band of its lowest and highest bandwidth designs together."""
+    c = design.controller
+    grid = ltr.design_frequencies(design)
+    lows, highs = [], []
+    for bw in (low, high):
+        d = ltr.ltr_design(plant, bandwidth=bw, sample_rate=c.sample_rate, frequency=grid,
+                           recovery=c.recovery, recovery_error=c.recovery_error)
+        a, b = loop_band(d.frequency, d.loop)
+        lows.append(a)
+        highs.append(b)
+    return evidence(error, (min(lows), max(highs)))
 
 
 def sampled_settings(design: Design, results: Any) -> SampledSettings:

@@ -202,9 +202,17 @@ def robust_stability(design: Design, results: Any) -> Measure | NotRun:
             f"{who} does not stabilise the nominal plant: the small-gain test does not apply.",
         )
     at = f"at a designated {r.bandwidth:g} Hz" if math.isfinite(r.bandwidth) else "for the given controller"
+    ev = r.evidence
+    if ev is not None and not ev.ok:
+        return Measure(
+            math.nan, 1.0,
+            f"{at}, the small-gain test cannot pass on this evidence: {ev.problem()} ({ev.summary()}); "
+            f"on the data it has, min 1 / (|dG|{sf} |K S|) = {ratio:.3f}.",
+        )
+    band = f" ({ev.summary()})" if ev is not None else ""
     return Measure(
         ratio,
         1.0,
         f"{at}, min 1 / (|dG|{sf} |K S|) = {ratio:.3f} at "
-        f"{float(t.worst_frequency[0]):.0f} Hz against the {source} (> 1 passes).",
+        f"{float(t.worst_frequency[0]):.0f} Hz against the {source} (> 1 passes){band}.",
     )

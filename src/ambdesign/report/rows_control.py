@@ -129,7 +129,32 @@ def _controller_rows(design: Design, results: Any) -> list[Row]:
             "reference only. A stabilising gain must exceed 1 / |G(0)| = 1e4 A/m (eq. 10) and a loop "
             "crossing near 200 Hz stays below 100 times that: bounds 1e4 to 1e6 A/m.",
         ),
+        _sampled_row(t, results),
     ]
+
+
+def _sampled_row(topic: str, results: Any) -> Row:
+    """The 50 Hz design as the DSP runs it (issue 13): the spec's rate and delay are assumptions."""
+    s = results["sampled_loop"]
+    if s.stable:
+        text = (f"|z| = {s.radius:.4f}; x{s.gain_margin_lower:.3g} to x{s.gain_margin_upper:.3g}, "
+                f"{math.degrees(s.phase_margin):.1f} deg, max|S| {s.peak_sensitivity:.3g}")
+    else:
+        text = f"UNSTABLE, |z| = {s.radius:.4f}"
+    return claim(
+        topic,
+        f"The controller runs stably on the DSP ({s.sample_rate / 1e3:g} kHz, {s.delay} sample of "
+        "delay, ZOH plant), with the gates' margins",
+        "sec. 5 (experiments; sample rate not printed)",
+        printed="implemented and run on the rig",
+        holds=bool(s.meets_defaults),
+        value_text=text,
+        expect="agrees",
+        reason="The paper does not print its sample rate; the spec assumes 10 kHz and one sample "
+        "of computation delay, and the sampled loop uses eq. 10 alone (its 942 rad/s pole is the "
+        "coil's R/L, not added again). Under those assumptions the loop is stable with gain margin "
+        ">= 2 and phase margin >= 30 deg, so no assumption had to change (docs/control.md).",
+    )
 
 
 def _stable_plant_pole(c: Any) -> float:

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from ambdesign.control.dsp import DspController, DspForm
 from ambdesign.errors import DesignError, LimitError
 from ambdesign.lti import StateSpace
 
@@ -268,6 +269,7 @@ def simulate_axial(
     record_rate: float = 10_000.0,
     controller_state: FloatArray | None = None,
     initial_current: float = 0.0,
+    dsp: DspForm | None = None,
 ) -> AxialResponse:
     """Simulate the rotor's axial motion under feedback (module docstring).
 
@@ -310,6 +312,9 @@ def simulate_axial(
         Initial controller state (zero by default).
     initial_current : float
         Initial coil current [A] (matters only with coil inductance).
+    dsp : DspForm, optional
+        Run this exported controller instead of ``controller``'s matrices (discrete only):
+        its saturation, anti-windup and delay (:mod:`ambdesign.control.dsp`).
 
     Returns
     -------
@@ -337,7 +342,7 @@ def simulate_axial(
     run = _Run(dynamics, pull, controller, amplifier, start_gap, target_gap, time_constant,
                duration, lower, upper, operating_current, sensor_noise,
                np.random.default_rng(seed), disturbance, current_disturbance, record_rate, x0,
-               initial_current)
+               initial_current, dsp)
     return _run_discrete(run) if controller.dt > 0 else _run_continuous(run)
 
 
@@ -363,6 +368,7 @@ class _Run:
     record_rate: float
     x0: FloatArray
     i0: float
+    dsp: DspForm | None = None
 
     def expansion(
         self, i: float, g: float, bufs: tuple[FloatArray, FloatArray]
@@ -419,6 +425,7 @@ def _run_discrete(run: _Run) -> AxialResponse:
                 if run.current_disturbance is not None else np.zeros(n))
 
     Ad, Bd, Cd, Dd = K.A, K.B[:, 0].copy(), K.C[0].copy(), float(K.D[0, 0])
+    dsp = DspController(run.dsp) if run.dsp is not None else None
     xk = run.x0.copy()
     # per-step inputs as Python floats: numpy scalars would make every RK4 operation slower
     z_ref_l, noise_l, inj_l = z_ref.tolist(), noise.tolist(), injected.tolist()
@@ -439,15 +446,19 @@ def _run_discrete(run: _Run) -> AxialResponse:
     half = 0.5 * h
     for k in range(n):
         e = g - g0 + noise_l[k] - z_ref_l[k]
-        u = float(Cd @ xk) + Dd * e
-        xk = Ad @ xk + Bd * e
-        icmd = run.i_op - u + inj_l[k]
+        if dsp is not None:  # the exported controller: clipped, anti-windup, delayed
+            icmd = run.i_op + dsp.step(e) + inj_l[k]
+            demand = run.i_op + dsp.demand + inj_l[k]  # before the DSP's own clip
+        else:
+            u = float(Cd @ xk) + Dd * e
+            xk = Ad @ xk + Bd * e
+            icmd = demand = run.i_op - u + inj_l[k]
         ihold = min(max(icmd, -ilim), ilim)
         if not inductive:
             ic = ihold
         gap_out[k] = g
         cur_out[k] = ic
-        cmd_out[k] = icmd
+        cmd_out[k] = demand
         F0, Fi, Fg = run.expansion(ic, g, bufs)
         gk, ick = g, ic
         base = 2 * k * n_sub

@@ -48,9 +48,12 @@ time, integrated together with the rotor, or as the discrete controller
 (Tustin, :mod:`ambdesign.control.ltr`) with sample-and-hold: the measurement is
 sampled at the sample instants and the command held until the next one.
 
-Amplifier and coil. The command is clipped at the amplifier's current limit
-(no anti-windup: the integrator winds up while the rotor is held on the
-stop, as it does on a plain implementation). Without coil inductance the
+Amplifier and coil. The discrete controller is the exported one as the DSP
+runs it (:mod:`ambdesign.control.dsp`): its command is clipped at the
+amplifier's current limit, with conditional-integration anti-windup on the
+integrator, and written ``controller.delay`` samples after the measurement; a
+controller passed in as a plain state space (or the continuous one) is only
+clipped, without anti-windup. Without coil inductance the
 current equals the clipped command (and never exceeds ``V/R`` when a supply
 voltage is given). With inductance ``L`` the coil obeys
 ``L di/dt = v - R i``, driven by ``v = R i_c + L w_a (i_c - i)`` (clipped at
@@ -109,6 +112,7 @@ from ambdesign.timedomain.integrator import (
 )
 from ambdesign.timedomain.sampled import (
     controller_for,
+    dsp_for,
     sampled_loop_radius,
     simulated_plant,
 )
@@ -294,7 +298,9 @@ def liftoff(
         Override of ``active_bearing.current_loop_bandwidth`` [Hz] (0 =
         voltage-mode drive).
     controller : StateSpace, optional
-        Simulate this controller instead of the LTR design's.
+        Simulate this controller (plain state space, clipped by the amplifier only) instead
+        of the exported one (discrete mode: :func:`dsp_for`, with its saturation,
+        anti-windup and delay).
 
     Returns
     -------
@@ -317,15 +323,21 @@ def liftoff(
     dynamics = axial_dynamics(design, results)
     amp = amplifier(design, current_loop_bandwidth=current_loop_bandwidth)
     pull = pull_law(active, force_law)
-    K = controller if controller is not None else controller_for(
-        design, results, mode=mode, sample_rate=sample_rate)
+    dsp = None
+    if controller is not None:
+        K = controller
+    elif mode == "discrete":
+        dsp = dsp_for(design, results, sample_rate=sample_rate)
+        K = dsp.linear()
+    else:
+        K = controller_for(design, results, mode=mode)
     run_mode: Mode = "discrete" if K.dt > 0 else "continuous"
     noise = lo.sensor_noise if sensor_noise is None else sensor_noise
     resp = simulate_axial(
         dynamics, pull, K, amp,
         start_gap=gt, target_gap=g0, time_constant=lo.time_constant,
         duration=lo.duration if duration is None else duration,
-        stop_gap=gt, sensor_noise=noise, seed=seed,
+        stop_gap=gt, sensor_noise=noise, seed=seed, dsp=dsp,
     )
     side: Literal["upper", "lower"] = "upper" if gt > g0 else "lower"
     rest_force = float(dynamics.net_force(pull, np.zeros(1), np.array([gt]))[0])
@@ -488,7 +500,7 @@ def sample_rate_study(design: Design, results: Any, sample_rates: FloatArray, *,
     for fs in rates:
         K = controller_for(design, results, mode="discrete", sample_rate=float(fs))
         radius.append(sampled_loop_radius(plant, K))
-        r = liftoff(design, results, controller=K, duration=duration,
+        r = liftoff(design, results, sample_rate=float(fs), duration=duration,
                     current_loop_bandwidth=current_loop_bandwidth)
         settled.append(r.settled)
         t_s.append(r.settling_time)

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ambdesign.control.dsp import DspForm, dsp_form
 from ambdesign.control.sampled_loop import coil_lag, evaluate_discrete, series, with_delay
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace
@@ -89,6 +90,20 @@ def controller_for(design: Design, results: Any, *, mode: Mode = "discrete",
     return with_delay(loop.tustin(
         design_ltr.controller, 1.0 / sample_rate,
         prewarp_frequency=None if pw is None else 2 * math.pi * pw), d)
+
+
+def dsp_for(design: Design, results: Any, *, sample_rate: float | None = None) -> DspForm:
+    """The exported controller as the DSP runs it (:func:`ambdesign.control.dsp.dsp_form`).
+
+    Discrete form at the spec's rate (or re-discretised at ``sample_rate``), output
+    clipped at the amplifier's current limit, anti-windup, the spec's delay.
+    """
+    K = controller_for(design, results, mode="discrete", sample_rate=sample_rate, delay=0)
+    a = design.active_bearing
+    limit = a.current_limit
+    if a.supply_voltage is not None and a.coil_resistance > 0:
+        limit = min(limit, a.supply_voltage / a.coil_resistance)
+    return dsp_form(K, current_limit=limit, delay=design.controller.delay)
 
 
 def sampled_loop_radius(plant: StateSpace, controller: StateSpace) -> float:
