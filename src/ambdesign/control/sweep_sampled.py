@@ -1,4 +1,4 @@
-"""The sampled-loop gates of a bandwidth sweep, every design at once (:mod:`ambdesign.control.sampled_loop`)."""
+"""The sampled-loop gates of a bandwidth sweep, every design at once (:mod:`.sampled_loop`)."""
 
 from __future__ import annotations
 
