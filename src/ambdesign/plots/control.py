@@ -48,7 +48,7 @@ def plot_loop(design: LtrDesign, *, sampled: Any = None, ax: Any = None) -> Figu
     if sampled is not None and sampled.frequency.size:
         mag.semilogx(sampled.frequency, db(sampled.response), color=COLORS[3], lw=1.0,
                      label=f"sampled L, {sampled.sample_rate / 1e3:g} kHz, delay {sampled.delay}")
-        mag.semilogx(sampled.frequency, db(1 / (1 + sampled.response)), ":", color=COLORS[3],
+        mag.semilogx(sampled.frequency, db(1 / (1 + sampled.response)), "--", color=COLORS[1],
                      lw=1.0, label="sampled S")
     mag.semilogx(f, db(S), color=COLORS[1], label="sensitivity S")
     mag.semilogx(f, db(L * S), color=COLORS[2], label="complementary T")
@@ -57,8 +57,8 @@ def plot_loop(design: LtrDesign, *, sampled: Any = None, ax: Any = None) -> Figu
     mag.axhline(20 * np.log10(zone), color=COLORS[1], lw=0.8, ls=":", label=f"ISO 14839-3 A/B ({zone:g})")
     mag.axvline(design.crossover, color="0.5", lw=0.8, ls=":")
     mag.set_ylabel("magnitude [dB]")
-    mag.set_ylim(-60, 60)
-    mag.legend(loc="upper right", ncols=2)
+    mag.set_ylim(-60, 80)  # room above the curves for the legend
+    mag.legend(loc="upper right", ncols=2, fontsize="small")
     what = (f"LQG/LTR loop, designated {design.bandwidth:g} Hz" if design.bandwidth
             else "given controller")
     mag.set_title(
