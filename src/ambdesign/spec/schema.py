@@ -442,10 +442,10 @@ class ControllerSpec(_Section):
     tf: TimeGe0 = Field(0.0, description="PID derivative filter time constant: kd s / (tf s + 1).")
     num: Coefficients | None = Field(None, description="Given transfer function numerator.")
     den: Coefficients | None = Field(None, description="Given transfer function denominator.")
-    A: Matrix | None = None
-    B: Matrix | None = None
-    C: Matrix | None = None
-    D: Matrix | None = None
+    A: Matrix | None = Field(None, description="Given state space: A, n x n (type ss).")
+    B: Matrix | None = Field(None, description="Given state space: B, n x 1 (type ss).")
+    C: Matrix | None = Field(None, description="Given state space: C, 1 x n (type ss).")
+    D: Matrix | None = Field(None, description="Given state space: D, 1 x 1 (type ss).")
     bandwidth: FrequencyGt0 | None = Field(None, description="Designated bandwidth f_b (ltr).")
     recovery: NumGt0 | None = Field(None, description="LTR recovery weight q (null: automatic).")
     recovery_error: NumGt0Lt1 = 0.1
