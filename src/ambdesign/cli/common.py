@@ -262,12 +262,16 @@ def _gate_cells(g: Any) -> tuple[str, str, str, str, str]:
     if not ran:
         limit = "" if g.limit != g.limit else f"{sense} {display(g.limit, g.unit)}"  # NaN: no limit set
         return gate_mark(False, g.severity, ran=False), escape(g.id), "not run", escape(limit), ""
+    if g.value != g.value:  # NaN: the gate failed without a value (e.g. an unstable rotor); its text says why
+        value, margin = "-", "-"
+    else:
+        value, margin = display(g.value, g.unit), margin_text(g.margin, limit=g.limit, unit=g.unit)
     return (
         gate_mark(g.passed, g.severity),
         escape(g.id),
-        escape(display(g.value, g.unit)),
+        escape(value),
         escape(f"{sense} {display(g.limit, g.unit)}"),
-        escape(margin_text(g.margin, limit=g.limit, unit=g.unit)),
+        escape(margin),
     )
 
 
