@@ -35,7 +35,9 @@ def test_check_bundled_fan_fails_static_stability(fan_fixed_path: Path) -> None:
     assert "static-stability: Statically unstable" in result.output
     # the gates that fail for want of a value (rotor unstable) show no number, not "nan"
     rows = [line for line in result.output.splitlines() if "runup-amplitude" in line and "FAIL" in line]
-    assert rows and " nan " not in rows[0] and "│              - │" in rows[0], rows
+    assert rows
+    assert " nan " not in rows[0]
+    assert "│              - │" in rows[0], rows
     result = runner.invoke(app, ["check", str(fan_fixed_path)])
     assert result.exit_code == 0, result.output
     assert "verdict: PASS" in result.output
