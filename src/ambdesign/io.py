@@ -147,6 +147,50 @@ def read_text_limited(path: str | Path, *, limit: int, what: str = "file", name:
         ) from None
 
 
+def csv_records(
+    text: str, name: str, *, max_records: int, max_line_chars: int
+) -> tuple[list[str], list[tuple[int, list[str]]]]:
+    """The comment lines and the comma-separated records of a small data file, bounded.
+
+    Blank lines are skipped; a line starting with ``#`` is a comment (returned
+    without the ``#``). Each record is ``(line number, stripped cells)``; the
+    first one is usually the header row.
+
+    Raises
+    ------
+    DataError
+        ``name:line:`` a line longer than ``max_line_chars``, more than
+        ``max_records`` records, or a line that is not comma-separated values.
+    """
+    import csv
+
+    comments: list[str] = []
+    records: list[tuple[int, list[str]]] = []
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        stripped = line.strip()
+        if not stripped:
+            continue
+        if len(stripped) > max_line_chars:
+            raise DataError(
+                f"{name}:{lineno}: expected a line of at most {max_line_chars:,} characters, "
+                f"instead received {len(stripped):,}"
+            )
+        if stripped.startswith("#"):
+            comments.append(stripped[1:].strip())
+            continue
+        if len(records) >= max_records:
+            raise DataError(
+                f"{name}:{lineno}: expected at most {max_records - 1:,} data rows, instead received more"
+            )
+        try:
+            records.append((lineno, [c.strip() for c in next(csv.reader([stripped]))]))
+        except csv.Error as exc:
+            raise DataError(
+                f"{name}:{lineno}: expected comma-separated values, instead received: {exc}"
+            ) from None
+    return comments, records
+
+
 def inside(path: Path, folder: Path) -> bool:
     """Whether ``path``, symlinks resolved, lies inside ``folder`` (also resolved)."""
     try:

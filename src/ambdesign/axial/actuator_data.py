@@ -18,8 +18,6 @@ lives here so that calculators never touch files.
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -97,37 +95,14 @@ def parse_force_data(
     DataError
         No header, unknown columns, unreadable or non-finite numbers, fewer than 3 points.
     """
-    from ambdesign.io import excerpt
+    from ambdesign.io import csv_records, excerpt
 
     def q(value: str | list[str]) -> str:
         if not quote:
             return HIDDEN
         return excerpt(value if isinstance(value, str) else ",".join(value))
 
-    header: list[str] = []
-    rows: list[tuple[int, list[str]]] = []
-    for lineno, line in enumerate(text.splitlines(), start=1):
-        stripped = line.strip()
-        if not stripped:
-            continue
-        if len(stripped) > MAX_LINE_CHARS:
-            raise DataError(
-                f"{name}:{lineno}: expected a line of at most {MAX_LINE_CHARS:,} characters, "
-                f"instead received {len(stripped):,}"
-            )
-        if stripped.startswith("#"):
-            header.append(stripped[1:].strip())
-            continue
-        if len(rows) > MAX_POINTS:
-            raise DataError(
-                f"{name}:{lineno}: expected at most {MAX_POINTS:,} data rows, instead received more"
-            )
-        try:
-            rows.append((lineno, next(csv.reader(io.StringIO(stripped)))))
-        except csv.Error as exc:
-            raise DataError(
-                f"{name}:{lineno}: expected comma-separated values, instead received: {exc}"
-            ) from None
+    header, rows = csv_records(text, name, max_records=MAX_POINTS + 1, max_line_chars=MAX_LINE_CHARS)
     if not rows:
         raise DataError(f"{name}: expected a header row current_a,gap_mm,force_n, instead received no data")
     head_line, head = rows[0]

@@ -18,8 +18,6 @@ files.
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -113,42 +111,15 @@ def parse_frf(text: str, *, name: str = "<frf>", quote: bool = True) -> Measured
     DataError
         ``name:line: expected ..., instead received ...``.
     """
-    from ambdesign.io import excerpt
+    from ambdesign.io import csv_records, excerpt
 
     def q(value: str) -> str:
         return excerpt(value) if quote else HIDDEN
 
-    header_lines: list[str] = []
-    rows: list[tuple[int, list[str]]] = []
-    columns: list[str] | None = None
-    header_line = 0
-    for lineno, line in enumerate(io.StringIO(text), start=1):
-        stripped = line.strip()
-        if not stripped:
-            continue
-        if len(stripped) > MAX_LINE_CHARS:
-            raise DataError(
-                f"{name}:{lineno}: expected a line of at most {MAX_LINE_CHARS:,} characters, "
-                f"instead received {len(stripped):,}"
-            )
-        if stripped.startswith("#"):
-            header_lines.append(stripped[1:].strip())
-            continue
-        if len(rows) >= MAX_POINTS:
-            raise DataError(
-                f"{name}:{lineno}: expected at most {MAX_POINTS:,} data rows, instead received more"
-            )
-        try:
-            cells = [c.strip() for c in next(csv.reader([stripped]))]
-        except csv.Error as exc:
-            raise DataError(
-                f"{name}:{lineno}: expected comma-separated values, instead received: {exc}"
-            ) from None
-        if columns is None:
-            columns = [c.lower() for c in cells]
-            header_line = lineno
-            continue
-        rows.append((lineno, cells))
+    header_lines, records = csv_records(text, name, max_records=MAX_POINTS + 1, max_line_chars=MAX_LINE_CHARS)
+    columns: list[str] | None = [c.lower() for c in records[0][1]] if records else None
+    header_line = records[0][0] if records else 0
+    rows = records[1:]
     if columns is None:
         raise DataError(
             f"{name}: expected a header row 'frequency_hz,magnitude,phase_deg' or "
