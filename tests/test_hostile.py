@@ -358,7 +358,8 @@ def _interrupt(args: list[str], sig: int, folder: Path, after: float) -> subproc
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "AMBDESIGN_NO_CACHE": "1"}
     proc = subprocess.Popen(
         [sys.executable, "-m", "ambdesign", *args], cwd=folder, env=env,
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        # a signal can cut the table mid-character: decode leniently, the test reads stderr's last line
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, encoding="utf-8", errors="replace",
     )
     time.sleep(after)
     proc.send_signal(sig)
