@@ -160,7 +160,7 @@ MUTANTS: tuple[Mutant, ...] = (
        "the LTR noise shaping L_L = G(0) instead of G(0)^-1"),
     _m("ltr-kalman-gain", "control/lqg.py", "H = S @ aug.C.T / k.reshape(-1, 1, 1)",
        "H = S @ aug.C.T * k.reshape(-1, 1, 1)", CONTROL, "H = S C' mu instead of S C' / mu"),
-    # control/margins.py computes the margins the gates use (control/loop.loop_metrics is no longer called)
+    # control/margins.py computes the margins the gates use
     _m("margin-phase", "control/margins.py", "pm_all = np.angle(-Lc)", "pm_all = np.angle(Lc)",
        CONTROL + " test_loop_margins", "the phase margin not measured from -180 deg"),
     _m("margin-lower-gain", "control/margins.py",

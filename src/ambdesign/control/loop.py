@@ -1,10 +1,10 @@
-"""Frequency-domain figures of a feedback loop: responses, margins, peak sensitivity, discretisation.
+"""Frequency responses of a loop, ISO 14839-3 zones, discretisation and display forms.
 
-Shared by the LTR design, the robustness test and the sweep: the loop gain
-``L = G K`` evaluated on a grid, its gain and phase margins, the peak of
-``|S| = |1 / (1 + L)|`` and its ISO 14839-3 zone, the Tustin (bilinear)
-discretisation and the zero-pole-gain and transfer-function forms used for
-display and export.
+Shared by the LTR design, the robustness test and the sweep: the batched
+frequency response of a state-space system, the ISO 14839-3 zone of a peak
+sensitivity, the Tustin (bilinear) discretisation and the zero-pole-gain and
+transfer-function forms used for display and export. The margins and peak
+sensitivities from exact crossings are in :mod:`ambdesign.control.margins`.
 
 References
 ----------
@@ -18,7 +18,6 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -127,103 +126,12 @@ def freqresp(system: StateSpace, frequency: FloatArray) -> ComplexArray:
     return out
 
 
-def _log_interp(f: FloatArray, y: FloatArray, i: NDArray[np.intp]) -> FloatArray:
-    """Frequencies where ``y`` crosses zero between samples ``i`` and ``i+1`` (linear in log f)."""
-    lf = np.log(f)
-    t = y[i] / (y[i] - y[i + 1])
-    out: FloatArray = np.exp(lf[i] + t * (lf[i + 1] - lf[i]))
-    return out
-
-
 def iso_zone(peak: float, limits: tuple[float, float, float] = ISO_14839_ZONES) -> str:
     """ISO 14839-3 zone (A-D) of a peak sensitivity (ratio, not dB)."""
     for zone, lim in zip("ABC", limits, strict=True):
         if peak < lim:
             return zone
     return "D"
-
-
-@dataclass(frozen=True)
-class LoopMetrics:
-    """Margins of the loop ``L = G K`` from its frequency response.
-
-    Attributes
-    ----------
-    crossover : float
-        Highest gain-crossover frequency (``|L| = 1``) [Hz].
-    phase_margin : float
-        Smallest phase margin over the gain crossovers [rad].
-    gain_margin_upper : float
-        Factor by which the loop gain may grow before instability (``inf`` if none).
-    gain_margin_lower : float
-        Factor (< 1) to which it may fall before instability (0 if none).
-    peak_sensitivity, peak_sensitivity_frequency : float
-        ``max |S|``, ``S = 1 / (1 + L)``, and where [Hz].
-    peak_complementary_sensitivity : float
-        ``max |T|``, ``T = L / (1 + L)``.
-    """
-
-    crossover: float
-    phase_margin: float
-    gain_margin_upper: float
-    gain_margin_lower: float
-    peak_sensitivity: float
-    peak_sensitivity_frequency: float
-    peak_complementary_sensitivity: float
-
-
-def loop_metrics(frequency: FloatArray, loop: ComplexArray) -> LoopMetrics:
-    """Crossover, margins and peak sensitivities of a stable closed loop.
-
-    The gain margins for an open-loop unstable plant: each crossing of the
-    negative real axis at ``-1/k`` puts a closed-loop pole on the imaginary
-    axis at gain ``k``, so the stable interval around ``k = 1`` is bounded
-    by the nearest such ``k`` on either side (Nyquist criterion;
-    Skogestad and Postlethwaite 2005, sec. 2.4).
-
-    Parameters
-    ----------
-    frequency : ndarray, shape (f,)
-        Increasing frequencies [Hz].
-    loop : ndarray, shape (f,)
-        ``L(j 2 pi f)``.
-
-    Returns
-    -------
-    LoopMetrics
-    """
-    mag = np.abs(loop)
-    g = np.log(mag)
-    ic = np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0)
-    if ic.size:
-        fc = _log_interp(frequency, g, ic)
-        phase = np.angle(loop[ic]) + (np.angle(loop[ic + 1] / loop[ic])) * (
-            np.log(fc / frequency[ic]) / np.log(frequency[ic + 1] / frequency[ic])
-        )
-        pm = np.angle(-np.exp(1j * phase))  # pi + angle, wrapped to (-pi, pi]
-        crossover = float(fc[-1])
-        phase_margin = float(np.min(pm))
-    else:
-        crossover, phase_margin = math.nan, math.nan
-    im = loop.imag
-    ir = np.flatnonzero(np.sign(im[:-1]) * np.sign(im[1:]) < 0)
-    re_at = loop.real[ir] - im[ir] * (loop.real[ir + 1] - loop.real[ir]) / (im[ir + 1] - im[ir])
-    neg = re_at < 0
-    k = 1.0 / -re_at[neg]
-    upper = float(np.min(k[k > 1.0])) if np.any(k > 1.0) else math.inf
-    lower = float(np.max(k[k < 1.0])) if np.any(k < 1.0) else 0.0
-    S = 1.0 / (1.0 + loop)
-    iS = int(np.argmax(np.abs(S)))
-    T = loop * S
-    return LoopMetrics(
-        crossover=crossover,
-        phase_margin=phase_margin,
-        gain_margin_upper=upper,
-        gain_margin_lower=lower,
-        peak_sensitivity=float(np.abs(S[iS])),
-        peak_sensitivity_frequency=float(frequency[iS]),
-        peak_complementary_sensitivity=float(np.max(np.abs(T))),
-    )
 
 
 def tustin(system: StateSpace, dt: float, *, prewarp_frequency: float | None = None) -> StateSpace:
