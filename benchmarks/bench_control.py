@@ -75,11 +75,11 @@ def python_control_sampled_loop(plant, error, bands, q):  # type: ignore[no-unty
     """The straightforward per-design python-control script for the sweep with sampled gates."""
     import control
 
-    from ambdesign.control import ltr
+    from ambdesign.control import lqg
     from ambdesign.control.loop import balance_realisation
     from ambdesign.lti import StateSpace
 
-    aug = ltr.augment(plant)
+    aug = lqg.augment(plant)
     G = control.ss(plant.A, plant.B, plant.C, plant.D)
     T = 1.0 / SAMPLE_RATE
     Gd = control.c2d(G, T, "zoh")
@@ -111,9 +111,9 @@ def python_control_sampled_loop(plant, error, bands, q):  # type: ignore[no-unty
 def python_control_loop(plant, error, bands, q):  # type: ignore[no-untyped-def]
     import control
 
-    from ambdesign.control import ltr
+    from ambdesign.control import lqg
 
-    aug = ltr.augment(plant)
+    aug = lqg.augment(plant)
     G = control.ss(plant.A, plant.B, plant.C, plant.D)
     integrator = control.tf([1.0], [1.0, 0.0])
     w = 2 * np.pi * error.frequency

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from ambdesign.control import loop, ltr, riccati
+from ambdesign.control import loop, lqg, ltr, riccati
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace, feedback_negative, tf2ss
 
@@ -59,31 +59,31 @@ def test_care_matches_scipy_on_random_systems() -> None:
 
 
 def test_care_batched_equals_one_by_one() -> None:
-    aug = ltr.augment(eq10())
+    aug = lqg.augment(eq10())
     q = np.array([1e16, 1e20, 1e24])
-    batch = ltr.regulator_gain(aug, q)
+    batch = lqg.regulator_gain(aug, q)
     for i, qi in enumerate(q):
-        assert np.allclose(batch[i], ltr.regulator_gain(aug, float(qi)), rtol=1e-12)
+        assert np.allclose(batch[i], lqg.regulator_gain(aug, float(qi)), rtol=1e-12)
 
 
 @pytest.mark.parametrize("q", [1e10, 1e16, 1e20, 1e24, 1e28])
 def test_lqr_gain_equals_python_control(q: float) -> None:
     import control
 
-    aug = ltr.augment(eq10())
+    aug = lqg.augment(eq10())
     Q = q * aug.C.T @ aug.C
     K, _, _ = control.lqr(aug.A, aug.B, 0.5 * (Q + Q.T), np.eye(1))
-    assert np.allclose(ltr.regulator_gain(aug, q), K, rtol=1e-7)
+    assert np.allclose(lqg.regulator_gain(aug, q), K, rtol=1e-7)
 
 
 @pytest.mark.parametrize("bandwidth", [5.0, 50.0, 100.0, 500.0])
 def test_kalman_gain_equals_python_control(bandwidth: float) -> None:
     import control
 
-    aug = ltr.augment(eq10())
+    aug = lqg.augment(eq10())
     mu = 1 / (2 * math.pi * bandwidth) ** 2
     L, _, _ = control.lqe(aug.A, aug.L, aug.C, np.eye(1), mu * np.eye(1))
-    assert np.allclose(ltr.kalman_gain(aug, mu), L, rtol=1e-7)
+    assert np.allclose(lqg.kalman_gain(aug, mu), L, rtol=1e-7)
 
 
 # ----------------------------------------------------------------- augmentation and target
@@ -91,7 +91,7 @@ def test_kalman_gain_equals_python_control(bandwidth: float) -> None:
 
 @pytest.mark.parametrize("sign", [1.0, -1.0])
 def test_target_is_exactly_one_over_s(sign: float) -> None:
-    aug = ltr.augment(eq10(sign))
+    aug = lqg.augment(eq10(sign))
     s = 1j * np.geomspace(0.1, 1e5, 50)
     target = StateSpace(aug.A, aug.L, aug.C, np.zeros((1, 1))).evaluate(s)
     assert np.allclose(target * s, 1.0, rtol=1e-9)
@@ -101,9 +101,9 @@ def test_target_is_exactly_one_over_s(sign: float) -> None:
 
 def test_augment_rejects_pole_at_origin_and_feedthrough() -> None:
     with pytest.raises(DesignError, match="pole at s = 0"):
-        ltr.augment(tf2ss([1.0], [1.0, 1.0, 0.0]))
+        lqg.augment(tf2ss([1.0], [1.0, 1.0, 0.0]))
     with pytest.raises(DesignError, match="strictly proper"):
-        ltr.augment(tf2ss([1.0, 2.0], [1.0, 1.0]))
+        lqg.augment(tf2ss([1.0, 2.0], [1.0, 1.0]))
 
 
 def test_kalman_loop_crossover_near_estimate(design50: ltr.LtrDesign) -> None:
@@ -119,11 +119,11 @@ def test_kalman_loop_crossover_near_estimate(design50: ltr.LtrDesign) -> None:
 
 
 def test_recovery_error_falls_as_q_grows() -> None:
-    aug = ltr.augment(eq10())
-    H = ltr.kalman_gain(aug, np.array([1 / (2 * math.pi * 50) ** 2]))
-    fc = ltr.target_crossover(aug, H, F)
+    aug = lqg.augment(eq10())
+    H = lqg.kalman_gain(aug, np.array([1 / (2 * math.pi * 50) ** 2]))
+    fc = lqg.target_crossover(aug, H, F)
     q = 10.0 ** np.arange(16, 31)
-    err = ltr.recovery_errors(aug, ltr.regulator_gain(aug, q), np.repeat(H, q.size, 0), fc.repeat(q.size))
+    err = lqg.recovery_errors(aug, lqg.regulator_gain(aug, q), np.repeat(H, q.size, 0), fc.repeat(q.size))
     assert np.all(np.diff(err) < 0)
     assert err[-1] < 0.02
 
@@ -154,7 +154,7 @@ def test_non_minimum_phase_plant_warns() -> None:
 
 
 def test_controller_is_k_lqg_over_s(design50: ltr.LtrDesign) -> None:
-    aug = ltr.augment(eq10())
+    aug = lqg.augment(eq10())
     F_ = aug.A - aug.B @ design50.regulator_gain - design50.kalman_gain @ aug.C
     k_lqg = StateSpace(F_, design50.kalman_gain, design50.regulator_gain, np.zeros((1, 1)))
     s = 2j * np.pi * np.array([3.0, 50.0, 300.0, 3000.0])

@@ -18,7 +18,7 @@ import scipy.linalg
 
 from ambdesign import gates
 from ambdesign.analyses import Results
-from ambdesign.control import ltr, sampled_loop
+from ambdesign.control import lqg, ltr, sampled_loop
 from ambdesign.lti import StateSpace
 from ambdesign.model import Design
 from loop_reference import dense_margins as _dense
@@ -210,7 +210,7 @@ def test_out_of_range_options_are_design_errors(fan: Design) -> None:
     from ambdesign.errors import DesignError
 
     G = Results(fan)["controller"].plant
-    f = ltr.design_frequencies(fan)
+    f = lqg.design_frequencies(fan)
     for bad in (math.inf, math.nan, 6000.0):
         with pytest.raises(DesignError, match="bandwidth"):
             ltr.ltr_design(G, bandwidth=bad, sample_rate=1e4, frequency=f)
@@ -228,11 +228,11 @@ def test_sweep_never_calls_stable_what_python_control_finds_unstable(fan: Design
     error = robust.modelling_error(fan, plant, results["frf"])
     assert error is not None
     bands = np.geomspace(10.0, 3000.0, 14)
-    grid = ltr.design_frequencies(fan)
+    grid = lqg.design_frequencies(fan)
     settings = robust.sampled_settings(fan, results)
     sweep = robust.evaluate_bandwidths(plant, error, bands, grid=grid, sampled=settings)
     assert sweep.sampled is not None
-    A, B, C, _ = ltr.batch_designs(ltr.augment(plant), bands, grid=grid, recovery=None,
+    A, B, C, _ = lqg.batch_designs(lqg.augment(plant), bands, grid=grid, recovery=None,
                                    recovery_error=fan.controller.recovery_error)
     A, B, C = balance_stack(A, B, C)
     independent = np.array([

@@ -298,12 +298,11 @@ def _run_sweep(
     import numpy as np
 
     from ambdesign.analyses import Results
-    from ambdesign.control import ltr as ltr_mod
-    from ambdesign.control import robust
+    from ambdesign.control import lqg, robust
     from ambdesign.errors import AmbDesignError
 
     results = Results(design)
-    plant = ltr_mod.nominal_plant(design, results)
+    plant = lqg.nominal_plant(design, results)
     error = robust.modelling_error(design, plant, results["frf"])
     if error is None:
         raise AmbDesignError(
@@ -314,7 +313,7 @@ def _run_sweep(
         warn(w)
     c = design.controller
     kw: dict[str, Any] = {
-        "grid": ltr_mod.design_frequencies(design),
+        "grid": lqg.design_frequencies(design),
         "recovery": c.recovery,
         "recovery_error": c.recovery_error,
         "safety_factor": safety,
@@ -442,10 +441,9 @@ def sweep(
     outcome, results = _outcome(design, spec_label(spec), {"robust-stability"})
     import dataclasses
 
-    from ambdesign.control import ltr as ltr_mod
-    from ambdesign.control import robust
+    from ambdesign.control import lqg, robust
 
-    plant = ltr_mod.nominal_plant(design, results)
+    plant = lqg.nominal_plant(design, results)
     err = robust.modelling_error(design, plant, results["frf"])
     assert err is not None  # _run_sweep raised otherwise
     ev = robust.sweep_evidence(design, plant, err, lo, hi)

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ambdesign.control import ltr
+from ambdesign.control import lqg
 from ambdesign.control.loop import iso_zone
 from ambdesign.control.sampled_loop import (
     evaluate_discrete,
@@ -210,8 +210,8 @@ def passing_bandwidth(design: Design, plant_design: StateSpace, loop_plant_c: St
     c = design.controller
     low = min(c.sweep_from, 0.5 * top)
     b = np.geomspace(low, top, 40)[:-1]
-    aug = ltr.augment(plant_design)
-    A_K, B_K, C_K, _ = ltr.batch_designs(aug, b, grid=frequency, recovery=c.recovery,
+    aug = lqg.augment(plant_design)
+    A_K, B_K, C_K, _ = lqg.batch_designs(aug, b, grid=frequency, recovery=c.recovery,
                                          recovery_error=c.recovery_error)
     A_K, B_K, C_K = balance_stack(A_K, B_K, C_K)
     Ad, Bd, Cd, Dd = tustin_stack(A_K, B_K, C_K, np.zeros((1, 1, 1)), 1.0 / sample_rate)
@@ -252,7 +252,7 @@ def analyse(design: Design, results: Any) -> SampledLoop:
     K: StateSpace = c.discrete
     delay = design.controller.delay
     plant, note = loop_plant(design, results)
-    freq = ltr.design_frequencies(design)
+    freq = lqg.design_frequencies(design)
     radius, poles, m = _one(plant, K, delay, freq)
     good = _passes(radius, m)
     rate = bandwidth = None

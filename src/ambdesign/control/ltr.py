@@ -68,10 +68,7 @@ from ambdesign.control.loop import (
     zpk,
 )
 from ambdesign.control.lqg import (
-    LOG_Q_SPAN,
-    Augmented,
     augment,
-    batch_designs,
     compensator_matrices,
     design_frequencies,
     kalman_gain,
@@ -85,25 +82,6 @@ from ambdesign.control.margins import Factor, Loop, margins
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace, feedback_negative
 from ambdesign.model import Design
-
-__all__ = [
-    "LOG_Q_SPAN",
-    "SEPARATION_TOLERANCE",
-    "Augmented",
-    "LtrDesign",
-    "analyse",
-    "augment",
-    "batch_designs",
-    "compensator_matrices",
-    "design_frequencies",
-    "kalman_gain",
-    "ltr_design",
-    "nominal_plant",
-    "recovery_errors",
-    "regulator_gain",
-    "smallest_recovery",
-    "target_crossover",
-]
 
 # numpy dtype generics are not tracked precisely by mypy here; shapes and units are in the docs.
 FloatArray = NDArray[Any]

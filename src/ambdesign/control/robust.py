@@ -27,7 +27,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ambdesign.control import loop, ltr
+from ambdesign.control import loop, lqg, ltr
 from ambdesign.control.evidence import Evidence, evidence, loop_band
 from ambdesign.control.sweep_sampled import SampledGates, SampledSettings, sampled_gates
 from ambdesign.errors import DataError, DesignError
@@ -212,7 +212,7 @@ def modelling_error(
     if measured is not None and measured.available:
         return error_from_measured(nominal, measured.frequency, measured.response)
     if design.plant.structural_modes:
-        return error_from_modes(nominal, design.plant.structural_modes, ltr.design_frequencies(design))
+        return error_from_modes(nominal, design.plant.structural_modes, lqg.design_frequencies(design))
     return None
 
 
@@ -346,8 +346,8 @@ def evaluate_bandwidths(
     if safety_factor < 1:
         raise DesignError(f"expected a safety factor >= 1, instead received {safety_factor!r}")
     b = np.atleast_1d(np.asarray(bandwidths, dtype=float))
-    aug = ltr.augment(plant)
-    A_K, B_K, C_K, q = ltr.batch_designs(
+    aug = lqg.augment(plant)
+    A_K, B_K, C_K, q = lqg.batch_designs(
         aug, b, grid=grid, recovery=recovery, recovery_error=recovery_error
     )
     k = b.size
@@ -580,7 +580,7 @@ def analyse(design: Design, results: Any) -> Robustness:
         chosen.plant,
         error,
         np.array([c.bandwidth]),
-        grid=ltr.design_frequencies(design),
+        grid=lqg.design_frequencies(design),
         recovery=chosen.recovery,
         safety_factor=c.safety_factor,
     )
@@ -630,7 +630,7 @@ def sweep_design(
     fixes one.
     """
     c = design.controller
-    plant = ltr.nominal_plant(design, results)
+    plant = lqg.nominal_plant(design, results)
     error = modelling_error(design, plant, results["frf"])
     if error is None:
         return None
@@ -638,7 +638,7 @@ def sweep_design(
     hi = c.sweep_to if high is None else high
     sf = c.safety_factor if safety_factor is None else safety_factor
     kw: dict[str, Any] = {
-        "grid": ltr.design_frequencies(design),
+        "grid": lqg.design_frequencies(design),
         "recovery": c.recovery,
         "recovery_error": c.recovery_error,
         "safety_factor": sf,
@@ -655,7 +655,7 @@ def sweep_evidence(design: Design, plant: StateSpace, error: ModellingError, low
                    high: float) -> Evidence:
     """The evidence of a sweep: the loop band of its lowest and highest bandwidth designs together."""
     c = design.controller
-    grid = ltr.design_frequencies(design)
+    grid = lqg.design_frequencies(design)
     lows, highs = [], []
     for bw in (low, high):
         d = ltr.ltr_design(plant, bandwidth=bw, sample_rate=c.sample_rate, frequency=grid,
