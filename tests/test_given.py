@@ -78,6 +78,9 @@ def test_continuous_passes_where_the_sampled_loop_fails(fan_design: Design) -> N
     # no recovery and no separation principle for a given controller: reported as not run
     assert g["recovery-error"].not_run is not None
     assert g["numerical-validity"].not_run is not None
+    # the reason names the cause, not the generic "does not apply"
+    assert "no loop-transfer recovery" in g["recovery-error"].not_run
+    assert "no LQG regulator and filter" in g["numerical-validity"].not_run
     assert r["controller"].phase_margin_deg >= 30.0  # continuous: would pass
     assert not g["phase-margin"].passed  # the loop that runs does not
     assert "continuous loop 30" in g["phase-margin"].explanation

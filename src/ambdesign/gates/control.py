@@ -145,13 +145,16 @@ def peak_sensitivity(design: Design, results: Any) -> Measure:
 
 
 @gate("numerical-validity", title="Design numerically reliable", unit="1", sense="max")
-def numerical_validity(design: Design, results: Any) -> Measure | None:
+def numerical_validity(design: Design, results: Any) -> Measure | NotRun:
     from ambdesign.control.ltr import SEPARATION_TOLERANCE
 
     c = results["controller"]
     err = getattr(c, "separation_error", None)
     if err is None:
-        return None
+        return NotRun(
+            f"controller.type {design.controller.type!r}: a given controller has no LQG regulator "
+            "and filter whose poles the closed loop must contain"
+        )
     verdict = "" if err <= SEPARATION_TOLERANCE else "NUMERICALLY UNRELIABLE: "
     return Measure(
         err, SEPARATION_TOLERANCE,
@@ -164,9 +167,11 @@ def numerical_validity(design: Design, results: Any) -> Measure | None:
 
 
 @gate("recovery-error", title="LTR recovery error at crossover", unit="1", sense="max")
-def recovery_error(design: Design, results: Any) -> Measure | None:
+def recovery_error(design: Design, results: Any) -> Measure | NotRun:
     if design.controller.type != "ltr":
-        return None  # a given controller has no loop-transfer recovery
+        return NotRun(
+            f"controller.type {design.controller.type!r}: a given controller has no loop-transfer recovery"
+        )
     c = results["controller"]
     how = "chosen automatically" if c.recovery_automatic else "from the spec"
     return Measure(
