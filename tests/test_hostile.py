@@ -77,6 +77,28 @@ def test_data_path_outside_the_folder_is_refused(tmp_path: Path, target: str) ->
     assert doc["error"]["exit_code"] == 2
 
 
+@pytest.mark.parametrize("target", ["/etc/passwd", "../../../../../../../../proc/self/environ"])
+def test_study_spec_outside_the_study_folder_is_refused(tmp_path: Path, target: str) -> None:
+    """A study file is input from strangers too: its ``spec:`` may not read (and quote) another file."""
+    os.environ["AMBDESIGN_TEST_SECRET"] = SECRET
+    try:
+        study = tmp_path / "study.yaml"
+        study.write_text(
+            f"spec: {target}\nsamples: 4\n"
+            "parameters:\n  - {path: rotor.mass, distribution: normal, std: 1 %}\n",
+            encoding="utf-8",
+        )
+        out = cli("study", str(study))
+    finally:
+        del os.environ["AMBDESIGN_TEST_SECRET"]
+    assert out.code == 2
+    assert f"{study}:1:" in out.err
+    assert "inside the study file's folder" in out.err
+    assert "--allow-data-outside" in out.err
+    for leaked in ("root:", SECRET, "PATH="):
+        assert leaked not in out.err + out.out
+
+
 def test_symlink_out_of_the_folder_is_followed_and_refused(tmp_path: Path) -> None:
     secret = tmp_path / "secret.csv"
     secret.write_text(f"TOKEN={SECRET}\n")

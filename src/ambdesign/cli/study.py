@@ -109,7 +109,7 @@ def run_study(
     from ambdesign.study.aggregate import combine
     from ambdesign.study.schema import load_study
 
-    s = load_study(study_file, spec=spec)
+    s = load_study(study_file, spec=spec, allow_data_outside=STATE.allow_data_outside)
     return combine(s, _run(s, workers=workers, scheduler=scheduler), method=method)
 
 

@@ -80,7 +80,7 @@ def variant_design(study: Study, values: FloatArray, *, label: str) -> Any:
     src = study.spec_data
     data = _with_values(src.data, [p.loc for p in study.parameters], values)
     located = Located(data, src.positions, src.key_positions, label)
-    return _build(located, base=study.spec_path.resolve().parent)
+    return _build(located, base=study.spec_path.resolve().parent, allow_data_outside=study.allow_data_outside)
 
 
 def variant_spec_text(study: Study, values: FloatArray) -> str:

@@ -220,6 +220,8 @@ class Study:
     objectives : tuple of Objective
     overrides : tuple of (str, str)
         The study's fixed spec edits (path, value as written).
+    allow_data_outside : bool
+        Whether the spec's data files may lie outside its folder (``--allow-data-outside``).
     """
 
     file: str
@@ -237,6 +239,7 @@ class Study:
     chunk_size: int
     objectives: tuple[Objective, ...] = ()
     overrides: tuple[tuple[str, str], ...] = ()
+    allow_data_outside: bool = False
 
     @property
     def chunks(self) -> int:
@@ -252,7 +255,13 @@ def json_schema() -> dict[str, Any]:
     return schema
 
 
-def load_study(path: str | Path, *, spec: str | Path | None = None, display: str | None = None) -> Study:
+def load_study(
+    path: str | Path,
+    *,
+    spec: str | Path | None = None,
+    display: str | None = None,
+    allow_data_outside: bool = False,
+) -> Study:
     """Load and validate a study file, resolving its parameters against the spec.
 
     Parameters
@@ -260,9 +269,14 @@ def load_study(path: str | Path, *, spec: str | Path | None = None, display: str
     path : str or Path
         The study YAML.
     spec : str or Path, optional
-        The design spec (overrides the file's ``spec``, which is relative to the study file).
+        The design spec (overrides the file's ``spec``, which is relative to the study file
+        and must lie inside the study file's folder unless ``allow_data_outside``: a study
+        file from someone else must not make ambdesign read, and quote, another file).
     display : str, optional
         Name of the study file in messages.
+    allow_data_outside : bool
+        ``--allow-data-outside``: the study's spec and the spec's data files may lie outside
+        their folders.
 
     Raises
     ------
@@ -290,8 +304,21 @@ def load_study(path: str | Path, *, spec: str | Path | None = None, display: str
         spec_path = Path(spec)
         label = str(spec)
     elif model.spec is not None:
+        from ambdesign.io import excerpt, inside
+
         spec_path = (p.parent / model.spec) if not Path(model.spec).is_absolute() else Path(model.spec)
         label = model.spec
+        try:
+            outside = not inside(spec_path.resolve(), p.resolve().parent)
+        except (OSError, RuntimeError):
+            outside = True
+        if outside and not allow_data_outside:
+            problem(
+                ("spec",),
+                f"expected a spec inside the study file's folder, instead received {excerpt(model.spec)}, "
+                "which resolves outside it (pass --allow-data-outside, or --spec on the command line)",
+            )
+            raise SpecError(problems)
     else:
         from ambdesign.spec import bundled_spec_path
 
@@ -314,7 +341,7 @@ def load_study(path: str | Path, *, spec: str | Path | None = None, display: str
     from ambdesign.spec import _build
 
     # the nominal design (with the overrides) must be valid itself
-    design = _build(spec_data, base=spec_path.resolve().parent)
+    design = _build(spec_data, base=spec_path.resolve().parent, allow_data_outside=allow_data_outside)
 
     from ambdesign.gates import definitions
 
@@ -387,6 +414,7 @@ def load_study(path: str | Path, *, spec: str | Path | None = None, display: str
         confidence=model.confidence,
         chunk_size=model.chunk_size,
         objectives=tuple(objectives),
+        allow_data_outside=allow_data_outside,
         overrides=tuple((k, str(v)) for k, v in model.overrides.items()),
     )
 
