@@ -11,6 +11,14 @@ evaluate many variants at once also names its batch entry point
 ``fn(designs, results) -> list of results`` in :data:`BATCHED`; its scalar
 entry point is that function on a batch of one, so ``check`` and a study take
 the same code path (:func:`compute_batch`).
+
+A design study evaluates a chunk of variants as a *batch group*
+(:func:`batch_group`): the variants' results are linked, and the first time
+any member asks for a batched analysis it is computed for every member of the
+group that lacks it, by one call of the batch entry point. The gates of
+``check`` then run per variant on those results, so the analyses a study
+computes are exactly those its gates ask for, batched, with no separate list
+to keep in step with the gates.
 """
 
 from __future__ import annotations
@@ -70,6 +78,8 @@ class Results(Mapping[str, Any]):
         self.design = design
         self._done: dict[str, Any] = dict(overrides or {})
         self._running: list[str] = []
+        #: the batch group this member belongs to (:func:`batch_group`), None alone
+        self._group: _Group | None = None
 
     def __getitem__(self, name: str) -> Any:
         if name in self._done:
@@ -78,6 +88,11 @@ class Results(Mapping[str, Any]):
             raise KeyError(name)
         if name in self._running:
             raise RuntimeError(f"circular analysis dependency: {' -> '.join([*self._running, name])}")
+        group = self._group
+        if group is not None and name in BATCHED and name not in group.failed:
+            group.compute(name)
+            if name in self._done:
+                return self._done[name]
         self._running.append(name)
         try:
             fn = resolve(name)
@@ -102,6 +117,50 @@ def resolve(name: str) -> Callable[[Design, Results], Any]:
     module, _, attr = ANALYSES[name].partition(":")
     fn: Callable[[Design, Results], Any] = getattr(importlib.import_module(module), attr)
     return fn
+
+
+class _Group:
+    """Linked results of a chunk of variants (:func:`batch_group`)."""
+
+    def __init__(self, members: Sequence[Results]) -> None:
+        self.members = list(members)
+        #: batched analyses whose batch call raised: computed per member from then on
+        self.failed: set[str] = set()
+
+    def compute(self, name: str) -> None:
+        """Compute batched analysis ``name`` for every member lacking it, in one call.
+
+        When the batch call raises (a variant it cannot take), nothing is
+        stored and the analysis is computed per member on demand instead, so
+        each member's own error (or result) is what its gates see.
+        """
+        from numpy.linalg import LinAlgError
+
+        from ambdesign.errors import AmbDesignError
+
+        todo = [r for r in self.members if name not in r._done and name not in r._running]
+        if not todo:
+            return
+        try:
+            compute_batch(todo, [name])
+        except (AmbDesignError, ValueError, ArithmeticError, LinAlgError):
+            self.failed.add(name)
+
+
+def batch_group(designs: Sequence[Design]) -> list[Results]:
+    """Lazy results of many designs, linked so that batched analyses run once for all.
+
+    ``batch_group(designs)[i][name]`` is the same value as
+    ``Results(designs[i])[name]`` (the batch entry points equal their batch of
+    one), but a batched analysis asked of one member is computed for every
+    member lacking it by one call of its batch entry point
+    (:data:`BATCHED`); unbatched analyses stay per member.
+    """
+    members = [Results(d) for d in designs]
+    group = _Group(members)
+    for r in members:
+        r._group = group
+    return members
 
 
 def compute_batch(batch: Sequence[Results], names: Iterable[str] | None = None) -> None:

@@ -3,10 +3,11 @@
 A variant is the study's spec with the sampled values put at the parameters'
 paths, validated and converted exactly like a spec the user wrote (an
 invalid variant, say a negative sampled gap, fails every gate with the
-spec's message). The analyses with a batch entry point
-(:data:`ambdesign.analyses.BATCHED`) are then computed for the whole chunk at
-once along a leading axis of variants (:func:`ambdesign.analyses.compute_batch`);
-the others are computed per variant when a gate asks. The gates are the
+spec's message). The chunk's results are a batch group
+(:func:`ambdesign.analyses.batch_group`): the first gate to ask for an
+analysis with a batch entry point (:data:`ambdesign.analyses.BATCHED`) has it
+computed for the whole chunk at once along a leading axis of variants; the
+others are computed per variant when a gate asks. The gates are the
 functions of ``check`` (:func:`ambdesign.gates.evaluate`) on each variant's
 results, so a sample gives the same gate values as ``check`` on a spec
 written with its values (tests/test_study.py).
@@ -14,7 +15,6 @@ written with its values (tests/test_study.py).
 
 from __future__ import annotations
 
-import contextlib
 from dataclasses import dataclass
 from typing import Any
 
@@ -104,7 +104,7 @@ def evaluate_chunk(study: Study, k: int) -> ChunkResult:
     -------
     ChunkResult
     """
-    from ambdesign.analyses import Results, compute_batch
+    from ambdesign.analyses import batch_group
     from ambdesign.errors import AmbDesignError
     from ambdesign.gates import evaluate
 
@@ -124,24 +124,12 @@ def evaluate_chunk(study: Study, k: int) -> ChunkResult:
         except AmbDesignError as exc:
             errors[i] = str(exc).splitlines()[0]
     ok = [i for i in range(n) if designs[i] is not None]
-    results = {i: Results(designs[i]) for i in ok}
+    # linked results: the first gate to ask for a batched analysis computes it for the whole chunk
+    results = dict(zip(ok, batch_group([designs[i] for i in ok]), strict=True))
     only = set(study.gates)
-    gate_lists: dict[int, Any] = {}
-    # the first variant's gates say which analyses the study needs (a batch of one, as in check) ...
-    for i in ok[:1]:
-        # when it raises, the loop below evaluates it again and records why
-        with contextlib.suppress(AmbDesignError, ValueError, ArithmeticError, np.linalg.LinAlgError):
-            gate_lists[i] = evaluate(designs[i], results[i], only=only)
-    # ... and those with a batch entry point are computed for the rest of the chunk at once
-    needed = set(results[ok[0]].computed()) if ok else set()
-    try:
-        compute_batch([results[i] for i in ok[1:]], needed)
-    except (AmbDesignError, ValueError, ArithmeticError, np.linalg.LinAlgError):
-        # a variant the batch cannot take: every variant falls back to its own lazy analyses
-        results = {i: results[i] if i in gate_lists else Results(designs[i]) for i in ok}
     for i in ok:
         try:
-            gates = gate_lists[i] if i in gate_lists else evaluate(designs[i], results[i], only=only)
+            gates = evaluate(designs[i], results[i], only=only)
         except (AmbDesignError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             errors[i] = f"{type(exc).__name__}: {exc}".splitlines()[0]
             continue
