@@ -508,3 +508,19 @@ def test_variants_with_one_plant_share_one_controller_design(fan_design) -> None
         alone = Results(d)["controller"]
         assert alone.bandwidth == r["controller"].bandwidth
         np.testing.assert_array_equal(alone.discrete.A, r["controller"].discrete.A)
+
+
+def test_percent_location_of_a_negative_nominal_keeps_low_below(tmp_path: Path) -> None:
+    """``low: -5 %`` is 5 % of the nominal's size below it, also for a negative axial force."""
+    path = _study(
+        tmp_path,
+        """
+samples: 4
+parameters:
+  - {path: "passive_bearings[II].stated.axial_force", distribution: uniform, low: -5 %, high: 5 %}
+gates: [radial-resonance-free]
+""",
+    )
+    (force,) = load_study(path).parameters
+    assert force.nominal < 0
+    assert force.args == pytest.approx((force.nominal * 1.05, force.nominal * 0.95))

@@ -7,7 +7,8 @@ read in the unit kind of the spec field they address (so ``std: 10 um`` on a
 length, ``low: 1.19 T`` on a remanence); ``%`` is relative to the spec's
 nominal value: a spread (``std``) is that fraction of the nominal, a location
 (``mean``, ``low``, ``high``, ``mode``, ``levels``, ``range``) is the nominal
-shifted by it (``low: -3 %``).
+shifted by that fraction of its magnitude (``low: -3 %`` lies below the
+nominal, also for a negative one such as an axial force).
 """
 
 from __future__ import annotations
@@ -554,7 +555,9 @@ def _resolve(entry: ParameterSpec | GridSpec, spec_data: Located) -> Parameter:
                 raise ValueError(
                     f"{name}: expected a percentage such as '2 %', instead received {value!r}"
                 ) from None
-            return abs(nominal) * frac if spread else nominal * (1.0 + frac)
+            # a location moves by the fraction of the nominal's size, so `low: -5 %` lies below the
+            # nominal (and `high: +5 %` above) whatever the nominal's sign (an axial force is negative)
+            return abs(nominal) * frac if spread else nominal + abs(nominal) * frac
         try:
             return to_si(value, kind)
         except UnitError as exc:
