@@ -33,6 +33,7 @@ from ambdesign.model import Design
 ANALYSES: dict[str, str] = {
     "bearings": "ambdesign.magnets.bearings:analyse",
     "bounds": "ambdesign.rotor.bounds:analyse",
+    "rotor_model": "ambdesign.rotor.rigid:analyse",
     "static_stability": "ambdesign.rotor.stability:analyse",
     "campbell": "ambdesign.rotor.campbell:analyse",
     "unbalance": "ambdesign.rotor.unbalance:analyse",
@@ -55,6 +56,7 @@ ANALYSES: dict[str, str] = {
 #: which stacks the variants' numbers along a leading axis (STYLE.md: batch over a leading axis).
 BATCHED: dict[str, str] = {
     "bounds": "ambdesign.rotor.bounds:analyse_batch",
+    "rotor_model": "ambdesign.rotor.rigid:analyse_batch",
     "controller": "ambdesign.control.ltr:analyse_batch",
 }
 

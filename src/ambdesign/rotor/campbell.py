@@ -542,25 +542,27 @@ def speed_grid(design: Design, *, speed_max: float | None = None, points: int | 
     return np.linspace(a.speed_min, a.speed_max if speed_max is None else speed_max, points or a.speed_points)
 
 
-def with_tilt_stiffness(design: Design, bearings: Any, tilt_stiffness: float) -> RotorModel:
+def with_tilt_stiffness(
+    design: Design, bearings: Any, tilt_stiffness: float, *, base: RotorModel | None = None
+) -> RotorModel:
     """The design's rotor model with the total tilting stiffness replaced (Figure 4 overlays).
 
     The difference from the design's total is put on the tilt diagonal, so in
-    the free rotor it acts like a pure moment stiffness about O.
+    the free rotor it acts like a pure moment stiffness about O. ``base`` is
+    the design's model when already assembled.
     """
-    from ambdesign.rotor.rigid import assemble
+    import dataclasses
 
-    base = assemble(design, bearings)
+    from ambdesign.rotor.rigid import assemble, modal_damping
+
+    if base is None:
+        base = assemble(design, bearings)
     k = base.stiffness_matrix.copy()
     k[1, 1] += tilt_stiffness - bearings.tilt_stiffness
-    from ambdesign.rotor.rigid import modal_damping
-
     d = base.damping_matrix - modal_damping(
         base.mass_matrix, base.stiffness_matrix, design.rotor.damping_ratio
     )
     d = d + modal_damping(base.mass_matrix, k, design.rotor.damping_ratio)
-    import dataclasses
-
     return dataclasses.replace(base, stiffness_matrix=k, damping_matrix=d)
 
 
@@ -571,16 +573,23 @@ def campbell_of_design(
     speed_max: float | None = None,
     points: int | None = None,
     tilt_stiffnesses: tuple[float, ...] = (),
+    model: RotorModel | None = None,
 ) -> Campbell:
-    """Campbell diagram of a design, with optional overlays for other tilting stiffnesses."""
+    """Campbell diagram of a design, with optional overlays for other tilting stiffnesses.
+
+    ``model`` is the design's rotor model when already assembled
+    (``results["rotor_model"]``); by default it is assembled here.
+    """
     from ambdesign.rotor.rigid import assemble
 
+    if model is None:
+        model = assemble(design, bearings)
     w = speed_grid(design, speed_max=speed_max, points=points)
     op = (design.analysis.operating_min, design.analysis.operating_max)
     kw = {"harmonics": tuple(design.analysis.harmonics), "operating_range": op}
-    main = campbell(assemble(design, bearings), w, tilt_stiffness=bearings.tilt_stiffness, **kw)  # type: ignore[arg-type]
+    main = campbell(model, w, tilt_stiffness=bearings.tilt_stiffness, **kw)  # type: ignore[arg-type]
     overlays = tuple(
-        campbell(with_tilt_stiffness(design, bearings, kt), w, tilt_stiffness=kt, **kw)  # type: ignore[arg-type]
+        campbell(with_tilt_stiffness(design, bearings, kt, base=model), w, tilt_stiffness=kt, **kw)  # type: ignore[arg-type]
         for kt in tilt_stiffnesses
     )
     if overlays:
@@ -592,4 +601,6 @@ def campbell_of_design(
 
 def analyse(design: Design, results: Any) -> Campbell:
     """Analysis entry point ``campbell`` (see :mod:`ambdesign.analyses`)."""
-    return campbell_of_design(design, results["bearings"])
+    from ambdesign.rotor.rigid import analyse_model
+
+    return campbell_of_design(design, results["bearings"], model=analyse_model(design, results))

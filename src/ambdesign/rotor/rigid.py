@@ -71,7 +71,7 @@ A. W. Lees, *Dynamics of Rotating Machines*, Cambridge University Press,
 
 from __future__ import annotations
 
-import functools
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -102,6 +102,40 @@ class Plane:
     z: float
 
 
+@dataclass(frozen=True)
+class Station:
+    """One bearing as the free rigid rotor sees it, about the pivot O.
+
+    Attributes
+    ----------
+    name : str
+        Bearing name (``"active"`` for the active bearing).
+    radial_stiffness : float
+        k_i [N/m].
+    tilt_stiffness : float
+        k_t,i about O [N m/rad].
+    coupling : float
+        k_xt,i = -dF_x/dtheta about O [N/rad] (``k_i z_i`` for a force at plane z_i).
+    position : float
+        Plane of its radial force z_i = k_xt,i / k_i, where its coupling vanishes [m].
+    axial_force : float
+        Its axial force on the rotor [N] (for the parallel-axis rule when the plane moves).
+    radial_damping : float
+        [N s/m].
+    basis : str
+        Where the numbers come from (for the model's note).
+    """
+
+    name: str
+    radial_stiffness: float
+    tilt_stiffness: float
+    coupling: float
+    position: float
+    axial_force: float = 0.0
+    radial_damping: float = 0.0
+    basis: str = ""
+
+
 @dataclass(frozen=True, eq=False)
 class RotorModel:
     """The assembled rotor, in the complex coordinates ``u = [x + j y, theta_y - j theta_x]``.
@@ -128,6 +162,9 @@ class RotorModel:
         One sentence naming the model (and, for the fixed-point one, the
         assumption and why it is used); every output that depends on the
         model carries it.
+    stations : tuple of Station or None
+        The free rotor's bearings (None for the fixed-point model), for the
+        static-stability fixes.
     """
 
     assembly: Assembly
@@ -141,6 +178,7 @@ class RotorModel:
     cg_to_pivot: float
     planes: tuple[Plane, ...]
     note: str = ""
+    stations: tuple[Station, ...] | None = None
 
     @property
     def decoupled(self) -> bool:
@@ -280,6 +318,7 @@ def modal_damping(mass: FloatArray, stiffness: FloatArray, ratio: float) -> Floa
 
     ``D = M Phi diag(2 zeta w_i) Phi^T M`` with ``Phi^T M Phi = I`` (Friswell et
     al. 2010, sec. 2.3.2). Modes with a negative stiffness (unstable) get none.
+    :func:`modal_damping_batch` on a stack of one.
 
     Parameters
     ----------
@@ -292,58 +331,71 @@ def modal_damping(mass: FloatArray, stiffness: FloatArray, ratio: float) -> Floa
     -------
     ndarray, shape (n, n)
     """
-    if ratio == 0.0:
-        return np.zeros_like(mass)
-    chol = np.linalg.cholesky(mass)
-    linv = np.linalg.inv(chol)
-    lam, vec = np.linalg.eigh(linv @ stiffness @ linv.T)
-    phi = linv.T @ vec  # mass-normalised
-    omega = np.sqrt(np.clip(lam, 0.0, None))
-    mphi = mass @ phi
-    out: FloatArray = mphi @ np.diag(2.0 * ratio * omega) @ mphi.T
+    out: FloatArray = modal_damping_batch(mass[None], stiffness[None], np.array([ratio]))[0]
     return out
 
 
-@dataclass(frozen=True)
-class Station:
-    """One bearing as the free rigid rotor sees it, about the pivot O.
+def modal_damping_batch(mass: FloatArray, stiffness: FloatArray, ratio: FloatArray) -> FloatArray:
+    """:func:`modal_damping` of a stack of (M, K, zeta), one batched solve.
 
-    Attributes
+    Parameters
     ----------
-    name : str
-        Bearing name (``"active"`` for the active bearing).
-    radial_stiffness : float
-        k_i [N/m].
-    tilt_stiffness : float
-        k_t,i about O [N m/rad].
-    coupling : float
-        k_xt,i = -dF_x/dtheta about O [N/rad] (``k_i z_i`` for a force at plane z_i).
-    position : float
-        Plane of its radial force z_i = k_xt,i / k_i, where its coupling vanishes [m].
-    axial_force : float
-        Its axial force on the rotor [N] (for the parallel-axis rule when the plane moves).
-    radial_damping : float
-        [N s/m].
-    basis : str
-        Where the numbers come from (for the model's note).
+    mass, stiffness : ndarray, shape (v, n, n)
+    ratio : ndarray, shape (v,)
+
+    Returns
+    -------
+    ndarray, shape (v, n, n)
+        Zero where zeta = 0.
     """
+    out = np.zeros_like(mass, dtype=float)
+    live = np.flatnonzero(ratio != 0.0)
+    if live.size == 0:
+        return out
+    m, k = mass[live], stiffness[live]
+    chol = np.linalg.cholesky(m)
+    linv = np.linalg.inv(chol)
+    linv_t = np.swapaxes(linv, -1, -2)
+    lam, vec = np.linalg.eigh(linv @ k @ linv_t)
+    phi = linv_t @ vec  # mass-normalised
+    omega = np.sqrt(np.clip(lam, 0.0, None))
+    mphi = m @ phi
+    diag = np.zeros_like(m)
+    idx = np.arange(m.shape[-1])
+    diag[:, idx, idx] = 2.0 * ratio[live, None] * omega
+    out[live] = mphi @ diag @ np.swapaxes(mphi, -1, -2)
+    return out
 
-    name: str
-    radial_stiffness: float
-    tilt_stiffness: float
-    coupling: float
-    position: float
-    axial_force: float = 0.0
-    radial_damping: float = 0.0
-    basis: str = ""
+
+#: ring geometry results by their exact inputs (see :func:`_rings`); oldest dropped first
+_RING_MEMO: dict[str, Any] = {}
+_RING_MEMO_SIZE = 64
 
 
-@functools.lru_cache(maxsize=64)
+def _ring_key(bearing: Any) -> str:
+    """The inputs of the fast ring model, exactly (``repr`` of the floats, which tells -0.0 from 0.0)."""
+    return repr((bearing.name, bearing.rotor_rings, bearing.stator_rings))
+
+
 def _rings(bearing: Any) -> Any:
-    """``compute_bearing`` about O, memoised (a PassiveBearing is frozen and hashable)."""
-    from ambdesign.magnets.rings import compute_bearing
+    """``compute_bearing`` about O, shared by every bearing with exactly the same ring inputs.
 
-    return compute_bearing(bearing)
+    The fast ring model reads only the bearing's name and its rotor and stator
+    rings (``ambdesign.magnets.rings.compute_bearing``), so variants of a
+    study that differ elsewhere (stated stiffnesses, masses, gaps) share one
+    computation. The key is the ``repr`` of those inputs: exact for floats
+    (it tells -0.0 from 0.0), unlike equality.
+    """
+    key = _ring_key(bearing)
+    hit = _RING_MEMO.get(key)
+    if hit is None:
+        from ambdesign.magnets.rings import compute_bearing
+
+        hit = compute_bearing(bearing)
+        if len(_RING_MEMO) >= _RING_MEMO_SIZE:
+            _RING_MEMO.pop(next(iter(_RING_MEMO)))
+        _RING_MEMO[key] = hit
+    return hit
 
 
 def bearing_plane(bearing: Any) -> tuple[float | None, str]:
@@ -476,7 +528,7 @@ def planes(design: Design) -> tuple[Plane, ...]:
 
 
 def assemble(design: Design, bearings: Any, *, assembly: Assembly | None = None) -> RotorModel:
-    """Assemble the rotor model of a design.
+    """Assemble the rotor model of a design (:func:`assemble_batch` of one).
 
     Parameters
     ----------
@@ -496,50 +548,114 @@ def assemble(design: Design, bearings: Any, *, assembly: Assembly | None = None)
     DesignError
         ``free`` asked for while a bearing plane is unknown.
     """
+    return assemble_batch([design], [bearings], assembly=assembly)[0]
+
+
+def _matrices(
+    design: Design, bearings: Any, kind: Assembly, st: tuple[Station, ...] | None
+) -> tuple[list[float], list[float], list[float]]:
+    """Entries [00, 01, 11] of Mc, Kc and the bearing part of Dc (module docstring)."""
     rotor = design.rotor
-    m, it, ia, L = rotor.mass, rotor.inertia_transverse, rotor.inertia_polar, rotor.cg_to_pivot
+    m, it, L = rotor.mass, rotor.inertia_transverse, rotor.cg_to_pivot
     mgl = m * GRAVITY * L
-    kind: Assembly = assembly or ("free" if uses_free_rotor(design) else "fixed-point")
-    st = stations(design, bearings) if kind == "free" else None
     if kind == "fixed-point":
-        mc = np.diag([m, it])
-        kc = np.diag([bearings.radial_stiffness, bearings.tilt_stiffness - mgl])
         c_r = sum(b.radial_damping for b in design.passive_bearings)
         c_t = sum(b.radial_damping * b.position**2 for b in design.passive_bearings if b.position is not None)
-        dc = np.diag([c_r, c_t])
-    else:
-        if st is None:
-            from ambdesign.errors import DesignError
+        return [m, 0.0, it], [bearings.radial_stiffness, 0.0, bearings.tilt_stiffness - mgl], [c_r, 0.0, c_t]
+    if st is None:
+        from ambdesign.errors import DesignError
 
-            missing = [b.name for b in design.passive_bearings if b.position is None and not b.has_geometry]
-            raise DesignError(
-                "free-rotor model: expected a position or ring geometry for every bearing, instead "
-                f"received none for {missing or ['active']!r}"
+        missing = [b.name for b in design.passive_bearings if b.position is None and not b.has_geometry]
+        raise DesignError(
+            "free-rotor model: expected a position or ring geometry for every bearing, instead "
+            f"received none for {missing or ['active']!r}"
+        )
+    k = [0.0, 0.0, 0.0]
+    c = [0.0, 0.0, 0.0]
+    for s in st:
+        k = [k[0] + s.radial_stiffness, k[1] + s.coupling, k[2] + s.tilt_stiffness]
+        z = s.position
+        c = [c[0] + s.radial_damping * 1.0, c[1] + s.radial_damping * z, c[2] + s.radial_damping * (z * z)]
+    k[2] -= mgl
+    return [m, m * L, it], k, c
+
+
+def _stack(entries: list[list[float]]) -> FloatArray:
+    """(v, 2, 2) symmetric matrices from their entries [00, 01, 11]."""
+    e = np.array(entries, dtype=float).reshape(-1, 3)
+    out = np.empty((e.shape[0], 2, 2))
+    out[:, 0, 0], out[:, 0, 1], out[:, 1, 0], out[:, 1, 1] = e[:, 0], e[:, 1], e[:, 1], e[:, 2]
+    return out
+
+
+def assemble_batch(
+    designs: Sequence[Design], bearings: Sequence[Any], *, assembly: Assembly | None = None
+) -> list[RotorModel]:
+    """Rotor models of many designs, the modal damping solved as one stack.
+
+    Each variant's matrices are those of the module docstring; the ring
+    geometry that places a bearing is computed once for every set of equal
+    ring inputs (:func:`_rings`).
+
+    Parameters
+    ----------
+    designs : sequence of Design
+    bearings : sequence of BearingTotals
+        ``results["bearings"]`` of each.
+    assembly : {"fixed-point", "free"}, optional
+        As :func:`assemble`, for every variant.
+
+    Returns
+    -------
+    list of RotorModel
+
+    Raises
+    ------
+    DesignError
+        ``free`` asked for while a bearing plane of a variant is unknown.
+    """
+    kinds: list[Assembly] = [assembly or ("free" if uses_free_rotor(d) else "fixed-point") for d in designs]
+    sts = [stations(d, b) if k == "free" else None for d, b, k in zip(designs, bearings, kinds, strict=True)]
+    parts = [_matrices(d, b, k, st) for d, b, k, st in zip(designs, bearings, kinds, sts, strict=True)]
+    mc = _stack([p[0] for p in parts])
+    kc = _stack([p[1] for p in parts])
+    dc = _stack([p[2] for p in parts])
+    ratio = np.array([d.rotor.damping_ratio for d in designs], dtype=float)
+    dc = dc + modal_damping_batch(mc, kc, ratio)
+    out = []
+    for i, (d, kind, st) in enumerate(zip(designs, kinds, sts, strict=True)):
+        rotor = d.rotor
+        m, L = rotor.mass, rotor.cg_to_pivot
+        out.append(
+            RotorModel(
+                assembly=kind,
+                mass_matrix=mc[i],
+                damping_matrix=dc[i],
+                stiffness_matrix=kc[i],
+                inertia_polar=rotor.inertia_polar,
+                unbalance=m * rotor.eccentricity * np.array([1.0, L]),
+                mass=m,
+                inertia_transverse=rotor.inertia_transverse,
+                cg_to_pivot=L,
+                planes=planes(d),
+                note=model_note(d, kind, st),
+                stations=st,
             )
-        mc = np.array([[m, m * L], [m * L, it]])
-        kc = np.zeros((2, 2))
-        dc = np.zeros((2, 2))
-        for s in st:
-            kc += np.array([[s.radial_stiffness, s.coupling], [s.coupling, s.tilt_stiffness]])
-            z = s.position
-            dc += s.radial_damping * np.array([[1.0, z], [z, z * z]])
-        kc[1, 1] -= mgl
-    dc = dc + modal_damping(mc, kc, rotor.damping_ratio)
-    return RotorModel(
-        assembly=kind,
-        mass_matrix=mc,
-        damping_matrix=dc,
-        stiffness_matrix=kc,
-        inertia_polar=ia,
-        unbalance=m * rotor.eccentricity * np.array([1.0, L]),
-        mass=m,
-        inertia_transverse=it,
-        cg_to_pivot=L,
-        planes=planes(design),
-        note=model_note(design, kind, st),
-    )
+        )
+    return out
+
+
+def analyse(design: Design, results: Any) -> RotorModel:
+    """Analysis entry point ``rotor_model`` (:func:`analyse_batch` of one)."""
+    return analyse_batch([design], [results])[0]
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[RotorModel]:
+    """Batch entry point of ``rotor_model`` (:data:`ambdesign.analyses.BATCHED`)."""
+    return assemble_batch(designs, [r["bearings"] for r in results])
 
 
 def analyse_model(design: Design, results: Any) -> RotorModel:
-    """The rotor model from ``results["bearings"]`` (helper of the analyses)."""
-    return assemble(design, results["bearings"])
+    """The design's rotor model, ``results["rotor_model"]`` (computed once per design)."""
+    model: RotorModel = results["rotor_model"]
+    return model

@@ -257,11 +257,10 @@ def static_stability(
 def analyse(design: Design, results: Any) -> StaticStability:
     """Analysis entry point ``static_stability``."""
     from ambdesign.rotor.campbell import speed_grid
-    from ambdesign.rotor.rigid import assemble, stations
+    from ambdesign.rotor.rigid import analyse_model
 
-    model = assemble(design, results["bearings"])
-    st = stations(design, results["bearings"]) if model.assembly == "free" else None
-    return static_stability(model, speed_grid(design), stations=st)
+    model = analyse_model(design, results)
+    return static_stability(model, speed_grid(design), stations=model.stations)
 
 
 def is_stable(results: Any) -> bool:

@@ -231,11 +231,11 @@ def unbalance_response(
 def analyse(design: Design, results: Any) -> UnbalanceResponse:
     """Analysis entry point ``unbalance`` (uses ``results["campbell"]`` for the transient bands)."""
     from ambdesign.rotor.campbell import speed_grid
-    from ambdesign.rotor.rigid import assemble
+    from ambdesign.rotor.rigid import analyse_model
 
     rotor = design.rotor
     op = (design.analysis.operating_min, design.analysis.operating_max)
-    model = assemble(design, results["bearings"])
+    model = analyse_model(design, results)
     bands = transient_bands(results["campbell"], rotor.rated_speed, op)
     out = unbalance_response(
         model,
