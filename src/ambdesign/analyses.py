@@ -57,7 +57,10 @@ ANALYSES: dict[str, str] = {
 BATCHED: dict[str, str] = {
     "bounds": "ambdesign.rotor.bounds:analyse_batch",
     "rotor_model": "ambdesign.rotor.rigid:analyse_batch",
+    "frf": "ambdesign.control.frf_data:analyse_batch",
     "controller": "ambdesign.control.ltr:analyse_batch",
+    "sampled_loop": "ambdesign.control.digital:analyse_batch",
+    "robust": "ambdesign.control.robust:analyse_batch",
 }
 
 

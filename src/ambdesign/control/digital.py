@@ -13,6 +13,7 @@ that passes at the spec's rate.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -22,11 +23,15 @@ from numpy.typing import NDArray
 from ambdesign.control import lqg
 from ambdesign.control.loop import iso_zone
 from ambdesign.control.sampled_loop import (
+    coil_rate,
     evaluate_discrete,
+    evaluate_stack,
     loop_plant,
     meets_defaults,
     tustin_stack,
 )
+from ambdesign.control.sharing import BatchKeys, representatives
+from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace
 from ambdesign.model import Design
 
@@ -247,44 +252,110 @@ def continuous_figures(c: Any) -> dict[str, float]:
 
 
 def analyse(design: Design, results: Any) -> SampledLoop:
-    """Analysis ``sampled_loop`` (module docstring)."""
-    c = results["controller"]
-    K: StateSpace = c.discrete
-    delay = design.controller.delay
-    plant, note = loop_plant(design, results)
-    freq = lqg.design_frequencies(design)
-    radius, poles, m = _one(plant, K, delay, freq)
-    good = _passes(radius, m)
-    rate = bandwidth = None
-    if not good:
-        cont = getattr(c, "controller", None)
-        if cont is not None:
-            pw = c.prewarp_frequency
-            rate = passing_sample_rate(plant, cont, sample_rate=c.sample_rate, delay=delay,
-                                       prewarp=None if pw is None else 2 * math.pi * pw,
-                                       frequency=freq)
-        if getattr(c, "bandwidth", None) and hasattr(c, "recovery_error_limit"):
-            bandwidth = passing_bandwidth(design, c.plant, plant, sample_rate=c.sample_rate,
-                                          delay=delay, frequency=freq, top=c.bandwidth)
-    f = freq[freq < 0.5 * c.sample_rate]
-    from ambdesign.control.margins import Factor, Loop
-    from ambdesign.control.sampled_loop import zoh
+    """Analysis ``sampled_loop`` (module docstring): the batch entry point on one design."""
+    return analyse_batch([design], [results])[0]
 
-    pd = zoh(plant, K.dt)
-    resp = Loop((Factor.from_matrices(pd.A, pd.B[:, :1], pd.C[:1], pd.D[0, 0]),
-                 Factor.from_matrices(K.A, K.B[:, :1], K.C[:1], K.D[0, 0])),
-                dt=K.dt, delay=delay).response(f)[0]
-    zones = design.controller.sensitivity_zones
-    return SampledLoop(
-        sample_rate=c.sample_rate, delay=delay, plant=plant, plant_note=note,
-        radius=radius, stable=radius < 1.0, closed_loop_poles=poles,
-        crossover=m["crossover"], phase_margin=m["phase_margin"], delay_margin=m["delay_margin"],
-        gain_margin_upper=m["gain_margin_upper"], gain_margin_lower=m["gain_margin_lower"],
-        upper_frequency=m["upper_frequency"], lower_frequency=m["lower_frequency"],
-        peak_sensitivity=m["peak_sensitivity"],
-        peak_sensitivity_frequency=m["peak_sensitivity_frequency"],
-        peak_complementary_sensitivity=m["peak_complementary_sensitivity"],
-        sensitivity_zone=iso_zone(m["peak_sensitivity"], zones),
-        meets_defaults=good, passing_sample_rate=rate, passing_bandwidth=bandwidth,
-        continuous=continuous_figures(c), frequency=f, response=resp,
-    )
+
+def _inputs(design: Design, results: Any, keys: BatchKeys, figures: dict[int, dict[str, float]],
+            plants: dict[Any, tuple[StateSpace, str]]) -> tuple[Any, ...]:
+    """Everything the analysis reads of a design and its results (what variants must share exactly).
+
+    ``keys``, ``figures`` and ``plants`` hold what the batch made already: the frequency
+    grids and exact keys, the continuous figures of each controller result, the loop plant
+    of each distinct plant analysis and coil (:func:`loop_plant` reads ``plant.source``,
+    the identified or physics model and the coil rate).
+    """
+    c = results["controller"]
+    p = results["plant"]
+    plant_key = keys.key((p.source, p.nominal if p.source == "identified" else p.physics,
+                          coil_rate(design)))
+    made = plants.get(plant_key)
+    if made is None:  # the same loop_plant inputs give the same plant and note: made once
+        made = plants[plant_key] = loop_plant(design, results)
+    plant, note = made
+    if np.any(plant.D != 0):
+        raise DesignError("expected a strictly proper plant, instead received a direct feed-through")
+    freq = keys.frequencies(design)
+    fig = figures.get(id(c))
+    if fig is None:
+        fig = figures[id(c)] = continuous_figures(c)
+    return (c.discrete, c.sample_rate, getattr(c, "controller", None), c.prewarp_frequency,
+            getattr(c, "bandwidth", None), hasattr(c, "recovery_error_limit"), c.plant,
+            fig, plant, note, design.controller, freq)
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[SampledLoop]:
+    """Batch entry point ``sampled_loop``: distinct loops evaluated together, equal ones shared.
+
+    Variants whose inputs (:func:`_inputs`: the discrete controller, the loop plant,
+    delay, grid, zones ...) are bit-identical share one result; the distinct loops of
+    equal sample time, delay, orders and grid are evaluated as one stack
+    (:func:`evaluate_stack`: stacked ZOH, closed-loop eigenvalues and margins, each
+    loop with the numbers it has alone). The search for a passing sample rate or
+    bandwidth of a failing loop is per loop.
+    """
+    keys = BatchKeys()  # the designs, results and inputs keep every keyed object alive
+    figures: dict[int, dict[str, float]] = {}
+    plants: dict[Any, tuple[StateSpace, str]] = {}
+    inputs = [_inputs(d, r, keys, figures, plants) for d, r in zip(designs, results, strict=True)]
+    rep, distinct = representatives([keys.key(x) for x in inputs])
+    groups: dict[Any, list[int]] = {}
+    for i in distinct:
+        K, plant, freq = inputs[i][0], inputs[i][8], inputs[i][11]
+        shape = (K.dt, inputs[i][1], designs[i].controller.delay, plant.order, K.order,
+                 keys.key(freq))
+        groups.setdefault(shape, []).append(i)
+    done = {i: loop for members in groups.values()
+            for i, loop in zip(members, _evaluate(designs, inputs, members), strict=True)}
+    return [done[r] for r in rep]
+
+
+def _evaluate(designs: Sequence[Design], inputs: list[tuple[Any, ...]],
+              members: list[int]) -> list[SampledLoop]:
+    """The sampled loops of ``members`` (equal sample time, delay, orders and grid) as one stack."""
+    Ks = [inputs[i][0] for i in members]
+    plants = [inputs[i][8] for i in members]
+    first = designs[members[0]]
+    delay = first.controller.delay
+    freq = inputs[members[0]][11]
+    dt = Ks[0].dt
+    radius, poles, m, lp = evaluate_stack(
+        (np.stack([p.A for p in plants]), np.stack([p.B[:, :1] for p in plants]),
+         np.stack([p.C[:1] for p in plants])),
+        (np.stack([K.A for K in Ks]), np.stack([K.B[:, :1] for K in Ks]),
+         np.stack([K.C[:1] for K in Ks]), np.stack([K.D[:1, :1] for K in Ks])),
+        dt=dt, delay=delay, frequency=freq)
+    good = meets_defaults(radius, m)
+    sample_rate = inputs[members[0]][1]
+    f = freq[freq < 0.5 * sample_rate]
+    resp = lp.response(f)
+    out = []
+    for j, i in enumerate(members):
+        design = designs[i]
+        (_, rate_hz, cont, pw, bw, has_ltr, c_plant, figures, plant, note, _, _) = inputs[i]
+        mj = m.one(j)
+        rate = bandwidth = None
+        if not good[j]:
+            if cont is not None:
+                rate = passing_sample_rate(plant, cont, sample_rate=rate_hz, delay=delay,
+                                           prewarp=None if pw is None else 2 * math.pi * pw,
+                                           frequency=freq)
+            if bw and has_ltr:
+                bandwidth = passing_bandwidth(design, c_plant, plant, sample_rate=rate_hz,
+                                              delay=delay, frequency=freq, top=bw)
+        r = float(radius[j])
+        out.append(SampledLoop(
+            sample_rate=rate_hz, delay=delay, plant=plant, plant_note=note,
+            radius=r, stable=r < 1.0, closed_loop_poles=poles[j],
+            crossover=mj["crossover"], phase_margin=mj["phase_margin"],
+            delay_margin=mj["delay_margin"],
+            gain_margin_upper=mj["gain_margin_upper"], gain_margin_lower=mj["gain_margin_lower"],
+            upper_frequency=mj["upper_frequency"], lower_frequency=mj["lower_frequency"],
+            peak_sensitivity=mj["peak_sensitivity"],
+            peak_sensitivity_frequency=mj["peak_sensitivity_frequency"],
+            peak_complementary_sensitivity=mj["peak_complementary_sensitivity"],
+            sensitivity_zone=iso_zone(mj["peak_sensitivity"], design.controller.sensitivity_zones),
+            meets_defaults=bool(good[j]), passing_sample_rate=rate, passing_bandwidth=bandwidth,
+            continuous=figures, frequency=f, response=resp[j],
+        ))
+    return out

@@ -70,7 +70,6 @@ from ambdesign.control.loop import (
 from ambdesign.control.lqg import (
     augment,
     compensator_matrices,
-    design_frequencies,
     kalman_gain,
     nominal_plant,
     recovery_errors,
@@ -484,8 +483,11 @@ def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Any
     (the fan's eq. 10) does not change with the rotor's mass or the magnets'
     tolerances. Variants with different plants are designed one by one.
     """
+    from ambdesign.control.sharing import BatchKeys
+
+    keys = BatchKeys()
     out: list[Any] = []
-    done: list[tuple[tuple[StateSpace, Any, FloatArray], LtrDesign]] = []
+    done: dict[Any, LtrDesign] = {}
     for design, res in zip(designs, results, strict=True):
         c = design.controller
         if c.type != "ltr":  # a given controller: nothing to design
@@ -493,10 +495,11 @@ def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Any
 
             out.append(given.analyse(design, res))
             continue
-        inputs = (nominal_plant(design, res), c, design_frequencies(design))
-        shared = next((d for key, d in done if _same_inputs(key, inputs)), None)
+        inputs = (nominal_plant(design, res), c, keys.frequencies(design))
+        key = keys.key(inputs)  # bit-identical plant (matrices, sample time), settings, grid
+        shared = done.get(key)
         if shared is None:
-            shared = ltr_design(
+            shared = done[key] = ltr_design(
                 inputs[0],
                 bandwidth=c.bandwidth,
                 sample_rate=c.sample_rate,
@@ -506,17 +509,5 @@ def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Any
                 prewarp=c.prewarp,
                 zone_limits=c.sensitivity_zones,
             )
-            done.append((inputs, shared))
         out.append(shared)
     return out
-
-
-def _same_inputs(a: tuple[StateSpace, Any, FloatArray], b: tuple[StateSpace, Any, FloatArray]) -> bool:
-    """Exactly equal plants (matrices and sample time), controller settings and frequency grids."""
-    pa, pb = a[0], b[0]
-    return (
-        pa.dt == pb.dt
-        and all(np.array_equal(getattr(pa, m), getattr(pb, m)) for m in ("A", "B", "C", "D"))
-        and a[1] == b[1]
-        and np.array_equal(a[2], b[2])
-    )

@@ -175,13 +175,7 @@ class Loop:
 
     def pole_frequencies(self) -> tuple[FloatArray, FloatArray]:
         """Natural frequencies [Hz] and damping ratios of every factor's poles (flattened)."""
-        lam = np.concatenate([f.poles().ravel() for f in self.factors])
-        if self.dt > 0:
-            lam = np.log(lam[np.abs(lam) > 1e-300].astype(complex)) / self.dt
-        wn = np.abs(lam)
-        keep = wn > 0
-        zeta = -lam.real[keep] / wn[keep]
-        return wn[keep] / (2 * np.pi), zeta
+        return _natural(np.concatenate([f.poles().ravel() for f in self.factors]), self.dt)
 
 
 @dataclass(frozen=True, eq=False)
@@ -239,12 +233,49 @@ def search_grid(loop: Loop, frequency: FloatArray) -> FloatArray:
     pole so lightly damped that its half-power band ``2 zeta`` is narrower than the grid's
     relative step gets its natural frequency and half-power points.
     """
+    fn, zeta = loop.pole_frequencies()
+    return _grid(fn, zeta, frequency, loop.dt)
+
+
+def design_grids(loop: Loop, frequency: FloatArray) -> FloatArray:
+    """:func:`search_grid` of each design alone, shape (g,) when they agree, else (k, g) [Hz].
+
+    Rows shorter than the longest repeat their last point: a repeated point adds no
+    bracket and no new maximum, so each row gives its design's margins as alone.
+    """
+    k = loop.size
+    poles = [f.poles() for f in loop.factors]
+    grids = []
+    for i in range(k):
+        lam = np.concatenate([p[i if p.shape[0] == k else 0].ravel() for p in poles])
+        grids.append(_grid(*_natural(lam, loop.dt), frequency, loop.dt))
+    if all(g.shape == grids[0].shape and np.array_equal(g, grids[0]) for g in grids[1:]):
+        return grids[0]
+    width = max(g.size for g in grids)
+    out = np.empty((k, width))
+    for i, g in enumerate(grids):
+        out[i, : g.size] = g
+        out[i, g.size :] = g[-1]
+    return out
+
+
+def _natural(lam: ComplexArray, dt: float) -> tuple[FloatArray, FloatArray]:
+    """Natural frequencies [Hz] and damping ratios of poles ``lam`` (z-plane when ``dt > 0``)."""
+    if dt > 0:
+        lam = np.log(lam[np.abs(lam) > 1e-300].astype(complex)) / dt
+    wn = np.abs(lam)
+    keep = wn > 0
+    zeta = -lam.real[keep] / wn[keep]
+    return wn[keep] / (2 * np.pi), zeta
+
+
+def _grid(fn: FloatArray, zeta: FloatArray, frequency: FloatArray, dt: float) -> FloatArray:
+    """:func:`search_grid` from the loop's pole frequencies ``fn`` [Hz] and damping ratios."""
     f = np.asarray(frequency, float)
     f = f[f > 0]
-    fn, zeta = loop.pole_frequencies()
     extra: list[FloatArray] = []
-    if loop.dt > 0:
-        nyq = 0.5 / loop.dt
+    if dt > 0:
+        nyq = 0.5 / dt
         f = f[f < nyq]
         top = float(f[-1]) if f.size else nyq * 1e-4
         bottom = float(f[0]) if f.size else nyq * 1e-4
@@ -268,9 +299,10 @@ def search_grid(loop: Loop, frequency: FloatArray) -> FloatArray:
     extra.extend(fn[light] * (1 + kk * zeta[light]) for kk in (-1.0, 0.0, 1.0))
     g = np.unique(np.concatenate([f, *extra]))
     g = g[g > 0]
-    if loop.dt > 0:
-        g = g[g <= 0.5 / loop.dt]
-    return g
+    if dt > 0:
+        g = g[g <= 0.5 / dt]
+    out: FloatArray = g
+    return out
 
 
 def _decades(lo: float, hi: float) -> FloatArray:
@@ -281,36 +313,53 @@ def _decades(lo: float, hi: float) -> FloatArray:
 
 
 def _refine(fun: Any, lo: FloatArray, hi: FloatArray, idx: NDArray[np.intp],
-            iterations: int = 60) -> FloatArray:
-    """Roots of ``fun(log f, design index)`` bracketed by ``[lo, hi]`` (log Hz), Illinois regula falsi."""
+            iterations: int = 60, *, separate: bool = False) -> FloatArray:
+    """Roots of ``fun(log f, design index)`` bracketed by ``[lo, hi]`` (log Hz), Illinois regula falsi.
+
+    The iteration stops when every bracket has converged; with ``separate`` each
+    design's brackets stop when that design's have (as it would alone), so a
+    design's roots do not depend on the other designs of the batch. ``fun`` must
+    be elementwise (each point's value independent of the others).
+    """
     if lo.size == 0:
         return lo
     a, b = lo.copy(), hi.copy()
     fa, fb = fun(a, idx), fun(b, idx)
     side = np.zeros(a.size, int)
-    x_prev = b
+    x_prev = b.copy()
+    live = np.arange(a.size)  # the brackets still iterating
     for _ in range(iterations):
+        aa, bb, faa, fbb = a[live], b[live], fa[live], fb[live]
         with np.errstate(invalid="ignore", divide="ignore"):
-            x = b - fb * (b - a) / (fb - fa)
-        bad = ~np.isfinite(x) | (x <= np.minimum(a, b)) | (x >= np.maximum(a, b))
-        x = np.where(bad, 0.5 * (a + b), x)
-        fx = fun(x, idx)
-        same = np.sign(fx) == np.sign(fb)
+            x = bb - fbb * (bb - aa) / (fbb - faa)
+        bad = ~np.isfinite(x) | (x <= np.minimum(aa, bb)) | (x >= np.maximum(aa, bb))
+        x = np.where(bad, 0.5 * (aa + bb), x)
+        fx = fun(x, idx[live])
+        same = np.sign(fx) == np.sign(fbb)
         # keep the end with the other sign; Illinois halving when an end is kept twice
-        a_new = np.where(same, a, b)
-        fa_new = np.where(same, fa, fb)
+        a_new = np.where(same, aa, bb)
+        fa_new = np.where(same, faa, fbb)
         keep = np.where(same, 1, -1)
-        twice = keep == side
+        twice = keep == side[live]
         fa_new = np.where(twice & same, 0.5 * fa_new, fa_new)
-        side = keep
-        a, fa, b, fb = a_new, fa_new, x, fx
-        if np.all((np.abs(b - a) < 1e-13) | (np.abs(x - x_prev) < 1e-12)):
-            break
-        x_prev = x
+        side[live] = keep
+        a[live], fa[live], b[live], fb[live] = a_new, fa_new, x, fx
+        done = (np.abs(x - a_new) < 1e-13) | (np.abs(x - x_prev[live]) < 1e-12)
+        if not separate:
+            if np.all(done):
+                break
+        else:
+            pending = np.bincount(idx[live], weights=~done, minlength=int(idx.max()) + 1)
+            x_prev[live] = x
+            live = live[pending[idx[live]] > 0]
+            if live.size == 0:
+                break
+            continue
+        x_prev = b.copy()
     return b
 
 
-def margins(loop: Loop, frequency: FloatArray) -> Margins:
+def margins(loop: Loop, frequency: FloatArray, *, separate: bool = False) -> Margins:
     """Crossovers, margins and peak sensitivities of ``loop`` (module docstring).
 
     Parameters
@@ -321,20 +370,30 @@ def margins(loop: Loop, frequency: FloatArray) -> Margins:
         gain 1).
     frequency : ndarray, shape (f,)
         Analysis grid [Hz]; extended as described.
+    separate : bool
+        Give every design the numbers it has alone: its own search grid
+        (:func:`design_grids`) and its own stopping of the crossing refinement.
+        By default the designs (a sweep's bandwidths) share one grid over all
+        their poles.
 
     Returns
     -------
     Margins
+        ``frequency_max``: the top of the searched range (the largest over the designs).
     """
-    grid = search_grid(loop, frequency)
-    lg = np.log(grid)
+    grid = design_grids(loop, frequency) if separate else search_grid(loop, frequency)
     k = loop.size
+    lg = np.broadcast_to(np.log(grid), (k, grid.shape[-1]))  # one row per design
+    gk = np.broadcast_to(grid, lg.shape)
+    top = gk[:, -1]
     L = loop.response(grid)  # (k, f)
 
     # ---- gain crossovers: log|L| changes sign
-    g = np.log(np.abs(L))
+    with np.errstate(divide="ignore"):  # |L| = 0 (a zero on the grid): log -inf, a sign like any other
+        g = np.log(np.abs(L))
     di, fi = np.nonzero(np.sign(g[:, :-1]) * np.sign(g[:, 1:]) < 0)
-    wc = np.exp(_refine(lambda x, i: np.log(np.abs(_eval(loop, x, i))), lg[fi], lg[fi + 1], di))
+    wc = np.exp(_refine(lambda x, i: np.log(np.abs(_eval(loop, x, i))), lg[di, fi], lg[di, fi + 1], di,
+                        separate=separate))
     Lc = _eval(loop, np.log(wc), di)
     pm_all = np.angle(-Lc)  # pi + arg L wrapped to (-pi, pi]
     dm_all = np.mod(pm_all, 2 * np.pi) / (2 * np.pi * wc)
@@ -345,12 +404,13 @@ def margins(loop: Loop, frequency: FloatArray) -> Margins:
     # ---- phase crossovers: Im L changes sign, at Re L < 0
     im = L.imag
     di2, fi2 = np.nonzero(np.sign(im[:, :-1]) * np.sign(im[:, 1:]) < 0)
-    wp = np.exp(_refine(lambda x, i: _eval(loop, x, i).imag, lg[fi2], lg[fi2 + 1], di2))
+    wp = np.exp(_refine(lambda x, i: _eval(loop, x, i).imag, lg[di2, fi2], lg[di2, fi2 + 1], di2,
+                        separate=separate))
     Lp = _eval(loop, np.log(wp), di2)
     if loop.dt > 0:  # the Nyquist point: L is real there
         nyq_val = L[:, -1]
         di2 = np.concatenate([di2, np.arange(k)])
-        wp = np.concatenate([wp, np.full(k, grid[-1])])
+        wp = np.concatenate([wp, top])
         Lp = np.concatenate([Lp, nyq_val.real + 0j])
     neg = (Lp.real < 0) & (np.abs(Lp.imag) <= 1e-6 * np.abs(Lp) + 1e-300)
     with np.errstate(divide="ignore"):
@@ -363,14 +423,14 @@ def margins(loop: Loop, frequency: FloatArray) -> Margins:
     # ---- peaks of |S| and |T|, refined around the grid maximum
     S = np.abs(1.0 / (1.0 + L))
     T = np.abs(L / (1.0 + L))
-    ps, fs = _peak(loop, grid, S, lambda v: np.abs(1.0 / (1.0 + v)))
-    pt, _ = _peak(loop, grid, T, lambda v: np.abs(v / (1.0 + v)))
+    ps, fs = _peak(loop, gk, lg, S, lambda v: np.abs(1.0 / (1.0 + v)))
+    pt, _ = _peak(loop, gk, lg, T, lambda v: np.abs(v / (1.0 + v)))
     return Margins(
         crossover=crossover, phase_margin=phase_margin, delay_margin=delay_margin,
         gain_margin_upper=gm_up, gain_margin_lower=gm_low,
         upper_frequency=f_up, lower_frequency=f_low,
         peak_sensitivity=ps, peak_sensitivity_frequency=fs,
-        peak_complementary_sensitivity=pt, frequency_max=float(grid[-1]),
+        peak_complementary_sensitivity=pt, frequency_max=float(np.max(top)),
     )
 
 
@@ -410,14 +470,17 @@ def _argreduce(idx: NDArray[np.intp], v: FloatArray, w: FloatArray, k: int, *, h
     return best, where
 
 
-def _peak(loop: Loop, grid: FloatArray, values: FloatArray, fun: Any) -> tuple[FloatArray, FloatArray]:
-    """Golden-section refinement of each row's maximum of ``fun(L)`` around its grid argmax."""
+def _peak(loop: Loop, grid: FloatArray, lg: FloatArray, values: FloatArray,
+          fun: Any) -> tuple[FloatArray, FloatArray]:
+    """Golden-section refinement of each row's maximum of ``fun(L)`` around its grid argmax.
+
+    ``grid``, ``lg``: the grid of each row [Hz] and its logarithm, shape (k, f).
+    """
     k = values.shape[0]
     i = np.argmax(values, axis=1)
-    lg = np.log(grid)
-    a = lg[np.maximum(i - 1, 0)]
-    b = lg[np.minimum(i + 1, grid.size - 1)]
     idx = np.arange(k)
+    a = lg[idx, np.maximum(i - 1, 0)]
+    b = lg[idx, np.minimum(i + 1, lg.shape[1] - 1)]
     r = (math.sqrt(5) - 1) / 2
     c = b - r * (b - a)
     d = a + r * (b - a)
@@ -435,7 +498,7 @@ def _peak(loop: Loop, grid: FloatArray, values: FloatArray, fun: Any) -> tuple[F
     fm = fun(_eval(loop, xm, idx))
     grid_best = values[idx, i]
     better = fm > grid_best
-    return np.where(better, fm, grid_best), np.where(better, np.exp(xm), grid[i])
+    return np.where(better, fm, grid_best), np.where(better, np.exp(xm), grid[idx, i])
 
 
 def stack(systems: Sequence[Any]) -> Factor:

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -29,6 +30,7 @@ from numpy.typing import NDArray
 
 from ambdesign.control import loop, lqg, ltr
 from ambdesign.control.evidence import Evidence, evidence, loop_band
+from ambdesign.control.sharing import BatchKeys, representatives
 from ambdesign.control.sweep_sampled import SampledGates, SampledSettings, sampled_gates
 from ambdesign.errors import DataError, DesignError
 from ambdesign.lti import StateSpace
@@ -561,11 +563,47 @@ class Robustness:
 
 
 def analyse(design: Design, results: Any) -> Robustness:
-    """Analysis ``robust``: the small-gain test (eq. 11) of the chosen controller.
+    """Analysis ``robust``: the small-gain test (eq. 11) of the chosen controller (a batch of one).
 
     An LQG/LTR design is re-evaluated through the batched path (its bandwidth and q);
     a given controller through :func:`evaluate_controller`.
     """
+    return analyse_batch([design], [results])[0]
+
+
+def _inputs(design: Design, results: Any, keys: BatchKeys) -> tuple[Any, ...]:
+    """What the small-gain test of a design reads (variants with bit-identical inputs share it)."""
+    c = design.controller
+    chosen = results["controller"]
+    measured = results["frf"]
+    ltr_design = c.type == "ltr"
+    return (c, chosen.plant, chosen.frequency, chosen.loop,
+            chosen.recovery if ltr_design else chosen.controller,
+            measured is not None and measured.available,
+            None if measured is None else measured.frequency,
+            None if measured is None else measured.response,
+            design.plant.structural_modes, keys.frequencies(design))
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Robustness]:
+    """Batch entry point ``robust``: one small-gain test per distinct set of inputs.
+
+    The test reads the chosen controller (its plant, loop, q or given controller), the
+    measured response or structural modes, the controller settings and the analysis grid
+    (:func:`_inputs`); variants whose inputs are bit-identical (a tolerance study of an
+    identified plant: all of them) share one result. Distinct tests run one by one:
+    :func:`evaluate_bandwidths` batches over bandwidths of one plant, and distinct
+    variants differ in their plant or modelling error.
+    """
+    keys = BatchKeys()  # designs and results keep the keyed objects alive
+    inputs = [_inputs(d, r, keys) for d, r in zip(designs, results, strict=True)]
+    rep, distinct = representatives([keys.key(x) for x in inputs])
+    done = {i: _analyse_one(designs[i], results[i]) for i in distinct}
+    return [done[r] for r in rep]
+
+
+def _analyse_one(design: Design, results: Any) -> Robustness:
+    """The small-gain test of one design (:func:`analyse`)."""
     c = design.controller
     chosen = results["controller"]
     error = modelling_error(design, chosen.plant, results["frf"])

@@ -296,26 +296,92 @@ def evaluate_discrete(plant: StateSpace, Ak: FloatArray, Bk: FloatArray, Ck: Flo
     Ck = np.broadcast_to(Ck, (k, 1, m))
     Dk = np.broadcast_to(Dk, (k, 1, 1))
     pd = zoh(plant, dt)
-    if delay > 0:  # z^-d K: the output goes through d shift registers
-        N = m + delay
-        A2 = np.zeros((k, N, N))
-        A2[:, :m, :m] = Ak
-        A2[:, m, :m] = Ck[:, 0, :]
-        B2 = np.zeros((k, N, 1))
-        B2[:, :m] = Bk
-        B2[:, m, 0] = Dk[:, 0, 0]
-        for j in range(1, delay):
-            A2[:, m + j, m + j - 1] = 1.0
-        C2 = np.zeros((k, 1, N))
-        C2[:, 0, N - 1] = 1.0
-        D2 = np.zeros((k, 1, 1))
-    else:
-        A2, B2, C2, D2 = Ak, Bk, Ck, Dk
+    A2, B2, C2, D2 = _delayed(Ak, Bk, Ck, Dk, delay)
     poles = np.linalg.eigvals(closed_loop_matrix(pd, A2, B2, C2, D2))
     radius = np.max(np.abs(poles), axis=-1)
     loop = Loop((Factor.from_matrices(pd.A, pd.B[:, :1], pd.C[:1], pd.D[0, 0]),
                  Factor.from_matrices(Ak, Bk, Ck, Dk[:, 0, 0])), dt=dt, delay=delay)
     return radius, poles, margins(loop, frequency)
+
+
+def _delayed(Ak: FloatArray, Bk: FloatArray, Ck: FloatArray, Dk: FloatArray,
+             delay: int) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """``z^-d K`` for a stack of controllers: the output goes through ``d`` shift registers."""
+    if delay <= 0:
+        return Ak, Bk, Ck, Dk
+    k, m = Ak.shape[0], Ak.shape[-1]
+    N = m + delay
+    A2 = np.zeros((k, N, N))
+    A2[:, :m, :m] = Ak
+    A2[:, m, :m] = Ck[:, 0, :]
+    B2 = np.zeros((k, N, 1))
+    B2[:, :m] = Bk
+    B2[:, m, 0] = Dk[:, 0, 0]
+    for j in range(1, delay):
+        A2[:, m + j, m + j - 1] = 1.0
+    C2 = np.zeros((k, 1, N))
+    C2[:, 0, N - 1] = 1.0
+    D2 = np.zeros((k, 1, 1))
+    return A2, B2, C2, D2
+
+
+def zoh_stack(A: FloatArray, B: FloatArray, dt: float) -> tuple[FloatArray, FloatArray]:
+    """:func:`zoh` of a stack of plants, shapes (k, n, n), (k, n, 1) -> ``A_d``, ``B_d``."""
+    if not (math.isfinite(dt) and dt > 0):
+        raise DesignError(f"expected a positive, finite sample time, instead received {dt!r} s")
+    k, n, m = A.shape[0], A.shape[-1], B.shape[-1]
+    M = np.zeros((k, n + m, n + m))
+    M[:, :n, :n] = A
+    M[:, :n, n:] = B
+    E = expm(M * dt)
+    return E[:, :n, :n], E[:, :n, n:]
+
+
+def evaluate_stack(plant: tuple[FloatArray, FloatArray, FloatArray],
+                   controller: tuple[FloatArray, FloatArray, FloatArray, FloatArray], *, dt: float,
+                   delay: int, frequency: FloatArray) -> tuple[FloatArray, FloatArray, Margins, Loop]:
+    """Stability and margins of ``k`` sampled loops, each with its own plant and controller.
+
+    The batch of a study's variants: each loop gets the numbers it has alone
+    (its own search grid and refinement, :func:`margins` with ``separate``).
+
+    Parameters
+    ----------
+    plant : (A, B, C), ndarrays of shapes (k, n, n), (k, n, 1), (k, 1, n)
+        Continuous, strictly proper plants (current command [A] -> position [m]).
+    controller : (A, B, C, D), ndarrays of shapes (k, m, m), (k, m, 1), (k, 1, m), (k, 1, 1)
+        Discrete controllers ``K`` (``u = -K y``) at sample time ``dt``.
+    dt : float
+        [s].
+    delay : int
+        Samples of computation delay.
+    frequency : ndarray
+        Analysis grid [Hz] (clipped to the Nyquist frequency and extended, :func:`margins`).
+
+    Returns
+    -------
+    radius : ndarray, shape (k,)
+    poles : ndarray, shape (k, n + m + delay)
+        Closed-loop eigenvalues (z-plane).
+    margins : Margins
+    loop : Loop
+        ``L = G_zoh z^-d K`` of every design (its response for plots).
+    """
+    Ap, Bp, Cp = plant
+    Ak, Bk, Ck, Dk = controller
+    Ad, Bd = zoh_stack(Ap, Bp, dt)
+    A2, B2, C2, D2 = _delayed(Ak, Bk, Ck, Dk, delay)
+    n, mm, k = Ad.shape[-1], A2.shape[-1], Ad.shape[0]
+    Acl = np.zeros((k, n + mm, n + mm))
+    Acl[:, :n, :n] = Ad - Bd @ (D2 @ Cp)
+    Acl[:, :n, n:] = -Bd @ C2
+    Acl[:, n:, :n] = B2 @ Cp
+    Acl[:, n:, n:] = A2
+    poles = np.linalg.eigvals(Acl)
+    radius = np.max(np.abs(poles), axis=-1)
+    loop = Loop((Factor.from_matrices(Ad, Bd, Cp, np.zeros(k)),
+                 Factor.from_matrices(Ak, Bk, Ck, Dk[:, 0, 0])), dt=dt, delay=delay)
+    return radius, poles, margins(loop, frequency, separate=True), loop
 
 
 def meets_defaults(radius: FloatArray, m: Margins) -> NDArray[np.bool_]:
