@@ -3,20 +3,23 @@
 Rows (seconds, one run each; the machine has 2 cores):
 
 - the tolerance study of ``configs/fan-tolerance.yaml`` (every gate but the
-  time-domain ones) with ``--samples`` samples, in-process: chunks of
-  variants validated like specs, the batched analyses
-  (``ambdesign.analyses.BATCHED``) computed once per chunk, the rest per
-  variant, the gates of ``check`` per variant;
+  time-domain ones) with ``--full-samples`` samples, in-process: chunks of
+  variants validated like specs, every analysis the gates ask for computed
+  for the chunk at once through its batch entry point
+  (``ambdesign.analyses.BATCHED``, linked by ``batch_group``), the gates of
+  ``check`` per variant;
+- where a chunk's time goes: each analysis's share, per variant (its own
+  time, nested analyses subtracted), from one chunk of the study;
 - the same variants as a Python loop of in-process ``check``s (spec text
   written, loaded, ``run_check``) over the first ``--loop`` samples, scaled
   to the study's sample count: the obvious way, timed in the same run;
 - the same study on a ``dask.distributed.LocalCluster`` of 1 and of 2 worker
   processes (cluster start-up excluded, the same chunks), with the check
   that the tables are identical sample for sample;
-- the stiffness-bound gates alone (fully batched) over the same samples.
+- the stiffness-bound gates alone over ``--samples`` samples.
 
 Run: ``python benchmarks/bench_study.py [--samples 10000] [--full-samples 10000] [--loop 20]
-[--workers-samples 1000]``.
+[--workers-samples 10000]``.
 """
 
 from __future__ import annotations
@@ -39,13 +42,55 @@ def _timed(fn):  # type: ignore[no-untyped-def]
     return time.perf_counter() - t0, out
 
 
+def _breakdown(base):  # type: ignore[no-untyped-def]
+    """Rows: each analysis's own time per variant in one chunk of the study (nested ones subtracted)."""
+    import ambdesign.analyses as an
+    from ambdesign.gates import evaluate
+    from ambdesign.study.evaluate import variant_design
+    from ambdesign.study.sampling import chunk_values
+
+    chunk = dataclasses.replace(base, samples=base.chunk_size)
+    values = chunk_values(chunk, 0)
+    t_build, designs = _timed(lambda: [variant_design(chunk, v, label="x") for v in values])
+    own: dict[str, float] = {}
+    stack: list[float] = []  # time of nested batch calls, per level
+    original = an.compute_batch
+
+    def timed_batch(batch, names=None):  # type: ignore[no-untyped-def]
+        stack.append(0.0)
+        t0 = time.perf_counter()
+        try:
+            original(batch, names)
+        finally:
+            dt = time.perf_counter() - t0
+            nested = stack.pop()
+            for name in names or ():
+                own[name] = own.get(name, 0.0) + dt - nested
+            if stack:
+                stack[-1] += dt
+    an.compute_batch = timed_batch
+    try:
+        group = an.batch_group(designs)
+        only = set(base.gates)
+        t_all, _ = _timed(lambda: [evaluate(d, r, only=only) for d, r in zip(designs, group, strict=True)])
+    finally:
+        an.compute_batch = original
+    n = len(designs)
+    out = [(f"  per variant, one chunk of {n}: validation and conversion", f"{t_build / n * 1e3:.3f} ms")]
+    out.extend((f"  per variant, one chunk of {n}: {name} (batched)", f"{own[name] / n * 1e3:.3f} ms")
+               for name in an.ANALYSES if name in own)
+    rest = t_all - sum(own.values())
+    out.append((f"  per variant, one chunk of {n}: gates and unbatched analyses", f"{rest / n * 1e3:.3f} ms"))
+    return out
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=10_000, help="samples of the batched-bounds row")
     ap.add_argument("--full-samples", type=int, default=10_000,
                     help="samples of the every-gate study (reported scaled to 10,000 too)")
     ap.add_argument("--loop", type=int, default=20, help="checks in the Python-loop baseline")
-    ap.add_argument("--workers-samples", type=int, default=1000, help="samples of the 1-vs-2-worker rows")
+    ap.add_argument("--workers-samples", type=int, default=10_000, help="samples of the 1-vs-2-worker rows")
     args = ap.parse_args()
     sys.path.insert(0, str(ROOT / "src"))
     from ambdesign.gates.verdict import run_check
@@ -66,6 +111,8 @@ def main() -> int:
     per_study = t_study / args.full_samples
     rows.append((f"study, {args.full_samples:,} samples x {n_gates} gates, in-process", f"{t_study:.2f} s "
                  f"({per_study * 1e3:.2f} ms/variant, {per_study * 10_000:.0f} s scaled to 10,000)"))
+
+    rows.extend(_breakdown(base))
 
     # the obvious way: one check per variant (spec written, loaded, checked), on the same samples
     loop_study = dataclasses.replace(base, samples=args.loop, chunk_size=args.loop)
