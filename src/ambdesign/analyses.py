@@ -58,6 +58,7 @@ BATCHED: dict[str, str] = {
     "bounds": "ambdesign.rotor.bounds:analyse_batch",
     "rotor_model": "ambdesign.rotor.rigid:analyse_batch",
     "frf": "ambdesign.control.frf_data:analyse_batch",
+    "runup": "ambdesign.rotor.runup:analyse_batch",
     "controller": "ambdesign.control.ltr:analyse_batch",
     "sampled_loop": "ambdesign.control.digital:analyse_batch",
     "robust": "ambdesign.control.robust:analyse_batch",

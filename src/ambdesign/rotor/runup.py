@@ -26,7 +26,10 @@ Ostermann, Acta Numerica 19, 2010, sec. 2):
 
 so the step is not limited by the whirl period, only by how fast the speed
 changes. All eigen-decompositions are one batched solve shared by every
-acceleration (A depends on W only), and several accelerations run at once.
+acceleration (A depends on W only), and many rotors and accelerations run at
+once: the integrator, written in the frame rotating with the unbalance, and
+the lockstep search are :mod:`ambdesign.rotor.ramp`. The dwell at rated
+speed is evaluated in closed form at its sample times.
 
 The complex coordinate gives the whirl radius directly: ``|u_r + z u_phi|``
 is the instantaneous radial displacement at height z, so the sampled
@@ -36,6 +39,7 @@ values are the envelope.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -43,101 +47,19 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ambdesign.model import Design
-from ambdesign.rotor.rigid import RotorModel, eig_blocks
+from ambdesign.rotor import ramp
+from ambdesign.rotor.rigid import RotorModel
 
 # numpy's dtype inference through exp/broadcast_to is looser than float64/complex128
 FloatArray = NDArray[Any]
 ComplexArray = NDArray[Any]
+IntArray = NDArray[Any]
+BoolArray = NDArray[Any]
 
 #: speed steps of the ramp (accuracy: see tests/test_runup.py against an RK45 reference)
 RAMP_STEPS = 400
 #: bracket of the minimum-acceleration search [rad/s^2]
 SEARCH_RANGE = (1e-1, 1e6)
-
-
-@dataclass(frozen=True, eq=False)
-class _Grid:
-    """Eigen-decomposition of A(W) at a set of step speeds (shared by all accelerations)."""
-
-    speed: FloatArray  # (n,) step (mid) speeds [rad/s]
-    lam: ComplexArray  # (n, 4) eigenvalues
-    vec: ComplexArray  # (n, 4, 4) eigenvectors V
-    vinv: ComplexArray  # (n, 4, 4) V^-1
-    beta: ComplexArray  # (n, 4) V^-1 B Fc
-
-    def repeat(self, n: int) -> _Grid:
-        """The same single-speed grid for n steps."""
-        return _Grid(
-            np.broadcast_to(self.speed[:1], (n,)),
-            np.broadcast_to(self.lam[:1], (n, 4)),
-            np.broadcast_to(self.vec[:1], (n, 4, 4)),
-            np.broadcast_to(self.vinv[:1], (n, 4, 4)),
-            np.broadcast_to(self.beta[:1], (n, 4)),
-        )
-
-
-def _grid(model: RotorModel, speed: FloatArray) -> _Grid:
-    a = model.momentum_state_matrices(speed)
-    lam, vec = eig_blocks(a, decoupled=model.decoupled)
-    vinv = np.linalg.inv(vec)
-    bf = np.concatenate([np.zeros(2), model.unbalance]).astype(complex)
-    return _Grid(np.asarray(speed, float), lam, vec, vinv, vinv @ bf)
-
-
-def _operators(grid: _Grid, dt: FloatArray, amp: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
-    """Step transition matrices and forced increments.
-
-    Parameters
-    ----------
-    grid : _Grid
-        n steps.
-    dt : ndarray, shape (K, n)
-        Step durations [s].
-    amp : ndarray, shape (K, n)
-        Complex forcing factor ``(W_m^2 - j alpha) e^{j phi_k}`` of each step.
-
-    Returns
-    -------
-    P : ndarray, shape (K, n, 4, 4)
-    c : ndarray, shape (K, n, 4)
-        ``w_{k+1} = P_k w_k + c_k``.
-    """
-    lam = grid.lam[None]  # (1, n, 4)
-    h = dt[..., None]
-    e = np.exp(lam * h)
-    jw = 1j * grid.speed[None, :, None]
-    x = (jw - lam) * h
-    small = np.abs(x) < 1e-4
-    with np.errstate(divide="ignore", invalid="ignore"):
-        g = np.where(
-            small,
-            h * e * (1.0 + x / 2.0 + x * x / 6.0),  # phi_1 series: no cancellation at resonance
-            (np.exp(jw * h) - e) / np.where(small, 1.0, jw - lam),
-        )
-    p = (grid.vec[None] * e[:, :, None, :]) @ grid.vinv[None]
-    c = (grid.vec[None] @ (g * grid.beta[None] * amp[..., None])[..., None])[..., 0]
-    return p, c
-
-
-def _propagate(p: ComplexArray, c: ComplexArray, w0: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
-    """Run the affine recursion ``w_{k+1} = P_k w_k + c_k`` (the only sequential part).
-
-    Returns
-    -------
-    u : ndarray, shape (K, n, 2)
-        Displacement part at the step ends.
-    w : ndarray, shape (K, 4)
-        Final state.
-    """
-    k_cases, n = c.shape[:2]
-    out = np.empty((n, k_cases, 2), complex)
-    pt = np.ascontiguousarray(np.moveaxis(p, 1, 0))  # (n, K, 4, 4)
-    ct = np.ascontiguousarray(np.moveaxis(c, 1, 0))[..., None]  # (n, K, 4, 1)
-    w = w0[..., None].copy()
-    for k in range(n):
-        w = pt[k] @ w + ct[k]
-        out[k] = w[:, :2, 0]
-    return np.moveaxis(out, 0, 1), w[..., 0]
 
 
 @dataclass(frozen=True)
@@ -176,14 +98,13 @@ class Plan:
     model: RotorModel
     rated_speed: float
     steps: int
-    ramp: _Grid
-    hold: _Grid
+    basis: ramp.Basis
     dwell: float
     dwell_steps: int
 
 
 def dwell_settings(model: RotorModel, speed: float) -> tuple[float, int]:
-    """Dwell duration and step count at a constant speed.
+    """Dwell duration and step count at a constant speed (:func:`ambdesign.rotor.ramp.dwell_settings`).
 
     Three periods of the slowest beat between the forcing and a whirl mode
     (capped at 5 s), sampled at 12 points per period of the fastest beat.
@@ -194,14 +115,10 @@ def dwell_settings(model: RotorModel, speed: float) -> tuple[float, int]:
         [s]
     steps : int
     """
-    lam, _ = eig_blocks(model.momentum_state_matrices(np.array([speed])), decoupled=model.decoupled)
-    beat = np.abs(lam[0].imag - speed)
-    beat = beat[beat > 1e-9]
-    if beat.size == 0:
-        return 1.0, 200
-    duration = min(5.0, 3.0 * 2 * math.pi / float(beat.min()))
-    dt = 2 * math.pi / float(beat.max()) / 12.0
-    return duration, int(min(4000, max(50, math.ceil(duration / dt))))
+    stack = ramp.Stack.of([model])
+    rated = np.array([speed], float)
+    duration, steps = ramp.dwell_settings(ramp.rated_eigenvalues(stack, rated)[0], rated)
+    return float(duration[0]), int(steps[0])
 
 
 def plan(
@@ -214,18 +131,21 @@ def plan(
     dwell : (float, int), optional
         Dwell duration [s] and steps at rated speed (default :func:`dwell_settings`).
     """
-    dw = rated_speed / steps
-    w_mid = (np.arange(steps) + 0.5) * dw
-    duration, n_dwell = dwell if dwell is not None else dwell_settings(model, rated_speed)
-    return Plan(
-        model,
-        rated_speed,
-        steps,
-        _grid(model, w_mid),
-        _grid(model, np.array([rated_speed])),
-        duration,
-        n_dwell,
-    )
+    settings = None if dwell is None else (np.array([float(dwell[0])]), np.array([int(dwell[1])]))
+    basis = ramp.prepare(ramp.Stack.of([model]), np.array([rated_speed], float), steps=steps, dwell=settings)
+    return Plan(model, rated_speed, steps, basis, float(basis.dwell[0]), int(basis.dwell_steps[0]))
+
+
+def _history_axes(
+    rated: float, steps: int, dwell: float, dwell_steps: int, acceleration: float
+) -> tuple[FloatArray, FloatArray]:
+    """Sample times [s] and speeds [rad/s]: the ramp's step ends, then the dwell's samples."""
+    dw = rated / steps
+    w_end = np.arange(steps) * dw + dw
+    hdt = dwell / dwell_steps
+    time = np.concatenate([w_end / acceleration, rated / acceleration + hdt * (1 + np.arange(dwell_steps))])
+    speed = np.concatenate([w_end, np.full(dwell_steps, rated)])
+    return time, speed
 
 
 def simulate(
@@ -251,47 +171,43 @@ def simulate(
     Returns
     -------
     Trajectory
+        ``u`` in the fixed frame (the rotating-frame solution of
+        :mod:`ambdesign.rotor.ramp` times ``e^{j phi}``).
     """
+    pl = _plan_of(model, rated_speed, steps, "simulate")
+    acc = _accelerations(accelerations)
+    runs = ramp.run(pl.basis, np.zeros(acc.size, int), acc, keep=range(acc.size))
+    wr, n = pl.rated_speed, pl.steps
+    axes = [_history_axes(wr, n, pl.dwell, pl.dwell_steps, a) for a in acc]
+    time = np.array([t for t, _ in axes])
+    speed = np.array([w for _, w in axes])
+    rotating = np.array([runs.history[k] for k in range(acc.size)])  # (K, N, 2)
+    dw = wr / n
+    phase = np.concatenate(
+        [
+            ((np.arange(n) * dw + dw)[None, :] ** 2) / (2 * acc[:, None]),
+            wr**2 / (2 * acc[:, None]) + wr * (time[:, n:] - (wr / acc)[:, None]),
+        ],
+        axis=1,
+    )
+    return Trajectory(acc, time, speed, rotating * np.exp(1j * phase)[..., None], _planes(pl.model, rotating))
+
+
+def _plan_of(model: RotorModel | Plan, rated_speed: float | None, steps: int, caller: str) -> Plan:
     if isinstance(model, Plan):
-        pl = model
-    else:
-        if rated_speed is None:
-            raise TypeError("simulate: expected rated_speed with a RotorModel, instead received None")
-        pl = plan(model, rated_speed, steps=steps)
+        return model
+    if rated_speed is None:
+        raise TypeError(f"{caller}: expected rated_speed with a RotorModel, instead received None")
+    return plan(model, rated_speed, steps=steps)
+
+
+def _accelerations(accelerations: FloatArray) -> FloatArray:
     acc = np.atleast_1d(np.asarray(accelerations, dtype=float))
     if np.any(acc <= 0):
         from ambdesign.errors import DesignError
 
         raise DesignError(f"run-up: expected accelerations > 0 rad/s^2, instead received {acc.tolist()!r}")
-    wr, n = pl.rated_speed, pl.steps
-    dw = wr / n
-    w_start = np.arange(n) * dw
-    w_mid = w_start + dw / 2
-    dt = np.broadcast_to(dw / acc[:, None], (acc.size, n))
-    phase = w_start[None, :] ** 2 / (2 * acc[:, None])  # integral of W dt from rest
-    amp = (w_mid[None, :] ** 2 - 1j * acc[:, None]) * np.exp(1j * phase)
-    p, c = _operators(pl.ramp, dt, amp)
-    u_ramp, w_end = _propagate(p, c, np.zeros((acc.size, 4), complex))
-
-    hdt = pl.dwell / pl.dwell_steps
-    t_end = wr / acc
-    t_hold = hdt * np.arange(pl.dwell_steps)
-    amp_h = wr**2 * np.exp(1j * (wr**2 / (2 * acc[:, None]) + wr * t_hold[None, :]))
-    ph, ch = _operators(pl.hold.repeat(pl.dwell_steps), np.full((acc.size, pl.dwell_steps), hdt), amp_h)
-    u_hold, _ = _propagate(ph, ch, w_end)
-
-    u = np.concatenate([u_ramp, u_hold], axis=1)
-    time = np.concatenate(
-        [
-            (w_start[None, :] + dw) / acc[:, None],
-            t_end[:, None] + hdt * (1 + np.arange(pl.dwell_steps))[None, :],
-        ],
-        axis=1,
-    )
-    speed = np.concatenate(
-        [np.broadcast_to(w_start + dw, (acc.size, n)), np.full((acc.size, pl.dwell_steps), wr)], axis=1
-    )
-    return Trajectory(acc, time, speed, u, _planes(pl.model, u))
+    return acc
 
 
 def _planes(model: RotorModel, u: ComplexArray) -> FloatArray:
@@ -304,6 +220,8 @@ def _planes(model: RotorModel, u: ComplexArray) -> FloatArray:
 def constant_speed(model: RotorModel, speed: float, duration: float, *, steps: int = 2000) -> Trajectory:
     """Response from rest to the unbalance switched on at a constant speed (a check of the integrator).
 
+    The dwell's closed form of :mod:`ambdesign.rotor.ramp` from a rotor at rest.
+
     Parameters
     ----------
     speed : float
@@ -311,29 +229,28 @@ def constant_speed(model: RotorModel, speed: float, duration: float, *, steps: i
     duration : float
         [s].
     steps : int
-        Time steps.
+        Time samples.
     """
-    grid = _grid(model, np.array([speed])).repeat(steps)
-    dt = duration / steps
-    t0 = dt * np.arange(steps)
-    amp = (speed**2 * np.exp(1j * speed * t0))[None, :]
-    p, c = _operators(grid, np.full((1, steps), dt), amp)
-    u, _ = _propagate(p, c, np.zeros((1, 4), complex))
-    return Trajectory(np.zeros(1), (t0 + dt)[None, :], np.full((1, steps), speed), u, _planes(model, u))
+    basis = ramp.prepare(
+        ramp.Stack.of([model]), np.array([speed]), steps=1, dwell=(np.array([duration]), np.array([steps]))
+    )
+    _, forced, _ = ramp.dwell_tables(basis, np.zeros(1, int))
+    t = duration / steps * np.arange(1, steps + 1)
+    u = forced * np.exp(1j * speed * t)[None, :, None]
+    return Trajectory(np.zeros(1), t[None, :], np.full((1, steps), speed), u, _planes(model, forced))
 
 
 def peak_displacement(pl: Plan, accelerations: FloatArray) -> FloatArray:
     """Peak radial displacement over the planes during each run-up and dwell [m], shape (K,)."""
-    out: FloatArray = simulate(pl, accelerations).displacement.max(axis=(1, 2))
+    acc = _accelerations(accelerations)
+    out: FloatArray = ramp.run(pl.basis, np.zeros(acc.size, int), acc).peak
     return out
 
 
 def quasi_static_peak(model: RotorModel, rated_speed: float, *, points: int = 4000) -> float:
     """Largest steady plane amplitude from 0 to rated speed [m]: the run-up peak as alpha -> 0."""
-    from ambdesign.rotor.unbalance import plane_amplitudes, steady_response
-
-    w = np.linspace(0.0, rated_speed, points)
-    return float(plane_amplitudes(model, steady_response(model, w)).max())
+    stack = ramp.Stack.of([model])
+    return float(ramp.quasi_static_peaks(stack, np.array([rated_speed], float), points=points)[0])
 
 
 @dataclass(frozen=True)
@@ -375,29 +292,6 @@ class MinimumAcceleration:
         }
 
 
-def _refine(
-    pl: Plan, limit: float, a_fail: float, a_pass: float, *, rtol: float, batch: int
-) -> tuple[float, float, int]:
-    """Shrink a (failing, passing) bracket to ratio 1 + rtol, ``batch`` run-ups per round.
-
-    Works whichever end is the larger (the lower or the upper edge of a passing window).
-    """
-    evaluations = 0
-    while max(a_pass / a_fail, a_fail / a_pass) - 1.0 > rtol:
-        inner = np.geomspace(a_fail, a_pass, batch + 2)[1:-1]  # ordered from a_fail to a_pass
-        peaks = peak_displacement(pl, inner)
-        evaluations += batch
-        bad = np.nonzero(peaks > limit)[0]
-        if bad.size:
-            last = int(bad[-1])
-            a_fail = float(inner[last])
-            if last + 1 < batch:
-                a_pass = float(inner[last + 1])
-        else:
-            a_pass = float(inner[0])
-    return a_fail, a_pass, evaluations
-
-
 def minimum_acceleration(
     model: RotorModel | Plan,
     limit: float,
@@ -418,7 +312,9 @@ def minimum_acceleration(
     ``1 + rtol`` (bisection generalised to ``batch + 1`` parts per round).
     The peak need not fall monotonically with the acceleration: a very fast
     start rings the modes near rated speed, so the upper end of the passing
-    window is located the same way.
+    window is located the same way. No search when the quasi-static peak
+    (:func:`quasi_static_peak`) is within ``limit``. Many rotors at once:
+    :func:`ambdesign.rotor.ramp.search`.
 
     Parameters
     ----------
@@ -442,36 +338,52 @@ def minimum_acceleration(
     -------
     MinimumAcceleration
     """
-    lo, hi = search_range
-    if isinstance(model, Plan):
-        pl = model
-    else:
-        if rated_speed is None:
-            raise TypeError(
-                "minimum_acceleration: expected rated_speed with a RotorModel, instead received None"
-            )
-        pl = plan(model, rated_speed, steps=steps)
-    if quasi_static_peak(pl.model, pl.rated_speed) <= limit:
-        return MinimumAcceleration(0.0, math.inf, limit, (0.0, lo), 0)
-    grid = np.geomspace(lo, hi, grid_points)
-    ok = peak_displacement(pl, grid) <= limit
-    evaluations = grid_points
-    passing = np.nonzero(ok)[0]
-    if passing.size == 0:
-        return MinimumAcceleration(math.inf, math.inf, limit, (hi, math.inf), evaluations)
-    i = int(passing[0])
-    if i == 0:
-        a_fail, a_pass = 0.0, lo
-    else:
-        a_fail, a_pass, n = _refine(pl, limit, float(grid[i - 1]), float(grid[i]), rtol=rtol, batch=batch)
-        evaluations += n
-    maximum = math.inf
-    after = np.nonzero(~ok[i:])[0]
-    if after.size:
-        j = i + int(after[0])
-        _, maximum, n = _refine(pl, limit, float(grid[j]), float(grid[j - 1]), rtol=rtol, batch=batch)
-        evaluations += n
-    return MinimumAcceleration(a_pass, maximum, limit, (a_fail, a_pass), evaluations)
+    pl = _plan_of(model, rated_speed, steps, "minimum_acceleration")
+    lim = np.array([limit], float)
+    settings = _Search(rtol, batch, grid_points, search_range)
+    return _minimum(
+        pl.basis, lim, ramp.quasi_static_passes(pl.basis.stack, pl.basis.rated, lim, points=4000), settings
+    )[0][0]
+
+
+@dataclass(frozen=True)
+class _Search:
+    rtol: float
+    batch: int
+    grid_points: int
+    search_range: tuple[float, float]
+
+
+def _minimum(
+    basis: ramp.Basis,
+    limit: FloatArray,
+    passes: BoolArray,
+    settings: _Search,
+    extra: tuple[IntArray, FloatArray] = (np.zeros(0, int), np.zeros(0)),
+) -> tuple[list[MinimumAcceleration], ramp.Runs]:
+    """The searches of every rotor of ``basis`` (none where the quasi-static peak ``passes``)."""
+    lo = settings.search_range[0]
+    todo = np.nonzero(~passes)[0]
+    found = ramp.search(
+        basis,
+        todo,
+        limit[todo],
+        rtol=settings.rtol,
+        batch=settings.batch,
+        grid_points=settings.grid_points,
+        search_range=settings.search_range,
+        extra=extra,
+    )
+    out = [MinimumAcceleration(0.0, math.inf, float(lim), (0.0, lo), 0) for lim in limit]
+    for s, v in enumerate(todo):
+        out[v] = MinimumAcceleration(
+            float(found.acceleration[s]),
+            float(found.maximum[s]),
+            float(limit[v]),
+            (float(found.bracket[s, 0]), float(found.bracket[s, 1])),
+            int(found.evaluations[s]),
+        )
+    return out, found.extra
 
 
 def acceleration_of(design: Design) -> tuple[float | None, str]:
@@ -610,19 +522,59 @@ def runup(
     rtol: float = 2e-3,
 ) -> RunUp:
     """Run-up at the given acceleration and the minimum acceleration against ``limit``."""
-    names = tuple(p.name for p in model.planes)
-    pl = plan(model, rated_speed)
-    minimum = minimum_acceleration(pl, limit, rtol=rtol)
+    case = _Case(model, acceleration, source, rated_speed, limit, vibration_limit)
+    return _runups([case], rtol=rtol)[0]
+
+
+@dataclass(frozen=True, eq=False)
+class _Case:
+    """What :func:`runup` reads of one rotor."""
+
+    model: RotorModel
+    acceleration: float | None
+    source: str
+    rated_speed: float
+    limit: float
+    vibration_limit: float
+
+
+def _runups(cases: Sequence[_Case], *, rtol: float) -> list[RunUp]:
+    """:func:`runup` of many rotors: stacked by structure, every rotor's run-ups integrated together."""
+    out: list[RunUp | None] = [None] * len(cases)
+    groups: dict[tuple[bool, int], list[int]] = {}
+    for i, c in enumerate(cases):
+        groups.setdefault(ramp.structure(c.model), []).append(i)
+    settings = _Search(rtol, 3, 12, SEARCH_RANGE)
+    for members in groups.values():
+        cs = [cases[i] for i in members]
+        rated = np.array([c.rated_speed for c in cs], float)
+        limit = np.array([c.limit for c in cs], float)
+        basis = ramp.prepare(ramp.Stack.of([c.model for c in cs]), rated, steps=RAMP_STEPS)
+        given = [k for k, c in enumerate(cs) if c.acceleration is not None]
+        extra = (np.array(given, int), np.array([cs[k].acceleration for k in given], float))
+        passes = ramp.quasi_static_passes(basis.stack, rated, limit, points=4000)
+        minima, runs = _minimum(basis, limit, passes, settings, extra=extra)
+        histories = {k: runs.history[e] for e, k in enumerate(given)}
+        for k, c in enumerate(cs):
+            out[members[k]] = _result(c, basis, k, minima[k], histories.get(k))
+    return [r for r in out if r is not None]
+
+
+def _result(
+    c: _Case, basis: ramp.Basis, k: int, minimum: MinimumAcceleration, history: ComplexArray | None
+) -> RunUp:
+    """The RunUp of rotor k of a basis from its rotating-frame history (None: no acceleration)."""
+    names = tuple(p.name for p in c.model.planes)
     nan = math.nan
-    empty = np.zeros(0)
-    if acceleration is None:
+    if c.acceleration is None or history is None:
+        empty = np.zeros(0)
         return RunUp(
             None,
             "none",
-            rated_speed,
+            c.rated_speed,
             nan,
-            limit,
-            vibration_limit,
+            c.limit,
+            c.vibration_limit,
             nan,
             nan,
             nan,
@@ -636,27 +588,31 @@ def runup(
             empty,
             np.zeros((0, len(names))),
         )
-    tr = simulate(pl, np.array([acceleration]))
-    disp = tr.displacement[0]
-    k, p = np.unravel_index(int(np.argmax(disp)), disp.shape)
+    acceleration = c.acceleration
+    time, speed = _history_axes(
+        c.rated_speed, basis.steps, float(basis.dwell[k]), int(basis.dwell_steps[k]), acceleration
+    )
+    disp = _planes(c.model, history)
+    radial, tilt = np.abs(history[:, 0]), np.abs(history[:, 1])
+    i, p = np.unravel_index(int(np.argmax(disp)), disp.shape)
     return RunUp(
         acceleration=acceleration,
-        acceleration_source=source,
-        rated_speed=rated_speed,
-        duration=rated_speed / acceleration,
-        limit=limit,
-        vibration_limit=vibration_limit,
-        peak_radial=float(np.abs(tr.u[0, :, 0]).max()),
-        peak_tilt=float(np.abs(tr.u[0, :, 1]).max()),
-        peak_displacement=float(disp[k, p]),
+        acceleration_source=c.source,
+        rated_speed=c.rated_speed,
+        duration=c.rated_speed / acceleration,
+        limit=c.limit,
+        vibration_limit=c.vibration_limit,
+        peak_radial=float(radial.max()),
+        peak_tilt=float(tilt.max()),
+        peak_displacement=float(disp[i, p]),
         peak_plane=names[p],
-        peak_speed=float(tr.speed[0, k]),
+        peak_speed=float(speed[i]),
         plane_names=names,
         minimum=minimum,
-        time=tr.time[0],
-        speed=tr.speed[0],
-        radial=np.abs(tr.u[0, :, 0]),
-        tilt=np.abs(tr.u[0, :, 1]),
+        time=time,
+        speed=speed,
+        radial=radial,
+        tilt=tilt,
         displacement=disp,
     )
 
@@ -698,29 +654,41 @@ def unstable_runup(
     )
 
 
-def analyse(design: Design, results: Any) -> RunUp:
-    """Analysis entry point ``runup`` (nothing integrated for a statically unstable rotor)."""
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[RunUp]:
+    """Batch entry point ``runup`` (:data:`ambdesign.analyses.BATCHED`): the stable rotors at once.
+
+    Nothing is integrated for a statically unstable rotor (:func:`unstable_runup`).
+    """
     import dataclasses
 
-    from ambdesign.rotor.rigid import assemble
+    from ambdesign.rotor.rigid import analyse_model
 
-    acc, source = acceleration_of(design)
-    model = assemble(design, results["bearings"])
-    if not results["static_stability"].stable:
-        return unstable_runup(
-            model,
-            acceleration=acc,
-            source=source,
-            rated_speed=design.rotor.rated_speed,
-            limit=runup_limit(design),
-            vibration_limit=design.rotor.vibration_limit,
+    out: list[RunUp | None] = [None] * len(designs)
+    stable: list[int] = []
+    cases: list[_Case] = []
+    for i, (design, res) in enumerate(zip(designs, results, strict=True)):
+        acc, source = acceleration_of(design)
+        model = analyse_model(design, res)
+        case = _Case(
+            model, acc, source, design.rotor.rated_speed, runup_limit(design), design.rotor.vibration_limit
         )
-    out = runup(
-        model,
-        acceleration=acc,
-        rated_speed=design.rotor.rated_speed,
-        limit=runup_limit(design),
-        vibration_limit=design.rotor.vibration_limit,
-        source=source,
-    )
-    return dataclasses.replace(out, note=model.note)
+        if res["static_stability"].stable:
+            stable.append(i)
+            cases.append(case)
+        else:
+            out[i] = unstable_runup(
+                model,
+                acceleration=acc,
+                source=source,
+                rated_speed=case.rated_speed,
+                limit=case.limit,
+                vibration_limit=case.vibration_limit,
+            )
+    for i, r, c in zip(stable, _runups(cases, rtol=2e-3), cases, strict=True):
+        out[i] = dataclasses.replace(r, note=c.model.note)
+    return [r for r in out if r is not None]
+
+
+def analyse(design: Design, results: Any) -> RunUp:
+    """Analysis entry point ``runup``: the batch entry point on one design."""
+    return analyse_batch([design], [results])[0]
