@@ -17,7 +17,7 @@ import pytest
 from ambdesign.analyses import BATCHED, Results, compute_batch
 from ambdesign.magnets.bearings import totals
 from ambdesign.model import Design, RunUp
-from ambdesign.rotor import ramp, runup, unbalance
+from ambdesign.rotor import ramp, runup, runup_search, unbalance
 from ambdesign.rotor.rigid import assemble, eig_blocks
 
 
@@ -170,7 +170,7 @@ def test_quasi_static_peaks_are_the_steady_response(fan_fixed: Design) -> None:
     designs = [d for d in _variants(fan_fixed) if d.passive_bearings[0].position is None]
     models = [assemble(d, totals(d)) for d in designs]
     rated = np.array([d.rotor.rated_speed for d in designs])
-    got = ramp.quasi_static_peaks(ramp.Stack.of(models), rated, points=4000)
+    got = runup_search.quasi_static_peaks(ramp.Stack.of(models), rated, points=4000)
     for g, model, w in zip(got, models, rated, strict=True):
         speeds = np.linspace(0.0, w, 4000)
         ref = unbalance.plane_amplitudes(model, unbalance.steady_response(model, speeds)).max()

@@ -116,6 +116,18 @@ class Stack:
         """V."""
         return int(self.mass.shape[0])
 
+    def take(self, idx: IntArray) -> Stack:
+        """The rotors ``idx``."""
+        return Stack(
+            self.mass[idx],
+            self.damping[idx],
+            self.stiffness[idx],
+            self.inertia_polar[idx],
+            self.unbalance[idx],
+            self.z[idx],
+            self.decoupled,
+        )
+
     def gyroscopic(self) -> ComplexArray:
         """Gc = -j I_a diag(0, 1), shape (V, 2, 2)."""
         g = np.zeros((self.size, 2, 2), complex)
@@ -708,162 +720,3 @@ def dwell_tables(basis: Basis, variants: IntArray) -> tuple[ComplexArray, Comple
     q = np.einsum("vrm,vim->vir", basis.hold_rows[vs], forced)
     q[~valid] = 0.0
     return e, q, valid
-
-
-def quasi_static_peaks(stack: Stack, rated: FloatArray, *, points: int, stride: int = 1) -> FloatArray:
-    """Largest steady plane amplitude from 0 to rated speed per rotor [m], shape (V,).
-
-    :func:`ambdesign.rotor.unbalance.steady_response` and ``plane_amplitudes``
-    stacked, the same operations element by element, on ``np.linspace(0,
-    rated, points)[::stride]``.
-    """
-    w = np.linspace(0.0, np.asarray(rated, float), points, axis=-1)[:, ::stride][..., None, None]
-    dyn = (
-        stack.stiffness[:, None]
-        - w**2 * stack.mass[:, None]
-        + 1j * w * (stack.damping[:, None] + w * stack.gyroscopic()[:, None])
-    )
-    f = stack.unbalance[:, None, :] * (w[..., 0] ** 2)
-    a, b, c, d = dyn[..., 0, 0], dyn[..., 0, 1], dyn[..., 1, 0], dyn[..., 1, 1]
-    det = a * d - b * c
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u0 = (d * f[..., 0] - b * f[..., 1]) / det
-        u1 = (a * f[..., 1] - c * f[..., 0]) / det
-    u0 = np.where(np.isfinite(u0), u0, np.inf)
-    u1 = np.where(np.isfinite(u1), u1, np.inf)
-    out: FloatArray = np.abs(u0[..., None] + stack.z[:, None, :] * u1[..., None]).max(axis=(1, 2))
-    return out
-
-
-def take(stack: Stack, idx: IntArray) -> Stack:
-    """The rotors ``idx`` of a stack."""
-    return Stack(
-        stack.mass[idx],
-        stack.damping[idx],
-        stack.stiffness[idx],
-        stack.inertia_polar[idx],
-        stack.unbalance[idx],
-        stack.z[idx],
-        stack.decoupled,
-    )
-
-
-def quasi_static_passes(stack: Stack, rated: FloatArray, limit: FloatArray, *, points: int) -> BoolArray:
-    """``quasi_static_peaks <= limit`` per rotor, shape (V,).
-
-    Every 8th speed first: a rotor failing there fails (those speeds are part
-    of the full set); only the others are evaluated at all ``points``.
-    """
-    coarse = quasi_static_peaks(stack, rated, points=points, stride=8)
-    out = np.zeros(stack.size, bool)
-    rest = np.nonzero(~(coarse > limit))[0]
-    if rest.size:
-        out[rest] = quasi_static_peaks(take(stack, rest), rated[rest], points=points) <= limit[rest]
-    return out
-
-
-@dataclass(frozen=True)
-class Search:
-    """Result of :func:`search` per searched rotor (see :class:`ambdesign.rotor.runup.MinimumAcceleration`).
-
-    Attributes
-    ----------
-    acceleration, maximum : ndarray, shape (S,)
-        [rad/s^2].
-    bracket : ndarray, shape (S, 2)
-        (failing, passing) [rad/s^2].
-    evaluations : ndarray of int, shape (S,)
-    extra : Runs
-        The extra cases integrated with the bracketing grid (all kept; histories by extra index).
-    """
-
-    acceleration: FloatArray
-    maximum: FloatArray
-    bracket: FloatArray
-    evaluations: IntArray
-    extra: Runs
-
-
-def search(
-    basis: Basis,
-    variants: IntArray,
-    limit: FloatArray,
-    *,
-    rtol: float,
-    batch: int,
-    grid_points: int,
-    search_range: tuple[float, float],
-    extra: tuple[IntArray, FloatArray] = (np.zeros(0, int), np.zeros(0)),
-) -> Search:
-    """Minimum (and maximum) acceleration within ``limit`` for rotors ``variants``, in lockstep.
-
-    The algorithm of :func:`ambdesign.rotor.runup.minimum_acceleration` for
-    every rotor at once: one run of the log-spaced bracketing grid (with the
-    ``extra`` cases, e.g. the spec's accelerations), then rounds of ``batch``
-    log-spaced interior points for every bracket still wider than ``1 +
-    rtol``, all brackets of a round integrated together.
-
-    Parameters
-    ----------
-    basis : Basis
-    variants : ndarray of int, shape (S,)
-    limit : ndarray, shape (S,)
-        [m].
-    extra : (ndarray of int, ndarray)
-        Rotors and accelerations of further cases to integrate with the grid.
-    """
-    lo, hi = search_range
-    vs = np.asarray(variants, int)
-    lim = np.asarray(limit, float)
-    n_s = vs.size
-    grid = np.geomspace(lo, hi, grid_points)
-    ev, ea = extra
-    cases_v = np.concatenate([np.repeat(vs, grid_points), ev])
-    cases_a = np.concatenate([np.tile(grid, n_s), ea])
-    n_grid = n_s * grid_points
-    cases_l = np.concatenate([np.repeat(lim, grid_points), np.full(ev.size, np.inf)])
-    first = run(basis, cases_v, cases_a, keep=range(n_grid, n_grid + ev.size), limit=cases_l)
-    ok = first.peak[:n_grid].reshape(n_s, grid_points) <= lim[:, None]
-    acc = np.full(n_s, np.inf)
-    maximum = np.full(n_s, np.inf)
-    bracket = np.tile([hi, np.inf], (n_s, 1))
-    evaluations = np.full(n_s, grid_points)
-    passing: BoolArray = np.asarray(ok.any(axis=1), bool)
-    i: IntArray = np.argmax(ok, axis=1)
-    at_lo = passing & (i == 0)
-    acc[at_lo] = lo
-    bracket[at_lo] = (0.0, lo)
-    # brackets (failing, passing): the lower edge of the window, then its upper edge
-    after = ~ok & (np.arange(grid_points)[None, :] > i[:, None]) & passing[:, None]
-    has_after = after.any(axis=1)
-    j = np.argmax(after, axis=1)
-    low = np.nonzero(passing & (i > 0))[0]
-    up = np.nonzero(has_after)[0]
-    owner = np.concatenate([low, up])
-    kind = np.concatenate([np.zeros(low.size, int), np.ones(up.size, int)])
-    a_fail = np.concatenate([grid[i[low] - 1], grid[j[up]]])
-    a_pass = np.concatenate([grid[i[low]], grid[j[up] - 1]])
-    for_case = np.arange(owner.size)
-    active = np.maximum(a_pass / a_fail, a_fail / a_pass) - 1.0 > rtol
-    while active.any():
-        b = for_case[active]
-        inner = np.geomspace(a_fail[b], a_pass[b], batch + 2, axis=-1)[:, 1:-1]  # from a_fail to a_pass
-        own = np.repeat(owner[b], batch)
-        peaks = run(basis, vs[own], inner.ravel(), limit=lim[own]).peak.reshape(b.size, batch)
-        np.add.at(evaluations, owner[b], batch)
-        bad = peaks > lim[owner[b], None]
-        any_bad = bad.any(axis=1)
-        last = batch - 1 - np.argmax(bad[:, ::-1], axis=1)
-        rows = np.arange(b.size)
-        new_fail = np.where(any_bad, inner[rows, last], a_fail[b])
-        follow = inner[rows, np.minimum(last + 1, batch - 1)]
-        new_pass = np.where(any_bad, np.where(last + 1 < batch, follow, a_pass[b]), inner[:, 0])
-        a_fail[b], a_pass[b] = new_fail, new_pass
-        active[b] = np.maximum(new_pass / new_fail, new_fail / new_pass) - 1.0 > rtol
-    low_b, up_b = kind == 0, kind == 1
-    acc[owner[low_b]] = a_pass[low_b]
-    bracket[owner[low_b], 0] = a_fail[low_b]
-    bracket[owner[low_b], 1] = a_pass[low_b]
-    maximum[owner[up_b]] = a_pass[up_b]
-    extra_runs = Runs(first.peak[n_grid:], {e: first.history[n_grid + e] for e in range(ev.size)})
-    return Search(acc, maximum, bracket, evaluations, extra_runs)

@@ -27,9 +27,10 @@ Ostermann, Acta Numerica 19, 2010, sec. 2):
 so the step is not limited by the whirl period, only by how fast the speed
 changes. All eigen-decompositions are one batched solve shared by every
 acceleration (A depends on W only), and many rotors and accelerations run at
-once: the integrator, written in the frame rotating with the unbalance, and
-the lockstep search are :mod:`ambdesign.rotor.ramp`. The dwell at rated
-speed is evaluated in closed form at its sample times.
+once: the integrator, written in the frame rotating with the unbalance, is
+:mod:`ambdesign.rotor.ramp`, the lockstep search
+:mod:`ambdesign.rotor.runup_search`. The dwell at rated speed is evaluated in
+closed form at its sample times.
 
 The complex coordinate gives the whirl radius directly: ``|u_r + z u_phi|``
 is the instantaneous radial displacement at height z, so the sampled
@@ -47,7 +48,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ambdesign.model import Design
-from ambdesign.rotor import ramp
+from ambdesign.rotor import ramp, runup_search
 from ambdesign.rotor.rigid import RotorModel
 
 # numpy's dtype inference through exp/broadcast_to is looser than float64/complex128
@@ -250,7 +251,7 @@ def peak_displacement(pl: Plan, accelerations: FloatArray) -> FloatArray:
 def quasi_static_peak(model: RotorModel, rated_speed: float, *, points: int = 4000) -> float:
     """Largest steady plane amplitude from 0 to rated speed [m]: the run-up peak as alpha -> 0."""
     stack = ramp.Stack.of([model])
-    return float(ramp.quasi_static_peaks(stack, np.array([rated_speed], float), points=points)[0])
+    return float(runup_search.quasi_static_peaks(stack, np.array([rated_speed], float), points=points)[0])
 
 
 @dataclass(frozen=True)
@@ -314,7 +315,7 @@ def minimum_acceleration(
     start rings the modes near rated speed, so the upper end of the passing
     window is located the same way. No search when the quasi-static peak
     (:func:`quasi_static_peak`) is within ``limit``. Many rotors at once:
-    :func:`ambdesign.rotor.ramp.search`.
+    :func:`ambdesign.rotor.runup_search.search`.
 
     Parameters
     ----------
@@ -341,9 +342,8 @@ def minimum_acceleration(
     pl = _plan_of(model, rated_speed, steps, "minimum_acceleration")
     lim = np.array([limit], float)
     settings = _Search(rtol, batch, grid_points, search_range)
-    return _minimum(
-        pl.basis, lim, ramp.quasi_static_passes(pl.basis.stack, pl.basis.rated, lim, points=4000), settings
-    )[0][0]
+    passes = runup_search.quasi_static_passes(pl.basis.stack, pl.basis.rated, lim, points=4000)
+    return _minimum(pl.basis, lim, passes, settings)[0][0]
 
 
 @dataclass(frozen=True)
@@ -364,7 +364,7 @@ def _minimum(
     """The searches of every rotor of ``basis`` (none where the quasi-static peak ``passes``)."""
     lo = settings.search_range[0]
     todo = np.nonzero(~passes)[0]
-    found = ramp.search(
+    found = runup_search.search(
         basis,
         todo,
         limit[todo],
@@ -552,7 +552,7 @@ def _runups(cases: Sequence[_Case], *, rtol: float) -> list[RunUp]:
         basis = ramp.prepare(ramp.Stack.of([c.model for c in cs]), rated, steps=RAMP_STEPS)
         given = [k for k, c in enumerate(cs) if c.acceleration is not None]
         extra = (np.array(given, int), np.array([cs[k].acceleration for k in given], float))
-        passes = ramp.quasi_static_passes(basis.stack, rated, limit, points=4000)
+        passes = runup_search.quasi_static_passes(basis.stack, rated, limit, points=4000)
         minima, runs = _minimum(basis, limit, passes, settings, extra=extra)
         histories = {k: runs.history[e] for e, k in enumerate(given)}
         for k, c in enumerate(cs):
