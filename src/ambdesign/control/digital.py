@@ -24,10 +24,10 @@ from ambdesign.control import lqg
 from ambdesign.control.loop import iso_zone
 from ambdesign.control.sampled_loop import (
     coil_rate,
-    evaluate_discrete,
     evaluate_stack,
     loop_plant,
     meets_defaults,
+    passes_defaults,
     tustin_stack,
 )
 from ambdesign.control.sharing import BatchKeys, representatives
@@ -165,65 +165,118 @@ class SampledLoop:
         }
 
 
-def _one(plant: StateSpace, K: StateSpace, delay: int,
-         frequency: FloatArray) -> tuple[float, NDArray[Any], dict[str, float]]:
-    radius, poles, m = evaluate_discrete(
-        plant, K.A[None], K.B[None, :, :1], K.C[None, :1], K.D[None, :1, :1],
-        dt=K.dt, delay=delay, frequency=frequency)
-    return float(radius[0]), poles[0], m.one()
+def passing_sample_rates(plants: Sequence[StateSpace], continuous: Sequence[StateSpace], *,
+                         sample_rate: float, delay: int, prewarp: Sequence[float | None],
+                         frequency: FloatArray) -> list[float | None]:
+    """Lowest rate in :data:`RATE_FACTORS` x ``sample_rate`` meeting the defaults, refined by bisection.
 
-
-def _passes(radius: float, m: dict[str, float]) -> bool:
-    from ambdesign.control.margins import Margins
-
-    mm = Margins(**{k: np.array([v]) for k, v in m.items()}, frequency_max=0.0)
-    return bool(meets_defaults(np.array([radius]), mm)[0])
-
-
-def passing_sample_rate(plant: StateSpace, continuous: StateSpace, *, sample_rate: float,
-                        delay: int, prewarp: float | None, frequency: FloatArray) -> float | None:
-    """Lowest rate in :data:`RATE_FACTORS` x ``sample_rate`` meeting the defaults, refined by bisection."""
+    For each loop (plant and continuous controller, re-discretised by the same Tustin map,
+    prewarped at ``prewarp`` [rad/s] when given): the first of the rates above
+    ``sample_rate`` at which it passes, then 8 geometric bisections between it and the
+    rate below. All loops step through the rates together, one stack per rate
+    (:func:`_passes_at`); None where no rate up to 64 x passes.
+    """
+    k = len(plants)
     rates = sample_rate * RATE_FACTORS
+    lo: dict[int, float] = {}
+    hi: dict[int, float] = {}
+    searching = list(range(k))
+    for j in range(1, rates.size):
+        if not searching:
+            break
+        fs = float(rates[j])
+        ok = _passes_at(plants, continuous, prewarp, searching, [fs] * len(searching), delay=delay,
+                        frequency=frequency)
+        for i, good in zip(searching, ok, strict=True):
+            if good:
+                lo[i], hi[i] = float(rates[j - 1]), fs
+        searching = [i for i in searching if i not in hi]
+    found = sorted(hi)
+    for _ in range(8):
+        if not found:
+            break
+        mids = [math.sqrt(lo[i] * hi[i]) for i in found]
+        ok = _passes_at(plants, continuous, prewarp, found, mids, delay=delay, frequency=frequency)
+        for i, mid, good in zip(found, mids, ok, strict=True):
+            if good:
+                hi[i] = mid
+            else:
+                lo[i] = mid
+    return [hi.get(i) for i in range(k)]
 
-    def ok(fs: float) -> bool:
+
+def _passes_at(plants: Sequence[StateSpace], continuous: Sequence[StateSpace],
+               prewarp: Sequence[float | None], members: list[int], rates: list[float], *,
+               delay: int, frequency: FloatArray) -> list[bool]:
+    """Whether loop ``members[j]``, its controller Tustin-discretised at ``rates[j]`` [Hz], passes.
+
+    Loops at the same rate with the same kind of Tustin map (prewarped or not) and equal
+    orders are judged as one stack (:func:`passes_defaults`); a prewarp frequency at or
+    above the rate's Nyquist frequency fails.
+    """
+    out = [False] * len(members)
+    groups: dict[tuple[float, bool, int, int], list[int]] = {}
+    for j, (i, fs) in enumerate(zip(members, rates, strict=True)):
+        pw = prewarp[i]
+        if pw is not None and not pw * (1.0 / fs) < math.pi:
+            continue
+        groups.setdefault((fs, pw is None, plants[i].order, continuous[i].order), []).append(j)
+    for (fs, plain, _, _), js in groups.items():
+        idx = [members[j] for j in js]
         dt = 1.0 / fs
-        pw = None if prewarp is None else np.array([prewarp])
-        if pw is not None and not pw[0] * dt < math.pi:
-            return False
-        Ad, Bd, Cd, Dd = tustin_stack(continuous.A[None], continuous.B[None, :, :1],
-                                      continuous.C[None, :1], continuous.D[None, :1, :1], dt, prewarp=pw)
-        K = StateSpace(Ad[0], Bd[0], Cd[0], Dd[0], dt=dt)
-        r, _, m = _one(plant, K, delay, frequency)
-        return _passes(r, m)
-
-    prev = None
-    for fs in rates[1:]:
-        if ok(float(fs)):
-            lo, hi = (float(prev) if prev is not None else sample_rate), float(fs)
-            for _ in range(8):
-                mid = math.sqrt(lo * hi)
-                lo, hi = (lo, mid) if ok(mid) else (mid, hi)
-            return hi
-        prev = fs
-    return None
+        K = [continuous[i] for i in idx]
+        warp = None if plain else np.array([prewarp[i] for i in idx], float)
+        Ad, Bd, Cd, Dd = tustin_stack(np.stack([c.A for c in K]), np.stack([c.B[:, :1] for c in K]),
+                                      np.stack([c.C[:1] for c in K]), np.stack([c.D[:1, :1] for c in K]),
+                                      dt, prewarp=warp)
+        P = [plants[i] for i in idx]
+        ok = passes_defaults((np.stack([p.A for p in P]), np.stack([p.B[:, :1] for p in P]),
+                              np.stack([p.C[:1] for p in P])), (Ad, Bd, Cd, Dd),
+                             dt=dt, delay=delay, frequency=frequency)
+        for j, good in zip(js, ok, strict=True):
+            out[j] = bool(good)
+    return out
 
 
-def passing_bandwidth(design: Design, plant_design: StateSpace, loop_plant_c: StateSpace, *,
-                      sample_rate: float, delay: int, frequency: FloatArray,
-                      top: float) -> float | None:
-    """Largest LQG/LTR bandwidth below ``top`` meeting the defaults at ``sample_rate`` (batched)."""
-    c = design.controller
-    low = min(c.sweep_from, 0.5 * top)
-    b = np.geomspace(low, top, 40)[:-1]
-    aug = lqg.augment(plant_design)
-    A_K, B_K, C_K, _ = lqg.batch_designs(aug, b, grid=frequency, recovery=c.recovery,
-                                         recovery_error=c.recovery_error)
-    A_K, B_K, C_K = balance_stack(A_K, B_K, C_K)
-    Ad, Bd, Cd, Dd = tustin_stack(A_K, B_K, C_K, np.zeros((1, 1, 1)), 1.0 / sample_rate)
-    radius, _, m = evaluate_discrete(loop_plant_c, Ad, Bd, Cd, Dd, dt=1.0 / sample_rate,
-                                     delay=delay, frequency=frequency)
-    ok = meets_defaults(radius, m)
-    return float(b[ok][-1]) if ok.any() else None
+def passing_bandwidths(designs: Sequence[Design], design_plants: Sequence[StateSpace],
+                       loop_plants: Sequence[StateSpace], *, sample_rate: float, delay: int,
+                       frequency: FloatArray, tops: Sequence[float]) -> list[float | None]:
+    """Largest LQG/LTR bandwidth below ``tops[i]`` meeting the defaults at ``sample_rate``.
+
+    For each design: 39 bandwidths from ``min(sweep_from, top / 2)`` to below ``top``,
+    designed on its design plant (batched over the bandwidths, :func:`lqg.batch_designs`),
+    then every design's loops on its loop plant judged as one stack
+    (:func:`passes_defaults`, each loop on its own grid).
+    """
+    bands, stacks = [], []
+    for design, plant_design, top in zip(designs, design_plants, tops, strict=True):
+        c = design.controller
+        low = min(c.sweep_from, 0.5 * top)
+        b = np.geomspace(low, top, 40)[:-1]
+        aug = lqg.augment(plant_design)
+        A_K, B_K, C_K, _ = lqg.batch_designs(aug, b, grid=frequency, recovery=c.recovery,
+                                             recovery_error=c.recovery_error)
+        bands.append(b)
+        stacks.append(balance_stack(A_K, B_K, C_K))
+    out: list[float | None] = [None] * len(bands)
+    groups: dict[tuple[int, int], list[int]] = {}
+    for i, (st, p) in enumerate(zip(stacks, loop_plants, strict=True)):
+        groups.setdefault((st[0].shape[-1], p.order), []).append(i)
+    for idx in groups.values():
+        A_K = np.concatenate([stacks[i][0] for i in idx])
+        B_K = np.concatenate([stacks[i][1] for i in idx])
+        C_K = np.concatenate([stacks[i][2] for i in idx])
+        dt = 1.0 / sample_rate
+        Ad, Bd, Cd, Dd = tustin_stack(A_K, B_K, C_K, np.zeros((1, 1, 1)), dt)
+        Dd = np.broadcast_to(Dd, (Ad.shape[0], 1, 1))
+        counts = [bands[i].size for i in idx]
+        P = [loop_plants[i] for i, n in zip(idx, counts, strict=True) for _ in range(n)]
+        ok = passes_defaults((np.stack([p.A for p in P]), np.stack([p.B[:, :1] for p in P]),
+                              np.stack([p.C[:1] for p in P])), (Ad, Bd, Cd, Dd),
+                             dt=dt, delay=delay, frequency=frequency)
+        for i, part in zip(idx, np.split(ok, np.cumsum(counts)[:-1]), strict=True):
+            out[i] = float(bands[i][part][-1]) if part.any() else None
+    return out
 
 
 def balance_stack(A: FloatArray, B: FloatArray, C: FloatArray) -> tuple[FloatArray, ...]:
@@ -329,20 +382,27 @@ def _evaluate(designs: Sequence[Design], inputs: list[tuple[Any, ...]],
     sample_rate = inputs[members[0]][1]
     f = freq[freq < 0.5 * sample_rate]
     resp = lp.response(f)
+    # the remedies of the failing loops: a passing sample rate, a passing LQG/LTR bandwidth
+    fail = [(j, i) for j, i in enumerate(members) if not good[j]]
+    by_rate = [(j, i) for j, i in fail if inputs[i][2] is not None]
+    rates = passing_sample_rates(
+        [inputs[i][8] for _, i in by_rate], [inputs[i][2] for _, i in by_rate],
+        sample_rate=sample_rate, delay=delay,
+        prewarp=[None if inputs[i][3] is None else 2 * math.pi * inputs[i][3] for _, i in by_rate],
+        frequency=freq)
+    by_band = [(j, i) for j, i in fail if inputs[i][4] and inputs[i][5]]
+    bands = passing_bandwidths(
+        [designs[i] for _, i in by_band], [inputs[i][6] for _, i in by_band],
+        [inputs[i][8] for _, i in by_band], sample_rate=sample_rate, delay=delay, frequency=freq,
+        tops=[inputs[i][4] for _, i in by_band])
+    rate_of = {j: r for (j, _), r in zip(by_rate, rates, strict=True)}
+    band_of = {j: b for (j, _), b in zip(by_band, bands, strict=True)}
     out = []
     for j, i in enumerate(members):
         design = designs[i]
-        (_, rate_hz, cont, pw, bw, has_ltr, c_plant, figures, plant, note, _, _) = inputs[i]
+        (_, rate_hz, _, _, _, _, _, figures, plant, note, _, _) = inputs[i]
         mj = m.one(j)
-        rate = bandwidth = None
-        if not good[j]:
-            if cont is not None:
-                rate = passing_sample_rate(plant, cont, sample_rate=rate_hz, delay=delay,
-                                           prewarp=None if pw is None else 2 * math.pi * pw,
-                                           frequency=freq)
-            if bw and has_ltr:
-                bandwidth = passing_bandwidth(design, c_plant, plant, sample_rate=rate_hz,
-                                              delay=delay, frequency=freq, top=bw)
+        rate, bandwidth = rate_of.get(j), band_of.get(j)
         r = float(radius[j])
         out.append(SampledLoop(
             sample_rate=rate_hz, delay=delay, plant=plant, plant_note=note,

@@ -391,3 +391,43 @@ def meets_defaults(radius: FloatArray, m: Margins) -> NDArray[np.bool_]:
                                                   math.inf))
     ok: NDArray[np.bool_] = (radius < 1.0) & (gm >= GAIN_MARGIN) & (m.phase_margin >= PHASE_MARGIN)
     return ok
+
+
+#: Loops per :func:`margins` call of :func:`passes_defaults` (bounds a batch's memory).
+MARGIN_BLOCK = 256
+
+
+def passes_defaults(plant: tuple[FloatArray, FloatArray, FloatArray],
+                    controller: tuple[FloatArray, FloatArray, FloatArray, FloatArray], *, dt: float,
+                    delay: int, frequency: FloatArray) -> NDArray[np.bool_]:
+    """:func:`meets_defaults` of ``k`` sampled loops (arguments of :func:`evaluate_stack`).
+
+    An unstable loop fails whatever its margins, so only the stable ones (spectral
+    radius < 1) have their margins found, each with its own grid (:func:`margins`
+    with ``separate``, so the verdicts do not depend on the other loops), in blocks of
+    :data:`MARGIN_BLOCK` loops.
+
+    Returns
+    -------
+    ndarray of bool, shape (k,)
+    """
+    Ap, Bp, Cp = plant
+    Ak, Bk, Ck, Dk = controller
+    Ad, Bd = zoh_stack(Ap, Bp, dt)
+    A2, B2, C2, D2 = _delayed(Ak, Bk, Ck, Dk, delay)
+    n, mm, k = Ad.shape[-1], A2.shape[-1], Ad.shape[0]
+    Acl = np.zeros((k, n + mm, n + mm))
+    Acl[:, :n, :n] = Ad - Bd @ (D2 @ Cp)
+    Acl[:, :n, n:] = -Bd @ C2
+    Acl[:, n:, :n] = B2 @ Cp
+    Acl[:, n:, n:] = A2
+    radius = np.max(np.abs(np.linalg.eigvals(Acl)), axis=-1)
+    ok = np.zeros(k, bool)
+    stable = np.flatnonzero(radius < 1.0)
+    for start in range(0, stable.size, MARGIN_BLOCK):
+        idx = stable[start : start + MARGIN_BLOCK]
+        loop = Loop((Factor.from_matrices(Ad[idx], Bd[idx], Cp[idx], np.zeros(idx.size)),
+                     Factor.from_matrices(Ak[idx], Bk[idx], Ck[idx], Dk[idx, 0, 0])),
+                    dt=dt, delay=delay)
+        ok[idx] = meets_defaults(radius[idx], margins(loop, frequency, separate=True))
+    return ok
