@@ -20,7 +20,7 @@ import pytest
 
 from ambdesign.analyses import Results, compute_batch
 from ambdesign.model import Design
-from ambdesign.rotor import rigid
+from ambdesign.rotor import modes, rigid
 
 RPM = 2 * math.pi / 60
 REL = 1e-12
@@ -61,7 +61,8 @@ def variants(fan_design: Design) -> list[Design]:
         fixed,  # the paper's reading: stable, tilt crossings inside the range
         _speeds(_rotor(fixed, mass=0.23, inertia_transverse=3.3e-4), 3500.0),
         _speeds(_rotor(fixed, inertia_polar=1.4e-5, damping_ratio=0.05), 4600.0),
-        _rotor(fixed, cg_to_pivot=0.2),  # k_t < m g L: statically unstable (tilt)
+        _rotor(fixed, cg_to_pivot=0.03),
+        _stated(fixed, "I", tilt_stiffness=-2.0),  # k_t < m g L: statically unstable (tilt)
         fan_design,  # free rotor with the rings' force centres: statically unstable (coupling)
         _placed(_rotor(fan_design, damping_ratio=0.0), (0.035, 0.004)),  # free, undamped
         _speeds(_stated(_placed(fan_design, (0.03, -0.01), 0.002), "II", radial_stiffness=30000.0), 3000.0),
@@ -93,7 +94,7 @@ def close(a: Any, b: Any, path: str = "") -> None:
         assert a == b, path
 
 
-@pytest.mark.parametrize("name", ["rotor_model"])
+@pytest.mark.parametrize("name", ["rotor_model", "static_stability", "campbell", "unbalance"])
 def test_batch_equals_each_variant_alone(fan_design: Design, name: str) -> None:
     designs = variants(fan_design)
     batch = [Results(d) for d in designs]
@@ -101,6 +102,8 @@ def test_batch_equals_each_variant_alone(fan_design: Design, name: str) -> None:
     for d, r in zip(designs, batch, strict=True):
         assert name in r.computed()
         close(r[name].to_dict(), Results(d)[name].to_dict(), name)
+    if name != "rotor_model":
+        return
     models = [r["rotor_model"] for r in batch]
     assert {m.assembly for m in models} == {"fixed-point", "free"}
     # the variants differ in what they read: no two models share their matrices
@@ -166,3 +169,114 @@ def test_ring_geometry_is_shared_by_equal_ring_inputs_only(
         )
     )
     np.testing.assert_equal(len(calls), 1)
+
+
+def test_variants_cover_the_branches_of_the_batch(fan_design: Design) -> None:
+    """The variants above exercise what the batch must keep apart: both models, stable and
+    unstable rotors of each, decoupled and coupled, critical speeds, two grid lengths."""
+    rs = [Results(d) for d in variants(fan_design)]
+    models = [r["rotor_model"] for r in rs]
+    stable = [r["static_stability"].stable for r in rs]
+    kinds = {(m.assembly, s) for m, s in zip(models, stable, strict=True)}
+    assert kinds == {("fixed-point", True), ("fixed-point", False), ("free", True), ("free", False)}
+    assert {m.decoupled for m in models} == {True, False}
+    assert all(r["campbell"].critical_speeds for r, s in zip(rs, stable, strict=True) if s)
+    assert len({r["campbell"].speed.size for r in rs}) == 2
+    assert len({float(r["campbell"].speed[-1]) for r in rs}) >= 4
+
+
+def test_gates_of_a_batch_equal_each_variant_alone(fan_design: Design) -> None:
+    """Every gate value, limit and margin of a batch group equals the variant computed alone."""
+    from ambdesign.analyses import batch_group
+    from ambdesign.gates import evaluate
+
+    designs = variants(fan_design)
+    group = batch_group(designs)
+    for d, r in zip(designs, group, strict=True):
+        alone = {g.id: g for g in evaluate(d, Results(d))}
+        for g in evaluate(d, r):
+            a = alone[g.id]
+            close(
+                [g.value, g.limit, g.margin, g.passed, g.explanation],
+                [a.value, a.limit, a.margin, a.passed, a.explanation],
+                g.id,
+            )
+
+
+def _decoupled_and_coupled(fan_design: Design) -> list[rigid.RotorModel]:
+    ds = variants(fan_design)
+    return [Results(d)["rotor_model"] for d in ds]
+
+
+def test_closed_form_modes_equal_lapack(fan_design: Design) -> None:
+    """The decoupled blocks' closed-form roots are the eigenvalues of the 4x4 first-order
+    matrices (numpy.linalg.eigvals, an independent method) to 1e-12 of their magnitude; the
+    largest real part likewise; a coupled model is solved by eigvals itself."""
+    models = _decoupled_and_coupled(fan_design)
+    stack = modes.ModelStack.of(models)
+    w = np.linspace(0.0, 700.0, 57)[None].repeat(len(models), axis=0)
+    lam = modes.eigenvalues(stack, w)
+    lam_e, _ = modes.eigen(stack, w)
+    np.testing.assert_array_equal(lam, lam_e)
+    ref = np.linalg.eigvals(stack.state_matrices(w))
+    for i, m in enumerate(models):
+        for k in range(w.shape[1]):
+            got, want = lam[i, k], ref[i, k]
+            dist = np.abs(got[:, None] - want[None, :])  # each root against each reference root
+            scale = np.abs(want).max()
+            assert dist.min(axis=1).max() <= 1e-12 * scale, (i, k, m.decoupled)
+            assert dist.min(axis=0).max() <= 1e-12 * scale, (i, k, m.decoupled)
+    np.testing.assert_allclose(
+        modes.max_real_part(stack, w), ref.real.max(axis=-1), rtol=0, atol=1e-12 * np.abs(ref).max()
+    )
+    assert any(m.decoupled for m in models)
+    assert not all(m.decoupled for m in models)
+
+
+def test_conjugate_pair_and_quadratic_limits() -> None:
+    """Real coefficients with complex roots give an exact conjugate pair; tiny c gives the
+    small root c/b without cancellation (x^2 + 1e8 x + 1 = 0: roots -1e8 and -1e-8)."""
+    big, small = modes.quadratic_roots(np.array([0.3]), np.array([4.0]), real=True)
+    assert small[0] == np.conj(big[0])
+    assert abs(big[0] * small[0] - 4.0) < 1e-15 * 4.0
+    big, small = modes.quadratic_roots(np.array([1e8]), np.array([1.0]))
+    assert big[0] == pytest.approx(-1e8, rel=1e-15)
+    assert small[0] == pytest.approx(-1e-8, rel=1e-15)
+    big, small = modes.quadratic_roots(np.array([0.0]), np.array([0.0]))
+    assert big[0] == 0
+    assert small[0] == 0
+
+
+def test_branch_order_is_the_stable_sort() -> None:
+    """The pairwise ranking equals numpy's stable argsort by imaginary part, then the key within
+    each pair (the sort the branches are defined by), ties included."""
+    rng = np.random.default_rng(3)
+    v, n = 6, 200
+    im = rng.integers(-2, 3, size=(v, n, 4)).astype(float)  # many ties
+    lam = rng.normal(size=(v, n, 4)) + 1j * im
+    frac = rng.integers(0, 2, size=(v, n, 4)).astype(float)
+    stack = modes.ModelStack.of([_model(d) for d in ([True, False] * 3)])
+    got = modes.order(stack, lam, frac)
+    by_im = np.argsort(im, axis=-1, kind="stable")
+    key = np.where(stack.decoupled[:, None, None], frac, np.abs(im))
+    want = []
+    for half in (by_im[..., :2], by_im[..., 2:]):
+        k = np.take_along_axis(key, half, -1)
+        want.append(np.take_along_axis(half, np.argsort(k, axis=-1, kind="stable"), -1))
+    np.testing.assert_array_equal(got, np.concatenate(want, axis=-1))
+
+
+def _model(decoupled: bool) -> rigid.RotorModel:
+    c = 0.0 if decoupled else 0.01
+    return rigid.RotorModel(
+        assembly="fixed-point" if decoupled else "free",
+        mass_matrix=np.array([[1.0, c], [c, 0.1]]),
+        damping_matrix=np.zeros((2, 2)),
+        stiffness_matrix=np.array([[1e4, 0.0], [0.0, 10.0]]),
+        inertia_polar=0.05,
+        unbalance=np.zeros(2),
+        mass=1.0,
+        inertia_transverse=0.1,
+        cg_to_pivot=c,
+        planes=(),
+    )

@@ -57,6 +57,9 @@ ANALYSES: dict[str, str] = {
 BATCHED: dict[str, str] = {
     "bounds": "ambdesign.rotor.bounds:analyse_batch",
     "rotor_model": "ambdesign.rotor.rigid:analyse_batch",
+    "static_stability": "ambdesign.rotor.stability:analyse_batch",
+    "campbell": "ambdesign.rotor.campbell:analyse_batch",
+    "unbalance": "ambdesign.rotor.unbalance:analyse_batch",
     "frf": "ambdesign.control.frf_data:analyse_batch",
     "runup": "ambdesign.rotor.runup:analyse_batch",
     "controller": "ambdesign.control.ltr:analyse_batch",

@@ -35,8 +35,11 @@ Yeh (2015), eq. 5 and Figure 4. API Standard 684, 2nd ed. (2005), sec. 2.3.
 
 from __future__ import annotations
 
+import functools
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -44,8 +47,12 @@ from numpy.typing import NDArray
 from ambdesign.model import Design
 from ambdesign.rotor.rigid import RotorModel
 
+if TYPE_CHECKING:
+    from ambdesign.rotor.modes import ModelStack
+
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
+BoolArray = NDArray[np.bool_]
 Direction = Literal["forward", "backward", "divergent"]
 
 #: Separation margins of undamped modes (API 684's limits as AF -> infinity).
@@ -207,6 +214,8 @@ class Campbell:
 def eigensolve(model: RotorModel, speed: FloatArray) -> tuple[ComplexArray, ComplexArray]:
     """Eigenvalues and eigenvectors of the rotor at each speed, one batched solve.
 
+    :func:`ambdesign.rotor.modes.eigen` of a stack of one.
+
     Parameters
     ----------
     model : RotorModel
@@ -220,77 +229,25 @@ def eigensolve(model: RotorModel, speed: FloatArray) -> tuple[ComplexArray, Comp
     disp : ndarray, shape (n, 2, 4)
         Displacement part (u) of each eigenvector (column j for lam[:, j]),
         not normalised.
-
-    Notes
-    -----
-    Coupled models solve only the eigenvalues (``numpy.linalg.eigvals``, a
-    third cheaper than ``eig``) and take each mode shape from the 2x2
-    quadratic pencil ``Q = lam^2 Mc + lam (Dc + W Gc) + Kc``, singular at an
-    eigenvalue: ``u`` is orthogonal to the larger of its rows,
-    ``u = [-Q_i1, Q_i0]``.
     """
-    from ambdesign.rotor.rigid import eig_blocks
+    from ambdesign.rotor.modes import ModelStack, eigen
 
-    w = np.asarray(speed, dtype=float)
-    a = model.state_matrices(w)
-    if model.decoupled:
-        lam_b, vec = eig_blocks(a, decoupled=True)
-        return lam_b, vec[:, 0:2, :]
-    lam = np.asarray(np.linalg.eigvals(a), dtype=complex)
-    m, d, k = model.mass_matrix, model.damping_matrix, model.stiffness_matrix
-    g11 = model.gyroscopic_matrix()[1, 1]
-    l2 = lam * lam
-    # the four entries of Q, each (n, 4); only Q11 carries the gyroscopic term
-    q00 = l2 * m[0, 0] + lam * d[0, 0] + k[0, 0]
-    q01 = l2 * m[0, 1] + lam * d[0, 1] + k[0, 1]
-    q10 = l2 * m[1, 0] + lam * d[1, 0] + k[1, 0]
-    q11 = l2 * m[1, 1] + lam * (d[1, 1] + w[:, None] * g11) + k[1, 1]
-    use0 = np.abs(q00) + np.abs(q01) >= np.abs(q10) + np.abs(q11)
-    u = np.stack([np.where(use0, -q01, -q11), np.where(use0, q00, q10)], axis=1)  # (n, 2, 4)
-    return lam, u
-
-
-def _tilt_fraction(model: RotorModel, disp: ComplexArray) -> FloatArray:
-    """Share of kinetic energy in tilt of each mode shape, (n, 2, k) -> (n, k)."""
-    r, phi = disp[:, 0, :], disp[:, 1, :]
-    if model.assembly == "free":
-        L = model.cg_to_pivot
-        trans = model.mass * np.abs(r + L * phi) ** 2
-        rot = (model.inertia_transverse - model.mass * L**2) * np.abs(phi) ** 2
-    else:
-        trans = model.mass * np.abs(r) ** 2
-        rot = model.inertia_transverse * np.abs(phi) ** 2
-    out: FloatArray = rot / np.maximum(trans + rot, np.finfo(float).tiny)
-    return out
-
-
-def _order(model: RotorModel, lam: ComplexArray, frac: FloatArray) -> NDArray[np.intp]:
-    """Column order putting the modes into branches.
-
-    Returns indices (n, 4) into the eigenvalue columns for the branches
-    [backward A, backward B, forward A, forward B]: A/B by tilt fraction
-    (translation first) when decoupled, by frequency (lower first) otherwise.
-    """
-    im = lam.imag
-    by_im = np.argsort(im, axis=1, kind="stable")  # two most negative = backward
-    bwd, fwd = by_im[:, :2], by_im[:, 2:]
-    key = frac if model.decoupled else np.abs(im)
-    bwd = np.take_along_axis(bwd, np.argsort(np.take_along_axis(key, bwd, 1), axis=1), 1)
-    fwd = np.take_along_axis(fwd, np.argsort(np.take_along_axis(key, fwd, 1), axis=1), 1)
-    return np.concatenate([bwd, fwd], axis=1)
+    lam, disp = eigen(ModelStack.of([model]), np.asarray(speed, dtype=float)[None])
+    return lam[0], disp[0]
 
 
 def _names(
-    model: RotorModel, frac0: FloatArray, lam0: ComplexArray | None = None
+    assembly: str, frac0: FloatArray, lam0: ComplexArray | None = None, n_neg: int = 0
 ) -> list[tuple[str, Direction, str]]:
-    """Branch names from the tilt fractions at the first speed, order as :func:`_order`.
+    """Branch names from the tilt fractions at the first speed, order as :func:`ambdesign.rotor.modes.order`.
 
-    When the stiffness matrix is indefinite (:mod:`ambdesign.rotor.stability`),
-    the ``2 n`` eigenvalues nearest the real axis at the first speed (n negative
-    eigenvalues of Kc, each giving ``+-sigma``) are the divergent modes: named
-    ``<type> divergent (growing|decaying)`` by the sign of their real part.
+    When the stiffness matrix is indefinite (:mod:`ambdesign.rotor.stability`:
+    ``n_neg`` eigenvalues of Kc <= 0), the ``2 n_neg`` eigenvalues nearest the
+    real axis at the first speed (each negative eigenvalue giving ``+-sigma``)
+    are the divergent modes: named ``<type> divergent (growing|decaying)`` by
+    the sign of their real part.
     """
-    types = ("radial", "tilt") if model.assembly == "fixed-point" else ("cylindrical", "conical")
+    types = ("radial", "tilt") if assembly == "fixed-point" else ("cylindrical", "conical")
     out: list[tuple[str, Direction, str]] = []
     for half, direction in ((0, "backward"), (1, "forward")):
         pair = frac0[2 * half : 2 * half + 2]
@@ -298,11 +255,7 @@ def _names(
         if labels[0] == labels[1]:
             labels = [f"{labels[0]} {i + 1}" for i in range(2)]
         out.extend((f"{lab} {direction}", direction, lab) for lab in labels)  # type: ignore[misc]
-    if lam0 is None:
-        return out
-    # Sylvester's law of inertia: Kc and the pencil (Kc, Mc) have the same number of negative eigenvalues
-    n_neg = int((np.linalg.eigvalsh(model.stiffness_matrix) <= 0).sum())
-    if n_neg == 0:
+    if lam0 is None or n_neg == 0:
         return out
     realness = np.abs(lam0.imag) / np.maximum(np.abs(lam0), np.finfo(float).tiny)
     div = np.argsort(realness, kind="stable")[: 2 * n_neg]
@@ -317,14 +270,6 @@ def _names(
     return out
 
 
-def _branches(model: RotorModel, speed: FloatArray) -> tuple[ComplexArray, FloatArray]:
-    """Eigenvalues and tilt fractions in branch order (see :func:`_order`), each (n, 4)."""
-    lam, disp = eigensolve(model, speed)
-    frac = _tilt_fraction(model, disp)
-    idx = _order(model, lam, frac)
-    return np.take_along_axis(lam, idx, 1), np.take_along_axis(frac, idx, 1)
-
-
 def branch_frequencies(model: RotorModel, speed: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Whirl frequency, damping ratio and tilt fraction of the four branches.
 
@@ -336,12 +281,13 @@ def branch_frequencies(model: RotorModel, speed: FloatArray) -> tuple[FloatArray
     Returns
     -------
     frequency, damping_ratio, tilt_fraction : ndarray, shape (n, 4)
-        Branch order [backward A, backward B, forward A, forward B] (see :func:`_order`).
+        Branch order [backward A, backward B, forward A, forward B]
+        (:func:`ambdesign.rotor.modes.order`).
     """
-    lam, frac = _branches(model, speed)
-    mag = np.abs(lam)
-    zeta = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 1.0)
-    return np.abs(lam.imag), zeta, frac
+    from ambdesign.rotor import modes
+
+    f, z, t = modes.branch_frequencies(modes.ModelStack.of([model]), np.asarray(speed, dtype=float)[None])
+    return f[0], z[0], t[0]
 
 
 def amplification_factor(damping_ratio: FloatArray | float) -> FloatArray:
@@ -368,7 +314,7 @@ def required_margin(amplification: float, *, below: bool) -> float:
     """
     if amplification < 2.5:
         return 0.0
-    core = 17.0 * (1.0 - 1.0 / (amplification - 1.5)) if np.isfinite(amplification) else 17.0
+    core = 17.0 * (1.0 - 1.0 / (amplification - 1.5)) if math.isfinite(amplification) else 17.0
     pct = min(16.0, core) if below else min(26.0, 10.0 + core)
     return pct / 100.0
 
@@ -396,39 +342,69 @@ def separation_margin(speed: float, operating_range: tuple[float, float]) -> tup
     return -d_hi, False
 
 
-def _crossings(
-    model: RotorModel,
+def _crossings_batch(
+    stack: ModelStack,
     speed: FloatArray,
     freq: FloatArray,
-    names: list[tuple[str, Direction, str]],
+    names: Sequence[list[tuple[str, Direction, str]]],
+    include: BoolArray,
     *,
-    harmonics: tuple[float, ...],
-    operating_range: tuple[float, float],
-) -> list[CriticalSpeed]:
-    """Crossings of the branches with the harmonic lines, refined on the eigenvalues."""
-    found: list[tuple[int, float, float, float]] = []  # branch, h, w_lo, w_hi
-    live = np.array([n[1] != "divergent" for n in names])
-    for h in harmonics:
-        g = np.where(live[None, :], freq - h * speed[:, None], 1.0)
-        s = np.sign(g)
-        k, b = np.nonzero(s[:-1] * s[1:] < 0)
-        for ki, bi in zip(k, b, strict=True):
-            found.append((int(bi), float(h), float(speed[ki]), float(speed[ki + 1])))
-        # exact zeros on the grid (not at W = 0, where every line starts)
-        k0, b0 = np.nonzero(g[1:] == 0)
-        for ki, bi in zip(k0, b0, strict=True):
-            found.append((int(bi), float(h), float(speed[ki + 1]), float(speed[ki + 1])))
-    if not found:
-        return []
-    br = np.array([f[0] for f in found])
-    hh = np.array([f[1] for f in found])
-    lo = np.array([f[2] for f in found])
-    hi = np.array([f[3] for f in found])
+    harmonics: Sequence[tuple[float, ...]],
+    operating_ranges: Sequence[tuple[float, float]],
+) -> list[list[CriticalSpeed]]:
+    """Crossings of every variant's branches with its harmonic lines, refined on the eigenvalues.
+
+    A crossing is a sign change of ``f - h W`` between grid speeds (or an
+    exact zero, not at W = 0, where every line starts), on the variants of
+    ``include``; all crossings of all variants are refined together by three
+    batched regula-falsi steps.
+
+    Parameters
+    ----------
+    stack : ModelStack
+    speed, freq : ndarray, shape (v, n), (v, n, 4)
+        Grid speeds [rad/s] and branch frequencies [rad/s].
+    names : sequence of list
+        Each variant's branch names (:func:`_names`); divergent branches have no crossing.
+    include : ndarray of bool, shape (v,)
+    harmonics : sequence of tuple of float
+    operating_ranges : sequence of (float, float)
+
+    Returns
+    -------
+    list of list of CriticalSpeed
+        Per variant, sorted by speed.
+    """
+    from ambdesign.rotor import modes
+
+    v = len(stack)
+    width = max((len(h) for h in harmonics), default=0)
+    out: list[list[CriticalSpeed]] = [[] for _ in range(v)]
+    if width == 0 or speed.shape[1] < 2:
+        return out
+    harm = np.full((v, width), np.nan)
+    for i, orders in enumerate(harmonics):
+        harm[i, : len(orders)] = orders
+    live = np.array([[n[1] != "divergent" for n in nm] for nm in names], dtype=bool)
+    g = np.where(
+        live[:, None, None, :], freq[:, None, :, :] - harm[:, :, None, None] * speed[:, None, :, None], 1.0
+    )  # (v, h, n, 4)
+    s = np.sign(g)
+    # per variant and harmonic: sign changes first, then exact zeros, each in (speed, branch) order
+    found = np.stack([s[:, :, :-1] * s[:, :, 1:] < 0, g[:, :, 1:] == 0], axis=2)
+    found &= include[:, None, None, None, None]
+    vi, hj, kind, k, br = np.nonzero(found)
+    if vi.size == 0:
+        return out
+    hh = harm[vi, hj]
+    hi = speed[vi, k + 1]
+    lo = np.where(kind == 0, speed[vi, k], hi)
+    sub = stack.take(vi)
 
     def resid(w: FloatArray) -> tuple[FloatArray, FloatArray]:
-        f, z, _ = branch_frequencies(model, w)
+        f, z, _ = modes.branch_frequencies(sub, w[:, None])
         rows = np.arange(w.size)
-        return f[rows, br] - hh * w, z[rows, br]
+        return f[rows, 0, br] - hh * w, z[rows, 0, br]
 
     g_lo, _ = resid(lo)
     g_hi, _ = resid(hi)
@@ -441,28 +417,128 @@ def _crossings(
         lo, g_lo = np.where(left, est, lo), np.where(left, g_est, g_lo)
         hi, g_hi = np.where(left, hi, est), np.where(left, g_hi, g_est)
     f_est, z_est = resid(est)
-    out = []
     afs = amplification_factor(z_est)
-    for i, (w, h) in enumerate(zip(est, hh, strict=True)):
-        name, direction, mtype = names[br[i]]
-        margin, below = separation_margin(float(w), operating_range)
-        out.append(
+    freqs = ((f_est + hh * est) / (2 * np.pi)).tolist()
+    for var, b, w, h, f, z, af in zip(
+        vi.tolist(), br.tolist(), est.tolist(), hh.tolist(), freqs, z_est.tolist(), afs.tolist(), strict=True
+    ):
+        name, direction, mtype = names[var][b]
+        margin, below = separation_margin(w, operating_ranges[var])
+        out[var].append(
             CriticalSpeed(
-                speed=float(w),
-                harmonic=float(h),
+                speed=w,
+                harmonic=h,
                 branch=name,
                 direction=direction,
                 mode_type=mtype,
-                frequency=float((f_est[i] + h * w) / (2 * np.pi)),
-                damping_ratio=float(z_est[i]),
-                amplification_factor=float(afs[i]),
-                required_margin=required_margin(float(afs[i]), below=below),
+                frequency=f,
+                damping_ratio=z,
+                amplification_factor=af,
+                required_margin=required_margin(af, below=below),
                 margin=margin,
-                unbalance_excited=bool(direction == "forward" and h == 1.0),
+                unbalance_excited=direction == "forward" and h == 1.0,
             )
         )
-    out.sort(key=lambda c: c.speed)
+    for crit in out:
+        crit.sort(key=lambda c: c.speed)
     return out
+
+
+@dataclass(frozen=True)
+class _Diagrams:
+    """Branches of a stack of variants on equal-length grids (intermediate of :func:`campbell_batch`)."""
+
+    speed: FloatArray  # (v, n)
+    freq: FloatArray  # (v, n, 4)
+    zeta: FloatArray
+    frac: FloatArray
+    names: list[list[tuple[str, Direction, str]]]
+
+
+def _diagrams(stack: ModelStack, assemblies: Sequence[str], speed: FloatArray) -> _Diagrams:
+    from ambdesign.rotor import modes
+
+    lam, frac = modes.branches(stack, speed)
+    mag = np.abs(lam)
+    zeta = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 1.0)
+    # Sylvester's law of inertia: Kc and the pencil (Kc, Mc) have the same number of negative eigenvalues
+    n_neg = (np.linalg.eigvalsh(stack.stiffness_matrix) <= 0).sum(axis=-1)
+    names = [_names(a, frac[i, 0], lam[i, 0], int(n_neg[i])) for i, a in enumerate(assemblies)]
+    return _Diagrams(speed, np.abs(lam.imag), zeta, frac, names)
+
+
+def _groups(speeds: Sequence[FloatArray]) -> dict[int, list[int]]:
+    """Variant indices by grid length (equal-length grids stack along the leading axis)."""
+    out: dict[int, list[int]] = {}
+    for i, w in enumerate(speeds):
+        out.setdefault(int(np.asarray(w).size), []).append(i)
+    return out
+
+
+def campbell_batch(
+    models: Sequence[RotorModel],
+    speeds: Sequence[FloatArray],
+    *,
+    harmonics: Sequence[tuple[float, ...]],
+    operating_ranges: Sequence[tuple[float, float]],
+    tilt_stiffnesses: Sequence[float] | None = None,
+) -> list[Campbell]:
+    """Campbell diagrams of many rotor models, every speed of every variant in one eigen-solve.
+
+    Parameters
+    ----------
+    models : sequence of RotorModel
+    speeds : sequence of ndarray, shape (n_i,)
+        Each variant's increasing spin speeds [rad/s] (grids of equal length
+        are solved as one stack).
+    harmonics : sequence of tuple of float
+        Each variant's excitation orders.
+    operating_ranges : sequence of (float, float)
+        Each variant's (N_min, N_max) [rad/s].
+    tilt_stiffnesses : sequence of float, optional
+        For the record only [N m/rad] (default nan).
+
+    Returns
+    -------
+    list of Campbell
+    """
+    from ambdesign.rotor.modes import ModelStack
+
+    v = len(models)
+    tilt = list(tilt_stiffnesses) if tilt_stiffnesses is not None else [float("nan")] * v
+    out: list[Campbell | None] = [None] * v
+    for idx in _groups(speeds).values():
+        stack = ModelStack.of([models[i] for i in idx])
+        w = np.stack([np.asarray(speeds[i], dtype=float) for i in idx])
+        dia = _diagrams(stack, [models[i].assembly for i in idx], w)
+        divergent = np.array([any(d == "divergent" for _, d, _ in nm) for nm in dia.names], dtype=bool)
+        # a divergent rotor has no critical speed: it leaves the clearance at any speed
+        crit = _crossings_batch(
+            stack,
+            w,
+            dia.freq,
+            dia.names,
+            ~divergent,
+            harmonics=[tuple(harmonics[i]) for i in idx],
+            operating_ranges=[operating_ranges[i] for i in idx],
+        )
+        stable = np.all(dia.zeta >= -1e-12, axis=(1, 2))
+        for j, i in enumerate(idx):
+            out[i] = Campbell(
+                assembly=models[i].assembly,
+                speed=w[j],
+                branches=tuple(
+                    Branch(n, d, t, dia.freq[j, :, b], dia.zeta[j, :, b], dia.frac[j, :, b])
+                    for b, (n, d, t) in enumerate(dia.names[j])
+                ),
+                critical_speeds=tuple(crit[j]),
+                harmonics=tuple(harmonics[i]),
+                operating_range=operating_ranges[i],
+                stable=bool(stable[j]),
+                tilt_stiffness=tilt[i],
+                note=models[i].note,
+            )
+    return [c for c in out if c is not None]
 
 
 def campbell(
@@ -473,7 +549,7 @@ def campbell(
     operating_range: tuple[float, float],
     tilt_stiffness: float = float("nan"),
 ) -> Campbell:
-    """Campbell diagram of a rotor model.
+    """Campbell diagram of a rotor model (:func:`campbell_batch` of one).
 
     Parameters
     ----------
@@ -491,29 +567,13 @@ def campbell(
     -------
     Campbell
     """
-    w = np.asarray(speed, dtype=float)
-    freq, zeta, frac = branch_frequencies(model, w)
-    lam0, _ = _branches(model, w[:1])
-    names = _names(model, frac[0], lam0[0])
-    branches = tuple(Branch(n, d, t, freq[:, i], zeta[:, i], frac[:, i]) for i, (n, d, t) in enumerate(names))
-    divergent = any(d == "divergent" for _, d, _ in names)
-    crit = (
-        []  # a divergent rotor has no critical speed: it leaves the clearance at any speed
-        if divergent
-        else _crossings(model, w, freq, names, harmonics=harmonics, operating_range=operating_range)
-    )
-    stable = bool(np.all(zeta >= -1e-12))
-    return Campbell(
-        assembly=model.assembly,
-        speed=w,
-        branches=branches,
-        critical_speeds=tuple(crit),
-        harmonics=tuple(harmonics),
-        operating_range=operating_range,
-        stable=stable,
-        tilt_stiffness=tilt_stiffness,
-        note=model.note,
-    )
+    return campbell_batch(
+        [model],
+        [speed],
+        harmonics=[tuple(harmonics)],
+        operating_ranges=[operating_range],
+        tilt_stiffnesses=[tilt_stiffness],
+    )[0]
 
 
 def whirl_crossings(
@@ -529,17 +589,34 @@ def whirl_crossings(
     stable rotor; for a statically unstable one they are where the oscillating
     modes meet the excitation lines, while the divergent mode grows anyway.
     """
-    w = np.asarray(speed, dtype=float)
-    freq, _, frac = branch_frequencies(model, w)
-    lam0, _ = _branches(model, w[:1])
-    names = _names(model, frac[0], lam0[0])
-    return _crossings(model, w, freq, names, harmonics=harmonics, operating_range=operating_range)
+    from ambdesign.rotor.modes import ModelStack
+
+    stack = ModelStack.of([model])
+    w = np.asarray(speed, dtype=float)[None]
+    dia = _diagrams(stack, [model.assembly], w)
+    return _crossings_batch(
+        stack,
+        w,
+        dia.freq,
+        dia.names,
+        np.ones(1, bool),
+        harmonics=[tuple(harmonics)],
+        operating_ranges=[operating_range],
+    )[0]
 
 
 def speed_grid(design: Design, *, speed_max: float | None = None, points: int | None = None) -> FloatArray:
-    """The analysis speed grid [rad/s] (spec's speed range and points)."""
+    """The analysis speed grid [rad/s] (spec's speed range and points; read-only, shared)."""
     a = design.analysis
-    return np.linspace(a.speed_min, a.speed_max if speed_max is None else speed_max, points or a.speed_points)
+    return _grid(a.speed_min, a.speed_max if speed_max is None else speed_max, points or a.speed_points)
+
+
+@functools.lru_cache(maxsize=256)
+def _grid(low: float, high: float, points: int) -> FloatArray:
+    """``numpy.linspace(low, high, points)``, computed once per distinct grid (read-only)."""
+    out = np.linspace(low, high, points)
+    out.flags.writeable = False
+    return out
 
 
 def with_tilt_stiffness(
@@ -600,7 +677,18 @@ def campbell_of_design(
 
 
 def analyse(design: Design, results: Any) -> Campbell:
-    """Analysis entry point ``campbell`` (see :mod:`ambdesign.analyses`)."""
+    """Analysis entry point ``campbell`` (:func:`analyse_batch` of one)."""
+    return analyse_batch([design], [results])[0]
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Campbell]:
+    """Batch entry point of ``campbell`` (:data:`ambdesign.analyses.BATCHED`)."""
     from ambdesign.rotor.rigid import analyse_model
 
-    return campbell_of_design(design, results["bearings"], model=analyse_model(design, results))
+    return campbell_batch(
+        [analyse_model(d, r) for d, r in zip(designs, results, strict=True)],
+        [speed_grid(d) for d in designs],
+        harmonics=[tuple(d.analysis.harmonics) for d in designs],
+        operating_ranges=[(d.analysis.operating_min, d.analysis.operating_max) for d in designs],
+        tilt_stiffnesses=[r["bearings"].tilt_stiffness for r in results],
+    )

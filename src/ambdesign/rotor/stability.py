@@ -47,6 +47,7 @@ Dynamics*, McGraw-Hill, 1970, sec. 6.12 (Kelvin-Tait-Chetaev); G. Genta,
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -197,10 +198,150 @@ class StaticStability:
         return d
 
 
+def _added_radial(k: FloatArray, planes: FloatArray) -> FloatArray:
+    """:func:`added_radial_stiffness` of a stack (v, 2, 2) at planes (v, p) [N/m]."""
+    with np.errstate(all="ignore"):  # IEEE results (inf, nan) where the scalar form gives them too
+        k00, k01, k11 = k[:, 0, 0, None], k[:, 0, 1, None], k[:, 1, 1, None]
+        det = k00 * k11 - k01**2
+        psd = (k00 >= 0) & (k11 >= 0) & (det >= 0)
+        q = k11 - 2.0 * k01 * planes + k00 * planes**2
+        need = np.maximum(np.maximum(-det / q, -k00), 0.0)
+    out: FloatArray = np.where(psd, 0.0, np.where(q <= 0, np.inf, need))
+    return out
+
+
+def _plane_moves(k: FloatArray, ki: FloatArray, zi: FloatArray, fi: FloatArray) -> FloatArray:
+    """:func:`plane_move` of a stack (v, 2, 2) for stations (v, s) [m] (nan where none)."""
+    with np.errstate(all="ignore"):  # evaluated for every variant; only unstable ones use it
+        kr, c, k11 = k[:, 0, 0, None], k[:, 0, 1, None], k[:, 1, 1, None]
+        det = kr * k11 - c * c
+        a = ki * (kr - ki)
+        b = kr * (fi + 2.0 * ki * zi) - 2.0 * c * ki
+        disc = b * b - 4.0 * a * det
+        root = np.sqrt(np.where(disc >= 0, disc, 0.0))
+        plus, minus = (-b + root) / (2.0 * a), (-b - root) / (2.0 * a)
+        linear = np.where(b != 0, -det / b, np.nan)
+        quad = np.where(disc < 0, np.nan, np.where(np.abs(minus) < np.abs(plus), minus, plus))
+    out: FloatArray = np.where((kr <= 0) | (ki == 0), np.nan, np.where(a == 0, linear, quad))
+    return out
+
+
+def _padded(rows: Sequence[Sequence[float]], fill: float = np.nan) -> FloatArray:
+    """Ragged rows as a (v, max length) array padded with ``fill``."""
+    width = max((len(r) for r in rows), default=0)
+    out = np.full((len(rows), width), fill)
+    for i, r in enumerate(rows):
+        out[i, : len(r)] = r
+    return out
+
+
+def static_stability_batch(
+    models: Sequence[RotorModel],
+    speeds: Sequence[FloatArray],
+    *,
+    stations: Sequence[tuple[Station, ...] | None] | None = None,
+) -> list[StaticStability]:
+    """Static stability of many rotor models, one stacked evaluation.
+
+    Parameters
+    ----------
+    models : sequence of RotorModel
+    speeds : sequence of ndarray, shape (n_i,)
+        Each variant's speeds for the spinning rotor's eigenvalues [rad/s]
+        (grids of equal length are solved as one stack).
+    stations : sequence of (tuple of Station or None), optional
+        Each free rotor's bearings (for the plane-move fix and the candidate planes).
+
+    Returns
+    -------
+    list of StaticStability
+    """
+    from ambdesign.rotor.campbell import _groups
+    from ambdesign.rotor.modes import ModelStack, max_real_part
+
+    v = len(models)
+    sts = list(stations) if stations is not None else [None] * v
+    stack = ModelStack.of(models)
+    k = stack.stiffness_matrix
+    lam1 = smallest_eigenvalue(stack.mass_matrix, k)
+    stable = lam1 > 0.0
+    kr, c, kt = k[:, 0, 0], k[:, 0, 1], k[:, 1, 1]
+    with np.errstate(all="ignore"):
+        free_kt = np.where(kr > 0, kt - c * c / kr, np.nan)
+        free_point = np.where(kr > 0, c / kr, np.nan)
+    # least radial stiffness: at O or a passive bearing's plane, whichever needs least (then nearest O)
+    passive = [[s for s in st or () if s.name != "active"] for st in sts]
+    planes = _padded([[0.0, *(s.position for s in p)] for p in passive])
+    valid = ~np.isnan(planes)
+    adds = np.where(valid, _added_radial(k, np.where(valid, planes, 0.0)), np.inf)
+    dist = np.where(valid, np.abs(planes), np.inf)
+    col = np.broadcast_to(np.arange(planes.shape[1]), planes.shape)
+    best = np.lexsort((col, dist, adds), axis=-1)[:, 0]
+    rows = np.arange(v)
+    add, add_z = adds[rows, best], planes[rows, best]
+    # shortest bearing-plane move (unstable free rotors)
+    ki = _padded([[s.radial_stiffness for s in p] for p in passive])
+    moves = _plane_moves(
+        k,
+        ki,
+        _padded([[s.position for s in p] for p in passive]),
+        _padded([[s.axial_force for s in p] for p in passive]),
+    )
+    absmove = np.where(np.isfinite(moves), np.abs(moves), np.inf)
+    jmove = np.argmin(absmove, axis=-1) if absmove.shape[1] else np.zeros(v, dtype=int)
+    has_move = ~stable & np.isfinite(absmove).any(axis=-1) if absmove.shape[1] else np.zeros(v, bool)
+    # the spinning rotor's eigenvalues over each variant's grid
+    max_re = np.empty(v)
+    span_lo, span_hi = np.full(v, np.nan), np.full(v, np.nan)
+    tol = np.where(lam1 != 0, 1e-9 * np.sqrt(np.abs(lam1)), 1e-12)
+    grids: list[FloatArray] = [np.asarray(w, dtype=float) for w in speeds]
+    for idx in _groups(grids).values():
+        ix = np.asarray(idx)
+        w = np.stack([grids[i] for i in idx])
+        re = max_real_part(stack.take(ix), w)  # (g, n)
+        bad = re > tol[ix, None]
+        any_bad = bad.any(axis=-1)
+        span_lo[ix] = np.where(any_bad, np.where(bad, w, np.inf).min(axis=-1), np.nan)
+        span_hi[ix] = np.where(any_bad, np.where(bad, w, -np.inf).max(axis=-1), np.nan)
+        max_re[ix] = re.max(axis=-1)
+    growth = np.sqrt(np.where(stable, 0.0, -lam1))
+    out = []
+    for i, model in enumerate(models):
+        cause = ""
+        if not stable[i]:
+            cause = "negative radial stiffness" if kr[i] <= 0 else "k_t < m g L" if kt[i] <= 0 else "coupling"
+        move_name, move = "", math.nan
+        if has_move[i]:
+            move_name, move = passive[i][int(jmove[i])].name, float(moves[i, jmove[i]])
+        out.append(
+            StaticStability(
+                model=model.assembly,
+                note=model.note,
+                stiffness_matrix=k[i].copy(),
+                smallest_eigenvalue=float(lam1[i]),
+                stable=bool(stable[i]),
+                growth_rate=float(growth[i]),
+                radial_stiffness=float(kr[i]),
+                coupling=float(c[i]),
+                tilt_stiffness=float(kt[i]),
+                free_tilt_stiffness=float(free_kt[i]),
+                coupling_free_point=float(free_point[i]),
+                cause=cause,
+                added_radial=float(add[i]),
+                added_radial_plane=float(add_z[i]),
+                move_bearing=move_name,
+                move=move,
+                spin_unstable_speeds=(float(span_lo[i]), float(span_hi[i])),
+                max_real_part=float(max_re[i]),
+            )
+        )
+    return out
+
+
 def static_stability(
     model: RotorModel, speed: FloatArray, *, stations: tuple[Station, ...] | None = None
 ) -> StaticStability:
-    """Static stability of a rotor model, the cause and the least fixes.
+    """Static stability of a rotor model, the cause and the least fixes (a batch of one).
 
     Parameters
     ----------
@@ -210,57 +351,23 @@ def static_stability(
     stations : tuple of Station, optional
         The free rotor's bearings (for the plane-move fix and the candidate planes).
     """
-    k = model.stiffness_matrix
-    lam1 = float(smallest_eigenvalue(model.mass_matrix, k))
-    stable = lam1 > 0.0
-    kr, c, kt = float(k[0, 0]), float(k[0, 1]), float(k[1, 1])
-    free_kt = kt - c * c / kr if kr > 0 else math.nan
-    cause = ""
-    if not stable:
-        cause = "negative radial stiffness" if kr <= 0 else "k_t < m g L" if kt <= 0 else "coupling"
-    planes = [0.0, *(s.position for s in stations or () if s.name != "active")]
-    adds = [(added_radial_stiffness(k, z), z) for z in planes]
-    add, add_z = min(adds, key=lambda t: (t[0], abs(t[1])))
-    move_name, move = "", math.nan
-    if not stable and stations:
-        moves = [(plane_move(k, s), s.name) for s in stations if s.name != "active"]
-        moves = [(d, n) for d, n in moves if math.isfinite(d)]
-        if moves:
-            move, move_name = min(moves, key=lambda t: abs(t[0]))
-    w = np.asarray(speed, dtype=float)
-    re = np.linalg.eigvals(model.state_matrices(w)).real.max(axis=1)
-    tol = 1e-9 * np.sqrt(abs(lam1)) if lam1 != 0 else 1e-12
-    bad = w[re > tol]
-    span = (float(bad.min()), float(bad.max())) if bad.size else (math.nan, math.nan)
-    return StaticStability(
-        model=model.assembly,
-        note=model.note,
-        stiffness_matrix=k.copy(),
-        smallest_eigenvalue=lam1,
-        stable=stable,
-        growth_rate=math.sqrt(-lam1) if not stable else 0.0,
-        radial_stiffness=kr,
-        coupling=c,
-        tilt_stiffness=kt,
-        free_tilt_stiffness=free_kt,
-        coupling_free_point=c / kr if kr > 0 else math.nan,
-        cause=cause,
-        added_radial=add,
-        added_radial_plane=add_z,
-        move_bearing=move_name,
-        move=move,
-        spin_unstable_speeds=span,
-        max_real_part=float(re.max()),
-    )
+    return static_stability_batch([model], [speed], stations=[stations])[0]
 
 
 def analyse(design: Design, results: Any) -> StaticStability:
-    """Analysis entry point ``static_stability``."""
+    """Analysis entry point ``static_stability`` (:func:`analyse_batch` of one)."""
+    return analyse_batch([design], [results])[0]
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[StaticStability]:
+    """Batch entry point of ``static_stability`` (:data:`ambdesign.analyses.BATCHED`)."""
     from ambdesign.rotor.campbell import speed_grid
     from ambdesign.rotor.rigid import analyse_model
 
-    model = analyse_model(design, results)
-    return static_stability(model, speed_grid(design), stations=model.stations)
+    models = [analyse_model(d, r) for d, r in zip(designs, results, strict=True)]
+    return static_stability_batch(
+        models, [speed_grid(d) for d in designs], stations=[m.stations for m in models]
+    )
 
 
 def is_stable(results: Any) -> bool:

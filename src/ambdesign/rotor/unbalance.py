@@ -23,8 +23,9 @@ on either side; the rated speed itself is always checked.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -32,12 +33,15 @@ from numpy.typing import NDArray
 from ambdesign.model import Design
 from ambdesign.rotor.rigid import RotorModel
 
+if TYPE_CHECKING:
+    from ambdesign.rotor.modes import ModelStack
+
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 
 def steady_response(model: RotorModel, speed: FloatArray) -> ComplexArray:
-    """Complex whirl amplitudes U at each speed.
+    """Complex whirl amplitudes U at each speed (:func:`steady_response_batch` of one).
 
     Parameters
     ----------
@@ -51,20 +55,46 @@ def steady_response(model: RotorModel, speed: FloatArray) -> ComplexArray:
         ``[U_r, U_phi]``: displacement of O [m] and tilt [rad], complex
         (inf at an undamped resonance).
     """
-    w = np.asarray(speed, dtype=float)[:, None, None]
-    dyn = (
-        model.stiffness_matrix
-        - w**2 * model.mass_matrix
-        + 1j * w * (model.damping_matrix + w * model.gyroscopic_matrix())
-    )
-    f = model.unbalance[None, :] * (w[:, :, 0] ** 2)
-    a, b, c, d = dyn[:, 0, 0], dyn[:, 0, 1], dyn[:, 1, 0], dyn[:, 1, 1]
+    from ambdesign.rotor.modes import ModelStack
+
+    return steady_response_batch(ModelStack.of([model]), np.asarray(speed, dtype=float)[None])[0]
+
+
+def steady_response_batch(stack: ModelStack, speed: FloatArray) -> ComplexArray:
+    """Complex whirl amplitudes of every variant at each of its speeds, one stacked Cramer's rule.
+
+    Parameters
+    ----------
+    stack : ModelStack
+    speed : ndarray, shape (v, n)
+        [rad/s].
+
+    Returns
+    -------
+    ndarray, shape (v, n, 2)
+        ``[U_r, U_phi]`` (inf at an undamped resonance).
+    """
+    w = np.asarray(speed, dtype=float)
+    w2 = w**2
+    jw = 1j * w
+
+    def entry(i: int, j: int) -> ComplexArray:
+        """(Kc - W^2 Mc + j W (Dc + W Gc))_ij at every speed, (v, n)."""
+        k, m = stack.stiffness_matrix[:, None, i, j], stack.mass_matrix[:, None, i, j]
+        d, g = stack.damping_matrix[:, None, i, j], stack.gyroscopic_matrix[:, None, i, j]
+        out: ComplexArray = k - w2 * m + jw * (d + w * g)
+        return out
+
+    # entries 01 and 10 both: the modal damping Mc Phi Z Phi^T Mc is symmetric only to rounding
+    a, b, c, d = entry(0, 0), entry(0, 1), entry(1, 0), entry(1, 1)
+    f0, f1 = stack.unbalance[:, None, 0] * w2, stack.unbalance[:, None, 1] * w2
     det = a * d - b * c
+    u = np.empty((*w.shape, 2), complex)
     with np.errstate(divide="ignore", invalid="ignore"):
-        u0 = (d * f[:, 0] - b * f[:, 1]) / det
-        u1 = (a * f[:, 1] - c * f[:, 0]) / det
-    u = np.stack([u0, u1], axis=1)
-    return np.where(np.isfinite(u), u, np.inf)
+        u[..., 0] = (d * f0 - b * f1) / det
+        u[..., 1] = (a * f1 - c * f0) / det
+    out: ComplexArray = np.where(np.isfinite(u), u, np.inf)
+    return out
 
 
 @dataclass(frozen=True)
@@ -170,6 +200,108 @@ def transient_bands(
     return bands
 
 
+def unbalance_response_batch(
+    models: Sequence[RotorModel],
+    speeds: Sequence[FloatArray],
+    *,
+    rated_speeds: Sequence[float],
+    limits: Sequence[float],
+    operating_ranges: Sequence[tuple[float, float]],
+    excluded: Sequence[Sequence[tuple[float, float]]] | None = None,
+) -> list[UnbalanceResponse]:
+    """Steady unbalance responses of many rotor models, one stacked solve per grid length.
+
+    Parameters
+    ----------
+    models : sequence of RotorModel
+    speeds : sequence of ndarray, shape (n_i,)
+        Each variant's speeds [rad/s].
+    rated_speeds, limits : sequence of float
+        Rated speed [rad/s] (always checked) and vibration limit [m] of each.
+    operating_ranges : sequence of (float, float)
+        [rad/s].
+    excluded : sequence of sequence of (float, float), optional
+        Each variant's transient-resonance speed bands, not checked [rad/s].
+
+    Returns
+    -------
+    list of UnbalanceResponse
+    """
+    from ambdesign.rotor.campbell import _groups
+    from ambdesign.rotor.modes import ModelStack
+
+    v = len(models)
+    bands_all = [tuple(b) for b in excluded] if excluded is not None else [()] * v
+    grids = [np.asarray(w, dtype=float) for w in speeds]
+    out: list[UnbalanceResponse | None] = [None] * v
+    for idx in _groups(grids).values():
+        ms = [models[i] for i in idx]
+        stack = ModelStack.of(ms)
+        w = np.stack([grids[i] for i in idx])
+        u = steady_response_batch(stack, w)  # (g, n, 2)
+        rated_w = np.array([rated_speeds[i] for i in idx], dtype=float)[:, None]
+        u_rated = steady_response_batch(stack, rated_w)  # (g, 1, 2)
+        width = max(len(m.planes) for m in ms)
+        z = np.full((len(idx), width), np.nan)
+        for j, m in enumerate(ms):
+            z[j, : len(m.planes)] = [p.z for p in m.planes]
+        valid = ~np.isnan(z)
+        disp = _plane_amplitudes(z, u)  # (g, n, p)
+        rated = _plane_amplitudes(z, u_rated)[:, 0]  # (g, p)
+        lo = np.array([operating_ranges[i][0] for i in idx])[:, None]
+        hi = np.array([operating_ranges[i][1] for i in idx])[:, None]
+        keep = (w >= lo) & (w <= hi)
+        nb = max((len(bands_all[i]) for i in idx), default=0)
+        if nb:
+            bands = np.full((len(idx), nb, 2), np.nan)
+            for j, i in enumerate(idx):
+                if bands_all[i]:
+                    bands[j, : len(bands_all[i])] = bands_all[i]
+            inside = (w[:, :, None] >= bands[:, None, :, 0]) & (w[:, :, None] <= bands[:, None, :, 1])
+            keep &= ~inside.any(axis=-1)
+        r_masked = np.where(valid, rated, -np.inf)
+        r_arg = np.argmax(r_masked, axis=-1)
+        rows = np.arange(len(idx))
+        r_max = r_masked[rows, r_arg]
+        sub = np.where(keep[:, :, None] & valid[:, None, :], disp, -np.inf).reshape(len(idx), -1)
+        flat = np.argmax(sub, axis=-1)
+        s_max = sub[rows, flat]
+        # worst over the kept speeds when above the rated speed's (nan compares as the old argmax did)
+        over = keep.any(axis=-1) & (s_max > r_max)
+        k_at, p_at = np.divmod(flat, width)
+        for j, i in enumerate(idx):
+            m = ms[j]
+            p = len(m.planes)
+            names = tuple(pl.name for pl in m.planes)
+            if over[j]:
+                worst, worst_speed, worst_plane = float(s_max[j]), float(w[j, k_at[j]]), names[int(p_at[j])]
+            else:
+                worst, worst_speed, worst_plane = float(r_max[j]), rated_speeds[i], names[int(r_arg[j])]
+            out[i] = UnbalanceResponse(
+                speed=w[j],
+                radial=np.abs(u[j, :, 0]),
+                tilt=np.abs(u[j, :, 1]),
+                plane_names=names,
+                plane_z=tuple(pl.z for pl in m.planes),
+                displacement=disp[j, :, :p],
+                limit=limits[i],
+                rated_speed=rated_speeds[i],
+                at_rated=float(r_max[j]),
+                rated_displacement=rated[j, :p],
+                excluded=bands_all[i],
+                worst=worst,
+                worst_speed=worst_speed,
+                worst_plane=worst_plane,
+            )
+    return [r for r in out if r is not None]
+
+
+def _plane_amplitudes(z: FloatArray, u: ComplexArray) -> FloatArray:
+    """|u_r + z u_phi| at planes z (v, p) for responses u (v, n, 2) -> (v, n, p) [m]."""
+    out: FloatArray = np.abs(u[..., :1] + z[:, None, :] * u[..., 1:2])
+    return out
+
+
 def unbalance_response(
     model: RotorModel,
     speed: FloatArray,
@@ -179,7 +311,7 @@ def unbalance_response(
     operating_range: tuple[float, float],
     excluded: list[tuple[float, float]] | tuple[tuple[float, float], ...] = (),
 ) -> UnbalanceResponse:
-    """Steady unbalance response and its worst amplitude where the rotor dwells.
+    """Steady unbalance response and its worst amplitude where the rotor dwells (a batch of one).
 
     Parameters
     ----------
@@ -195,59 +327,50 @@ def unbalance_response(
     excluded : sequence of (float, float)
         Transient-resonance speed bands not checked [rad/s].
     """
-    w = np.asarray(speed, dtype=float)
-    u = steady_response(model, w)
-    disp = plane_amplitudes(model, u)
-    rated = plane_amplitudes(model, steady_response(model, np.array([rated_speed])))[0]
-    lo, hi = operating_range
-    keep = (w >= lo) & (w <= hi)
-    for a, b in excluded:
-        keep &= ~((w >= a) & (w <= b))
-    names = tuple(p.name for p in model.planes)
-    worst, worst_speed, worst_plane = float(rated.max()), rated_speed, names[int(rated.argmax())]
-    if keep.any():
-        sub = disp[keep]
-        k, p = np.unravel_index(int(np.argmax(sub)), sub.shape)
-        if sub[k, p] > worst:
-            worst, worst_speed, worst_plane = float(sub[k, p]), float(w[keep][k]), names[p]
-    return UnbalanceResponse(
-        speed=w,
-        radial=np.abs(u[:, 0]),
-        tilt=np.abs(u[:, 1]),
-        plane_names=names,
-        plane_z=tuple(p.z for p in model.planes),
-        displacement=disp,
-        limit=limit,
-        rated_speed=rated_speed,
-        at_rated=float(rated.max()),
-        rated_displacement=rated,
-        excluded=tuple(excluded),
-        worst=worst,
-        worst_speed=worst_speed,
-        worst_plane=worst_plane,
-    )
+    return unbalance_response_batch(
+        [model],
+        [speed],
+        rated_speeds=[rated_speed],
+        limits=[limit],
+        operating_ranges=[operating_range],
+        excluded=[tuple(excluded)],
+    )[0]
 
 
 def analyse(design: Design, results: Any) -> UnbalanceResponse:
-    """Analysis entry point ``unbalance`` (uses ``results["campbell"]`` for the transient bands)."""
+    """Analysis entry point ``unbalance`` (:func:`analyse_batch` of one)."""
+    return analyse_batch([design], [results])[0]
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[UnbalanceResponse]:
+    """Batch entry point of ``unbalance`` (uses ``results["campbell"]`` for the transient bands)."""
     from ambdesign.rotor.campbell import speed_grid
     from ambdesign.rotor.rigid import analyse_model
 
-    rotor = design.rotor
-    op = (design.analysis.operating_min, design.analysis.operating_max)
-    model = analyse_model(design, results)
-    bands = transient_bands(results["campbell"], rotor.rated_speed, op)
-    out = unbalance_response(
-        model,
-        speed_grid(design),
-        rated_speed=rotor.rated_speed,
-        limit=rotor.vibration_limit,
-        operating_range=op,
-        excluded=bands,
+    models = [analyse_model(d, r) for d, r in zip(designs, results, strict=True)]
+    ops = [(d.analysis.operating_min, d.analysis.operating_max) for d in designs]
+    outs = unbalance_response_batch(
+        models,
+        [speed_grid(d) for d in designs],
+        rated_speeds=[d.rotor.rated_speed for d in designs],
+        limits=[d.rotor.vibration_limit for d in designs],
+        operating_ranges=ops,
+        excluded=[
+            transient_bands(r["campbell"], d.rotor.rated_speed, op)
+            for d, r, op in zip(designs, results, ops, strict=True)
+        ],
     )
-    if results["static_stability"].stable:
+    return [
+        _with_stability(out, model, stable=bool(r["static_stability"].stable))
+        for out, model, r in zip(outs, models, results, strict=True)
+    ]
+
+
+def _with_stability(out: UnbalanceResponse, model: RotorModel, *, stable: bool) -> UnbalanceResponse:
+    """The response with the model's note; a divergent rotor keeps the speeds and drops every amplitude."""
+    if stable:
         return dataclasses.replace(out, note=model.note)
-    # a divergent rotor has no steady response: keep the speeds, drop every amplitude
+    # a divergent rotor has no steady response
     nan = np.full_like(out.radial, np.nan)
     return dataclasses.replace(
         out,
