@@ -288,9 +288,9 @@ class Basis:
 
         Returns
         -------
-        e : ndarray, shape (V, N, 4)
-        q : ndarray, shape (V, N, 2)
-        q_planes : ndarray, shape (V, N, p)
+        e : ndarray, shape (V, 4, N)
+        q : ndarray, shape (V, 2, N)
+        q_planes : ndarray, shape (V, p, N)
             ``q_r + z_p q_phi``.
         rows_planes : ndarray, shape (V, p, 4)
             ``V_h[0] + z_p V_h[1]``: the displacement at plane p of eigen-coordinates.
@@ -300,7 +300,13 @@ class Basis:
         z = self.stack.z  # (V, p)
         q_planes = q[:, :, :1] + z[:, None, :] * q[:, :, 1:2]
         rows_planes = self.hold_rows[:, None, 0, :] + z[..., None] * self.hold_rows[:, None, 1, :]
-        return e, q, q_planes, rows_planes, self.dwell_steps
+        return (
+            np.ascontiguousarray(e.transpose(0, 2, 1)),  # sample times last: BLAS products
+            np.ascontiguousarray(q.transpose(0, 2, 1)),
+            np.ascontiguousarray(q_planes.transpose(0, 2, 1)),
+            rows_planes,
+            self.dwell_steps,
+        )
 
     @functools.cached_property
     def mid_speed2(self) -> FloatArray:
@@ -437,7 +443,10 @@ def _decoupled(
     rows[:, 1, 2:] = np.moveaxis(vec_r[..., 0, :], -1, 1)
     vec_rh = vec_h[:, [1, 3]][:, :, [2, 3]]
     nxt = np.concatenate([inv_r[1:], inv2(vec_rh)[None]], axis=0)  # (n, V, 2, 2)
-    transfer = np.ascontiguousarray(np.moveaxis(nxt @ vec_r, 1, -1))  # (n, 2, 2, V)
+    transfer = np.empty((steps, 2, 2, n_var), complex)  # nxt @ vec_r entry by entry
+    for i in range(2):
+        for j in range(2):
+            transfer[:, i, j] = nxt[..., i, 0] * vec_r[..., 0, j] + nxt[..., i, 1] * vec_r[..., 1, j]
     # the rated-speed basis with the ramp's translation block (the same LAPACK solve)
     vec_h = vec_h.copy()
     vec_h[:, [[0], [2]], [0, 1]] = vec_t
@@ -656,40 +665,33 @@ def run(
 def _dwell(basis: Basis, cs: _Cases, peak: FloatArray, hist: ComplexArray, slot: IntArray) -> None:
     """The dwell's closed form for the cases ``cs``; updates ``peak`` and the kept histories.
 
-    Cases of one rotor share its tables (:meth:`Basis.dwell`): the displacement
-    at plane p is ``c_p (x_0 e^{mu t_i}) + q_p(t_i)``, one matrix product per
-    rotor over the sample times.
+    From each rotor's tables (:attr:`Basis.dwell_tables`): the displacement at
+    plane p is ``c_p (x_0 e^{mu t_i}) + q_p(t_i)`` at every sample time at once.
     """
     n = basis.steps
     e_tab, q_tab, qp_tab, rows_p, n_dwell = basis.dwell_tables
-    used, inverse = np.unique(cs.vi, return_inverse=True)
-    order = np.argsort(inverse, kind="stable")
-    counts = np.bincount(inverse)
-    first = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    rank = np.empty(cs.vi.size, int)
-    rank[order] = np.arange(cs.vi.size) - first[inverse[order]]
-    width = int(counts.max())
-    n_planes = rows_p.shape[1]
-    per = max(1, DWELL_BLOCK // width)
-    for g0 in range(0, used.size, per):
-        g = used[g0 : g0 + per]
-        cols = np.nonzero((inverse >= g0) & (inverse < g0 + g.size))[0]
-        gi, ri = inverse[cols] - g0, rank[cols]
-        a = np.zeros((g.size, width, n_planes, 4), complex)
-        a[gi, ri] = rows_p[cs.vi[cols]] * cs.x[:, cols].T[:, None, :]
-        u = a.reshape(g.size, width * n_planes, 4) @ e_tab[g].transpose(0, 2, 1)
-        u = u.reshape(g.size, width, n_planes, -1)
-        u += qp_tab[g].transpose(0, 2, 1)[:, None]
-        disp = np.abs(u).max(axis=(2, 3))  # (G, width)
-        ids = cs.ids[cols]
-        peak[ids] = np.maximum(peak[ids], disp[gi, ri])
+    for c0 in range(0, cs.vi.size, DWELL_BLOCK):
+        sl = slice(c0, c0 + DWELL_BLOCK)
+        v = cs.vi[sl]
+        a = rows_p[v] * cs.x[:, sl].T[:, None, :]  # (b, p, 4)
+        u = _combine(a, e_tab[v][:, None], qp_tab[v])  # (b, p, N)
+        ids = cs.ids[sl]
+        peak[ids] = np.maximum(peak[ids], np.abs(u).max(axis=(1, 2)))
     mine = np.nonzero(slot[cs.ids] >= 0)[0]
     if mine.size:
         v = cs.vi[mine]
         a2 = basis.hold_rows[v] * cs.x[:, mine].T[:, None, :]  # (K, 2, 4)
-        u2 = a2 @ e_tab[v].transpose(0, 2, 1) + q_tab[v].transpose(0, 2, 1)  # (K, 2, N)
+        u2 = _combine(a2, e_tab[v][:, None], q_tab[v])  # (K, 2, N)
         for c, k, uk in zip(cs.ids[mine], n_dwell[v], u2, strict=True):
             hist[slot[c], n : n + k] = uk[:, :k].T
+
+
+def _combine(a: ComplexArray, e: ComplexArray, q: ComplexArray) -> ComplexArray:
+    """``sum_m a[..., m] e[..., m, :] + q`` term by term (a product over 4 modes; no BLAS threads)."""
+    out: ComplexArray = a[..., 0, None] * e[..., 0, :] + q
+    for m in range(1, a.shape[-1]):
+        out += a[..., m, None] * e[..., m, :]
+    return out
 
 
 def dwell_tables(basis: Basis, variants: IntArray) -> tuple[ComplexArray, ComplexArray, BoolArray]:
