@@ -50,10 +50,10 @@ def quasi_static_peaks(stack: ramp.Stack, rated: FloatArray, *, points: int, str
 def quasi_static_passes(stack: ramp.Stack, rated: FloatArray, limit: FloatArray, *, points: int) -> BoolArray:
     """``quasi_static_peaks <= limit`` per rotor, shape (V,).
 
-    Every 8th speed first: a rotor failing there fails (those speeds are part
+    Every 32nd speed first: a rotor failing there fails (those speeds are part
     of the full set); only the others are evaluated at all ``points``.
     """
-    coarse = quasi_static_peaks(stack, rated, points=points, stride=8)
+    coarse = quasi_static_peaks(stack, rated, points=points, stride=32)
     out = np.zeros(stack.size, bool)
     rest = np.nonzero(~(coarse > limit))[0]
     if rest.size:
