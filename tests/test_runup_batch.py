@@ -188,3 +188,12 @@ def test_stopping_at_the_limit_keeps_the_verdicts(fan_fixed: Design) -> None:
     assert 5 < (full > limit).sum() < acc.size - 5
     np.testing.assert_array_equal(stopped > limit, full > limit)
     np.testing.assert_array_equal(stopped[full <= limit], full[full <= limit])
+
+
+def test_a_zero_acceleration_is_refused(fan_fixed: Design) -> None:
+    """As the former per-variant path: a located error, not a run-up of infinite duration."""
+    from ambdesign.errors import DesignError
+
+    d = dataclasses.replace(fan_fixed, runup=RunUp(acceleration=0.0))
+    with pytest.raises(DesignError, match="accelerations > 0"):
+        runup.analyse(d, Results(d))

@@ -616,6 +616,8 @@ def run(
     vi = np.asarray(variant, int)
     acc = np.asarray(acceleration, float)
     n_case, n = vi.size, basis.steps
+    if n_case == 0:
+        return Runs(np.zeros(0), {})
     lim = np.full(n_case, np.inf) if limit is None else np.asarray(limit, float)
     keep = list(keep)
     kept = np.zeros(n_case, bool)

@@ -551,7 +551,7 @@ def _runups(cases: Sequence[_Case], *, rtol: float) -> list[RunUp]:
         limit = np.array([c.limit for c in cs], float)
         basis = ramp.prepare(ramp.Stack.of([c.model for c in cs]), rated, steps=RAMP_STEPS)
         given = [k for k, c in enumerate(cs) if c.acceleration is not None]
-        extra = (np.array(given, int), np.array([cs[k].acceleration for k in given], float))
+        extra = (np.array(given, int), _accelerations(np.array([cs[k].acceleration for k in given], float)))
         passes = runup_search.quasi_static_passes(basis.stack, rated, limit, points=4000)
         minima, runs = _minimum(basis, limit, passes, settings, extra=extra)
         histories = {k: runs.history[e] for e, k in enumerate(given)}
