@@ -108,7 +108,20 @@ def locate(file: str, field: str) -> tuple[int | None, int | None]:
     return located.where(tuple(loc), key=True)
 
 
-def _build(located: Located, *, base: Path, allow_data_outside: bool = False) -> Design:
+def _build(
+    located: Located,
+    *,
+    base: Path,
+    allow_data_outside: bool = False,
+    prepared: Any = None,
+    memo: dict[Any, Any] | None = None,
+) -> Design:
+    """Validate and convert a spec (every problem found raises one :class:`SpecError`).
+
+    ``prepared`` is ``located.data`` with unchanged parts already validated
+    (:class:`ambdesign.spec.variants.VariantBuilder`); ``memo`` keeps the
+    conversion's file-system checks between variants of one spec.
+    """
     from ambdesign.spec.schema import Spec
     from ambdesign.units import flush_cache
 
@@ -116,7 +129,7 @@ def _build(located: Located, *, base: Path, allow_data_outside: bool = False) ->
         _LOCATED.pop(next(iter(_LOCATED)))
     _LOCATED[located.file] = located
     try:
-        spec = Spec.model_validate(located.data)
+        spec = Spec.model_validate(located.data if prepared is None else prepared)
     except ValidationError as exc:
         raise SpecError(_problems(exc, located)) from None
     finally:
@@ -125,7 +138,7 @@ def _build(located: Located, *, base: Path, allow_data_outside: bool = False) ->
 
     problems: list[Problem] = []
     design = to_design(
-        spec, located, base=base, problems=problems, allow_data_outside=allow_data_outside
+        spec, located, base=base, problems=problems, allow_data_outside=allow_data_outside, memo=memo
     )
     if problems:
         raise SpecError(problems)

@@ -7,9 +7,11 @@ did-you-mean) and gate limits (parsed in each gate's unit).
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 from pathlib import Path
+from typing import Any
 
 from ambdesign import model as m
 from ambdesign.errors import Problem
@@ -39,17 +41,28 @@ def _polymul(factors: list[float] | list[list[float]]) -> tuple[float, ...]:
 
 class _Ctx:
     def __init__(
-        self, located: Located, base: Path, problems: list[Problem], *, allow_data_outside: bool = False
+        self,
+        located: Located,
+        base: Path,
+        problems: list[Problem],
+        *,
+        allow_data_outside: bool = False,
+        memo: dict[Any, Any] | None = None,
     ) -> None:
         self.located = located
         self.base = base
         self.problems = problems
         self.allow_data_outside = allow_data_outside
         self.outside_data = False
+        self.memo = memo
 
     def problem(self, loc: Loc, msg: str, *, key: bool = False) -> None:
         line, col = self.located.where(loc, key=key)
         self.problems.append(Problem(self.located.file, line, col, dotted(loc), msg))
+
+    def replay(self, problems: list[Problem]) -> None:
+        """Problems found on another variant of this spec (same positions), in this one's file."""
+        self.problems.extend(dataclasses.replace(p, file=self.located.file) for p in problems)
 
 
 def _rings(
@@ -105,7 +118,26 @@ def _data_path(value: str | None, loc: Loc, ctx: _Ctx) -> str | None:
 
     Outside the folder only with ``allow_data_outside`` (``--allow-data-outside``);
     the spec's own text is quoted in messages, never the file's (docs/security.md).
+    With ``ctx.memo`` (variants of one spec: same folder, same option) the file
+    system is asked once per path and the outcome, problems included, replayed.
     """
+    if ctx.memo is None:
+        return _check_data_path(value, loc, ctx)
+    key = ("data_path", value, loc)
+    if key not in ctx.memo:
+        before, outside = len(ctx.problems), ctx.outside_data
+        ctx.outside_data = False
+        result = _check_data_path(value, loc, ctx)
+        ctx.memo[key] = (result, ctx.problems[before:], ctx.outside_data)
+        ctx.outside_data = outside or ctx.outside_data
+        return result
+    result, problems, was_outside = ctx.memo[key]
+    ctx.replay(problems)
+    ctx.outside_data = ctx.outside_data or was_outside
+    return result
+
+
+def _check_data_path(value: str | None, loc: Loc, ctx: _Ctx) -> str | None:
     import os
     import stat
 
@@ -152,6 +184,20 @@ def _data_path(value: str | None, loc: Loc, ctx: _Ctx) -> str | None:
 
 
 def _gates(spec: s.Spec, ctx: _Ctx) -> dict[str, m.GateConfig]:
+    """Gate settings; with ``ctx.memo`` converted once for equal ``spec.gates`` (problems replayed)."""
+    if ctx.memo is None:
+        return _convert_gates(spec, ctx)
+    known = ctx.memo.get("gates")
+    if known is not None and known[0] == spec.gates:
+        ctx.replay(known[2])
+        return dict(known[1])
+    before = len(ctx.problems)
+    out = _convert_gates(spec, ctx)
+    ctx.memo["gates"] = (spec.gates, dict(out), ctx.problems[before:])
+    return out
+
+
+def _convert_gates(spec: s.Spec, ctx: _Ctx) -> dict[str, m.GateConfig]:
     from ambdesign.gates import definitions
 
     defs = definitions()
@@ -185,12 +231,15 @@ def to_design(
     base: Path,
     problems: list[Problem],
     allow_data_outside: bool = False,
+    memo: dict[Any, Any] | None = None,
 ) -> m.Design:
     """Build the model from a validated spec; cross-section problems go to ``problems``.
 
     Data files must lie inside ``base`` (the spec's folder) unless ``allow_data_outside``.
+    ``memo`` (one dict per spec whose variants are built) keeps the file-system
+    checks of data paths and the converted gate settings between variants.
     """
-    ctx = _Ctx(located, base, problems, allow_data_outside=allow_data_outside)
+    ctx = _Ctx(located, base, problems, allow_data_outside=allow_data_outside, memo=memo)
     r = spec.rotor
     ecc = r.unbalance.eccentricity
     grade = r.unbalance.balance_grade
@@ -303,8 +352,6 @@ def to_design(
         ),
     )
     if ctx.outside_data:
-        import dataclasses
-
         measured = dataclasses.replace(measured, quote_content=False)
     c = spec.controller
     given = None

@@ -47,8 +47,13 @@ def Quantity(
 ) -> Any:
     """Annotated float type of the given physical kind with optional bounds."""
     k = KINDS[kind]
+    # text already converted by this field type -> its value (a variant study validates the same
+    # "4000 rpm" thousands of times); only values that passed every check are kept
+    known: dict[str, float] = {}
 
     def convert(value: Any) -> float:
+        if type(value) is str and value in known:
+            return known[value]
         try:
             v = to_si(value, kind)
         except UnitError as exc:
@@ -66,6 +71,10 @@ def Quantity(
                 f"instead received {shown(value)}"
                 + (f" (= {v:g}{si})" if isinstance(value, str) else "")
             )
+        if type(value) is str:
+            if len(known) >= 1024:
+                known.clear()
+            known[value] = v
         return v
 
     desc = (

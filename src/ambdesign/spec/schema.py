@@ -248,14 +248,17 @@ class StackSpec(_Section):
                 f"expected pitch >= height ({self.height:g} m) so rings do not overlap, "
                 f"instead received {self.pitch:g} m"
             )
-        if (self.z is None) == (self.bottom is None):
+        # whether z was given, not whether it is set: pydantic runs this validator again on a
+        # validated stack handed to it (spec.variants.VariantBuilder), whose z is then derived
+        given_z = "z" in self.model_fields_set
+        if given_z == (self.bottom is not None):
             raise ValueError(
                 "expected exactly one of z (the stack's centre) or bottom (its lower face), "
-                "instead received " + ("neither" if self.z is None else "both")
+                "instead received " + ("both" if given_z else "neither")
             )
         if self.bottom is not None:
             pitch = self.pitch if self.pitch is not None else self.height
-            # frozen model: fill the derived centre once, at validation
+            # frozen model: fill the derived centre at validation (the same value when run again)
             object.__setattr__(
                 self, "z", self.bottom + self.height / 2 + pitch * (self.count - 1) / 2
             )

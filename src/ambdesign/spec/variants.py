@@ -14,9 +14,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import yaml
+from pydantic import BaseModel
 
 if TYPE_CHECKING:
-    from ambdesign.model import PassiveBearing
+    from ambdesign.model import Design, PassiveBearing
+    from ambdesign.spec.yamlload import Located
 
 _SPLIT_PLUS = re.compile(r"(?<![eE])\+")
 
@@ -161,3 +163,137 @@ def set_path(data: dict[str, Any], path: str, value: Any) -> None:
                 node[k] = value
                 return
             node = node[k]
+
+
+class VariantBuilder:
+    """Designs of many variants of one valid spec, each validated like a spec the user wrote.
+
+    A variant is the spec's data with a few values changed (a new dict on the
+    path to each change, every other branch the very object of the spec's
+    data, as ``study.evaluate._with_values`` builds it). The whole variant goes
+    through ``Spec.model_validate`` and the conversion, as in ``check``, except
+    that each branch that *is* the spec's own (identity, not equality) and
+    validated to a spec section is handed to pydantic as that validated
+    section: pydantic takes an instance of a field's model as it is (models
+    do not revalidate instances), and the section's validators ran on the
+    same data when the spec was validated. Every section on the path to a
+    change is validated from its data again, with its validators, so an
+    invalid value gives the spec's located message. The conversion's
+    file-system checks of data paths, which no numeric value changes, are
+    made once (:func:`ambdesign.spec.convert.to_design` ``memo``).
+    tests/test_spec_variants.py compares designs and messages with the full
+    build on random variants.
+
+    Parameters
+    ----------
+    located : Located
+        The spec's data and positions (shared by every variant).
+    base : Path
+        The spec's folder (data paths resolve against it).
+    allow_data_outside : bool
+        As for :func:`ambdesign.spec.load_spec`.
+    """
+
+    def __init__(self, located: Located, *, base: Path, allow_data_outside: bool = False) -> None:
+        from pydantic import ValidationError
+
+        from ambdesign.spec.schema import Spec
+
+        self.located = located
+        self.base = base
+        self.allow_data_outside = allow_data_outside
+        self._memo: dict[Any, Any] = {}
+        try:
+            self._spec: Any = Spec.model_validate(located.data)
+        except ValidationError:
+            self._spec = None  # an invalid spec: every variant takes the full path (and its messages)
+
+    def design(self, data: Any, *, label: str) -> Design:
+        """The design of the variant with spec data ``data``, named ``label`` in messages.
+
+        Raises
+        ------
+        SpecError
+            The variant is invalid (the messages of the full build).
+        """
+        from ambdesign.spec import _build
+        from ambdesign.spec.yamlload import Located
+
+        located = Located(data, self.located.positions, self.located.key_positions, label)
+        prepared = None if self._spec is None else _shared(data, self.located.data, self._spec)
+        return _build(
+            located, base=self.base, allow_data_outside=self.allow_data_outside,
+            prepared=prepared, memo=self._memo,
+        )
+
+
+def _shared(raw: Any, nominal: Any, valid: Any) -> Any:
+    """``raw`` with every branch that is ``nominal``'s own replaced by its validated section.
+
+    ``valid`` is what ``nominal`` validated to. A branch is replaced only when
+    it is the nominal's very object and validated to a model (or a list or
+    mapping of models); on the path to a change the data is kept and walked.
+    """
+    if raw is nominal:
+        return _validated(raw, valid)
+    if isinstance(raw, dict) and isinstance(nominal, dict):
+        if isinstance(valid, BaseModel):
+            attrs = _attributes(type(valid), raw)
+            return {
+                k: _shared(v, nominal[k], getattr(valid, attrs[k])) if k in attrs and k in nominal else v
+                for k, v in raw.items()
+            }
+        if isinstance(valid, dict) and valid.keys() == nominal.keys():
+            return {k: _shared(v, nominal[k], valid[k]) if k in nominal else v for k, v in raw.items()}
+        return raw
+    if (
+        isinstance(raw, list)
+        and isinstance(nominal, list)
+        and isinstance(valid, list)
+        and len(raw) == len(nominal) == len(valid)
+    ):
+        return [_shared(v, n, w) for v, n, w in zip(raw, nominal, valid, strict=True)]
+    return raw
+
+
+def _validated(raw: Any, valid: Any) -> Any:
+    """The validated form of an unchanged branch when it is a model (or models), else the data."""
+    if isinstance(valid, BaseModel):
+        return valid
+    if (
+        isinstance(raw, list)
+        and isinstance(valid, list)
+        and len(raw) == len(valid)
+        and valid
+        and all(isinstance(x, BaseModel) for x in valid)
+    ):
+        return list(valid)
+    if (
+        isinstance(raw, dict)
+        and isinstance(valid, dict)
+        and raw.keys() == valid.keys()
+        and valid
+        and all(isinstance(x, BaseModel) for x in valid.values())
+    ):
+        return dict(valid)
+    return raw
+
+
+def _attributes(cls: Any, raw: dict[str, Any]) -> dict[str, str]:
+    """Data key -> attribute of the model's fields, for keys naming exactly one field once."""
+    key = (cls, tuple(raw))
+    out = _ATTRIBUTES.get(key)
+    if out is None:
+        out = {}
+        for name, f in cls.model_fields.items():
+            keys = [k for k in {name, f.alias or name} if k in raw]
+            if len(keys) == 1:
+                out[keys[0]] = name
+        if len(_ATTRIBUTES) > 256:
+            _ATTRIBUTES.clear()
+        _ATTRIBUTES[key] = out
+    return out
+
+
+#: (model class, data keys) -> data key -> attribute (for :func:`_attributes`)
+_ATTRIBUTES: dict[tuple[Any, tuple[str, ...]], dict[str, str]] = {}

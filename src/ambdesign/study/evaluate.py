@@ -72,15 +72,31 @@ def _with_values(
     return out
 
 
-def variant_design(study: Study, values: FloatArray, *, label: str) -> Any:
-    """The design of one variant (raises :class:`~ambdesign.errors.SpecError` when invalid)."""
-    from ambdesign.spec import _build
-    from ambdesign.spec.yamlload import Located
+#: the variant builder of the studies evaluated lately (by identity: a study holds unhashable data)
+_BUILDERS: list[tuple[Study, Any]] = []
 
-    src = study.spec_data
-    data = _with_values(src.data, [p.loc for p in study.parameters], values)
-    located = Located(data, src.positions, src.key_positions, label)
-    return _build(located, base=study.spec_path.resolve().parent, allow_data_outside=study.allow_data_outside)
+
+def _builder(study: Study) -> Any:
+    from ambdesign.spec.variants import VariantBuilder
+
+    for known, builder in _BUILDERS:
+        if known is study:
+            return builder
+    builder = VariantBuilder(
+        study.spec_data, base=study.spec_path.resolve().parent, allow_data_outside=study.allow_data_outside
+    )
+    _BUILDERS[:] = [*_BUILDERS[-3:], (study, builder)]
+    return builder
+
+
+def variant_design(study: Study, values: FloatArray, *, label: str) -> Any:
+    """The design of one variant (raises :class:`~ambdesign.errors.SpecError` when invalid).
+
+    Validated like a spec the user wrote, the unchanged sections shared with the
+    study's spec (:class:`~ambdesign.spec.variants.VariantBuilder`).
+    """
+    data = _with_values(study.spec_data.data, [p.loc for p in study.parameters], values)
+    return _builder(study).design(data, label=label)
 
 
 def variant_spec_text(study: Study, values: FloatArray) -> str:
