@@ -39,6 +39,7 @@ eq. 6-7 and Table 2.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any, Literal
 
@@ -304,7 +305,20 @@ def current_for_force(active: ActiveBearing, pull: ArrayLike, gap: ArrayLike) ->
     ndarray
         Current [A].
     """
-    c, a, mmf0, kN = law_constants(active, None, None)
+    return current_for_force_law(law_constants(active, None, None), pull, gap)
+
+
+def current_for_force_law(constants: Any, pull: ArrayLike, gap: ArrayLike) -> FloatArray:
+    """:func:`current_for_force` from the law's constants (:func:`law_constants`).
+
+    Parameters
+    ----------
+    constants : (c, a, mmf0, kN)
+        Floats, or arrays broadcast against ``pull`` and ``gap`` (one per variant).
+    pull, gap : array_like
+        As for :func:`current_for_force`.
+    """
+    c, a, mmf0, kN = constants
     f = np.asarray(pull, dtype=float)
     z = np.asarray(gap, dtype=float)
     with np.errstate(invalid="ignore"):
@@ -330,18 +344,49 @@ def linearise(active: ActiveBearing, *, gap: float | None = None) -> ActuatorLin
     ----------
     Yeh et al. (2015), eq. 7 (k_i, k_s, F_b below it).
     """
-    z0 = active.nominal_gap if gap is None else float(gap)
-    c, a, mmf0, kN = law_constants(active, None, None)
+    return linearise_batch([active], gaps=None if gap is None else [float(gap)])[0]
+
+
+def linearise_batch(
+    actives: Sequence[ActiveBearing], *, gaps: Sequence[float] | None = None
+) -> list[ActuatorLinearisation]:
+    """:func:`linearise` of many actuators at once (eq. 7 over a leading axis of variants).
+
+    Parameters
+    ----------
+    actives : sequence of ActiveBearing, length n
+    gaps : sequence of float, length n, optional
+        Gaps z0 [m]; each bearing's nominal gap when omitted.
+
+    Returns
+    -------
+    list of ActuatorLinearisation, length n
+    """
+    c, a, mmf0, kN = law_constants_batch(actives)
+    z0 = np.array([ab.nominal_gap for ab in actives] if gaps is None else gaps, dtype=float)
     u = z0 + a
     bias = c * mmf0**2 / u**2
-    return ActuatorLinearisation(
-        current_gain=2.0 * c * kN * mmf0 / u**2,
-        negative_stiffness=2.0 * bias / u,
-        bias_force=bias,
-        gap=z0,
-        leakage_factor=active.leakage_factor,
-        current_factor=active.current_factor,
-    )
+    gain = 2.0 * c * kN * mmf0 / u**2
+    stiffness = 2.0 * bias / u
+    return [
+        ActuatorLinearisation(
+            current_gain=float(gain[k]),
+            negative_stiffness=float(stiffness[k]),
+            bias_force=float(bias[k]),
+            gap=float(z0[k]),
+            leakage_factor=ab.leakage_factor,
+            current_factor=ab.current_factor,
+        )
+        for k, ab in enumerate(actives)
+    ]
+
+
+def law_constants_batch(
+    actives: Sequence[ActiveBearing],
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """:func:`law_constants` of many actuators as arrays, shape (n,) each (c, a, mmf0, kN)."""
+    rows = np.array([law_constants(ab) for ab in actives], dtype=float).reshape(-1, 4)
+    return rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3]
 
 
 def force_curves(
@@ -513,4 +558,9 @@ def fit_force(
 
 def analyse(design: Design, results: Any) -> ActuatorLinearisation:
     """Analysis entry point "actuator": the linearisation at the nominal gap."""
-    return linearise(design.active_bearing)
+    return analyse_batch([design], [results])[0]
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[ActuatorLinearisation]:
+    """Batch entry point of "actuator" (:data:`ambdesign.analyses.BATCHED`)."""
+    return linearise_batch([d.active_bearing for d in designs])

@@ -30,6 +30,7 @@ axial instabilities 26,300 and 74,400 N/m), sec. 4.1 (F_b, eq. 7-8), sec. 5
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any, Literal
 
@@ -39,8 +40,10 @@ from numpy.typing import ArrayLike, NDArray
 from ambdesign.axial.actuator import (
     ActuatorLinearisation,
     current_for_force,
+    current_for_force_law,
     force,
     law_constants,
+    law_constants_batch,
     linearise,
 )
 from ambdesign.constants import GRAVITY
@@ -199,8 +202,8 @@ def equilibrium_gap(
     (a = eta l / mu_r) the residual ``h(u) = F_req + k_p (u - u0) - C / u^2``
     is increasing and concave for u > 0 (k_p >= 0), so its root is unique
     and Newton's method started left of it (h < 0, found by halving u)
-    converges monotonically; batched over currents. (With k_p < 0, h stays
-    concave and the root at the smaller gap is found.)
+    converges monotonically; batched over currents (:func:`equilibrium_u`).
+    (With k_p < 0, h stays concave and the root at the smaller gap is found.)
 
     Parameters
     ----------
@@ -223,27 +226,57 @@ def equilibrium_gap(
     c, a, mmf0, kN = law_constants(active, None, None)
     i = np.atleast_1d(np.asarray(current, dtype=float))
     C = c * (kN * i + mmf0) ** 2
-    u0 = z0 + a
-    kp = float(passive_stiffness)
+    u = equilibrium_u(
+        C, np.asarray(required_pull, dtype=float), np.asarray(float(passive_stiffness)), np.asarray(z0 + a)
+    )
+    return np.where(np.isfinite(u), u - a, np.nan)
+
+
+def equilibrium_u(
+    C: FloatArray, required_pull: FloatArray, passive_stiffness: FloatArray, u0: FloatArray
+) -> FloatArray:
+    """Root u = z + a of ``h(u) = F_req + k_p (u - u0) - C / u^2``, element by element.
+
+    The method of :func:`equilibrium_gap`: halve u from u0 until h(u) <= 0,
+    then Newton. Each element stops on its own (its step below 1e-14 u), so
+    an element's root does not depend on what else is solved with it: one
+    design or a chunk of variants give the same numbers.
+
+    Parameters
+    ----------
+    C : ndarray
+        c (kN i + mmf0)^2 [N m^2], broadcast against the others.
+    required_pull, passive_stiffness, u0 : ndarray
+        F_req [N], k_p [N/m], z0 + a [m]; broadcast against ``C`` (one per variant).
+
+    Returns
+    -------
+    ndarray, shape broadcast(C, ...)
+        u [m]; NaN where no root with u > 0 was found.
+    """
+    shape = np.broadcast_shapes(C.shape, required_pull.shape, passive_stiffness.shape, u0.shape)
+    C, F, kp, u0 = (np.broadcast_to(x, shape) for x in (C, required_pull, passive_stiffness, u0))
 
     def h(u: FloatArray) -> FloatArray:
-        return np.asarray(required_pull + kp * (u - u0) - C / u**2)
+        return np.asarray(F + kp * (u - u0) - C / u**2)
 
-    u = np.full_like(C, u0)
+    u = np.array(u0, dtype=float)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         for _ in range(_HALVINGS):
             pos = h(u) > 0
             if not pos.any():
                 break
             u = np.where(pos, 0.5 * u, u)
+        done = np.zeros(shape, dtype=bool)
         for _ in range(_NEWTON_STEPS):
             step = h(u) / (kp + 2.0 * C / u**3)
-            u = u - step
-            if np.all(~np.isfinite(step) | (np.abs(step) <= 1e-14 * np.abs(u))):
+            u = np.where(done, u, u - step)
+            done |= ~np.isfinite(step) | (np.abs(step) <= 1e-14 * np.abs(u))
+            if done.all():
                 break
         # without a root (k_p <= 0 and nothing to pull against) Newton runs away: NaN
-        ok = np.isfinite(u) & (np.abs(h(u)) <= 1e-9 * (abs(required_pull) + abs(kp) * u0 + C / u**2))
-    return np.where(ok & (u > 0), u - a, np.nan)
+        ok = np.isfinite(u) & (np.abs(h(u)) <= 1e-9 * (np.abs(F) + np.abs(kp) * u0 + C / u**2))
+    return np.where(ok & (u > 0), u, np.nan)
 
 
 def axial_budget(
@@ -269,10 +302,81 @@ def axial_budget(
     -------
     AxialBudget
     """
-    ab = design.active_bearing
+    return axial_budget_batch(
+        [design], bearings=[bearings], linearisations=[linearisation], target_current=target_current
+    )[0]
+
+
+def axial_budget_batch(
+    designs: Sequence[Design],
+    *,
+    bearings: Sequence[BearingTotals],
+    linearisations: Sequence[ActuatorLinearisation | None],
+    target_current: float = PAPER_STEADY_CURRENT,
+) -> list[AxialBudget]:
+    """:func:`axial_budget` of many designs, the equilibria solved over a leading axis of variants.
+
+    Parameters
+    ----------
+    designs, bearings, linearisations : sequences of length n
+        As for :func:`axial_budget`, one per variant.
+    target_current : float
+        Steady current to reach by moving the gap [A].
+
+    Returns
+    -------
+    list of AxialBudget, length n
+    """
+    actives = [d.active_bearing for d in designs]
+    lins = [linearise(ab) if lin is None else lin for ab, lin in zip(actives, linearisations, strict=True)]
+    weights = [-d.rotor.mass * GRAVITY for d in designs]
+    kp = np.array([b.axial_instability for b in bearings], dtype=float)
+    required = np.array([b.axial_force + w for b, w in zip(bearings, weights, strict=True)], dtype=float)
+    z0 = np.array([ab.nominal_gap for ab in actives], dtype=float)
+    law = law_constants_batch(actives)
+    c, a, mmf0, kN = law
+    one_way = required > 0
+    steady = np.where(one_way, current_for_force_law(law, required, z0), np.nan)
+    # the zero-current gap and the gaps of -+target current, one (n, 3) solve
+    i = np.array([0.0, -target_current, target_current])
+    C = c[:, None] * (kN[:, None] * i + mmf0[:, None]) ** 2
+    u = equilibrium_u(C, required[:, None], kp[:, None], (z0 + a)[:, None])
+    gaps = np.where(np.isfinite(u), u - a[:, None], np.nan)
+    fixed = _fixed_passive_gaps(law, required, target_current)
+    out = []
+    for k, (ab, b, lin, weight) in enumerate(zip(actives, bearings, lins, weights, strict=True)):
+        out.append(
+            _budget(
+                ab,
+                b,
+                lin,
+                weight=weight,
+                required=float(required[k]),
+                steady=float(steady[k]),
+                zc=float(gaps[k, 0]),
+                target_gaps=(float(gaps[k, 1]), float(gaps[k, 2])),
+                fixed_gaps=(float(fixed[k, 0]), float(fixed[k, 1])),
+                target_current=target_current,
+            )
+        )
+    return out
+
+
+def _budget(
+    ab: ActiveBearing,
+    bearings: BearingTotals,
+    lin: ActuatorLinearisation,
+    *,
+    weight: float,
+    required: float,
+    steady: float,
+    zc: float,
+    target_gaps: tuple[float, float],
+    fixed_gaps: tuple[float, float],
+    target_current: float,
+) -> AxialBudget:
+    """One variant's budget from its solved equilibria."""
     z0 = ab.nominal_gap
-    lin = linearise(ab) if linearisation is None else linearisation
-    weight = -design.rotor.mass * GRAVITY
     forces = [
         AxialForce(f"passive {p.name}", p.axial_force, _direction(p.axial_force), p.source)
         for p in bearings.passive
@@ -284,18 +388,9 @@ def axial_budget(
     ]
     stiffnesses.append(AxialStiffness("actuator negative stiffness", lin.negative_stiffness, "eq. 7, k_s"))
     kp = bearings.axial_instability
-    required = bearings.axial_force + weight
     net0 = required - lin.bias_force
-    one_way = required > 0
-    steady = float(current_for_force(ab, required, z0)) if one_way else float("nan")
     headroom = ab.current_limit - abs(steady)
-    zc = float(equilibrium_gap(ab, 0.0, required_pull=required, passive_stiffness=kp, nominal_gap=z0)[0])
-    lo, hi = (
-        float(x)
-        for x in equilibrium_gap(
-            ab, [-target_current, target_current], required_pull=required, passive_stiffness=kp
-        )
-    )
+    lo, hi = target_gaps
     if steady > target_current:
         shift = hi - z0
     elif steady < -target_current:
@@ -307,7 +402,7 @@ def axial_budget(
         forces=tuple(forces),
         stiffnesses=tuple(stiffnesses),
         required_pull=required,
-        pulls_one_way=bool(one_way),
+        pulls_one_way=required > 0,
         net_force_zero_current=net0,
         passive_stiffness=kp,
         total_stiffness=kp + lin.negative_stiffness,
@@ -324,7 +419,7 @@ def axial_budget(
         target_current=target_current,
         target_gap_range=(lo, hi),
         target_gap_shift=shift,
-        target_gap_range_fixed_passive=fixed_passive_gap_range(ab, required, target_current),
+        target_gap_range_fixed_passive=fixed_gaps,
     )
 
 
@@ -341,12 +436,18 @@ def fixed_passive_gap_range(
     (float, float)
         Gaps [m] for -target and +target (NaN when F_req <= 0).
     """
-    if required_pull <= 0:
-        return (float("nan"), float("nan"))
-    c, a, mmf0, kN = law_constants(active, None, None)
+    gaps = _fixed_passive_gaps(law_constants(active, None, None), np.array([required_pull]), target_current)
+    return (float(gaps[0, 0]), float(gaps[0, 1]))
+
+
+def _fixed_passive_gaps(law: Any, required_pull: FloatArray, target_current: float) -> FloatArray:
+    """:func:`fixed_passive_gap_range` over variants: law constants and pulls shape (n,) -> (n, 2)."""
+    c, a, mmf0, kN = (np.asarray(x, dtype=float).reshape(-1, 1) for x in law)
     i = np.array([-target_current, target_current])
-    gaps = np.abs(kN * i + mmf0) * np.sqrt(c / required_pull) - a
-    return (float(gaps[0]), float(gaps[1]))
+    F = required_pull.reshape(-1, 1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gaps = np.abs(kN * i + mmf0) * np.sqrt(c / F) - a
+    return np.where(F > 0, gaps, np.nan)
 
 
 def steady_current_at(budget: AxialBudget, active: ActiveBearing, gap: ArrayLike) -> FloatArray:
@@ -369,8 +470,17 @@ def residual_force(
 
 
 def analyse(design: Design, results: Any) -> AxialBudget:
-    """Analysis entry point "budget"."""
-    return axial_budget(design, bearings=results["bearings"], linearisation=results["actuator"])
+    """Analysis entry point "budget" (the batch of one)."""
+    return analyse_batch([design], [results])[0]
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[AxialBudget]:
+    """Batch entry point of "budget" (:data:`ambdesign.analyses.BATCHED`)."""
+    return axial_budget_batch(
+        designs,
+        bearings=[r["bearings"] for r in results],
+        linearisations=[r["actuator"] for r in results],
+    )
 
 
 def budget_force_curves(design: Design, budget: AxialBudget) -> Any:

@@ -30,6 +30,7 @@ Yeh et al. (2015), eq. 8 (axial dynamics), eq. 9 (printed physics model
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -182,33 +183,109 @@ def compare(
         ``response_difference(_frequency)`` of :class:`PlantResult` plus
         ``aligned`` (the sign-aligned identified TransferFunction).
     """
-    num_p, den_p = physics_tf
-    g_ph = float(num_p[-1] / den_p[-1])
-    g_id = _static_gain(identified)
-    flipped = (g_id > 0) != (g_ph > 0)
-    sign = -1.0 if flipped else 1.0
-    aligned = TransferFunction(tuple(sign * x for x in identified.num), tuple(identified.den))
-    poles_id = np.roots(np.asarray(identified.den, dtype=float))
-    unstable = poles_id[(poles_id.real > 0) & (np.abs(poles_id.imag) <= 1e-9 * np.abs(poles_id))]
-    p_id = float(unstable.real.max()) if unstable.size else float("nan")
+    num_p, den_p = (np.asarray(x, dtype=float) for x in physics_tf)
     poles_ph = np.roots(den_p)
-    real_ph = poles_ph[(poles_ph.real > 0) & (np.abs(poles_ph.imag) <= 1e-9 * np.abs(poles_ph))]
-    p_ph = float(real_ph.real.max()) if real_ph.size else float("nan")
-    s = 2j * np.pi * np.asarray(frequency, dtype=float)
-    G_ph = np.polyval(num_p, s) / np.polyval(den_p, s)
-    G_id = np.polyval(aligned.num, s) / np.polyval(aligned.den, s)
-    diff = np.abs(G_id - G_ph) / np.abs(G_ph)
-    k = int(np.argmax(diff))
-    return {
-        "identified_dcgain": g_id,
-        "identified_sign_flipped": bool(flipped),
-        "identified_unstable_pole": p_id,
-        "gain_ratio": abs(g_id) / abs(g_ph),
-        "pole_ratio": p_id / p_ph,
-        "response_difference": float(diff[k]),
-        "response_difference_frequency": float(frequency[k]),
-        "aligned": aligned,
-    }
+    return _Identified(identified, np.asarray(frequency, dtype=float)).compare(
+        num_p[None, :], den_p[None, :], [poles_ph]
+    )[0]
+
+
+class _Identified:
+    """The identified model's side of :func:`compare`, computed once for every variant that shares it.
+
+    Its static gain, unstable pole, sign-aligned model and response depend
+    only on the identified coefficients and the frequencies, which a study's
+    variants share unless a parameter changes them.
+    """
+
+    def __init__(self, identified: TransferFunction, frequency: FloatArray) -> None:
+        self.tf = identified
+        self.frequency = frequency
+        self.gain = _static_gain(identified)
+        poles = np.roots(np.asarray(identified.den, dtype=float))
+        self.pole = _unstable_pole(poles)
+        self.s = 2j * np.pi * frequency
+        self._aligned: dict[bool, tuple[TransferFunction, Any, StateSpace | None]] = {}
+
+    def aligned(self, flipped: bool) -> tuple[TransferFunction, Any]:
+        """The model in the physics sign and its response at ``frequency``."""
+        if flipped not in self._aligned:
+            sign = -1.0 if flipped else 1.0
+            tf = TransferFunction(tuple(sign * x for x in self.tf.num), tuple(self.tf.den))
+            self._aligned[flipped] = (tf, np.polyval(tf.num, self.s) / np.polyval(tf.den, self.s), None)
+        tf, response, _ = self._aligned[flipped]
+        return tf, response
+
+    def state_space(self, flipped: bool) -> StateSpace:
+        """The aligned model's realisation (one object for every variant: it is read-only)."""
+        tf, response, ss = self._aligned[flipped]
+        if ss is None:
+            ss = tf2ss(tf.num, tf.den)
+            self._aligned[flipped] = (tf, response, ss)
+        return ss
+
+    def compare(self, num_p: FloatArray, den_p: FloatArray, poles_ph: Any) -> list[dict[str, Any]]:
+        """:func:`compare` for physics plants stacked along a leading axis.
+
+        Parameters
+        ----------
+        num_p, den_p : ndarray, shape (n, q), (n, r)
+            Physics coefficients, one row per variant.
+        poles_ph : sequence of ndarray, length n
+            The roots of each ``den_p`` row (``np.roots``).
+        """
+        G_ph = _polyval_rows(num_p, self.s) / _polyval_rows(den_p, self.s)
+        g_ph = [float(num_p[k, -1] / den_p[k, -1]) for k in range(num_p.shape[0])]
+        flipped = np.array([(self.gain > 0) != (g > 0) for g in g_ph], dtype=bool)
+        G_id = np.empty_like(G_ph)
+        for sign in (False, True):
+            if np.any(flipped == sign):
+                G_id[flipped == sign] = self.aligned(sign)[1]
+        diff = np.abs(G_id - G_ph) / np.abs(G_ph)
+        worst = np.argmax(diff, axis=1)
+        return [
+            {
+                "identified_dcgain": self.gain,
+                "identified_sign_flipped": bool(flipped[k]),
+                "identified_unstable_pole": self.pole,
+                "gain_ratio": abs(self.gain) / abs(g_ph[k]),
+                "pole_ratio": self.pole / _unstable_pole(poles_ph[k]),
+                "response_difference": float(diff[k, j]),
+                "response_difference_frequency": float(self.frequency[j]),
+                "aligned": self.aligned(bool(flipped[k]))[0],
+            }
+            for k, j in enumerate(worst)
+        ]
+
+
+def _unstable_pole(poles: Any) -> float:
+    """Largest positive real pole [rad/s] (NaN when none)."""
+    unstable = poles[(poles.real > 0) & (np.abs(poles.imag) <= 1e-9 * np.abs(poles))]
+    return float(unstable.real.max()) if unstable.size else float("nan")
+
+
+def _polyval_rows(p: FloatArray, x: Any) -> Any:
+    """``np.polyval(p[k], x)`` for every row k at once (the same Horner steps), shape (n, len(x))."""
+    y = np.zeros((p.shape[0], *np.shape(x)), dtype=np.result_type(p, x))
+    for j in range(p.shape[1]):
+        y = y * x + p[:, j : j + 1]
+    return y
+
+
+def _physics_poles(den: FloatArray) -> list[Any]:
+    """``np.roots`` of every row of ``den`` (shape (n, 3), non-zero leading terms), by one stacked solve.
+
+    np.roots takes the eigenvalues of the companion matrix (first row
+    ``-den[1:] / den[0]``, ones below the diagonal); the same matrices,
+    stacked, give the same eigenvalues. A row with a zero constant term
+    (k_s + k_p = 0, which np.roots drops) takes np.roots itself.
+    """
+    n = den.shape[0]
+    A = np.zeros((n, 2, 2))
+    A[:, 0, :] = -den[:, 1:] / den[:, :1]
+    A[:, 1, 0] = 1.0
+    w = np.linalg.eigvals(A) if n else np.zeros((0, 2))
+    return [w[k] if den[k, -1] != 0 else np.roots(den[k]) for k in range(n)]
 
 
 def axial_plant(
@@ -240,54 +317,121 @@ def axial_plant(
         ``plant.source`` is "identified" but no identified model is given, or
         the identified model has no finite static gain.
     """
-    m = design.rotor.mass
-    k_tot = negative_stiffness + passive_stiffness
-    num_p = np.array([-current_gain])
-    den_p = np.array([m, 0.0, -k_tot])
-    ph = physics_plant(m, current_gain, k_tot)
-    fields: dict[str, Any] = {}
-    ident: StateSpace | None = None
-    tf = design.plant.identified
-    if tf is not None:
-        an = design.analysis
-        freq = np.geomspace(an.frequency_min, an.frequency_max, min(an.frequency_points, 400))
-        fields = compare((num_p, den_p), tf, freq)
-        aligned = fields.pop("aligned")
-        ident = tf2ss(aligned.num, aligned.den)
-        fields["identified_num"] = tuple(float(x) for x in tf.num)
-        fields["identified_den"] = tuple(float(x) for x in tf.den)
-    if design.plant.source == "identified":
-        if ident is None:
-            raise DesignError(
-                "expected plant.identified when plant.source is 'identified', instead received none"
-            )
-        nominal = ident
-    else:
-        nominal = ph
-    return PlantResult(
-        source=design.plant.source,
-        nominal=nominal,
-        physics=ph,
-        identified=ident,
-        mass=m,
-        current_gain=current_gain,
-        negative_stiffness=negative_stiffness,
-        passive_stiffness=passive_stiffness,
-        total_stiffness=k_tot,
-        physics_num=tuple(float(x) for x in num_p),
-        physics_den=tuple(float(x) for x in den_p),
-        physics_dcgain=current_gain / k_tot,
-        physics_unstable_pole=math.sqrt(k_tot / m) if k_tot > 0 else float("nan"),
-        **fields,
+    return axial_plant_batch(
+        [design],
+        current_gains=[current_gain],
+        negative_stiffnesses=[negative_stiffness],
+        passive_stiffnesses=[passive_stiffness],
+    )[0]
+
+
+def axial_plant_batch(
+    designs: Sequence[Design],
+    *,
+    current_gains: Sequence[float],
+    negative_stiffnesses: Sequence[float],
+    passive_stiffnesses: Sequence[float],
+) -> list[PlantResult]:
+    """:func:`axial_plant` of many designs over a leading axis of variants.
+
+    The physics models, their poles and responses are stacked; the
+    identified model's side is computed once for the variants that share
+    exactly its inputs (coefficients and frequency grid).
+
+    Parameters
+    ----------
+    designs : sequence of Design, length n
+    current_gains, negative_stiffnesses, passive_stiffnesses : sequences of float, length n
+        As for :func:`axial_plant`, one per variant.
+
+    Returns
+    -------
+    list of PlantResult, length n
+
+    Raises
+    ------
+    DesignError
+        As :func:`axial_plant`, for any variant.
+    """
+    n = len(designs)
+    m = np.array([d.rotor.mass for d in designs], dtype=float)
+    ki = np.array(current_gains, dtype=float)
+    k_tot = np.array(
+        [ks + kp for ks, kp in zip(negative_stiffnesses, passive_stiffnesses, strict=True)], dtype=float
     )
+    num_p = -ki[:, None]
+    den_p = np.stack([m, np.zeros(n), -k_tot], axis=1)
+    A = np.zeros((n, 2, 2))
+    A[:, 0, 1] = 1.0
+    A[:, 1, 0] = k_tot / m
+    B = np.zeros((n, 2, 1))
+    B[:, 1, 0] = -ki / m
+    C, D = np.array([[1.0, 0.0]]), np.zeros((1, 1))
+    fields: list[dict[str, Any]] = [{} for _ in range(n)]
+    ident: list[StateSpace | None] = [None] * n
+    groups: dict[Any, list[int]] = {}
+    for k, d in enumerate(designs):
+        tf, an = d.plant.identified, d.analysis
+        if tf is not None:
+            key = (tf.num, tf.den, an.frequency_min, an.frequency_max, an.frequency_points)
+            groups.setdefault(key, []).append(k)
+    for key, members in groups.items():
+        tf = designs[members[0]].plant.identified
+        assert tf is not None
+        f_min, f_max, points = key[2:]
+        side = _Identified(tf, np.geomspace(f_min, f_max, min(points, 400)))
+        rows = np.array(members)
+        compared = side.compare(num_p[rows], den_p[rows], _physics_poles(den_p[rows]))
+        for k, found in zip(members, compared, strict=True):
+            ident[k] = side.state_space(found["identified_sign_flipped"])
+            found.pop("aligned")
+            found["identified_num"] = tuple(float(x) for x in tf.num)
+            found["identified_den"] = tuple(float(x) for x in tf.den)
+            fields[k] = found
+    out = []
+    for k, d in enumerate(designs):
+        ph = StateSpace(A[k], B[k], C, D)
+        if d.plant.source == "identified":
+            nominal = ident[k]
+            if nominal is None:
+                raise DesignError(
+                    "expected plant.identified when plant.source is 'identified', instead received none"
+                )
+        else:
+            nominal = ph
+        mk, kt, gain = d.rotor.mass, float(k_tot[k]), float(current_gains[k])
+        out.append(
+            PlantResult(
+                source=d.plant.source,
+                nominal=nominal,
+                physics=ph,
+                identified=ident[k],
+                mass=mk,
+                current_gain=gain,
+                negative_stiffness=negative_stiffnesses[k],
+                passive_stiffness=passive_stiffnesses[k],
+                total_stiffness=kt,
+                physics_num=(float(num_p[k, 0]),),
+                physics_den=tuple(float(x) for x in den_p[k]),
+                physics_dcgain=gain / kt,
+                physics_unstable_pole=math.sqrt(kt / mk) if kt > 0 else float("nan"),
+                **fields[k],
+            )
+        )
+    return out
 
 
 def analyse(design: Design, results: Any) -> PlantResult:
-    """Analysis entry point "plant"."""
-    lin = results["actuator"]
-    return axial_plant(
-        design,
-        current_gain=lin.current_gain,
-        negative_stiffness=lin.negative_stiffness,
-        passive_stiffness=results["bearings"].axial_instability,
+    """Analysis entry point "plant" (the batch of one)."""
+    return analyse_batch([design], [results])[0]
+
+
+def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[PlantResult]:
+    """Batch entry point of "plant" (:data:`ambdesign.analyses.BATCHED`)."""
+    lins = [r["actuator"] for r in results]
+    return axial_plant_batch(
+        designs,
+        current_gains=[lin.current_gain for lin in lins],
+        negative_stiffnesses=[lin.negative_stiffness for lin in lins],
+        passive_stiffnesses=[r["bearings"].axial_instability for r in results],
     )
