@@ -131,3 +131,44 @@ def test_plant_batch_shares_the_identified_model_only_between_equal_inputs(fan_d
     # a coarser grid finds its largest difference on its own grid
     f = np.geomspace(2.0, designs[11].analysis.frequency_max, 150)
     assert plants[11].response_difference_frequency in f
+
+
+def test_budget_target_gaps_are_the_equilibria_of_the_target_current_alone(fan_design: Design) -> None:
+    # the steady-current gate reads the budget's target gaps when its limit is the budget's target:
+    # each element of the budget's (n, 3) solve stops on its own step, so they are exactly the
+    # roots a solve of -+target alone finds (compared with ==, not a tolerance)
+    from ambdesign.axial.budget import equilibrium_gap
+
+    designs = _variants(fan_design)
+    batch = [Results(d) for d in designs]
+    compute_batch(batch, ["budget"])
+    for d, r in zip(designs, batch, strict=True):
+        b = r["budget"]
+        t = b.target_current
+        alone = equilibrium_gap(
+            d.active_bearing, [-t, t], required_pull=b.required_pull, passive_stiffness=b.passive_stiffness
+        )
+        np.testing.assert_array_equal(np.array(b.target_gap_range), alone)
+
+
+def test_steady_current_gate_with_its_own_limit_solves_its_gaps(fan_design: Design) -> None:
+    from ambdesign.axial.budget import equilibrium_gap
+    from ambdesign.gates import evaluate
+    from ambdesign.model import GateConfig
+
+    limit = 0.4  # not the budget's 0.1 A target: the gate solves -+0.4 A itself
+    design = dataclasses.replace(
+        fan_design, gates={**fan_design.gates, "steady-current": GateConfig(limit=limit, reason="test")}
+    )
+    r = Results(design)
+    (g,) = evaluate(design, r, only={"steady-current"})
+    b = r["budget"]
+    lo, hi = equilibrium_gap(
+        design.active_bearing, [-limit, limit], required_pull=b.required_pull,
+        passive_stiffness=b.passive_stiffness,
+    )
+    assert g.limit == limit
+    assert abs(b.steady_current) <= limit  # the fan's 0.30 A is within 0.4 A ...
+    assert f"set-points {lo * 1e3:.4g}-{hi * 1e3:.4g} mm" in g.explanation  # ... for -+0.4 A's range
+    lo_t, hi_t = b.target_gap_range
+    assert f"{lo_t * 1e3:.4g}-{hi_t * 1e3:.4g}" not in g.explanation

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -203,6 +204,9 @@ def _json_float(x: float) -> float | str:
 
 _REGISTRY: dict[str, GateDef] = {}
 
+#: the settings of a gate the spec does not mention (frozen: one object serves every gate)
+_DEFAULT_CONFIG = GateConfig()
+
 
 def gate(
     id: str, *, title: str, unit: str, sense: Sense, severity: Severity = "error"
@@ -220,9 +224,15 @@ def gate(
 
 def definitions() -> dict[str, GateDef]:
     """All gate definitions, in report order."""
+    return dict(_registry())
+
+
+def _registry() -> dict[str, GateDef]:
+    """The registry itself, every gate module imported (not to be changed by the caller)."""
     for module in GATE_MODULES:
-        importlib.import_module(module)
-    return dict(_REGISTRY)
+        if module not in sys.modules:  # an import statement's own first test, without its machinery
+            importlib.import_module(module)
+    return _REGISTRY
 
 
 def gate_ids() -> list[str]:
@@ -239,7 +249,7 @@ def margin(value: float, limit: float, sense: Sense) -> float:
 
 def apply(defn: GateDef, measure: Measure, config: GateConfig | None) -> Gate:
     """Apply the spec's settings to a measured gate."""
-    cfg = config or GateConfig()
+    cfg = config or _DEFAULT_CONFIG
     limit = measure.limit if cfg.limit is None else cfg.limit
     passed = measure.value >= limit if defn.sense == "min" else measure.value <= limit
     if math.isnan(measure.value):
@@ -261,7 +271,7 @@ def apply(defn: GateDef, measure: Measure, config: GateConfig | None) -> Gate:
 
 def not_run(defn: GateDef, reason: str, config: GateConfig | None) -> Gate:
     """The row of a gate that was not evaluated (it neither passes nor blocks)."""
-    cfg = config or GateConfig()
+    cfg = config or _DEFAULT_CONFIG
     return Gate(
         id=defn.id,
         title=defn.title,
@@ -308,10 +318,11 @@ def evaluate(design: Design, results: Any, *, only: set[str] | None = None) -> l
         :class:`NotRun` or None), is a ``not-run`` row with the reason.
     """
     out: list[Gate] = []
-    for gid, defn in definitions().items():
+    configs = design.gates
+    for gid, defn in _registry().items():
         if only is not None and gid not in only:
             continue
-        cfg = design.gates.get(gid)
+        cfg = configs.get(gid)
         if cfg is not None and not cfg.enabled:
             out.append(not_run(defn, f"disabled in the spec (gates.{gid}.enabled: false)", cfg))
             continue

@@ -65,12 +65,16 @@ def steady_current(design: Design, results: Any) -> Measure:
     value = abs(b.steady_current)
     if not b.pulls_one_way:
         return Measure(float("nan"), limit, "No current holds the rotor: the actuator would have to push.")
-    lo, hi = equilibrium_gap(
-        design.active_bearing,
-        [-limit, limit],
-        required_pull=b.required_pull,
-        passive_stiffness=b.passive_stiffness,
-    )
+    if limit == b.target_current:
+        # the budget solved the same equations (its target gaps), element by element
+        lo, hi = b.target_gap_range
+    else:
+        lo, hi = equilibrium_gap(
+            design.active_bearing,
+            [-limit, limit],
+            required_pull=b.required_pull,
+            passive_stiffness=b.passive_stiffness,
+        )
     z0 = b.gap
     if value <= limit:
         text = (
