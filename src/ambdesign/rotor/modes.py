@@ -316,26 +316,29 @@ def order(stack: ModelStack, lam: ComplexArray, frac: FloatArray) -> NDArray[np.
     comparison (six pairs), without a per-row sort.
     """
     im = lam.imag
-    cols = [im[..., i] for i in range(4)]
+    shape = im.shape[:-1]
+    # contiguous columns and int8 ranks: the pairwise passes stream through small arrays
+    cols = [np.ascontiguousarray(im[..., i]) for i in range(4)]
+    key_all = np.where(stack.decoupled[:, None, None], frac, np.abs(im))
+    keys = [np.ascontiguousarray(key_all[..., i]) for i in range(4)]
     pairs = [(i, k) for i in range(4) for k in range(i + 1, 4)]
-    rank = np.zeros(im.shape, dtype=np.intp)
+    rank = [np.zeros(shape, dtype=np.int8) for _ in range(4)]
     for i, k in pairs:
         first = cols[i] <= cols[k]  # column i before column k (ties by column)
-        rank[..., k] += first
-        rank[..., i] += ~first
-    fwd = rank >= 2
-    key = np.where(stack.decoupled[:, None, None], frac, np.abs(im))
-    second = np.zeros(im.shape, dtype=bool)
+        rank[k] += first
+        rank[i] += ~first
+    fwd = [r >= 2 for r in rank]
+    # within its pair a column is second when its partner has a smaller key, or an equal key and a lower rank
+    second = [np.zeros(shape, dtype=bool) for _ in range(4)]
     for i, k in pairs:
-        partners = fwd[..., i] == fwd[..., k]
-        ki, kk = key[..., i], key[..., k]
-        k_first = (kk < ki) | ((kk == ki) & (rank[..., k] < rank[..., i]))
-        second[..., i] |= partners & k_first
-        second[..., k] |= partners & ~k_first
-    slot = 2 * fwd + second
-    out = np.broadcast_to(np.arange(4), slot.shape).copy()  # stays a valid index should NaN collide slots
+        partners = fwd[i] == fwd[k]
+        k_first = (keys[k] < keys[i]) | ((keys[k] == keys[i]) & (rank[k] < rank[i]))
+        second[i] |= partners & k_first
+        second[k] |= partners & ~k_first
+    out = np.broadcast_to(np.arange(4), im.shape).copy()  # stays a valid index should NaN collide slots
     for c in range(4):
-        np.put_along_axis(out, slot[..., c : c + 1], c, axis=-1)
+        slot = (2 * fwd[c] + second[c]).astype(np.intp)
+        np.put_along_axis(out, slot[..., None], c, axis=-1)
     return out
 
 
@@ -343,6 +346,8 @@ def branches(stack: ModelStack, speed: FloatArray) -> tuple[ComplexArray, FloatA
     """Eigenvalues and tilt fractions in branch order (:func:`order`), each (v, n, 4)."""
     lam, frac = _modes(stack, speed)
     idx = order(stack, lam, frac)
+    if stack.decoupled.all():  # columns 0, 1 translation (fraction 0), 2, 3 tilt (1)
+        return np.take_along_axis(lam, idx, -1), (idx >= 2).astype(float)
     return np.take_along_axis(lam, idx, -1), np.take_along_axis(frac, idx, -1)
 
 

@@ -79,11 +79,14 @@ def steady_response_batch(stack: ModelStack, speed: FloatArray) -> ComplexArray:
     jw = 1j * w
 
     def entry(i: int, j: int) -> ComplexArray:
-        """(Kc - W^2 Mc + j W (Dc + W Gc))_ij at every speed, (v, n)."""
+        """(Kc - W^2 Mc + j W (Dc + W Gc))_ij at every speed, (v, n); Gc = -j I_a diag(0, 1)."""
         k, m = stack.stiffness_matrix[:, None, i, j], stack.mass_matrix[:, None, i, j]
-        d, g = stack.damping_matrix[:, None, i, j], stack.gyroscopic_matrix[:, None, i, j]
-        out: ComplexArray = k - w2 * m + jw * (d + w * g)
-        return out
+        d = stack.damping_matrix[:, None, i, j]
+        if (i, j) != (1, 1):
+            out: ComplexArray = k - w2 * m + jw * d
+            return out
+        g = stack.gyroscopic_matrix[:, None, i, j]
+        return k - w2 * m + jw * (d + w * g)
 
     # entries 01 and 10 both: the modal damping Mc Phi Z Phi^T Mc is symmetric only to rounding
     a, b, c, d = entry(0, 0), entry(0, 1), entry(1, 0), entry(1, 1)
