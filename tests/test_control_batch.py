@@ -62,7 +62,7 @@ def _with(design: Design, **parts: Any) -> Design:
 
 @pytest.fixture(scope="module")
 def variants(fan_design: Design) -> list[Design]:
-    """Identified and physics plants, gaps, remanence, mass, a failing loop, a given PID, repeats."""
+    """Identified and physics plants, gaps, remanence, mass, failing loops, a given PID, repeats."""
     d = fan_design
     a = d.active_bearing
     phys = _with(d, plant={"source": "physics"})
@@ -77,6 +77,8 @@ def variants(fan_design: Design) -> list[Design]:
         _with(d, controller={"type": "pid", "given": PID}),                      # 7 given PID
         _with(phys, active_bearing={"nominal_gap": a.nominal_gap * 1.05}),       # 8 = 3
         _with(d, controller={"bandwidth": 45.0}),                                # 9 bandwidth
+        _with(d, controller={"bandwidth": 2000.0}),                              # 10 too wide: fails
+        _with(d, controller={"bandwidth": 1500.0}),                              # 11 fails too
     ]
 
 
@@ -109,6 +111,10 @@ def test_the_variants_cover_what_the_batch_must_separate(alone: list[Results]) -
     assert not alone[2]["sampled_loop"].meets_defaults       # physics at 10 kHz fails
     assert not alone[6]["sampled_loop"].meets_defaults       # 2.5 kHz fails
     assert alone[6]["sampled_loop"].passing_sample_rate is not None
+    for i in (10, 11):  # remedies found: a faster rate, a narrower bandwidth
+        assert not alone[i]["sampled_loop"].meets_defaults
+        assert alone[i]["sampled_loop"].passing_sample_rate is not None
+        assert alone[i]["sampled_loop"].passing_bandwidth is not None
     assert alone[0]["sampled_loop"].meets_defaults
     assert alone[7]["controller"].__class__.__name__ == "GivenDesign"
 

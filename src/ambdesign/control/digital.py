@@ -244,20 +244,31 @@ def passing_bandwidths(designs: Sequence[Design], design_plants: Sequence[StateS
     """Largest LQG/LTR bandwidth below ``tops[i]`` meeting the defaults at ``sample_rate``.
 
     For each design: 39 bandwidths from ``min(sweep_from, top / 2)`` to below ``top``,
-    designed on its design plant (batched over the bandwidths, :func:`lqg.batch_designs`),
-    then every design's loops on its loop plant judged as one stack
-    (:func:`passes_defaults`, each loop on its own grid).
+    designed on its design plant, every design's bandwidths in one stack
+    (:func:`lqg.batch_designs` on :func:`lqg.stack_augmented` plants), then every
+    design's loops on its loop plant judged as one stack (:func:`passes_defaults`,
+    each loop on its own grid).
     """
-    bands, stacks = [], []
-    for design, plant_design, top in zip(designs, design_plants, tops, strict=True):
+    bands = []
+    for design, top in zip(designs, tops, strict=True):
+        low = min(design.controller.sweep_from, 0.5 * top)
+        bands.append(np.geomspace(low, top, 40)[:-1])
+    # one LQG/LTR stack per recovery setting and plant order: design i's bandwidths on plant i
+    stacks: list[Any] = [None] * len(bands)
+    settings: dict[tuple[Any, float, int], list[int]] = {}
+    for i, (design, p) in enumerate(zip(designs, design_plants, strict=True)):
         c = design.controller
-        low = min(c.sweep_from, 0.5 * top)
-        b = np.geomspace(low, top, 40)[:-1]
-        aug = lqg.augment(plant_design)
-        A_K, B_K, C_K, _ = lqg.batch_designs(aug, b, grid=frequency, recovery=c.recovery,
-                                             recovery_error=c.recovery_error)
-        bands.append(b)
-        stacks.append(balance_stack(A_K, B_K, C_K))
+        settings.setdefault((c.recovery, c.recovery_error, p.order), []).append(i)
+    for (recovery, recovery_error, _), idx in settings.items():
+        augs = [lqg.augment(design_plants[i]) for i in idx]
+        aug = lqg.stack_augmented([a for a, i in zip(augs, idx, strict=True) for _ in bands[i]])
+        A_K, B_K, C_K, _ = lqg.batch_designs(aug, np.concatenate([bands[i] for i in idx]),
+                                             grid=frequency, recovery=recovery,
+                                             recovery_error=recovery_error)
+        A_K, B_K, C_K = balance_stack(A_K, B_K, C_K)
+        ends = np.cumsum([bands[i].size for i in idx])
+        for i, a, b in zip(idx, np.concatenate([[0], ends[:-1]]), ends, strict=True):
+            stacks[i] = (A_K[a:b], B_K[a:b], C_K[a:b])
     out: list[float | None] = [None] * len(bands)
     groups: dict[tuple[int, int], list[int]] = {}
     for i, (st, p) in enumerate(zip(stacks, loop_plants, strict=True)):

@@ -43,16 +43,17 @@ class Augmented:
 
     Attributes
     ----------
-    A : ndarray, shape (n + 1, n + 1)
-        ``[[0, 0], [B, A]]`` (state: integrator output = coil current [A], then plant).
+    A : ndarray, shape (n + 1, n + 1), or (k, n + 1, n + 1) for a stack of plants
+        ``[[0, 0], [B, A]]`` (state: integrator output = coil current [A], then plant);
+        every matrix below then has the same leading axis (:func:`stack_augmented`).
     B : ndarray, shape (n + 1, 1)
         ``[1; 0]``.
     C : ndarray, shape (1, n + 1)
         ``[0, C]``.
     L : ndarray, shape (n + 1, 1)
         ``[G(0)^-1; -A^-1 B G(0)^-1]``.
-    dc_gain : float
-        ``G(0)`` [m/A] (either sign).
+    dc_gain : float or ndarray
+        ``G(0)`` [m/A] (either sign); one per plant of a stack.
     unstable_poles : ndarray, shape (k,)
         Plant poles with positive real part [rad/s].
     """
@@ -61,8 +62,37 @@ class Augmented:
     B: FloatArray
     C: FloatArray
     L: FloatArray
-    dc_gain: float
+    dc_gain: float | FloatArray
     unstable_poles: ComplexArray
+
+    @property
+    def stacked(self) -> bool:
+        """Whether this holds a stack of plants (a leading axis, :func:`stack_augmented`)."""
+        return self.A.ndim == 3
+
+    def take(self, idx: NDArray[np.intp]) -> Augmented:
+        """The plants ``idx`` of a stack (itself when it holds one plant, shared by every design)."""
+        if not self.stacked:
+            return self
+        dc = np.asarray(self.dc_gain, float)
+        return Augmented(self.A[idx], self.B[idx], self.C[idx], self.L[idx], dc[idx], self.unstable_poles)
+
+
+def stack_augmented(augs: list[Augmented]) -> Augmented:
+    """One :class:`Augmented` with a leading axis of designs from plants of equal order.
+
+    Every building block below takes it in place of one plant: design ``i`` of a
+    batch then uses plant ``i`` (``unstable_poles`` is left empty: per plant only).
+    """
+    return Augmented(np.stack([a.A for a in augs]), np.stack([a.B for a in augs]),
+                     np.stack([a.C for a in augs]), np.stack([a.L for a in augs]),
+                     np.array([a.dc_gain for a in augs], float), np.zeros(0, complex))
+
+
+def _t(M: FloatArray) -> FloatArray:
+    """Transpose of the last two axes (of one matrix or a stack)."""
+    out: FloatArray = np.swapaxes(M, -1, -2)
+    return out
 
 
 def augment(plant: StateSpace) -> Augmented:
@@ -140,11 +170,11 @@ def kalman_gain(aug: Augmented, mu: FloatArray | float) -> FloatArray:
     """
     mu_a = np.asarray(mu, dtype=float)
     k = mu_a.reshape(-1)
-    At = np.broadcast_to(aug.A.T, (k.size, *aug.A.shape))
-    Ct = np.broadcast_to(aug.C.T, (k.size, *aug.C.T.shape))
-    LL = np.broadcast_to(aug.L @ aug.L.T, (k.size, *aug.A.shape))
+    At = np.broadcast_to(_t(aug.A), (k.size, *aug.A.shape[-2:]))
+    Ct = np.broadcast_to(_t(aug.C), (k.size, *_t(aug.C).shape[-2:]))
+    LL = np.broadcast_to(aug.L @ _t(aug.L), (k.size, *aug.A.shape[-2:]))
     S = solve_care(At, Ct, LL, k.reshape(-1, 1, 1))
-    H = S @ aug.C.T / k.reshape(-1, 1, 1)
+    H = S @ _t(aug.C) / k.reshape(-1, 1, 1)
     return H[0] if mu_a.ndim == 0 else H
 
 
@@ -163,11 +193,11 @@ def regulator_gain(aug: Augmented, q: FloatArray | float) -> FloatArray:
     """
     q_a = np.asarray(q, dtype=float)
     k = q_a.reshape(-1)
-    A = np.broadcast_to(aug.A, (k.size, *aug.A.shape))
-    B = np.broadcast_to(aug.B, (k.size, *aug.B.shape))
-    Q = k.reshape(-1, 1, 1) * (aug.C.T @ aug.C)
+    A = np.broadcast_to(aug.A, (k.size, *aug.A.shape[-2:]))
+    B = np.broadcast_to(aug.B, (k.size, *aug.B.shape[-2:]))
+    Q = k.reshape(-1, 1, 1) * (_t(aug.C) @ aug.C)
     P = solve_care(A, B, Q, np.ones((1, 1)))
-    Gc = aug.B.T @ P
+    Gc = _t(aug.B) @ P
     return Gc[0] if q_a.ndim == 0 else Gc
 
 
@@ -186,7 +216,7 @@ def compensator_matrices(
     B_K : ndarray, shape (..., n + 2, 1)
     C_K : ndarray, shape (1, n + 2)
     """
-    m = aug.A.shape[0]
+    m = aug.A.shape[-1]
     F = aug.A - aug.B @ Gc - H @ aug.C
     lead = F.shape[:-2]
     A_K = np.zeros((*lead, m + 1, m + 1))
@@ -227,7 +257,7 @@ def target_crossover(aug: Augmented, H: FloatArray, frequency: FloatArray) -> Fl
     """
     coarse = frequency[::4] if frequency.size > 64 else frequency
     s = 2j * np.pi * coarse
-    A = np.broadcast_to(aug.A, (H.shape[0], *aug.A.shape))
+    A = np.broadcast_to(aug.A, (H.shape[0], *aug.A.shape[-2:]))
     g = np.log(np.abs(modal_response(A, H, aug.C, s)))
     crosses = np.sign(g[:, :-1]) * np.sign(g[:, 1:]) < 0
     last = np.where(
@@ -240,7 +270,7 @@ def target_crossover(aug: Augmented, H: FloatArray, frequency: FloatArray) -> Fl
         )
     lo = np.log(coarse[last])
     hi = np.log(coarse[last + 1])
-    eye = np.eye(aug.A.shape[0])
+    eye = np.eye(aug.A.shape[-1])
     Hc = H.astype(complex)
     for _ in range(30):  # bracket / 2^30: far below any use
         mid = 0.5 * (lo + hi)
@@ -275,7 +305,7 @@ def recovery_errors(
     Stein and Athans (1987), eq. 23 (recovery of the filter loop).
     """
     s = (2j * np.pi * frequency).reshape(-1, 1, 1)
-    m = aug.A.shape[0]
+    m = aug.A.shape[-1]
     eye = np.eye(m)
     phi_H = np.linalg.solve(s * eye - aug.A, H.astype(complex))  # (k, m, 1)
     g_kf = (aug.C @ phi_H)[:, 0, 0]
@@ -329,12 +359,14 @@ def smallest_recovery(
     target = math.log(recovery_error)
 
     def h(x: FloatArray, idx: NDArray[np.intp]) -> FloatArray:
-        err = recovery_errors(aug, regulator_gain(aug, 10.0**x), H[idx], crossover[idx])
+        sub = aug.take(idx)
+        err = recovery_errors(sub, regulator_gain(sub, 10.0**x), H[idx], crossover[idx])
         out: FloatArray = np.log(err) - target
         return out
 
     every = np.arange(k)
-    lo = np.full(k, -2.0 * math.log10(abs(aug.dc_gain)))
+    dc = np.broadcast_to(np.asarray(aug.dc_gain, float), (k,))
+    lo = np.array([-2.0 * math.log10(abs(float(g))) for g in dc])
     hi = lo + LOG_Q_SPAN
     both = h(np.concatenate([lo, hi]), np.concatenate([every, every]))
     h_lo, h_hi = both[:k], both[k:]
