@@ -63,7 +63,10 @@ def _with(design: Design, **parts: Any) -> Design:
 @pytest.fixture(scope="module")
 def variants(fan_design: Design) -> list[Design]:
     """Identified and physics plants, gaps, remanence, mass, failing loops, a given PID, repeats."""
-    d = fan_design
+    return _variants(fan_design)
+
+
+def _variants(d: Design) -> list[Design]:
     a = d.active_bearing
     phys = _with(d, plant={"source": "physics"})
     return [

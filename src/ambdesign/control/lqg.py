@@ -82,7 +82,8 @@ def stack_augmented(augs: list[Augmented]) -> Augmented:
     """One :class:`Augmented` with a leading axis of designs from plants of equal order.
 
     Every building block below takes it in place of one plant: design ``i`` of a
-    batch then uses plant ``i`` (``unstable_poles`` is left empty: per plant only).
+    batch then uses plant ``i``, and its Riccati solutions are found as if alone
+    (``solve_care(separate=True)``); ``unstable_poles`` is left empty (per plant only).
     """
     return Augmented(np.stack([a.A for a in augs]), np.stack([a.B for a in augs]),
                      np.stack([a.C for a in augs]), np.stack([a.L for a in augs]),
@@ -173,7 +174,7 @@ def kalman_gain(aug: Augmented, mu: FloatArray | float) -> FloatArray:
     At = np.broadcast_to(_t(aug.A), (k.size, *aug.A.shape[-2:]))
     Ct = np.broadcast_to(_t(aug.C), (k.size, *_t(aug.C).shape[-2:]))
     LL = np.broadcast_to(aug.L @ _t(aug.L), (k.size, *aug.A.shape[-2:]))
-    S = solve_care(At, Ct, LL, k.reshape(-1, 1, 1))
+    S = solve_care(At, Ct, LL, k.reshape(-1, 1, 1), separate=aug.stacked)
     H = S @ _t(aug.C) / k.reshape(-1, 1, 1)
     return H[0] if mu_a.ndim == 0 else H
 
@@ -196,7 +197,7 @@ def regulator_gain(aug: Augmented, q: FloatArray | float) -> FloatArray:
     A = np.broadcast_to(aug.A, (k.size, *aug.A.shape[-2:]))
     B = np.broadcast_to(aug.B, (k.size, *aug.B.shape[-2:]))
     Q = k.reshape(-1, 1, 1) * (_t(aug.C) @ aug.C)
-    P = solve_care(A, B, Q, np.ones((1, 1)))
+    P = solve_care(A, B, Q, np.ones((1, 1)), separate=aug.stacked)
     Gc = _t(aug.B) @ P
     return Gc[0] if q_a.ndim == 0 else Gc
 

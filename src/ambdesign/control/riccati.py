@@ -67,8 +67,61 @@ def balance_matrices(M: FloatArray, *, sweeps: int = 12) -> FloatArray:
     return out
 
 
+def _sign_step(Z: FloatArray, two_n: int, scaled: bool) -> FloatArray:
+    """One step of the (determinant-scaled) Newton iteration for the matrix sign function."""
+    if scaled:
+        sign, logdet = np.linalg.slogdet(Z)
+        if np.any(sign == 0) or not np.all(np.isfinite(logdet)):
+            raise DesignError(
+                "expected a Hamiltonian without imaginary-axis eigenvalues (a stabilisable "
+                "and detectable design), instead received a singular sign iteration"
+            )
+        c = np.exp(logdet / two_n)[..., None, None]
+        out: FloatArray = 0.5 * (Z / c + c * np.linalg.inv(Z))
+        return out
+    return 0.5 * (Z + np.linalg.inv(Z))
+
+
+def _sign(Z: FloatArray, two_n: int, tol: float) -> FloatArray:
+    """The sign iteration of a stack, stopping when every member has converged."""
+    scaled = True
+    for _ in range(100):
+        Z_next = _sign_step(Z, two_n, scaled)
+        step = np.linalg.norm(Z_next - Z, axis=(-2, -1)) / np.linalg.norm(Z_next, axis=(-2, -1))
+        Z = Z_next
+        if np.all(step < tol):
+            break
+        # near convergence the scaling factor is 1 to rounding: plain Newton steps (Byers 1987)
+        scaled = bool(np.max(step) > 1e-2)
+    return Z
+
+
+def _sign_separately(Z: FloatArray, two_n: int, tol: float) -> FloatArray:
+    """:func:`_sign` of each member of a stack (k, 2n, 2n) as if alone: its own scaling and stop."""
+    Z = Z.copy()
+    live = np.arange(Z.shape[0])
+    scaled = np.ones(Z.shape[0], bool)
+    for _ in range(100):
+        step = np.empty(live.size)
+        for flag in (True, False):
+            sel = np.flatnonzero(scaled[live] == flag)
+            if sel.size == 0:
+                continue
+            idx = live[sel]
+            Z_next = _sign_step(Z[idx], two_n, flag)
+            step[sel] = (np.linalg.norm(Z_next - Z[idx], axis=(-2, -1))
+                         / np.linalg.norm(Z_next, axis=(-2, -1)))
+            Z[idx] = Z_next
+        scaled[live] = step > 1e-2
+        live = live[~(step < tol)]
+        if live.size == 0:
+            break
+    return Z
+
+
 def solve_care(
-    A: FloatArray, B: FloatArray, Q: FloatArray, R: FloatArray, *, tol: float = 1e-13
+    A: FloatArray, B: FloatArray, Q: FloatArray, R: FloatArray, *, tol: float = 1e-13,
+    separate: bool = False,
 ) -> FloatArray:
     """Stabilising solution of the continuous algebraic Riccati equation.
 
@@ -84,6 +137,10 @@ def solve_care(
         Symmetric positive definite.
     tol : float
         Relative step of the sign iteration at which it stops.
+    separate : bool
+        For a stack (k, n, n): each member scales and stops its iteration as it
+        would alone, so that its solution does not depend on the others (a batch
+        of different plants). By default the stack stops together (a sweep).
 
     Returns
     -------
@@ -116,25 +173,7 @@ def solve_care(
     d = balance_matrices(ham)
     Z = ham / d[..., :, None] * d[..., None, :]
     two_n = 2 * n
-    scaled = True
-    for _ in range(100):
-        if scaled:
-            sign, logdet = np.linalg.slogdet(Z)
-            if np.any(sign == 0) or not np.all(np.isfinite(logdet)):
-                raise DesignError(
-                    "expected a Hamiltonian without imaginary-axis eigenvalues (a stabilisable "
-                    "and detectable design), instead received a singular sign iteration"
-                )
-            c = np.exp(logdet / two_n)[..., None, None]
-            Z_next = 0.5 * (Z / c + c * np.linalg.inv(Z))
-        else:
-            Z_next = 0.5 * (Z + np.linalg.inv(Z))
-        step = np.linalg.norm(Z_next - Z, axis=(-2, -1)) / np.linalg.norm(Z_next, axis=(-2, -1))
-        Z = Z_next
-        if np.all(step < tol):
-            break
-        # near convergence the scaling factor is 1 to rounding: plain Newton steps (Byers 1987)
-        scaled = bool(np.max(step) > 1e-2)
+    Z = _sign_separately(Z, two_n, tol) if separate and Z.ndim == 3 else _sign(Z, two_n, tol)
     eye = np.eye(n)
     M = np.concatenate([Z[..., :n, n:], Z[..., n:, n:] + eye], axis=-2)
     rhs = -np.concatenate([Z[..., :n, :n] + eye, Z[..., n:, :n]], axis=-2)
