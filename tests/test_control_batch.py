@@ -272,3 +272,52 @@ def test_margins_of_distinct_loops_equal_each_alone(dt: float) -> None:
                     for i, one in enumerate(alone) for f, v in margins(one, grid).one().items()
                     if math.isfinite(v) and v != 0)
         assert worst > REL
+
+
+def test_physics_study_samples_give_the_control_gates_of_check(tmp_path: Path) -> None:
+    """A study of a physics plant (its plant changes with gap, remanence and mass; its loop
+    fails at 10 kHz): each sample's control gates equal ``check`` on a spec with its values,
+    the first variant of the chunk computed alone and the others as one batch."""
+    from ambdesign.gates.verdict import run_check
+    from ambdesign.spec import bundled_spec_path, load_spec
+    from ambdesign.study.aggregate import combine
+    from ambdesign.study.backends import run_chunks
+    from ambdesign.study.evaluate import variant_spec_text
+    from ambdesign.study.schema import load_study
+
+    data = bundled_spec_path().parent
+    for name in ("fan-frf.csv", "actuator-force.csv"):
+        shutil.copy(data / name, tmp_path / name)
+    shutil.copy(bundled_spec_path(), tmp_path / "fan.yaml")
+    gates = ["closed-loop-stable", "gain-margin", "phase-margin", "delay-margin", "peak-sensitivity",
+             "numerical-validity", "recovery-error", "robust-stability"]
+    path = tmp_path / "study.yaml"
+    path.write_text(f"""
+spec: fan.yaml
+overrides: {{rotor.model: fixed-point, plant.source: physics}}
+samples: 4
+seed: 11
+chunk_size: 4
+parameters:
+  - {{path: rotor.mass, distribution: normal, std: 3 %}}
+  - {{path: active_bearing.nominal_gap, distribution: normal, std: 10 um}}
+  - {{path: active_bearing.remanence, distribution: uniform, low: 0.53 T, high: 0.57 T}}
+gates: [{", ".join(gates)}]
+""", encoding="utf-8")
+    s = load_study(path)
+    r = combine(s, run_chunks(s))
+    assert len({tuple(v) for v in r.values}) == 4
+    for i in range(4):
+        spec = tmp_path / f"variant{i}.yaml"
+        spec.write_text(variant_spec_text(s, r.values[i]), encoding="utf-8")
+        outcome = run_check(load_spec(spec), spec_label="variant", only=set(s.gates))
+        assert sorted(g.id for g in outcome.gates) == sorted(gates)
+        for g in outcome.gates:
+            j = s.gates.index(g.id)
+            if g.value is None or (isinstance(g.value, float) and math.isnan(g.value)):
+                assert math.isnan(r.value[i, j]), (i, g.id)
+            else:
+                assert r.value[i, j] == pytest.approx(g.value, rel=1e-12, abs=1e-300), (i, g.id)
+            assert r.passed[i, j] == (1.0 if g.passed else 0.0), (i, g.id)
+    j = s.gates.index("closed-loop-stable")
+    assert not r.passed[:, j].any()  # the loops fail: their remedies were searched in the batch
