@@ -72,7 +72,9 @@ def _breakdown(base):  # type: ignore[no-untyped-def]
     try:
         group = an.batch_group(designs)
         only = set(base.gates)
-        t_all, _ = _timed(lambda: [evaluate(d, r, only=only) for d, r in zip(designs, group, strict=True)])
+        t_all, _ = _timed(
+            lambda: [evaluate(d, r, only=only, explain=False) for d, r in zip(designs, group, strict=True)]
+        )
     finally:
         an.compute_batch = original
     n = len(designs)

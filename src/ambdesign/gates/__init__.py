@@ -20,7 +20,7 @@ import importlib
 import math
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from ambdesign.model import Design, GateConfig, Severity
@@ -48,13 +48,16 @@ class Measure:
         Measured value [gate unit, SI].
     limit : float
         Default limit [gate unit, SI] (the spec may override it).
-    explanation : str
-        One sentence saying what the numbers mean for the design.
+    explanation : str or callable
+        One sentence saying what the numbers mean for the design, or a
+        function of no arguments returning it, for a sentence that needs
+        numbers no value or verdict needs (it is called when the sentence is
+        first read: :attr:`Gate.explanation`).
     """
 
     value: float
     limit: float
-    explanation: str
+    explanation: str | Callable[[], str]
 
 
 @dataclass(frozen=True)
@@ -126,7 +129,8 @@ class Gate:
         Severity applied (after the spec's override).
     sense : {"min", "max"}
     explanation : str
-        One sentence.
+        One sentence (a property: a deferred sentence, see :class:`Measure`,
+        is written when first read; ``evaluate`` reads it unless asked not to).
     reason : str or None
         The spec's reason when the gate was relaxed or its limit changed.
     not_run : str or None
@@ -142,9 +146,18 @@ class Gate:
     margin: float
     severity: Severity
     sense: Sense
-    explanation: str
+    text: str | Callable[[], str] = field(repr=False, compare=False)
     reason: str | None = None
     not_run: str | None = None
+
+    @property
+    def explanation(self) -> str:
+        """One sentence saying what the numbers mean for the design."""
+        text = self.text
+        if callable(text):
+            text = text()
+            object.__setattr__(self, "text", text)
+        return text
 
     @property
     def ran(self) -> bool:
@@ -264,7 +277,7 @@ def apply(defn: GateDef, measure: Measure, config: GateConfig | None) -> Gate:
         margin=margin(measure.value, limit, defn.sense),
         severity=cfg.severity or defn.severity,
         sense=defn.sense,
-        explanation=measure.explanation,
+        text=measure.explanation,
         reason=cfg.reason,
     )
 
@@ -282,7 +295,7 @@ def not_run(defn: GateDef, reason: str, config: GateConfig | None) -> Gate:
         margin=math.nan,
         severity=cfg.severity or defn.severity,
         sense=defn.sense,
-        explanation=f"not run: {reason}.",
+        text=f"not run: {reason}.",
         reason=cfg.reason,
         not_run=reason,
     )
@@ -299,7 +312,9 @@ def relaxed(config: GateConfig | None, defn: GateDef) -> bool:
     )
 
 
-def evaluate(design: Design, results: Any, *, only: set[str] | None = None) -> list[Gate]:
+def evaluate(
+    design: Design, results: Any, *, only: set[str] | None = None, explain: bool = True
+) -> list[Gate]:
     """Evaluate every enabled gate of ``design``.
 
     Parameters
@@ -309,6 +324,11 @@ def evaluate(design: Design, results: Any, *, only: set[str] | None = None) -> l
         Lazy results of ``design`` (analyses are computed as gates need them).
     only : set of str, optional
         Evaluate only these gate ids.
+    explain : bool
+        Write every gate's explanation now (``check``: what a sentence needs is
+        computed, and any error raised, here). False leaves a deferred
+        sentence (:class:`Measure`) to its first reading: a design study keeps
+        values and verdicts only, which do not depend on it.
 
     Returns
     -------
@@ -331,5 +351,8 @@ def evaluate(design: Design, results: Any, *, only: set[str] | None = None) -> l
             reason = NOT_APPLICABLE if measure is None else measure.reason
             out.append(not_run(defn, reason, cfg))
             continue
-        out.append(apply(defn, measure, cfg))
+        gate = apply(defn, measure, cfg)
+        if explain:
+            gate.explanation  # noqa: B018 (written now: see ``explain``)
+        out.append(gate)
     return out

@@ -165,13 +165,15 @@ def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
         if r.acceleration is None and not design.runup:
             return Measure(math.nan, r.limit, f"{UNSTABLE}: no run-up passes a divergent rotor.")
         return Measure(math.nan, r.limit, f"{UNSTABLE}: no run-up peak and no minimum acceleration exist.")
-    m = r.minimum
-    need = (
-        "no acceleration in the search range keeps it"
-        if not math.isfinite(m.acceleration)
-        else f"needs >= {m.acceleration:,.0f} rad/s^2"
-        + (f" and <= {m.maximum:,.0f} rad/s^2" if math.isfinite(m.maximum) else "")
-    )
+    m = r.minimum  # searched only when the sentence is written (DeferredMinimum): no verdict reads it
+
+    def need() -> str:
+        if not math.isfinite(m.acceleration):
+            return "no acceleration in the search range keeps it"
+        return f"needs >= {m.acceleration:,.0f} rad/s^2" + (
+            f" and <= {m.maximum:,.0f} rad/s^2" if math.isfinite(m.maximum) else ""
+        )
+
     if r.acceleration is None:
         crossed = [
             cs
@@ -183,11 +185,14 @@ def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
                 "no runup: acceleration or motor torque in the spec, and no unbalance-excited "
                 "critical speed below rated speed to pass"
             )
+        first = crossed[0]
         return Measure(
             math.nan,
             r.limit,
-            f"Not run: the run-up passes {crossed[0].branch} at {_rpm(crossed[0].speed)} but the spec "
-            f"gives no runup acceleration or motor torque; within {_um(r.limit)} it {need}.",
+            lambda: (
+                f"Not run: the run-up passes {first.branch} at {_rpm(first.speed)} but the spec "
+                f"gives no runup acceleration or motor torque; within {_um(r.limit)} it {need()}."
+            ),
         )
     lim = limit_of(design, "runup-amplitude", r.limit)
     at = (
@@ -195,8 +200,12 @@ def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
         f"{_um(r.peak_displacement)} at plane {r.peak_plane} near {_rpm(r.peak_speed)} "
         f"(tilt {r.peak_tilt * 1e3:.3g} mrad)"
     )
+    note = assumption(results)
     if r.peak_displacement <= lim:
-        text = f"{at}, within {_um(lim)}; it {need}."
-    else:
-        text = f"{at}, {_um(r.peak_displacement - lim)} beyond {_um(lim)}; within the limit it {need}."
-    return Measure(r.peak_displacement, r.limit, text + assumption(results))
+        return Measure(r.peak_displacement, r.limit, lambda: f"{at}, within {_um(lim)}; it {need()}." + note)
+    return Measure(
+        r.peak_displacement,
+        r.limit,
+        lambda: f"{at}, {_um(r.peak_displacement - lim)} beyond {_um(lim)}; within the limit it {need()}."
+        + note,
+    )

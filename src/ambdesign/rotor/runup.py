@@ -386,6 +386,87 @@ def _minimum(
     return out, found.extra
 
 
+class _DeferredSearch:
+    """The minimum-acceleration searches of one stack of rotors, run together when first asked for."""
+
+    def __init__(self, basis: ramp.Basis, limit: FloatArray, settings: _Search) -> None:
+        self._basis: ramp.Basis | None = basis
+        self._limit = limit
+        self._settings = settings
+        self._found: list[MinimumAcceleration] | None = None
+
+    def result(self, k: int) -> MinimumAcceleration:
+        """Rotor k's search (every rotor's, by one lockstep search, on the first call)."""
+        if self._found is None:
+            basis = self._basis
+            assert basis is not None
+            passes = runup_search.quasi_static_passes(basis.stack, basis.rated, self._limit, points=4000)
+            self._found = _minimum(basis, self._limit, passes, self._settings)[0]
+            self._basis = None  # the eigen-data are no longer needed
+        return self._found[k]
+
+
+class DeferredMinimum:
+    """The :class:`MinimumAcceleration` of one rotor of a run-up batch, searched on first use.
+
+    The search is the dearest part of the run-up (tens of integrations per
+    rotor) and no gate's value or verdict reads it: ``runup-amplitude`` judges
+    the peak at the spec's acceleration, and the minimum acceleration only
+    completes the sentence that explains it. ``check`` shows that sentence, so
+    it searches (as before, a batch of one); a design study records values and
+    verdicts only, so its variants are not searched unless their explanation
+    is read. The first access searches every rotor of the batch at once
+    (:func:`ambdesign.rotor.runup_search.search`).
+    """
+
+    __slots__ = ("_k", "_search")
+
+    def __init__(self, search: _DeferredSearch, k: int) -> None:
+        self._search = search
+        self._k = k
+
+    def resolve(self) -> MinimumAcceleration:
+        """The search result."""
+        return self._search.result(self._k)
+
+    @property
+    def acceleration(self) -> float:
+        """See :class:`MinimumAcceleration`."""
+        return self.resolve().acceleration
+
+    @property
+    def maximum(self) -> float:
+        """See :class:`MinimumAcceleration`."""
+        return self.resolve().maximum
+
+    @property
+    def limit(self) -> float:
+        """See :class:`MinimumAcceleration`."""
+        return self.resolve().limit
+
+    @property
+    def bracket(self) -> tuple[float, float]:
+        """See :class:`MinimumAcceleration`."""
+        return self.resolve().bracket
+
+    @property
+    def evaluations(self) -> int:
+        """See :class:`MinimumAcceleration`."""
+        return self.resolve().evaluations
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (SI)."""
+        return self.resolve().to_dict()
+
+    def __eq__(self, other: object) -> bool:
+        """Equal to a :class:`MinimumAcceleration` (or deferred one) with the same result."""
+        if isinstance(other, DeferredMinimum):
+            other = other.resolve()
+        return isinstance(other, MinimumAcceleration) and self.resolve() == other
+
+    __hash__ = None  # type: ignore[assignment]  # equal by value, like the frozen dataclass it stands for
+
+
 def acceleration_of(design: Design) -> tuple[float | None, str]:
     """The run-up acceleration of a design [rad/s^2] and where it comes from.
 
@@ -444,8 +525,9 @@ class RunUp:
     peak_speed : float
         Spin speed at the peak [rad/s].
     plane_names : tuple of str
-    minimum : MinimumAcceleration
-        Minimum acceleration against ``limit``.
+    minimum : MinimumAcceleration or DeferredMinimum
+        Minimum acceleration against ``limit`` (searched when first read:
+        :class:`DeferredMinimum`).
     time, speed : ndarray, shape (n,)
         History [s], [rad/s] (empty without acceleration).
     radial, tilt : ndarray, shape (n,)
@@ -473,7 +555,7 @@ class RunUp:
     peak_plane: str
     peak_speed: float
     plane_names: tuple[str, ...]
-    minimum: MinimumAcceleration
+    minimum: MinimumAcceleration | DeferredMinimum
     time: FloatArray
     speed: FloatArray
     radial: FloatArray
@@ -551,17 +633,21 @@ def _runups(cases: Sequence[_Case], *, rtol: float) -> list[RunUp]:
         limit = np.array([c.limit for c in cs], float)
         basis = ramp.prepare(ramp.Stack.of([c.model for c in cs]), rated, steps=RAMP_STEPS)
         given = [k for k, c in enumerate(cs) if c.acceleration is not None]
-        extra = (np.array(given, int), _accelerations(np.array([cs[k].acceleration for k in given], float)))
-        passes = runup_search.quasi_static_passes(basis.stack, rated, limit, points=4000)
-        minima, runs = _minimum(basis, limit, passes, settings, extra=extra)
+        accs = _accelerations(np.array([cs[k].acceleration for k in given], float))
+        runs = ramp.run(basis, np.array(given, int), accs, keep=range(len(given)))
         histories = {k: runs.history[e] for e, k in enumerate(given)}
+        search = _DeferredSearch(basis, limit, settings)
         for k, c in enumerate(cs):
-            out[members[k]] = _result(c, basis, k, minima[k], histories.get(k))
+            out[members[k]] = _result(c, basis, k, DeferredMinimum(search, k), histories.get(k))
     return [r for r in out if r is not None]
 
 
 def _result(
-    c: _Case, basis: ramp.Basis, k: int, minimum: MinimumAcceleration, history: ComplexArray | None
+    c: _Case,
+    basis: ramp.Basis,
+    k: int,
+    minimum: MinimumAcceleration | DeferredMinimum,
+    history: ComplexArray | None,
 ) -> RunUp:
     """The RunUp of rotor k of a basis from its rotating-frame history (None: no acceleration)."""
     names = tuple(p.name for p in c.model.planes)

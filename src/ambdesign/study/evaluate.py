@@ -145,7 +145,8 @@ def evaluate_chunk(study: Study, k: int) -> ChunkResult:
     only = set(study.gates)
     for i in ok:
         try:
-            gates = evaluate(designs[i], results[i], only=only)
+            # values and verdicts: a sentence needing more (the run-up's acceleration search) is not written
+            gates = evaluate(designs[i], results[i], only=only, explain=False)
         except (AmbDesignError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             errors[i] = f"{type(exc).__name__}: {exc}".splitlines()[0]
             continue
