@@ -51,6 +51,10 @@ def plot_yields(result: StudyResult, *, ax: Axes | None = None) -> Figure:
     ax.barh(y, val, color=colors, alpha=0.8)
     ax.errorbar(val, y, xerr=[val - lo, hi - val], fmt="none", ecolor="black", capsize=2, linewidth=1)
     ax.set_yticks(y, [r[0] for r in rows], fontsize=7)
+    for yy, v, lo_v, hi_v in zip(y, val, lo, hi, strict=True):  # the yield in figures: a 0 % bar has no length
+        inside = v > 15
+        ax.text(lo_v - 1.5 if inside else hi_v + 1.5, yy, f"{v:.1f} %", va="center", fontsize=6.5,
+                ha="right" if inside else "left", color="white" if inside else "black")
     ax.set_xlim(0, 100)
     ax.set_xlabel(f"yield [%] ({s.confidence:.0%} interval; blue: error gates, orange: warnings)")
     ax.set_title(f"yield per gate, {len(result.index):,} samples")
@@ -73,8 +77,8 @@ def plot_margin(result: StudyResult, *, ax: Axes | None = None) -> Figure:
     ax.axhline(0.0, color="black", linewidth=0.8)
     ax.set_xlabel(label)
     ax.set_ylabel("worst error-gate margin [%]")
-    rho = f" (Spearman rho {sens[0]['rho']:+.2f})" if sens else ""
-    ax.set_title(f"margin against the strongest parameter{rho}")
+    rho = f"\n(the parameter that drives it most: Spearman rho {sens[0]['rho']:+.2f})" if sens else ""
+    ax.set_title(f"worst error-gate margin of each sample{rho}", fontsize=9)
     ax.legend(loc="best")
     return fig
 
