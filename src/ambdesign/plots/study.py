@@ -51,7 +51,8 @@ def plot_yields(result: StudyResult, *, ax: Axes | None = None) -> Figure:
     ax.barh(y, val, color=colors, alpha=0.8)
     ax.errorbar(val, y, xerr=[val - lo, hi - val], fmt="none", ecolor="black", capsize=2, linewidth=1)
     ax.set_yticks(y, [r[0] for r in rows], fontsize=7)
-    for yy, v, lo_v, hi_v in zip(y, val, lo, hi, strict=True):  # the yield in figures: a 0 % bar has no length
+    # the yield in figures: a 0 % bar has no length
+    for yy, v, lo_v, hi_v in zip(y, val, lo, hi, strict=True):
         inside = v > 15
         ax.text(lo_v - 1.5 if inside else hi_v + 1.5, yy, f"{v:.1f} %", va="center", fontsize=6.5,
                 ha="right" if inside else "left", color="white" if inside else "black")
