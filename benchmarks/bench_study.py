@@ -149,13 +149,12 @@ def main() -> int:
     t_in, ref = _timed(lambda: run_chunks(small))
     rows.append((f"{args.workers_samples:,} samples in-process", f"{t_in:.2f} s"))
     ref_table = table_bytes(combine(small, ref), ".csv")
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
+
+    from ambdesign.study import backends
 
     for n in (1, 2):
-        with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
-                Client(cl) as client:
-            from ambdesign.study import backends
-
+        with backends.local_cluster(n) as cl, Client(cl) as client:
             t_w, out = _timed(lambda c=client: backends.run_on_client(c, small))
         same = table_bytes(combine(small, out), ".csv") == ref_table
         rows.append((f"{args.workers_samples:,} samples, LocalCluster {n} worker(s)",

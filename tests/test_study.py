@@ -409,6 +409,20 @@ gates: [radial-resonance-free, tilt-crossing-free, actuator-direction, current-h
     assert seen == list(range(1, s.chunks + 1))
 
 
+def test_local_cluster_workers_run_one_thread_with_glibcs_malloc_defaults() -> None:
+    """The workers `--workers` starts: one BLAS/OpenMP thread and no MALLOC_TRIM_THRESHOLD_ (20 % slower)."""
+    import os
+
+    from dask.distributed import Client
+
+    from ambdesign.study.backends import local_cluster
+
+    names = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MALLOC_TRIM_THRESHOLD_")
+    with local_cluster(1) as cluster, Client(cluster) as client:
+        (env,) = client.run(lambda: {k: os.environ.get(k) for k in names}).values()
+    assert env == {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MALLOC_TRIM_THRESHOLD_": None}
+
+
 def _small_result(tmp_path: Path):  # type: ignore[no-untyped-def]
     path = _study(tmp_path, """
 overrides: {rotor.model: fixed-point}

@@ -60,7 +60,7 @@ def _run_dask(
     from ambdesign.errors import AmbDesignError
 
     try:
-        from dask.distributed import Client, LocalCluster
+        from dask.distributed import Client
     except ImportError:
         raise AmbDesignError(
             "--workers/--scheduler: expected dask.distributed to be installed "
@@ -78,9 +78,7 @@ def _run_dask(
                 ) from None
         else:
             assert workers is not None
-            cluster = LocalCluster(
-                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
-            )
+            cluster = local_cluster(workers)
             client = Client(cluster)
         try:
             return run_on_client(client, study, progress=progress)
@@ -89,6 +87,25 @@ def _run_dask(
     finally:
         if cluster is not None:
             cluster.close()
+
+
+def local_cluster(workers: int) -> Any:
+    """A ``dask.distributed.LocalCluster`` of ``workers`` single-threaded worker processes.
+
+    Dask sets ``MALLOC_TRIM_THRESHOLD_`` in its workers (to hand freed memory
+    back to the OS); glibc then also fixes its mmap threshold, so a chunk's
+    many large temporary arrays are mapped and faulted in afresh each time:
+    20-25 % slower than in-process (docs/studies.md). A study's memory is
+    bounded by its chunks, so the workers started here keep glibc's defaults
+    and only Dask's one-thread settings (``OMP_NUM_THREADS=1`` ...).
+    """
+    import dask
+    from dask.distributed import LocalCluster
+
+    environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+    environ.pop("MALLOC_TRIM_THRESHOLD_", None)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
 
 
 def run_on_client(client: Any, study: Study, *, progress: Progress | None = None) -> list[ChunkResult]:
