@@ -31,6 +31,7 @@ from scipy.linalg import expm
 from ambdesign.lti import StateSpace
 from ambdesign.timedomain import integrator
 from ambdesign.timedomain.integrator import Amplifier, AxialDynamics
+from runup_reference import ramp_rhs
 
 # --- the lift-off integrator on a linear loop ---------------------------------------------------
 
@@ -291,20 +292,10 @@ def test_runup_integrator_is_exact_at_constant_speed(fan_design) -> None:  # typ
 def _ramp_reference(model, fan_design, alpha: float) -> np.ndarray:  # type: ignore[no-untyped-def]
     """[u_r, u_phi] at the end of the ramp from DOP853 on the real 4-DOF equations (rtol 1e-12).
 
-    The equations of tests/test_runup.py's RK45 reference, with the alpha G q term.
+    The equations of tests/runup_reference.py (also tests/test_runup.py's RK45 reference).
     """
-    M, G, D, K = model.real_matrices()
-    minv = np.linalg.inv(M)
     r = fan_design.rotor
-    me, L = r.mass * r.eccentricity, r.cg_to_pivot
-
-    def rhs(t: float, s: np.ndarray) -> np.ndarray:
-        q, v = s[:4], s[4:]
-        w, phi = alpha * t, alpha * t * t / 2
-        fx = me * (w * w * math.cos(phi) + alpha * math.sin(phi))
-        fy = me * (w * w * math.sin(phi) - alpha * math.cos(phi))
-        f = np.array([fx, fy, -L * fy, L * fx])
-        return np.concatenate([v, minv @ (f - (D + w * G) @ v - alpha * G @ q - K @ q)])
+    rhs = ramp_rhs(model, r, alpha)
 
     t_end = r.rated_speed / alpha
     sol = solve_ivp(rhs, (0, t_end), np.zeros(8), method="DOP853", rtol=1e-12, atol=1e-16)

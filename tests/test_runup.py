@@ -21,6 +21,7 @@ from ambdesign.magnets.bearings import totals
 from ambdesign.model import Design, GateConfig, RunUp
 from ambdesign.rotor import bounds, runup, unbalance
 from ambdesign.rotor.rigid import assemble
+from runup_reference import ramp_rhs
 
 RPM = 60 / (2 * np.pi)
 
@@ -112,24 +113,14 @@ def _rk45_peak(design: Design, alpha: float) -> tuple[float, float]:
     from scipy.integrate import solve_ivp
 
     model = model_of(design)
-    M, G, D, K = model.real_matrices()
-    minv = np.linalg.inv(M)
     r = design.rotor
-    me, L = r.mass * r.eccentricity, r.cg_to_pivot
-
-    def rhs(t: float, s: np.ndarray) -> np.ndarray:
-        q, v = s[:4], s[4:]
-        w, phi = alpha * t, alpha * t * t / 2
-        fx = me * (w * w * math.cos(phi) + alpha * math.sin(phi))
-        fy = me * (w * w * math.sin(phi) - alpha * math.cos(phi))
-        f = np.array([fx, fy, -L * fy, L * fx])
-        return np.concatenate([v, minv @ (f - (D + w * G) @ v - alpha * G @ q - K @ q)])
+    rhs = ramp_rhs(model, r, alpha)
 
     t_end = r.rated_speed / alpha
     t = np.linspace(0, t_end, 40_000)
     sol = solve_ivp(rhs, (0, t_end), np.zeros(8), t_eval=t, rtol=1e-9, atol=1e-13, method="RK45")
     x, y, tx, ty = sol.y[:4]
-    cg = np.abs(x + 1j * y + L * (ty - 1j * tx))
+    cg = np.abs(x + 1j * y + r.cg_to_pivot * (ty - 1j * tx))
     return float(np.abs(x + 1j * y).max()), float(cg.max())
 
 

@@ -179,8 +179,14 @@ def closed_loop_matrix(plant_d: StateSpace, Ak: FloatArray, Bk: FloatArray, Ck: 
     -------
     ndarray, shape (k, n + m, n + m)
     """
-    n, m, k = plant_d.order, Ak.shape[-1], Ak.shape[0]
-    Ap, Bp, Cp = plant_d.A, plant_d.B[:, :1], plant_d.C[:1]
+    return _closed_loop((plant_d.A, plant_d.B[:, :1], plant_d.C[:1]), (Ak, Bk, Ck, Dk))
+
+
+def _closed_loop(plant: tuple[FloatArray, ...], controller: tuple[FloatArray, ...]) -> FloatArray:
+    """:func:`closed_loop_matrix` from the discrete plant's (A, B, C), one plant or a stack of k."""
+    Ap, Bp, Cp = plant
+    Ak, Bk, Ck, Dk = controller
+    n, m, k = Ap.shape[-1], Ak.shape[-1], Ak.shape[0]
     out = np.zeros((k, n + m, n + m))
     out[:, :n, :n] = Ap - Bp @ (Dk @ Cp)
     out[:, :n, n:] = -Bp @ Ck
@@ -371,12 +377,8 @@ def evaluate_stack(plant: tuple[FloatArray, FloatArray, FloatArray],
     Ak, Bk, Ck, Dk = controller
     Ad, Bd = zoh_stack(Ap, Bp, dt)
     A2, B2, C2, D2 = _delayed(Ak, Bk, Ck, Dk, delay)
-    n, mm, k = Ad.shape[-1], A2.shape[-1], Ad.shape[0]
-    Acl = np.zeros((k, n + mm, n + mm))
-    Acl[:, :n, :n] = Ad - Bd @ (D2 @ Cp)
-    Acl[:, :n, n:] = -Bd @ C2
-    Acl[:, n:, :n] = B2 @ Cp
-    Acl[:, n:, n:] = A2
+    k = Ad.shape[0]
+    Acl = _closed_loop((Ad, Bd, Cp), (A2, B2, C2, D2))
     poles = np.linalg.eigvals(Acl)
     radius = np.max(np.abs(poles), axis=-1)
     loop = Loop((Factor.from_matrices(Ad, Bd, Cp, np.zeros(k)),
@@ -415,13 +417,9 @@ def passes_defaults(plant: tuple[FloatArray, FloatArray, FloatArray],
     Ak, Bk, Ck, Dk = controller
     Ad, Bd = zoh_stack(Ap, Bp, dt)
     A2, B2, C2, D2 = _delayed(Ak, Bk, Ck, Dk, delay)
-    n, mm, k = Ad.shape[-1], A2.shape[-1], Ad.shape[0]
-    Acl = np.zeros((k, n + mm, n + mm))
-    Acl[:, :n, :n] = Ad - Bd @ (D2 @ Cp)
-    Acl[:, :n, n:] = -Bd @ C2
-    Acl[:, n:, :n] = B2 @ Cp
-    Acl[:, n:, n:] = A2
-    radius = np.max(np.abs(np.linalg.eigvals(Acl)), axis=-1)
+    k = Ad.shape[0]
+    Acl = _closed_loop((Ad, Bd, Cp), (A2, B2, C2, D2))
+    radius = spectral_radius(Acl)
     ok = np.zeros(k, bool)
     stable = np.flatnonzero(radius < 1.0)
     for start in range(0, stable.size, MARGIN_BLOCK):
