@@ -96,15 +96,9 @@ def expm(M: FloatArray) -> FloatArray:
 
 
 def zoh(plant: StateSpace, dt: float) -> StateSpace:
-    """Zero-order-hold equivalent of a continuous plant (module docstring)."""
-    if not (math.isfinite(dt) and dt > 0):
-        raise DesignError(f"expected a positive, finite sample time, instead received {dt!r} s")
-    n, m = plant.order, plant.B.shape[1]
-    M = np.zeros((n + m, n + m))
-    M[:n, :n] = plant.A
-    M[:n, n:] = plant.B
-    E = expm(M * dt)
-    return StateSpace(E[:n, :n], E[:n, n:], plant.C, plant.D, dt=dt)
+    """Zero-order-hold equivalent of a continuous plant (module docstring): :func:`zoh_stack` of one."""
+    Ad, Bd = zoh_stack(plant.A[None], plant.B[None], dt)
+    return StateSpace(Ad[0], Bd[0], plant.C, plant.D, dt=dt)
 
 
 def tustin_stack(A: FloatArray, B: FloatArray, C: FloatArray, D: FloatArray, dt: float, *,
