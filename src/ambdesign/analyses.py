@@ -146,16 +146,14 @@ class _Group:
         stored and the analysis is computed per member on demand instead, so
         each member's own error (or result) is what its gates see.
         """
-        from numpy.linalg import LinAlgError
-
-        from ambdesign.errors import AmbDesignError
+        from ambdesign.errors import CALCULATION
 
         todo = [r for r in self.members if name not in r._done and name not in r._running]
         if not todo:
             return
         try:
             compute_batch(todo, [name])
-        except (AmbDesignError, ValueError, ArithmeticError, LinAlgError):
+        except CALCULATION:
             self.failed.add(name)
 
 

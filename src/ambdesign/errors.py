@@ -139,3 +139,8 @@ def numerical_types() -> tuple[type[BaseException], ...]:
     linalg = sys.modules.get("numpy.linalg")
     extra = (linalg.LinAlgError,) if linalg is not None else ()
     return (*NUMERICAL, *extra)
+
+
+#: what a calculator raises for a design it cannot take: a study records it for that variant (and a
+#: batch that raises falls back to each variant alone); numpy's LinAlgError is a ValueError
+CALCULATION: tuple[type[Exception], ...] = (AmbDesignError, ValueError, ArithmeticError)

@@ -121,7 +121,7 @@ def evaluate_chunk(study: Study, k: int) -> ChunkResult:
     ChunkResult
     """
     from ambdesign.analyses import batch_group
-    from ambdesign.errors import AmbDesignError
+    from ambdesign.errors import CALCULATION, AmbDesignError
     from ambdesign.gates import evaluate
 
     start, stop = chunk_range(study, k)
@@ -147,7 +147,7 @@ def evaluate_chunk(study: Study, k: int) -> ChunkResult:
         try:
             # values and verdicts: a sentence needing more (the run-up's acceleration search) is not written
             gates = evaluate(designs[i], results[i], only=only, explain=False)
-        except (AmbDesignError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        except CALCULATION as exc:
             errors[i] = f"{type(exc).__name__}: {exc}".splitlines()[0]
             continue
         for gate in gates:
