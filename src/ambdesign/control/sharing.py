@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Hashable, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -80,7 +80,7 @@ def _compound_key(value: Any, memo: dict[int, tuple[Hashable, Any]] | None) -> H
             except TypeError:
                 pass
             else:
-                return ("eq", type(value).__qualname__, value)
+                return ("eq", type(value).__qualname__, cast("Hashable", value))
         return ("dc", type(value).__qualname__,
                 tuple((f.name, input_key(getattr(value, f.name), memo)) for f in dataclasses.fields(value)))
     raise TypeError(f"expected an input of a known kind for an exact key, instead received {type(value)!r}")

@@ -269,7 +269,9 @@ def _gauss_legendre(nodes: int) -> tuple[FloatArray, FloatArray]:
     return np.asarray(x, dtype=float), np.asarray(w, dtype=float)
 
 
-def _quadrature(faces: _Faces, breaks: FloatArray, nodes: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+def _quadrature(
+    faces: _Faces, breaks: FloatArray, nodes: int
+) -> tuple[NDArray[np.intp], FloatArray, FloatArray]:
     """Gauss-Legendre nodes over every face, split at source radii inside the face.
 
     Returns (face index, rho, weight), flat arrays.
@@ -283,7 +285,7 @@ def _quadrature(faces: _Faces, breaks: FloatArray, nodes: int) -> tuple[FloatArr
         half = (b - a) / 2
         rho.append(((a + b) / 2 + half * x).ravel())
         wt.append((half * w).ravel())
-        idx.append(np.full(rho[-1].size, f))
+        idx.append(np.full(rho[-1].size, f, dtype=np.intp))
     return np.concatenate(idx), np.concatenate(rho), np.concatenate(wt)
 
 

@@ -224,7 +224,7 @@ class StackSpec(_Section):
     """Axial height of every ring of the stack."""
     pitch: LengthGt0 | None = Field(None, description="Centre-to-centre spacing (default: height).")
     # None until validated when ``bottom`` is given; always a float afterwards
-    z: Length = Field(None, description="Axial position of the stack's centre (or give bottom).")  # type: ignore[assignment]
+    z: Length = Field(None, description="Axial position of the stack's centre (or give bottom).")
     bottom: Length | None = Field(
         None, description="Axial position of the lowest ring's lower face, instead of z."
     )
