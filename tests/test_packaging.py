@@ -15,6 +15,7 @@ import re
 import shutil
 import subprocess
 import sys
+import sysconfig
 import tomllib
 import venv
 import zipfile
@@ -79,11 +80,33 @@ def test_readme_ci_job_installs_from_the_repository() -> None:
     assert f"@v{ambdesign.__version__}" in install
 
 
+def _see_this_interpreters_packages(python: Path) -> None:
+    """Let a new virtual environment import the dependencies the running interpreter has.
+
+    ``system_site_packages=True`` would give it the *base* interpreter's
+    site-packages, not those of the virtual environment the suite runs in
+    (where ``pip install -e ".[test]"`` put typer, numpy, ...), so on a fresh
+    machine the nested environment had none of them. A ``.pth`` file in the new
+    environment's own site-packages appends the running interpreter's
+    site-packages folders instead, after its own, so the wheel installed there
+    wins over any copy of ambdesign the outer environment has; plain path lines
+    are not scanned for ``.pth`` files, so an editable install of the checkout
+    is not picked up either.
+    """
+    own = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                         capture_output=True, text=True, check=True).stdout.strip()
+    outer = dict.fromkeys(sysconfig.get_paths()[k] for k in ("purelib", "platlib"))
+    Path(own, "_ambdesign_test_outer_site.pth").write_text(
+        "".join(f"{p}\n" for p in outer if Path(p).is_dir()), encoding="utf-8"
+    )
+
+
 def test_readme_ci_job_runs_as_shown(wheel: Path, tmp_path: Path, fan_path: Path) -> None:
     """The README's steps, in a fresh environment, the install source swapped for the wheel."""
     env_dir = tmp_path / "venv"
-    venv.create(env_dir, system_site_packages=True, with_pip=True)  # dependencies from this interpreter
+    venv.create(env_dir, with_pip=True)
     bin_dir = env_dir / ("Scripts" if os.name == "nt" else "bin")
+    _see_this_interpreters_packages(bin_dir / "python")
     work = tmp_path / "repo"
     (work / "specs").mkdir(parents=True)
     for f in fan_path.parent.glob("*.csv"):
