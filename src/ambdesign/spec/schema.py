@@ -206,6 +206,11 @@ class RingSpec(_Section):
         return self
 
 
+#: a field's default that validation replaces (typed Any: None is not the field's type, and
+#: whether mypy's pydantic plugin accepts a None default there changed between pydantic releases)
+_UNSET_UNTIL_VALIDATED: Any = None
+
+
 class StackSpec(_Section):
     """A stack of identical rings: ``count`` rings centred on ``z`` at ``pitch``.
 
@@ -224,7 +229,9 @@ class StackSpec(_Section):
     """Axial height of every ring of the stack."""
     pitch: LengthGt0 | None = Field(None, description="Centre-to-centre spacing (default: height).")
     # None until validated when ``bottom`` is given; always a float afterwards
-    z: Length = Field(None, description="Axial position of the stack's centre (or give bottom).")
+    z: Length = Field(
+        _UNSET_UNTIL_VALIDATED, description="Axial position of the stack's centre (or give bottom)."
+    )
     bottom: Length | None = Field(
         None, description="Axial position of the lowest ring's lower face, instead of z."
     )
