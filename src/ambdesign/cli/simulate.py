@@ -252,6 +252,25 @@ def _loop_radii(design: Any, results: Any, runs: list[LiftOffResult],
     return out
 
 
+def _at_limit(x: LiftOffResult) -> str:
+    """Time the amplifier spent at its limit, with the limit and the share of the record."""
+    if x.saturated_time <= 0:
+        return f"none ({fmt(x.current_limit)} A limit)"
+    share = x.saturated_time / float(x.time[-1])
+    return f"[red]{display(x.saturated_time, 's')}[/red] ({share:.0%}, at {fmt(x.current_limit)} A)"
+
+
+def _steady(x: LiftOffResult) -> str:
+    """The steady coil current, or what the current does instead of settling."""
+    if x.current_settled:
+        return f"{fmt(x.steady_current)} A"
+    if x.steady_saturated_fraction > 0:
+        return f"[red]none: at the limit {x.steady_saturated_fraction:.0%} of the last 10 %[/red]"
+    if x.limit_cycling:
+        return f"[red]none: swings {fmt(x.current_ripple)} A peak-to-peak[/red]"
+    return "[red]none: the gap does not settle[/red]"
+
+
 def _print_liftoff(r: LiftOffResult, others: list[LiftOffResult], gates: list[Gate],
                    spec: Path | None, radius: dict[int, str]) -> None:
     from rich.markup import escape
@@ -273,12 +292,14 @@ def _print_liftoff(r: LiftOffResult, others: list[LiftOffResult], gates: list[Ga
 
     row("rests on this stop at i = 0", ["yes" if x.rests_on_stop else "[red]no[/red]" for x in runs])
     row("lift-off", [display(x.lift_off_time, "s") for x in runs])
-    row("settling time", [display(x.settling_time, "s") for x in runs], "< 300 ms")
+    row("settling time", [display(x.settling_time, "s") if x.settled
+                          else f"[red]not within {display(float(x.time[-1]), 's')}[/red]" for x in runs],
+        "< 300 ms")
     row("overshoot", [f"{x.overshoot:.1%}" for x in runs])
-    row("peak current", [f"{fmt(x.peak_current)} A" for x in runs], "< 2.5 A")
-    row("peak command", [f"{fmt(x.peak_command)} A" for x in runs])
-    row("time at the current limit", [display(x.saturated_time, "s") for x in runs])
-    row("steady current", [f"{fmt(x.steady_current)} A" for x in runs], "< 0.1 A")
+    row("peak coil current", [f"{fmt(x.peak_current)} A" for x in runs], "< 2.5 A")
+    row("peak command (before the limit)", [f"{fmt(x.peak_command)} A" for x in runs])
+    row("time at the current limit", [_at_limit(x) for x in runs])
+    row("steady current", [_steady(x) for x in runs], "< 0.1 A")
     row("final gap", [f"{fmt(x.final_gap * 1e3)} mm" for x in runs])
     if radius:
         row("sampled-loop radius (linear)", [radius.get(id(x), "-") for x in runs], "< 1 stable")

@@ -33,9 +33,11 @@ def liftoff_settling(design: Design, results: Any) -> Measure | NotRun:
     travel = f"{(r.touchdown_gap - r.nominal_gap) * 1e3:.3g} mm travel"
     setup = (f"controller {rate}, reference tau {design.liftoff.time_constant * 1e3:g} ms; "
              "paper Fig. 11: within 0.3 s")
+    sat = _saturation(r)
+    held = f"; {sat}" if sat and not r.current_settled else ""
     if not math.isfinite(r.settling_time):
         text = (f"The gap never stays within {r.settling_band:.0%} of the {travel} within the simulated "
-                f"{float(r.time[-1]):g} s: the lift-off does not settle ({setup}).")
+                f"{float(r.time[-1]):g} s: the lift-off does not settle{held} ({setup}).")
     elif r.settling_time > limit:
         text = (f"The gap settles within {r.settling_band:.0%} of the {travel} only after "
                 f"{r.settling_time * 1e3:.4g} ms, {(r.settling_time - limit) * 1e3:.4g} ms too late "
@@ -45,37 +47,83 @@ def liftoff_settling(design: Design, results: Any) -> Measure | NotRun:
     return Measure(r.settling_time, PAPER_SETTLING_TIME, text)
 
 
+def _saturation(r: Any) -> str:
+    """How long and where the amplifier sat at its limit (empty when it never did)."""
+    if r.saturated_time <= 0:
+        return ""
+    spans = r.saturation_intervals
+    first, last = spans[0][0], spans[-1][1]
+    where = (f"from {first * 1e3:.4g} to {last * 1e3:.4g} ms" if len(spans) == 1 else
+             f"in {len(spans)} stretches between {first * 1e3:.4g} and {last * 1e3:.4g} ms")
+    return (f"the amplifier was at its {r.current_limit:g} A limit for {r.saturated_time * 1e3:.4g} ms "
+            f"({r.saturated_time / float(r.time[-1]):.0%} of the {float(r.time[-1]):.3g} s record, "
+            f"{where}); the controller asked for up to {r.peak_command:.3g} A")
+
+
 @gate("liftoff-peak-current", title="Lift-off peak coil current", unit="A", sense="max")
 def liftoff_peak_current(design: Design, results: Any) -> Measure | NotRun:
-    """Peak coil current of the lift-off (paper: below 2.5 A); when clipped, the peak command."""
+    """Peak coil current of the lift-off (paper: below 2.5 A); saturation is reported beside it.
+
+    The value is the coil current the simulation integrates (never above the
+    amplifier's limit), not the controller's command: a command beyond the
+    limit is clipped, and the time spent at the limit is said in the
+    explanation (``LiftOffResult.saturated_time``, ``saturation_intervals``).
+    The limit is the paper's 2.5 A whatever the amplifier's (a coil current
+    cannot exceed the amplifier's limit, so that comparison could not fail);
+    whether a saturated lift-off still settles is ``liftoff-settling``'s verdict.
+    """
     if design.liftoff is None:
         return NotRun("no liftoff: section in the spec")
     r = results["liftoff"]
-    limit = min(PAPER_PEAK_CURRENT, r.current_limit)
-    if r.saturated_time > 0:
-        value = r.peak_command
-        why = (f"the command reached {r.peak_command:.3g} A and the {r.current_limit:g} A "
-               f"amplifier clipped it for {r.saturated_time * 1e3:.3g} ms")
+    sat = _saturation(r)
+    if sat:
+        why = f"{sat}, so there the limit, not the controller, set the coil current"
     else:
-        value = r.peak_current
-        why = f"the current stayed below the {r.current_limit:g} A amplifier limit"
-    return Measure(value, limit, f"Peak coil current pulling the rotor off the stop; {why} "
-                                 "(paper Fig. 12: below 2.5 A).")
+        why = (f"the amplifier never reached its {r.current_limit:g} A limit (the command peaked at "
+               f"{r.peak_command:.3g} A)")
+    return Measure(r.peak_current, PAPER_PEAK_CURRENT,
+                   f"The coil current peaked at {r.peak_current:.3g} A pulling the rotor off the stop; "
+                   f"{why} (paper Fig. 12: below 2.5 A).")
 
 
 @gate("liftoff-steady-current", title="Steady coil current after lift-off", unit="A", sense="max",
       severity="warning")
 def liftoff_steady_current(design: Design, results: Any) -> Measure | NotRun:
-    """Mean current over the last 10 % of the simulated lift-off: the steady current the integrator finds."""
+    """Mean coil current over the last 10 % of the simulated lift-off: the steady current the integrator finds.
+
+    It exists only when the current settled (``LiftOffResult.current_settled``:
+    the gap settled, the amplifier is off its limit and the current does not
+    limit-cycle over the last 10 %); otherwise the value is missing and the
+    explanation says what the current does instead.
+    """
     from ambdesign.axial.budget import PAPER_STEADY_CURRENT
 
     if design.liftoff is None:
         return NotRun("no liftoff: section in the spec")
     r = results["liftoff"]
+    n_tail = "the last 10 % of the record"
+    if r.current_settled:
+        return Measure(
+            abs(r.steady_current), PAPER_STEADY_CURRENT,
+            f"The integrator settles at {r.steady_current:+.3g} A: the pull the passive forces and "
+            "weight leave to the actuator at the nominal gap (paper: below 0.1 A).",
+        )
+    if r.steady_saturated_fraction > 0:
+        what = (f"over {n_tail} the amplifier is at its {r.current_limit:g} A limit "
+                f"{r.steady_saturated_fraction:.0%} of the time (mean {r.steady_current:+.3g} A): the "
+                "integrator is held by the limit, not settled")
+    elif r.limit_cycling:
+        what = (f"over {n_tail} it still swings {r.current_ripple:.3g} A peak-to-peak (mean "
+                f"{r.steady_current:+.3g} A): the loop limit-cycles")
+    else:
+        what = (f"the gap does not settle within the simulated {float(r.time[-1]):.3g} s (mean current "
+                f"over {n_tail} {r.steady_current:+.3g} A)")
+    budget = results["budget"].steady_current
+    held = (f"the budget's steady current at the nominal gap is {budget:+.3g} A (steady-current)"
+            if math.isfinite(budget) else "the budget finds no pulling current that holds the nominal gap")
     return Measure(
-        abs(r.steady_current), PAPER_STEADY_CURRENT,
-        f"The integrator settles at {r.steady_current:+.3g} A: the pull the passive forces and "
-        "weight leave to the actuator at the nominal gap (paper: below 0.1 A).",
+        math.nan, PAPER_STEADY_CURRENT,
+        f"No steady current exists: {what}; {held} (paper: below 0.1 A).",
     )
 
 

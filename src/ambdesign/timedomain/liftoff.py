@@ -166,18 +166,30 @@ class LiftOffResult:
     overshoot : float
         Fraction of the travel.
     peak_current : float
-        Largest |current| [A].
+        Largest |coil current| [A]: the current the coil carries, never above
+        ``current_limit`` (the amplifier clips the command).
     peak_command : float
-        Largest |command| [A] (above ``peak_current`` when the limit clipped it).
+        Largest |command| [A], what the controller asked for before the limit
+        (above ``peak_current`` when the limit clipped it).
     steady_current : float
-        Mean current over the last 10 % of the record [A].
+        Mean coil current over the last 10 % of the record [A]: the steady
+        current the integrator finds, when :attr:`current_settled`.
     current_ripple : float
         Peak-to-peak current over the last 10 % [A]; large when the loop
         limit-cycles (a sampled loop unstable at this rate, held by the limit).
     current_limit : float
         The amplifier's effective limit [A].
     saturated_time : float
-        Time the command spent beyond the limit [s].
+        Time the amplifier spent at its limit [s]: the command beyond
+        ``current_limit`` (clipped), summed over the record.
+    saturation_intervals : tuple of (float, float)
+        Start and end [s] of each stretch of the record with the amplifier at
+        its limit (for a plot to shade; empty when it never saturated). The
+        end is the first sample off the limit (the record's end when it stays).
+    steady_saturated_fraction : float
+        Fraction of the last 10 % of the record with the amplifier at its limit
+        (0: the steady current is the controller's own; > 0: the integrator is
+        held by the limit, not settled).
     final_gap : float
         Mean gap over the last 10 % [m].
     sensor_noise : float
@@ -215,11 +227,28 @@ class LiftOffResult:
     sensor_noise: float
     step: float
     notes: tuple[str, ...] = field(default=())
+    saturation_intervals: tuple[tuple[float, float], ...] = ()
+    steady_saturated_fraction: float = 0.0
 
     @property
     def settled(self) -> bool:
         """True when the gap settled within the duration."""
         return math.isfinite(self.settling_time)
+
+    @property
+    def limit_cycling(self) -> bool:
+        """The current still swings more than 5 % of the limit peak-to-peak at the end (a limit cycle)."""
+        return self.current_ripple > RIPPLE_FRACTION * self.current_limit
+
+    @property
+    def current_settled(self) -> bool:
+        """The coil current reached a steady value of the controller's own.
+
+        The gap settled, the amplifier is off its limit over the last 10 % of
+        the record and the current does not limit-cycle there: only then is
+        :attr:`steady_current` the current the integrator settles at.
+        """
+        return self.settled and self.steady_saturated_fraction == 0.0 and not self.limit_cycling
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict (SI); the time series every ``series_stride``-th sample.
@@ -248,6 +277,9 @@ class LiftOffResult:
             "current_ripple": self.current_ripple,
             "current_limit": self.current_limit,
             "saturated_time": self.saturated_time,
+            "saturation_intervals": [list(x) for x in self.saturation_intervals],
+            "steady_saturated_fraction": self.steady_saturated_fraction,
+            "current_settled": self.current_settled,
             "final_gap": self.final_gap,
             "sensor_noise": self.sensor_noise,
             "step": self.step,
@@ -346,7 +378,9 @@ def liftoff(
     tail = slice(n - max(1, round(STEADY_FRACTION * n)), n)
     ilim = amp.effective_current_limit
     dt = float(resp.time[1] - resp.time[0]) if n > 1 else resp.step
-    saturated = float(np.count_nonzero(np.abs(resp.current_command) > ilim) * dt)
+    at_limit = np.abs(resp.current_command) > ilim
+    saturated = float(np.count_nonzero(at_limit) * dt)
+    intervals = saturation_intervals(resp.time, at_limit)
     settle = settling_time(resp.time, resp.gap, start=gt, target=g0, band=lo.settling_band)
     ripple = float(np.ptp(resp.current[tail]))
     notes = _notes(design, results, rests=rests, rest_force=rest_force, side=side,
@@ -379,7 +413,29 @@ def liftoff(
         sensor_noise=noise,
         step=resp.step,
         notes=notes,
+        saturation_intervals=intervals,
+        steady_saturated_fraction=float(np.mean(at_limit[tail])),
     )
+
+
+def saturation_intervals(time: FloatArray, at_limit: NDArray[np.bool_]) -> tuple[tuple[float, float], ...]:
+    """The stretches of a record during which ``at_limit`` holds, as (start, end) times [s].
+
+    A stretch starts at its first sample at the limit and ends at the first
+    sample off it (the last time of the record when it lasts to the end).
+
+    Parameters
+    ----------
+    time : ndarray, shape (n,)
+        Sample times [s], increasing.
+    at_limit : ndarray of bool, shape (n,)
+        Whether the amplifier is at its limit at each sample.
+    """
+    flags = np.concatenate([[False], np.asarray(at_limit, bool), [False]])
+    edges = np.flatnonzero(np.diff(flags.astype(np.int8)))
+    starts, ends = edges[::2], edges[1::2]
+    last = time.size - 1
+    return tuple((float(time[a]), float(time[min(b, last)])) for a, b in zip(starts, ends, strict=True))
 
 
 def _notes(design: Design, results: Any, *, rests: bool, rest_force: float, side: str,
@@ -397,8 +453,9 @@ def _notes(design: Design, results: Any, *, rests: bool, rest_force: float, side
             f"the rotor off this {side} stop, so the rotor would rest on the other side."
         )
     if saturated > 0:
-        notes.append(f"The current command exceeded the {amp.effective_current_limit:g} A limit "
-                     f"for {saturated * 1e3:.3g} ms.")
+        notes.append(f"The amplifier was at its {amp.effective_current_limit:g} A limit for "
+                     f"{saturated * 1e3:.3g} ms: the controller asked for more current than the coil "
+                     "could carry.")
     if not settled:
         notes.append("The gap did not settle within the simulated time.")
     plant = results["plant"]
