@@ -95,7 +95,7 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("overshoot-direction", "timedomain/integrator.py",
        "past = np.sign(travel) * (np.asarray(value) - target)", "past = np.asarray(value) - target",
        LIFTOFF, "overshoot of a downward manoeuvre measured upward"),
-    _m("coil-model-gain", "control/sampled_loop.py",
+    _m("coil-model-gain", "axial/plant.py",
        "return StateSpace(np.full((1, 1), -rate), np.full((1, 1), rate), np.ones((1, 1)), np.zeros((1, 1)))",
        "return StateSpace(np.full((1, 1), -rate), np.full((1, 1), 1.0), np.ones((1, 1)), np.zeros((1, 1)))",
        "test_sampled_loop test_simulate test_disturbance", "the coil lag r / (s + r) without its gain r"),

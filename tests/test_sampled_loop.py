@@ -121,8 +121,8 @@ def test_loop_plant_counts_the_coil_lag_once(fan: Design) -> None:
     assert "coil" in pnote
 
 
-def test_physics_plant_with_voltage_drive_fails_like_the_simulation(fan: Design) -> None:
-    """Designed on eq. 8 without the coil, run behind the coil's L/R: the gates fail, as the sim."""
+def test_physics_plant_with_voltage_drive_passes_like_the_simulation(fan: Design) -> None:
+    """Designed on eq. 8 behind the coil's L/R, run behind it: the gates pass, the sim's loop agrees."""
     physics = dataclasses.replace(fan, plant=dataclasses.replace(fan.plant, source="physics"))
     assert physics.active_bearing.current_loop_bandwidth == 0
     results = Results(physics)
@@ -133,11 +133,12 @@ def test_physics_plant_with_voltage_drive_fails_like_the_simulation(fan: Design)
     K = sampled.controller_for(physics, results)
     rho_sim = sampled.sampled_loop_radius(sampled.simulated_plant(physics, results, amp), K)
     assert s.radius == pytest.approx(rho_sim, rel=1e-9)
-    assert s.radius > 1
+    assert s.radius < 1
+    # the design plant is the simulated one: the controller was designed on the loop that runs
+    assert results["controller"].plant is s.plant
     verdicts = {g.id: g.passed for g in gates.evaluate(physics, results)}
-    assert not verdicts["closed-loop-stable"]
-    assert not verdicts["gain-margin"]
-    assert not verdicts["phase-margin"]
+    for gid in ("closed-loop-stable", "gain-margin", "phase-margin", "delay-margin", "peak-sensitivity"):
+        assert verdicts[gid], gid
 
 
 def test_wide_bandwidth_fails_with_a_remedy(fan: Design) -> None:

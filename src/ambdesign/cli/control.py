@@ -31,6 +31,7 @@ if TYPE_CHECKING:
 
 #: gate ids of ambdesign.gates.control, in table order.
 CONTROL_GATES = (
+    "plant-consistency",
     "closed-loop-stable",
     "gain-margin",
     "phase-margin",
@@ -136,6 +137,52 @@ def _roots_text(roots: Any) -> str:
     return ", ".join(out) or "-"
 
 
+def _plant_name(plant: Any) -> str:
+    """A few words naming the design plant (its full note is in the design table)."""
+    if plant.source == "identified":
+        return "the identified plant"
+    return "eq. 8 behind the coil lag" if plant.coil_rate > 0 else "eq. 8 (no coil inductance)"
+
+
+def headline(outcome: CheckOutcome, d: Any, s: Any, plant: Any) -> str:
+    """The one-line verdict of ``ltr``: the controller gates' verdict, said of the loop that runs.
+
+    PASS or FAIL is ``outcome.passed`` (the same gates ``check`` runs); the line
+    names the failing gates, says whether the sampled loop (the exported
+    controller on the design plant with its delay) is stable, sets the
+    continuous design's figures beside it when they disagree, and ends with
+    the remedy the sampled-loop analysis checked (``SampledLoop.remedy``).
+    """
+    name = (f"the {d.bandwidth:g} Hz LQG/LTR design" if hasattr(d, "recovery_automatic")
+            else "the given controller")
+    delay = f"{s.delay} sample{'s' if s.delay != 1 else ''} of delay"
+    where = f"the sampled loop ({s.sample_rate / 1e3:g} kHz, {delay}, {_plant_name(plant)})"
+    errors = [g.id for g in outcome.gates if g.blocking]
+    warns = [g.id for g in outcome.gates if g.severity == "warning" and g.ran and not g.passed]
+    tail = f"; warning: {', '.join(warns)}" if warns else ""
+    if not errors:
+        return (f"verdict: PASS: {name} meets every controller gate on {where}: phase margin "
+                f"{math.degrees(s.phase_margin):.1f} deg, stable for loop gains x{fmt(s.gain_margin_lower)} "
+                f"to x{fmt(s.gain_margin_upper)}, max|S| {fmt(s.peak_sensitivity)}{tail}.")
+    cont = ("stable" if d.closed_loop_stable else "unstable")
+    cont_pm = (f", phase margin {d.phase_margin_deg:.1f} deg" if d.closed_loop_stable
+               and math.isfinite(d.phase_margin) else "")
+    if not s.stable:
+        state = (f"{where} is UNSTABLE (largest |z| {s.radius:.4f} > 1) while the continuous loop on "
+                 f"the design plant is {cont}{cont_pm}")
+    elif not s.meets_defaults:
+        state = (f"{where} is stable but misses the default margins (phase margin "
+                 f"{math.degrees(s.phase_margin):.1f} deg, gain x{fmt(s.gain_margin_lower)} to "
+                 f"x{fmt(s.gain_margin_upper)})")
+    else:
+        state = f"{where} is stable with the default margins"
+    remedy = s.remedy()
+    fix = f"; {remedy}" if remedy else ""
+    n = len(errors)
+    return (f"verdict: FAIL: {n} controller gate{'s' if n != 1 else ''} fail{'' if n != 1 else 's'} "
+            f"({', '.join(errors)}): {state}{fix}{tail}.")
+
+
 def _print_design(d: LtrDesign, s: Any = None) -> None:
     from rich.table import Table
 
@@ -173,7 +220,8 @@ def _print_design(d: LtrDesign, s: Any = None) -> None:
             f"{d.sensitivity_zone} at {fmt(d.peak_sensitivity_frequency)} Hz",
         ),
         ("peak complementary sensitivity max|T|", f"{fmt(d.peak_complementary_sensitivity)}"),
-        ("closed-loop stable", "yes" if d.closed_loop_stable else "[bold red]NO[/bold red]"),
+        ("continuous loop on the design plant stable",
+         "yes" if d.closed_loop_stable else "[bold red]NO[/bold red]"),
         ("closed-loop poles \\[rad/s]", _roots_text(d.closed_loop_poles)),
         ("controller zeros \\[rad/s]", _roots_text(d.controller_zeros)),
         ("controller poles \\[rad/s]", _roots_text(d.controller_poles)),
@@ -185,6 +233,7 @@ def _print_design(d: LtrDesign, s: Any = None) -> None:
         ),
     ]
     if s is not None:
+        rows.insert(0, ("design plant (the loop that runs)", s.plant_note))
         where = f"sampled loop, {fmt(s.sample_rate)} Hz, delay {s.delay}"
         if s.stable:
             rows += [
@@ -262,12 +311,17 @@ def ltr(
         for w in rob.error.warnings:
             warn(w)
     if json_out != "-":
-        _print_design(d, results["sampled_loop"])
         from rich.markup import escape
 
+        verdict = escape(headline(outcome, d, results["sampled_loop"], results["plant"]))
+        style = "green" if outcome.passed else "bold red"
+        con = console()
+        con.print(f"[{style}]{verdict}[/{style}]", soft_wrap=True)
+        _print_design(d, results["sampled_loop"])
         print_gates(list(outcome.gates), title=f"controller gates ({escape(outcome.spec)})")
         if not rob.available:
             info("robust-stability: no measured FRF and no structural modes: not tested")
+        con.print(f"[{style}]{verdict}[/{style}]", soft_wrap=True)
     if json_out is not None:
         write_json(json_out, outcome.to_dict(), force=force)
     if export is not None:

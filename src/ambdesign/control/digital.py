@@ -23,7 +23,6 @@ from numpy.typing import NDArray
 from ambdesign.control import lqg
 from ambdesign.control.loop import iso_zone
 from ambdesign.control.sampled_loop import (
-    coil_rate,
     evaluate_stack,
     loop_plant,
     meets_defaults,
@@ -320,23 +319,16 @@ def analyse(design: Design, results: Any) -> SampledLoop:
     return analyse_batch([design], [results])[0]
 
 
-def _inputs(design: Design, results: Any, keys: BatchKeys, figures: dict[int, dict[str, float]],
-            plants: dict[Any, tuple[StateSpace, str]]) -> tuple[Any, ...]:
+def _inputs(design: Design, results: Any, keys: BatchKeys,
+            figures: dict[int, dict[str, float]]) -> tuple[Any, ...]:
     """Everything the analysis reads of a design and its results (what variants must share exactly).
 
-    ``keys``, ``figures`` and ``plants`` hold what the batch made already: the frequency
-    grids and exact keys, the continuous figures of each controller result, the loop plant
-    of each distinct plant analysis and coil (:func:`loop_plant` reads ``plant.source``,
-    the identified or physics model and the coil rate).
+    ``keys`` and ``figures`` hold what the batch made already: the frequency grids and
+    exact keys, the continuous figures of each controller result. The loop plant is the
+    design plant (:func:`loop_plant`).
     """
     c = results["controller"]
-    p = results["plant"]
-    plant_key = keys.key((p.source, p.nominal if p.source == "identified" else p.physics,
-                          coil_rate(design)))
-    made = plants.get(plant_key)
-    if made is None:  # the same loop_plant inputs give the same plant and note: made once
-        made = plants[plant_key] = loop_plant(design, results)
-    plant, note = made
+    plant, note = loop_plant(design, results)
     if np.any(plant.D != 0):
         raise DesignError("expected a strictly proper plant, instead received a direct feed-through")
     freq = keys.frequencies(design)
@@ -360,8 +352,7 @@ def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Sam
     """
     keys = BatchKeys()  # the designs, results and inputs keep every keyed object alive
     figures: dict[int, dict[str, float]] = {}
-    plants: dict[Any, tuple[StateSpace, str]] = {}
-    inputs = [_inputs(d, r, keys, figures, plants) for d, r in zip(designs, results, strict=True)]
+    inputs = [_inputs(d, r, keys, figures) for d, r in zip(designs, results, strict=True)]
     rep, distinct = representatives([keys.key(x) for x in inputs])
     groups: dict[Any, list[int]] = {}
     for i in distinct:

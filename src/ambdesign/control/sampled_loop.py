@@ -13,15 +13,16 @@ One loop model for the gates, the simulation and the export:
   Workman 1998, sec. 4.3.3) from the matrix exponential of
   ``[[A, B], [0, 0]] T`` (:func:`expm`).
 
-Which plant (:func:`loop_plant`): with ``plant.source: physics`` the
-physics model of eq. 8 driven through the coil and current loop the spec
-states, ``r / (s + r)`` with ``r = w_a + R/L`` (what the simulation
-integrates, :mod:`ambdesign.timedomain.liftoff`); with ``plant.source:
-identified`` the identified model alone: it was measured from the current
-command, so it already contains the coil's lag (the fan's eq. 10 pole at
-942 rad/s is the coil's ``R/L = 943`` rad/s) and adding the coil again
-would count that lag twice. A note says whether the identified model has a
-pole near the coil rate.
+Which plant (:func:`loop_plant`): the design plant the controller was
+designed on, ``results["plant"].nominal`` (:mod:`ambdesign.axial.plant`):
+with ``plant.source: physics`` eq. 8 driven through the coil and current
+loop the spec states, ``r / (s + r)`` with ``r = w_a + R/L`` (what the
+simulation integrates, :mod:`ambdesign.timedomain.liftoff`); with
+``plant.source: identified`` the identified model alone: it was measured
+from the current command, so it already contains the coil's lag (the fan's
+eq. 10 pole at 942 rad/s is the coil's ``R/L = 943`` rad/s) and adding the
+coil again would count that lag twice. A note says whether the identified
+model has a pole near the coil rate.
 
 The closed loop ``u = -z^-d K y`` is stable when every eigenvalue of its
 state matrix (:func:`closed_loop_matrix`) lies inside the unit circle; its
@@ -195,37 +196,11 @@ def spectral_radius(M: FloatArray) -> FloatArray:
     return out
 
 
-def coil_lag(rate: float) -> StateSpace:
-    """The unsaturated coil from current command to current, ``r / (s + r)`` (1 when ``r = 0``)."""
-    if rate <= 0:
-        return StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1)))
-    return StateSpace(np.full((1, 1), -rate), np.full((1, 1), rate), np.ones((1, 1)), np.zeros((1, 1)))
-
-
-def series(first: StateSpace, second: StateSpace) -> StateSpace:
-    """``second`` after ``first`` (SISO, continuous): y = second(first(u))."""
-    n1, n2 = first.order, second.order
-    A = np.block([[first.A, np.zeros((n1, n2))], [second.B @ first.C, second.A]])
-    B = np.vstack([first.B, second.B @ first.D])
-    C = np.hstack([second.D @ first.C, second.C])
-    D = second.D @ first.D
-    return StateSpace(A, B, C, D)
-
-
-def coil_rate(design: Any) -> float:
-    """Rate of the coil and current loop ``r = w_a + R/L`` [1/s] (0 without inductance).
-
-    ``w_a = 2 pi current_loop_bandwidth``; the voltage-mode drive (``w_a = 0``)
-    leaves the coil's own ``R/L`` (:mod:`ambdesign.timedomain.liftoff`).
-    """
-    a = design.active_bearing
-    if a.coil_inductance <= 0:
-        return 0.0
-    return 2.0 * math.pi * a.current_loop_bandwidth + a.coil_resistance / a.coil_inductance
-
-
 def loop_plant(design: Any, results: Any) -> tuple[StateSpace, str]:
     """The continuous plant of the sampled loop and a sentence saying which (module docstring).
+
+    It is the design plant, ``results["plant"].nominal``: the controller is
+    designed on the loop that runs (:mod:`ambdesign.axial.plant`).
 
     Returns
     -------
@@ -234,23 +209,7 @@ def loop_plant(design: Any, results: Any) -> tuple[StateSpace, str]:
     note : str
     """
     p = results["plant"]
-    r = coil_rate(design)
-    if p.source == "identified":
-        poles = np.asarray(p.nominal.poles())
-        note = "the identified plant as measured from the current command (it holds the coil lag)"
-        if r > 0:
-            near = poles[np.abs(poles.real + r) < 0.1 * r] if poles.size else poles
-            if near.size:
-                note += (f"; its pole at {abs(near[0].real):.4g} rad/s is the coil's rate "
-                         f"{r:.4g} rad/s, not added again")
-            else:
-                note += (f"; it has no pole within 10 % of the coil rate {r:.4g} rad/s, so the "
-                         "measurement's amplifier differs from the spec's: check the spec")
-        return p.nominal, note
-    if r > 0:
-        return (series(coil_lag(r), p.physics),
-                f"eq. 8 behind the coil and current loop r / (s + r), r = {r:.4g} rad/s")
-    return p.physics, "eq. 8 with the current following the command (no coil inductance)"
+    return p.nominal, p.nominal_note
 
 
 # --------------------------------------------------------------------------- batched evaluation

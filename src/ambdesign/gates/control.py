@@ -1,4 +1,8 @@
-"""Axial-controller gates: nominal stability, margins, recovery and robust stability.
+"""Axial-controller gates: the plant's consistency, nominal stability, margins, recovery, robustness.
+
+``plant-consistency`` (a warning) asks whether the identified model the
+controller may be designed on still describes the rotor the spec states
+(:func:`ambdesign.axial.plant.consistency`).
 
 Stability, margins and peak sensitivity judge the loop that will run, the
 analysis ``sampled_loop`` (:mod:`ambdesign.control.digital`: the exported discrete
@@ -49,6 +53,85 @@ def _unstable(s: Any, what: str) -> Measure:
 def _design_name(c: Any) -> str:
     bw = getattr(c, "bandwidth", None)
     return f"the {bw:g} Hz LQG/LTR design" if bw else "the given controller"
+
+
+@gate("plant-consistency", title="Identified plant agrees with the physics and FRF", unit="1",
+      sense="max", severity="warning")
+def plant_consistency(design: Design, results: Any) -> Measure | NotRun:
+    """The identified model (eq. 10) against the spec's physics (eq. 8) and the measured response.
+
+    Value: the largest of the comparisons as a fraction of its tolerance
+    (:attr:`ambdesign.axial.plant.PlantConsistency.usage`; 1 = at the
+    tolerance): static gain ``k_i / (k_s + k_p)`` and unstable pole
+    ``sqrt((k_s + k_p) / m)`` within a factor :data:`~ambdesign.axial.plant.GAIN_TOLERANCE`
+    and :data:`~ambdesign.axial.plant.POLE_TOLERANCE`, the measured response
+    within :data:`~ambdesign.axial.plant.FRF_TOLERANCE` (median, lowest decade).
+    """
+    from ambdesign.axial.plant import consistency
+
+    p = results["plant"]
+    if p.identified is None:
+        return NotRun("no plant.identified in the spec: the physics model is the only plant")
+    frf = results["frf"]
+    have = frf is not None and frf.available
+    c = consistency(p, frf.frequency if have else None, frf.response if have else None)
+    usage = c.usage
+    value = math.nan if c.pole_mismatch else max(usage.values())
+    return Measure(value, 1.0, lambda: _consistency_text(design, p, c))
+
+
+def _factor(ratio: float) -> str:
+    """A ratio as a signed percentage (0.751 -> "-24.9 %")."""
+    return f"{(ratio - 1) * 100:+.1f} %"
+
+
+def _consistency_text(design: Design, p: Any, c: Any) -> str:
+    """The sentence of ``plant-consistency``: each comparison, in detail where it disagrees."""
+    from pathlib import Path
+
+    usage = c.usage
+    bad = {k for k, u in usage.items() if u > 1.0} | ({"pole"} if c.pole_mismatch else set())
+    m, ki, kt = c.mass, c.current_gain, c.total_stiffness
+    parts = []
+    gain = f"static gain {_factor(c.gain_ratio)} (x{c.gain_tolerance:.3g} allowed)"
+    if "gain" in bad:
+        gain = (f"static gain |G(0)| {c.identified_dcgain:.4g} m/A identified against k_i / (k_s + k_p) = "
+                f"{ki:.4g} / {kt:,.0f} = {c.physics_dcgain:.4g} m/A, {_factor(c.gain_ratio)}, beyond the "
+                f"x{c.gain_tolerance:.3g} allowed (the spec's k_i would need k_s + k_p = "
+                f"{c.implied_stiffness:,.0f} N/m)")
+    parts.append(gain)
+    if c.pole_mismatch:
+        has, lacks = (("the identified model", "the physics") if c.identified_pole is not None
+                      else ("the physics", "the identified model"))
+        parts.append(f"{has} has an unstable pole and {lacks} none (k_s + k_p = {kt:,.0f} N/m)")
+    elif c.pole_ratio is not None:
+        pole = f"unstable pole {_factor(c.pole_ratio)} (x{c.pole_tolerance:.3g} allowed)"
+        if "pole" in bad:
+            pole = (f"unstable pole {c.identified_pole:.4g} rad/s identified against sqrt((k_s + k_p) / m) "
+                    f"= sqrt({kt:,.0f} N/m / {m:.4g} kg) = {c.physics_pole:.4g} rad/s, "
+                    f"{_factor(c.pole_ratio)}, beyond the x{c.pole_tolerance:.3g} allowed")
+            if c.implied_mass is not None:
+                pole += f" (with the spec's k_s + k_p it implies m = {c.implied_mass:.3g} kg)"
+        parts.append(pole)
+    if c.frf_difference is not None:
+        name = Path(design.measured.frf).name if design.measured.frf else "the measured response"
+        frf = (f"measured response {name}: median {c.frf_difference:.1%} over its lowest decade "
+               f"({c.frf_tolerance:.0%} allowed; the physics plant {c.frf_physics_difference:.1%})")
+        parts.append(frf)
+    used = "the design plant" if p.source == "identified" else "not the design plant: plant.source is physics"
+    names = {"gain": "static gain", "pole": "unstable pole", "frf": "measured response"}
+    if not bad:
+        head = f"The identified model ({used}) agrees with the spec's physics"
+        if c.frf_difference is not None:
+            head += " and the measured response"
+        return f"{head}: " + ", ".join(parts) + "."
+    what = " and ".join(names[k] for k in ("gain", "pole", "frf") if k in bad)
+    head = (f"The identified model ({used}) DISAGREES with the spec ({what}): it describes another "
+            "rotor than the spec's (identify this rotor again, `ambdesign fit`, or check the spec's "
+            "mass and stiffnesses)")
+    if "frf" not in bad and c.frf_difference is not None:
+        head += "; the measured response agrees with the identified model, so it describes that other rotor too"
+    return f"{head}; " + "; ".join(parts) + "."
 
 
 @gate("closed-loop-stable", title="Sampled closed loop stable", unit="1/s", sense="max")

@@ -200,9 +200,9 @@ def operating_point_plant(design: Design, results: Any, *,
     (:func:`ambdesign.timedomain.sampled.coil_model`).
     """
     from ambdesign.axial import actuator
-    from ambdesign.axial.plant import physics_plant
+    from ambdesign.axial.plant import physics_plant, series
     from ambdesign.timedomain.integrator import amplifier
-    from ambdesign.timedomain.sampled import coil_model, series
+    from ambdesign.timedomain.sampled import coil_model
 
     active = design.active_bearing
     i0 = float(results["budget"].steady_current)

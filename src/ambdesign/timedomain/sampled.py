@@ -16,8 +16,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ambdesign.axial.plant import coil_lag, series
 from ambdesign.control.dsp import DspForm, dsp_form
-from ambdesign.control.sampled_loop import coil_lag, evaluate_discrete, series, with_delay
+from ambdesign.control.sampled_loop import evaluate_discrete, with_delay
 from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace
 from ambdesign.timedomain.integrator import (
@@ -37,9 +38,10 @@ def coil_model(amp: Amplifier) -> StateSpace:
 def simulated_plant(design: Design, results: Any, amp: Amplifier) -> StateSpace:
     """The linearisation of what the simulation integrates: coil lag, then eq. 8 (physics).
 
-    Input current command [A], output position z [m]. It differs from the
-    design plant (``results["plant"].nominal``) when the spec designs on an
-    identified model.
+    Input current command [A], output position z [m]. It is the design plant
+    (``results["plant"].nominal``) of ``plant.source: physics`` with the
+    spec's amplifier (``amp`` may override the current-loop bandwidth); it
+    differs when the spec designs on an identified model.
     """
     physics: StateSpace = results["plant"].physics
     return series(coil_model(amp), physics)
