@@ -68,11 +68,12 @@ def variants(fan_design: Design) -> list[Design]:
 
 def _variants(d: Design) -> list[Design]:
     a = d.active_bearing
-    phys = _with(d, plant={"source": "physics"})
+    # designed on eq. 8 with the coil the physics loop passes at 10 kHz; at 4 kHz it fails (a remedy)
+    phys = _with(d, plant={"source": "physics"}, controller={"sample_rate": 4000.0})
     return [
         d,                                                                       # 0 identified
         _with(d, rotor={"mass": d.rotor.mass * 1.02}),                           # 1 = 0 for control
-        phys,                                                                    # 2 physics (fails)
+        phys,                                                                    # 2 physics 4 kHz (fails)
         _with(phys, active_bearing={"nominal_gap": a.nominal_gap * 1.05}),       # 3 gap
         _with(phys, active_bearing={"remanence": a.remanence * 0.97}),           # 4 remanence
         _with(phys, rotor={"mass": d.rotor.mass * 1.03}),                        # 5 mass
@@ -111,7 +112,8 @@ def test_the_variants_cover_what_the_batch_must_separate(alone: list[Results]) -
     assert not np.array_equal(plants[2].A, plants[3].A)     # the gap changes the physics plant
     assert not np.array_equal(plants[2].A, plants[4].A)     # so does the remanence
     assert not np.array_equal(plants[2].A, plants[5].A)     # and the mass
-    assert not alone[2]["sampled_loop"].meets_defaults       # physics at 10 kHz fails
+    assert not alone[2]["sampled_loop"].meets_defaults       # physics at 4 kHz fails
+    assert alone[2]["sampled_loop"].passing_sample_rate is not None
     assert not alone[6]["sampled_loop"].meets_defaults       # 2.5 kHz fails
     assert alone[6]["sampled_loop"].passing_sample_rate is not None
     for i in (10, 11):  # remedies found: a faster rate, a narrower bandwidth
@@ -276,7 +278,7 @@ def test_margins_of_distinct_loops_equal_each_alone(dt: float) -> None:
 
 def test_physics_study_samples_give_the_control_gates_of_check(tmp_path: Path) -> None:
     """A study of a physics plant (its plant changes with gap, remanence and mass; its loop
-    fails at 10 kHz): each sample's control gates equal ``check`` on a spec with its values,
+    fails at 4 kHz): each sample's control gates equal ``check`` on a spec with its values,
     the first variant of the chunk computed alone and the others as one batch."""
     from ambdesign.gates.verdict import run_check
     from ambdesign.spec import bundled_spec_path, load_spec
@@ -294,7 +296,7 @@ def test_physics_study_samples_give_the_control_gates_of_check(tmp_path: Path) -
     path = tmp_path / "study.yaml"
     path.write_text(f"""
 spec: fan.yaml
-overrides: {{rotor.model: fixed-point, plant.source: physics}}
+overrides: {{rotor.model: fixed-point, plant.source: physics, controller.sample_rate: 4 kHz}}
 samples: 4
 seed: 11
 chunk_size: 4

@@ -60,7 +60,7 @@ def test_physics_design_plant_holds_the_coil(physics: Design) -> None:
 
 
 def test_current_loop_bandwidth_moves_the_coil_pole(physics: Design) -> None:
-    """A proportional current loop w_a adds to R / L: r = w_a + R / L (L di/dt = R(i_c - i) + L w_a (i_c - i))."""
+    """A current loop w_a adds to R / L: r = w_a + R / L (L di/dt = R(i_c - i) + L w_a (i_c - i))."""
     a = dataclasses.replace(physics.active_bearing, current_loop_bandwidth=1000.0)
     design = dataclasses.replace(physics, active_bearing=a)
     p = Results(design)["plant"]

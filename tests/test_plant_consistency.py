@@ -148,7 +148,8 @@ def test_a_response_of_another_rotor_raises_it(fan_design: Design) -> None:
     assert c.usage["frf"] > 1
 
 
-@pytest.mark.parametrize(("factor", "fails"), [(1.49, False), (1.51, True), (1 / 1.49, False), (1 / 1.51, True)])
+@pytest.mark.parametrize(("factor", "fails"),
+                         [(1.49, False), (1.51, True), (1 / 1.49, False), (1 / 1.51, True)])
 def test_static_gain_tolerance_is_a_factor_either_way(factor: float, fails: bool) -> None:
     """k_s + k_p (hence |G(0)|) off by x1.5 is the edge; the identified pole moves with it (sqrt)."""
     d = fan_design(plant=Plant(source="identified", identified=EQ10))
@@ -185,7 +186,7 @@ def test_not_run_without_an_identified_model() -> None:
 def test_tolerances_follow_one_stiffness_factor() -> None:
     """Gain ~ 1 / (k_s + k_p), pole ~ sqrt(k_s + k_p): the same factor 1.5 on the stiffness."""
     assert plant.GAIN_TOLERANCE == plant.STIFFNESS_FACTOR == 1.5
-    assert plant.POLE_TOLERANCE == pytest.approx(math.sqrt(1.5), rel=1e-15)
+    assert math.sqrt(1.5) == pytest.approx(plant.POLE_TOLERANCE, rel=1e-15)
 
 
 def test_consistency_needs_an_identified_model() -> None:
@@ -193,3 +194,40 @@ def test_consistency_needs_an_identified_model() -> None:
 
     with pytest.raises(DesignError, match="identified plant model"):
         plant.consistency(Results(fan_design(plant=Plant(source="physics")))["plant"])
+
+
+def test_study_gives_the_gate_of_check(tmp_path: Path) -> None:
+    """A design study over the rotor's mass (a chunk evaluated as one batch): each sample's
+    plant-consistency equals ``check`` on its variant alone, and the heavy samples raise it."""
+    import shutil
+
+    from ambdesign.spec import bundled_spec_path
+    from ambdesign.study.evaluate import evaluate_chunk, variant_design
+    from ambdesign.study.sampling import chunk_values
+    from ambdesign.study.schema import load_study
+
+    data = bundled_spec_path().parent
+    for name in ("fan.yaml", "fan-frf.csv", "actuator-force.csv"):
+        shutil.copy(data / name, tmp_path / name)
+    study = tmp_path / "study.yaml"
+    study.write_text(
+        "spec: fan.yaml\nsamples: 6\nchunk_size: 6\nseed: 3\nsampler: random\n"
+        "gates: [plant-consistency]\n"
+        "parameters:\n  - {path: rotor.mass, distribution: uniform, low: 0.15 kg, high: 0.6 kg}\n",
+        encoding="utf-8",
+    )
+    s = load_study(study)
+    chunk = evaluate_chunk(s, 0)
+    assert chunk.errors == ("",) * 6
+    values = chunk_values(s, 0)
+    verdicts = set()
+    for i in range(6):
+        design = variant_design(s, values[i], label=f"sample {i}")
+        g = _gate(design)
+        assert chunk.value[i, 0] == pytest.approx(g.value, rel=1e-12), i
+        assert chunk.passed[i, 0] == (1.0 if g.passed else 0.0), i
+        # the pole's tolerance x1.22 is a mass within a factor 1.5 of eq. 10's implied 0.256 kg
+        heavy_or_light = not (0.2562 / 1.5 < design.rotor.mass < 0.2562 * 1.5)
+        assert g.passed is not heavy_or_light, design.rotor.mass
+        verdicts.add(g.passed)
+    assert verdicts == {True, False}

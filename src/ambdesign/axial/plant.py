@@ -468,10 +468,10 @@ def axial_plant_batch(
                 raise DesignError(
                     "expected plant.identified when plant.source is 'identified', instead received none"
                 )
-            key = (id(nominal), rate)  # the shared model is alive in ``ident`` while ``notes`` is
-            if key not in notes:
-                notes[key] = _identified_note(nominal, rate)
-            note = notes[key]
+            shared = (id(nominal), rate)  # the shared model is alive in ``ident`` while ``notes`` is
+            if shared not in notes:
+                notes[shared] = _identified_note(nominal, rate)
+            note = notes[shared]
         elif rate > 0:
             nominal = series(coil_lag(rate), ph)
             note = f"eq. 8 behind the coil and current loop r / (s + r), r = {rate:.4g} rad/s"
@@ -663,7 +663,8 @@ def consistency(p: PlantResult, frf_frequency: FloatArray | None = None,
         implied_stiffness=p.current_gain / g_id,
         identified_pole=id_pole, physics_pole=ph_pole,
         pole_ratio=id_pole / ph_pole if id_pole is not None and ph_pole is not None else None,
-        implied_mass=p.total_stiffness / id_pole**2 if id_pole is not None and p.total_stiffness > 0 else None,
+        implied_mass=(p.total_stiffness / id_pole**2 if id_pole is not None and p.total_stiffness > 0
+                      else None),
         frf_difference=diff, frf_physics_difference=phys_diff, frf_points=points,
     )
 

@@ -130,7 +130,8 @@ def _consistency_text(design: Design, p: Any, c: Any) -> str:
             "rotor than the spec's (identify this rotor again, `ambdesign fit`, or check the spec's "
             "mass and stiffnesses)")
     if "frf" not in bad and c.frf_difference is not None:
-        head += "; the measured response agrees with the identified model, so it describes that other rotor too"
+        head += ("; the measured response agrees with the identified model, so it describes that other "
+                 "rotor too")
     return f"{head}; " + "; ".join(parts) + "."
 
 

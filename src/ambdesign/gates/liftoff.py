@@ -89,7 +89,7 @@ def liftoff_peak_current(design: Design, results: Any) -> Measure | NotRun:
 @gate("liftoff-steady-current", title="Steady coil current after lift-off", unit="A", sense="max",
       severity="warning")
 def liftoff_steady_current(design: Design, results: Any) -> Measure | NotRun:
-    """Mean coil current over the last 10 % of the simulated lift-off: the steady current the integrator finds.
+    """Mean coil current over the last 10 % of the lift-off: the steady current the integrator finds.
 
     It exists only when the current settled (``LiftOffResult.current_settled``:
     the gap settled, the amplifier is off its limit and the current does not
