@@ -60,12 +60,13 @@ def _design_name(c: Any) -> str:
 def plant_consistency(design: Design, results: Any) -> Measure | NotRun:
     """The identified model (eq. 10) against the spec's physics (eq. 8) and the measured response.
 
-    Value: the largest of the comparisons as a fraction of its tolerance
-    (:attr:`ambdesign.axial.plant.PlantConsistency.usage`; 1 = at the
-    tolerance): static gain ``k_i / (k_s + k_p)`` and unstable pole
-    ``sqrt((k_s + k_p) / m)`` within a factor :data:`~ambdesign.axial.plant.GAIN_TOLERANCE`
-    and :data:`~ambdesign.axial.plant.POLE_TOLERANCE`, the measured response
-    within :data:`~ambdesign.axial.plant.FRF_TOLERANCE` (median, lowest decade).
+    Value: the largest comparison as a fraction of its tolerance (1 = at it):
+    the static gain ``k_i / (k_s + k_p)`` within a factor 1.5 either way, the
+    unstable pole ``sqrt((k_s + k_p) / m)`` within sqrt(1.5) = 1.22 (one
+    factor 1.5 on ``k_s + k_p``, the least certain input), the measured
+    response within a median 10 % over its lowest decade, below the
+    structural modes (``ambdesign.axial.plant.consistency``; docs/axial.md
+    says why). Not run without ``plant.identified``.
     """
     from ambdesign.axial.plant import consistency
 
