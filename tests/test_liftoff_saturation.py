@@ -114,3 +114,13 @@ def test_unsaturated_fan(fan_design: Design) -> None:
     assert f"settles at {r.steady_current:+.3g} A" in steady.explanation
     # the steady current is the pull the actuator must supply: the budget's, to the settling noise
     assert r.steady_current == pytest.approx(results["budget"].steady_current, rel=0.02)
+
+
+def test_current_settled_needs_each_condition(fan_design: Design) -> None:
+    """Settled gap, off the limit over the last 10 %, no limit cycle: each one is needed."""
+    r = Results(fan_design)["liftoff"]
+    assert r.current_settled
+    assert not dataclasses.replace(r, steady_saturated_fraction=0.25).current_settled
+    assert not dataclasses.replace(r, settling_time=math.inf).current_settled
+    assert not dataclasses.replace(r, current_ripple=0.06 * r.current_limit).current_settled
+    assert dataclasses.replace(r, current_ripple=0.04 * r.current_limit).current_settled
