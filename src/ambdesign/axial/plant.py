@@ -37,9 +37,9 @@ References
 ----------
 Yeh et al. (2015), eq. 8 (axial dynamics), eq. 9 (printed physics model
 ``11.9 / (0.2 s^2 - 114,000)``), eq. 10 (identified model).
-The coil as a first-order RL circuit behind a proportional current loop:
-Schweitzer and Maslen (eds.), *Magnetic Bearings*, Springer 2009, sec. 4.4
-(power amplifiers) and sec. 7.2 (current-controlled actuator, its bandwidth).
+The coil: Kirchhoff's voltage law of an RL circuit, ``L di/dt = v - R i``,
+driven by a proportional current loop (the model
+:mod:`ambdesign.timedomain.liftoff` integrates and states).
 """
 
 from __future__ import annotations

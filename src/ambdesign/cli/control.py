@@ -207,19 +207,19 @@ def _print_design(d: LtrDesign, s: Any = None) -> None:
     up_db = 20 * math.log10(d.gain_margin_upper) if 0 < d.gain_margin_upper < math.inf else math.inf
     low_db = 20 * math.log10(d.gain_margin_lower) if d.gain_margin_lower > 0 else -math.inf
     rows += [
-        ("achieved crossover (L = G K)", f"{fmt(d.crossover)} Hz"),
+        ("continuous loop: crossover (L = G K)", f"{fmt(d.crossover)} Hz"),
         (
-            "gain margins (stable for gain factors)",
+            "continuous loop: stable for gain factors",
             f"x{fmt(d.gain_margin_lower)} .. x{fmt(d.gain_margin_upper)}  "
             f"({low_db:+.1f} / {up_db:+.1f} dB)",
         ),
-        ("phase margin", f"{d.phase_margin_deg:.1f} deg"),
+        ("continuous loop: phase margin", f"{d.phase_margin_deg:.1f} deg"),
         (
-            "peak sensitivity max|S| (ISO 14839-3)",
+            "continuous loop: max|S| (ISO 14839-3)",
             f"{fmt(d.peak_sensitivity)} ({20 * math.log10(d.peak_sensitivity):.1f} dB) zone "
             f"{d.sensitivity_zone} at {fmt(d.peak_sensitivity_frequency)} Hz",
         ),
-        ("peak complementary sensitivity max|T|", f"{fmt(d.peak_complementary_sensitivity)}"),
+        ("continuous loop: max|T|", f"{fmt(d.peak_complementary_sensitivity)}"),
         ("continuous loop on the design plant stable",
          "yes" if d.closed_loop_stable else "[bold red]NO[/bold red]"),
         ("closed-loop poles \\[rad/s]", _roots_text(d.closed_loop_poles)),
