@@ -147,6 +147,7 @@ def test_ltr_json_has_gate_objects_and_fails_at_60_hz(tmp_path: Path) -> None:
     doc = json.loads(res.stdout)
     ids = [g["id"] for g in doc["gates"]]
     assert ids == [
+        "plant-consistency",
         "closed-loop-stable",
         "gain-margin",
         "phase-margin",
