@@ -19,7 +19,9 @@ bandwidth up to 100 Hz.
 
 Run from the repository root:
 
-    python configs/make_fan_frf.py            # writes configs/fan-frf.csv and the package copy
+    python configs/make_fan_frf.py            # writes configs/fan-frf.csv and the package copy,
+                                              # and configs/fan-frf.uff (the same data as an
+                                              # analyser's Universal File Format dataset 58)
 """
 
 from __future__ import annotations
@@ -86,12 +88,37 @@ def csv_text() -> str:
     return "\n".join(lines) + "\n"
 
 
+def write_uff(path: Path) -> None:
+    """The same data as a UFF dataset 58 (ASCII), as a modal or vibration analyser exports an FRF.
+
+    Function type 4 (frequency response function), abscissa in Hz (specific data type 18),
+    ordinate displacement in m (type 8) over coil current in A; pyuff writes the abscissa
+    with six significant digits (E13.5), the complex ordinates with 13.
+    """
+    import pyuff
+
+    dset = pyuff.prepare_58(
+        binary=0, func_type=4, rsp_node=1, rsp_dir=3, ref_node=1, ref_dir=3, rsp_ent_name="rotor",
+        ref_ent_name="coil", data=measured(FREQUENCY), x=FREQUENCY, abscissa_spacing=0,
+        id1="SYNTHETIC axial-plant FRF of the Yeh (2015) fan -- not measured data",
+        id2="made by configs/make_fan_frf.py: the data of configs/fan-frf.csv",
+        abscissa_spec_data_type=18, abscissa_axis_units_lab="Hz",
+        ordinate_spec_data_type=8, ordinate_axis_units_lab="m",
+        orddenom_spec_data_type=0, orddenom_axis_units_lab="A",
+    )
+    if path.exists():
+        path.unlink()
+    pyuff.UFF(str(path)).write_sets(dset, mode="overwrite")
+
+
 def main() -> int:
     root = Path(__file__).resolve().parent.parent
     text = csv_text()
     for target in (root / "configs" / "fan-frf.csv", root / "src" / "ambdesign" / "data" / "fan-frf.csv"):
         target.write_text(text, encoding="utf-8")
         print(f"wrote {target}")
+    write_uff(root / "configs" / "fan-frf.uff")
+    print(f"wrote {root / 'configs' / 'fan-frf.uff'}")
     return 0
 
 

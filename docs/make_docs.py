@@ -300,10 +300,11 @@ def security_page() -> str:
         "|---|---|",
         f"| spec file | {yamlload.MAX_BYTES:,} bytes, {yamlload.MAX_NODES:,} YAML nodes after alias "
         "expansion |",
-        f"| FRF CSV | {frf_data.MAX_BYTES:,} bytes, {frf_data.MAX_POINTS:,} rows, "
-        f"{frf_data.MAX_LINE_CHARS:,} characters a line |",
-        f"| actuator force CSV | {actuator_data.MAX_BYTES:,} bytes, {actuator_data.MAX_POINTS:,} rows, "
-        f"{actuator_data.MAX_LINE_CHARS:,} characters a line |",
+        f"| FRF file (CSV, UFF 58, MATLAB) | {frf_data.MAX_BYTES:,} bytes, {frf_data.MAX_POINTS:,} points, "
+        f"{frf_data.MAX_LINE_CHARS:,} characters a CSV line; a MATLAB variable's declared size checked "
+        "before it is read |",
+        f"| actuator force file (CSV, MATLAB) | {actuator_data.MAX_BYTES:,} bytes, "
+        f"{actuator_data.MAX_POINTS:,} points, {actuator_data.MAX_LINE_CHARS:,} characters a CSV line |",
         "| integers in YAML | 4,300 digits (Python's limit); beyond 10^300 described, never converted |",
         "",
         "## Unit strings",

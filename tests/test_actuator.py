@@ -268,8 +268,10 @@ def test_parse_accepts_gap_in_metres_and_reports_bad_rows() -> None:
         DataError, match=r"x.csv:3: expected a number in column force_n, instead received 'abc'"
     ):
         actuator_io.parse_force_data("# c\ncurrent_a,gap_mm,force_n\n0,0.1,abc\n", name="x.csv")
-    with pytest.raises(DataError, match="expected columns current_a, gap_mm"):
+    with pytest.raises(DataError, match=r"expected a unit in brackets for column 'current'"):
         actuator_io.parse_force_data("i,z,f\n0,0.1,20\n")
+    with pytest.raises(DataError, match="expected columns current, gap and force"):
+        actuator_io.parse_force_data("a [A],b [mm],c [N]\n0,0.1,20\n")
     with pytest.raises(DataError, match="expected 3 values"):
         actuator_io.parse_force_data("current_a,gap_mm,force_n\n0,0.1\n")
     with pytest.raises(DataError, match="at least 3 data rows"):

@@ -73,6 +73,7 @@ def test_check_path_avoids_heavy_libraries() -> None:
 #: packages in import order: each may import only itself and those before it.
 LAYERS: tuple[str, ...] = (
     "",  # the ground floor: modules directly under ambdesign/
+    "measured",
     "magnets",
     "rotor",
     "axial",

@@ -168,9 +168,9 @@ def test_frf_read_once_per_file(tmp_path: Path, fan_design: Design, monkeypatch:
     reads: list[str] = []
     real = frf_data.read_frf
 
-    def counting(path: Any, *, quote: bool = True) -> Any:
+    def counting(path: Any, *, quote: bool = True, options: Any = None) -> Any:
         reads.append(str(path))
-        return real(path, quote=quote)
+        return real(path, quote=quote, options=options)
 
     monkeypatch.setattr(frf_data, "read_frf", counting)
 

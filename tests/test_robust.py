@@ -226,15 +226,15 @@ def test_robust_gate_fails_at_60_hz(fan_design) -> None:  # type: ignore[no-unty
     ("text", "message"),
     [
         ("", "expected a header row"),
-        ("freq,mag,phase\n1,2,3\n", "bad.csv:1: expected the columns"),
+        ("freq,mag,phase\n1,2,3\n", "bad.csv:1: expected a unit in brackets for every column"),
         ("frequency_hz,magnitude,phase_deg\n10,1e-4,0\n", "at least 2 data rows"),
         ("frequency_hz,magnitude,phase_deg\n10,1e-4,0\n20,x,0\n", "bad.csv:3: expected a number"),
         (
             "frequency_hz,magnitude,phase_deg\n10,1e-4,0\n5,1e-4,0\n",
-            "bad.csv:3: expected frequency_hz incr",
+            "bad.csv:3: expected strictly increasing frequencies",
         ),
         ("frequency_hz,magnitude,phase_deg\n10,1e-4,0\n20,-1,0\n", "bad.csv:3: expected a magnitude >= 0"),
-        ("frequency_hz,real,imag\n0,1e-4,0\n20,1,0\n", "bad.csv:2: expected a positive frequency_hz"),
+        ("frequency_hz,real,imag\n0,1e-4,0\n20,1,0\n", "bad.csv:2: expected a positive frequency"),
         ("# c\nfrequency_hz,real,imag\n10,1e-4\n20,1,0\n", "bad.csv:3: expected 3 comma-separated"),
         ("frequency_hz,real,imag\n10,nan,0\n20,1,0\n", "bad.csv:2: expected a finite number"),
     ],

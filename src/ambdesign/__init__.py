@@ -9,6 +9,7 @@ packages before it; ``tests/test_architecture.py`` holds the same list):
 
 - the ground floor: ``model``, ``units``, ``errors``, ``constants``,
   ``display``, ``io``, ``lti``, ``analyses``;
+- the readers of measured data files: ``measured``;
 - the physics, in the order of the paper's sections: ``magnets`` (sec. 3),
   ``rotor`` (sec. 2-3), ``axial`` (sec. 4.1), ``control`` (sec. 4.2),
   ``timedomain`` (sec. 5);

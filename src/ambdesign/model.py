@@ -286,25 +286,88 @@ class Plant:
 
 
 @dataclass(frozen=True)
+class FrfFile:
+    """How to read a measured frequency-response file (docs/spec.md, ``measured.frf``).
+
+    Attributes
+    ----------
+    format : {"auto", "csv", "uff58", "mat"}
+        File format; ``auto``: by the file's suffix (``.mat``, ``.uff``/``.unv``, else CSV).
+    frequency, response, coherence : str or None
+        MATLAB variable names (``response`` complex; ``coherence`` optional).
+    frequency_unit, response_unit : str or None
+        Units of a MATLAB file's variables, or of a UFF record without unit
+        labels (they take precedence over the labels); validated spec text.
+    coherence_min : float
+        Points whose coherence is below this are left out [-].
+    record : int or None
+        The 1-based dataset 58 of a UFF file with several.
+    """
+
+    format: Literal["auto", "csv", "uff58", "mat"] = "auto"
+    frequency: str | None = None
+    frequency_unit: str | None = None
+    response: str | None = None
+    response_unit: str | None = None
+    coherence: str | None = None
+    coherence_min: float = 0.8
+    record: int | None = None
+
+
+@dataclass(frozen=True)
+class ForceFile:
+    """How to read a measured actuator force file (docs/spec.md, ``measured.actuator_force``).
+
+    Attributes
+    ----------
+    format : {"auto", "csv", "mat"}
+        File format; ``auto``: by the file's suffix (``.mat``, else CSV).
+    current, gap, force : str or None
+        MATLAB variable names.
+    current_unit, gap_unit, force_unit : str or None
+        Units of a MATLAB file's variables (validated spec text).
+    current_value : float or None
+        The one coil current of a force-against-gap curve that has no current
+        column or variable [A].
+    """
+
+    format: Literal["auto", "csv", "mat"] = "auto"
+    current: str | None = None
+    gap: str | None = None
+    force: str | None = None
+    current_unit: str | None = None
+    gap_unit: str | None = None
+    force_unit: str | None = None
+    current_value: float | None = None
+
+
+@dataclass(frozen=True)
 class MeasuredData:
-    """Paths of measured-data files, resolved against the spec's folder.
+    """Paths of measured-data files, resolved against the spec's folder, and how to read them.
 
     Attributes
     ----------
     frf : str or None
-        Measured plant frequency response (CSV: frequency_hz, magnitude,
-        phase_deg, or frequency_hz, real, imag).
+        Measured plant frequency response (CSV with units in its header, UFF
+        dataset 58, or MATLAB; :mod:`ambdesign.measured.frf`).
     actuator_force : str or None
-        Force against gap for several currents (CSV), for the leakage fit.
+        Force against gap, for one or several currents (CSV with units, or
+        MATLAB), for the leakage fit (:mod:`ambdesign.measured.force`).
     quote_content : bool
         Whether messages about these files may quote a short excerpt of them:
         false when a file lies outside the spec's folder (read only with
         ``--allow-data-outside``; docs/security.md).
+    frf_file : FrfFile
+        How to read ``frf``.
+    actuator_force_file : ForceFile
+        How to read ``actuator_force``.
     """
 
     frf: str | None = None
     actuator_force: str | None = None
     quote_content: bool = True
+    frf_file: FrfFile = field(default_factory=FrfFile)
+    actuator_force_file: ForceFile = field(default_factory=ForceFile)
 
 
 @dataclass(frozen=True)

@@ -1,45 +1,25 @@
-"""Reading actuator force-against-gap data (CSV) at the edge of the package.
+"""The measured actuator force curve of a design: the analysis ``actuator_fit``.
 
-The layout is named by a header row (``#`` starts a comment line, e.g. how
-the data were made):
-
-    current_a, gap_mm, force_n        (or gap_m for a gap in metres)
-
-one row per point: coil current [A], air gap [mm or m], downward pull [N],
-as in the paper's Figure 7 (pull against gap, one curve per current).
-Every problem is a :class:`~ambdesign.errors.DataError` naming ``file:line``;
-messages quote at most a short escaped excerpt of the file (none when it lies
-outside the spec's folder). Reading is bounded like the FRF reader's
-(:data:`MAX_BYTES`, :data:`MAX_POINTS`, :data:`MAX_LINE_CHARS`; docs/security.md).
-
-The analysis ``actuator_fit`` (the force fit of ``design.measured.actuator_force``)
-lives here so that calculators never touch files.
+The readers (CSV with units in its header, the legacy ``current_a, gap_mm,
+force_n`` layout, MATLAB files) are in :mod:`ambdesign.measured.force`, at
+the edge of the package; this module turns what they read into the
+:class:`~ambdesign.axial.actuator.ForceData` the fit takes, and reads
+``design.measured.actuator_force`` with the design's reading options, so that
+calculators never touch files.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from ambdesign.axial.actuator import ForceData, ForceFit
-from ambdesign.errors import DataError
+from ambdesign.measured.force import HIDDEN, MAX_BYTES, MAX_LINE_CHARS, MAX_POINTS
 from ambdesign.model import Design
 
-#: largest force-data file read [bytes]
-MAX_BYTES = 10_000_000
-#: most data rows
-MAX_POINTS = 100_000
-#: longest line [characters]
-MAX_LINE_CHARS = 1_000
-#: what a message shows instead of file content it may not quote
-HIDDEN = "(content not shown: the file lies outside the spec's folder)"
-
-#: accepted gap columns and their factor to metres
-GAP_COLUMNS: dict[str, float] = {"gap_mm": 1e-3, "gap_m": 1.0}
+__all__ = ["HIDDEN", "MAX_BYTES", "MAX_LINE_CHARS", "MAX_POINTS", "ActuatorFitResult", "analyse_fit",
+           "parse_force_data", "read_force_data"]
 
 
 @dataclass(frozen=True)
@@ -54,11 +34,14 @@ class ActuatorFitResult:
         The fit (None without data).
     header : tuple of str
         The file's comment lines.
+    data : str
+        One line on what was read (points, currents, gap span, units understood).
     """
 
     path: str | None
     fit: ForceFit | None
     header: tuple[str, ...] = ()
+    data: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict."""
@@ -66,22 +49,14 @@ class ActuatorFitResult:
             "path": self.path,
             "fit": None if self.fit is None else self.fit.to_dict(),
             "header": list(self.header),
+            "data": self.data,
         }
 
 
 def parse_force_data(
-    text: str, *, name: str = "<actuator force>", quote: bool = True
+    text: str, *, name: str = "<actuator force>", quote: bool = True, current_value: float | None = None
 ) -> tuple[ForceData, tuple[str, ...]]:
-    """Parse the CSV text of force-against-gap data.
-
-    Parameters
-    ----------
-    text : str
-        File contents.
-    name : str
-        File name for messages.
-    quote : bool
-        Whether messages may quote short excerpts of the content.
+    """Parse the CSV text of force-against-gap data (:func:`ambdesign.measured.force.parse_force`).
 
     Returns
     -------
@@ -89,69 +64,33 @@ def parse_force_data(
         Points in SI.
     tuple of str
         Comment lines (without the leading ``#``).
-
-    Raises
-    ------
-    DataError
-        No header, unknown columns, unreadable or non-finite numbers, fewer than 3 points.
     """
-    from ambdesign.io import csv_records, excerpt
+    from ambdesign.measured.force import parse_force
 
-    def q(value: str | list[str]) -> str:
-        if not quote:
-            return HIDDEN
-        return excerpt(value if isinstance(value, str) else ",".join(value))
-
-    header, rows = csv_records(text, name, max_records=MAX_POINTS + 1, max_line_chars=MAX_LINE_CHARS)
-    if not rows:
-        raise DataError(f"{name}: expected a header row current_a,gap_mm,force_n, instead received no data")
-    head_line, head = rows[0]
-    columns = [c.strip().lower() for c in head]
-    gap_cols = [c for c in columns if c in GAP_COLUMNS]
-    if "current_a" not in columns or "force_n" not in columns or len(gap_cols) != 1:
-        raise DataError(
-            f"{name}:{head_line}: expected columns current_a, gap_mm (or gap_m) and force_n, "
-            f"instead received {q(head)}"
-        )
-    idx = [columns.index("current_a"), columns.index(gap_cols[0]), columns.index("force_n")]
-    values = np.empty((len(rows) - 1, 3))
-    for k, (lineno, cells) in enumerate(rows[1:]):
-        if len(cells) != len(columns):
-            raise DataError(
-                f"{name}:{lineno}: expected {len(columns)} values, instead received {len(cells)} ({q(cells)})"
-            )
-        for j, col in enumerate(idx):
-            try:
-                v = float(cells[col])
-            except ValueError:
-                raise DataError(
-                    f"{name}:{lineno}: expected a number in column {columns[col]}, "
-                    f"instead received {q(cells[col])}"
-                ) from None
-            if not math.isfinite(v):
-                raise DataError(
-                    f"{name}:{lineno}: expected a finite number in column {columns[col]}, "
-                    f"instead received {q(cells[col])}"
-                )
-            values[k, j] = v
-    if values.shape[0] < 3:
-        raise DataError(f"{name}: expected at least 3 data rows, instead received {values.shape[0]}")
-    data = ForceData(
-        current=values[:, 0],
-        gap=values[:, 1] * GAP_COLUMNS[gap_cols[0]],
-        force=values[:, 2],
-        source=name,
-    )
-    return data, tuple(header)
+    table = parse_force(text, name=name, quote=quote, current_value=current_value)
+    return _force_data(table), table.header
 
 
-def read_force_data(path: str | Path, *, quote: bool = True) -> tuple[ForceData, tuple[str, ...]]:
-    """Read a force-against-gap CSV file (see :func:`parse_force_data`; bounded, regular files only)."""
-    from ambdesign.io import read_text_limited
+def read_force_data(
+    path: str | Path, *, quote: bool = True, options: Any = None
+) -> tuple[ForceData, tuple[str, ...]]:
+    """Read a force curve in any supported format (:func:`ambdesign.measured.force.read_force`)."""
+    data, header, _ = read_force_table(path, quote=quote, options=options)
+    return data, header
 
-    p = Path(path)
-    text = read_text_limited(p, limit=MAX_BYTES, what="actuator force CSV file")
-    return parse_force_data(text, name=p.name, quote=quote)
+
+def read_force_table(
+    path: str | Path, *, quote: bool = True, options: Any = None
+) -> tuple[ForceData, tuple[str, ...], str]:
+    """:func:`read_force_data` and the one-line summary of what was read."""
+    from ambdesign.measured.force import read_force
+
+    table = read_force(path, quote=quote, options=options)
+    return _force_data(table), table.header, table.summary()
+
+
+def _force_data(table: Any) -> ForceData:
+    return ForceData(current=table.current, gap=table.gap, force=table.force, source=table.path)
 
 
 def analyse_fit(design: Design, results: Any) -> ActuatorFitResult:
@@ -161,5 +100,8 @@ def analyse_fit(design: Design, results: Any) -> ActuatorFitResult:
     path = design.measured.actuator_force
     if path is None:
         return ActuatorFitResult(path=None, fit=None)
-    data, header = read_force_data(path, quote=design.measured.quote_content)
-    return ActuatorFitResult(path=path, fit=fit_force(design.active_bearing, data), header=header)
+    data, header, summary = read_force_table(
+        path, quote=design.measured.quote_content, options=design.measured.actuator_force_file
+    )
+    fit = fit_force(design.active_bearing, data)
+    return ActuatorFitResult(path=path, fit=fit, header=header, data=summary)

@@ -126,7 +126,19 @@ def _print_outcome(outcome: CheckOutcome) -> None:
         explain="failed",
     )
     _print_key_results(outcome)
+    _print_data_files(outcome)
     _print_verdict(outcome)
+
+
+def _print_data_files(outcome: CheckOutcome) -> None:
+    """One line for each measured-data file the gates read: what was understood of it."""
+    from rich.markup import escape
+
+    results = outcome.results
+    lines = [results.get("frf", {}).get("summary"), results.get("actuator_fit", {}).get("data")]
+    for line in lines:
+        if line and not line.startswith("no measured"):
+            console().print(f"[dim]data read: {escape(line)}[/dim]", soft_wrap=True)
 
 
 def _print_verdict(outcome: CheckOutcome, *, prefix: str = "") -> None:

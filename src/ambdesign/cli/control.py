@@ -521,9 +521,45 @@ def sweep(
     raise typer.Exit(0 if passed else 1)
 
 
+def frf_file_options(**given: Any) -> Any:
+    """The reading options of a measured FRF named on the command line, validated like the spec's
+    ``measured.frf`` mapping (the same schema, so the same messages)."""
+    from pydantic import ValidationError
+
+    from ambdesign.errors import AmbDesignError
+    from ambdesign.model import FrfFile
+    from ambdesign.spec.schema import FrfFileSpec
+
+    values = {k: v for k, v in given.items() if v is not None}
+    try:
+        spec = FrfFileSpec(file="-", **values)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        option = "--" + str(first["loc"][0]).replace("_", "-") if first["loc"] else "an option"
+        message = str(first["msg"]).removeprefix("Value error, ")
+        raise AmbDesignError(f"{option}: {message}") from None
+    return FrfFile(**spec.model_dump(exclude={"file"}))
+
+
 def fit(
-    frf: Path = typer.Argument(..., metavar="FRF.csv", help="Measured frequency response (CSV)."),
+    frf: Path = typer.Argument(
+        ..., metavar="FRF", help="Measured frequency response: CSV with units in its header, .uff or .mat."
+    ),
     *,
+    frequency_var: str = typer.Option(None, "--frequency", metavar="VAR", help=".mat: the frequency variable."),
+    frequency_unit: str = typer.Option(
+        None, "--frequency-unit", metavar="UNIT", help=".mat: its unit (Hz, rad/s); .uff: overrides the label."
+    ),
+    response_var: str = typer.Option(
+        None, "--response", metavar="VAR", help=".mat: the complex response variable."
+    ),
+    response_unit: str = typer.Option(
+        None, "--response-unit", metavar="UNIT", help=".mat: its unit (m/A, um/A); .uff: overrides the labels."
+    ),
+    coherence_min: float = typer.Option(
+        None, "--coherence-min", metavar="X", help="Leave out points whose coherence is below X (default 0.8)."
+    ),
+    record: int = typer.Option(None, "--record", metavar="N", help=".uff: the dataset 58 to read (1-based)."),
     order: int = typer.Option(
         None, "--order", metavar="N", help="Rational model with N poles (vector fitting)."
     ),
@@ -549,7 +585,12 @@ def fit(
     from ambdesign.io import check_outputs
 
     check_outputs(json_out, plot, force=force)
-    data = read_frf(frf)
+    options = frf_file_options(
+        frequency=frequency_var, frequency_unit=frequency_unit, response=response_var,
+        response_unit=response_unit, coherence_min=coherence_min, record=record,
+    )
+    data = read_frf(frf, options=options)
+    info(f"read {data.summary()}")
     from ambdesign.cli.common import progress
 
     with progress("fit"):

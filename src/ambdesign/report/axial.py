@@ -361,6 +361,20 @@ def _robust(ctx: Context) -> Body | Omit:
             chosen=r.bandwidth,
         )
         blocks.append(fig)
+    if r.error.source == "measured":
+        frf = ctx.results["frf"]
+        rows.insert(2, ("measured data read", frf.summary()))
+        blocks.insert(
+            0,
+            ctx.plot(
+                "ambdesign.plots.measured:plot_measured_frf",
+                r.error,
+                name="measured-frf",
+                caption="The measured plant response beside the nominal model the controller is designed "
+                "for, and their difference dG, the modelling error of the small-gain test.",
+                summary=frf.summary(),
+            ),
+        )
     blocks.insert(0, Table(("small-gain test", "value"), tuple(rows), caption="Robust stability (eq. 11)"))
     blocks.extend(Note(w, "warning") for w in r.error.warnings)
     gt = ctx.gate_table(("robust-stability",), caption="Robust-stability gate")

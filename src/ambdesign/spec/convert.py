@@ -113,6 +113,12 @@ def _rings(
     return tuple(out)
 
 
+def _file_loc(section: Any, key: str) -> Loc:
+    """Where a data file's name stands: the key itself when the spec gives a file name alone
+    (or a mapping of ``file`` only), else the mapping's ``file``."""
+    return ("measured", key) if section.model_fields_set == {"file"} else ("measured", key, "file")
+
+
 def _data_path(value: str | None, loc: Loc, ctx: _Ctx) -> str | None:
     """A data file named by the spec: inside the spec's folder (symlinks resolved), regular.
 
@@ -345,10 +351,15 @@ def to_design(
             for x in spec.plant.structural_modes
         ),
     )
+    frf, force = spec.measured.frf, spec.measured.actuator_force
     measured = m.MeasuredData(
-        frf=_data_path(spec.measured.frf, ("measured", "frf"), ctx),
-        actuator_force=_data_path(
-            spec.measured.actuator_force, ("measured", "actuator_force"), ctx
+        frf=None if frf is None else _data_path(frf.file, _file_loc(frf, "frf"), ctx),
+        actuator_force=None if force is None else _data_path(
+            force.file, _file_loc(force, "actuator_force"), ctx
+        ),
+        frf_file=m.FrfFile() if frf is None else m.FrfFile(**frf.model_dump(exclude={"file"})),
+        actuator_force_file=m.ForceFile() if force is None else m.ForceFile(
+            **force.model_dump(exclude={"file"})
         ),
     )
     if ctx.outside_data:

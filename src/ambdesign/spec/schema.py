@@ -24,6 +24,7 @@ from ambdesign.spec.quantity import Number, Quantity
 if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
     AngularAccelerationGt0 = float
     AreaGt0 = float
+    Current = float
     CurrentGt0 = float
     DampingGe0 = float
     FluxDensityGt0 = float
@@ -37,6 +38,7 @@ if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
     LengthGt0 = float
     MassGt0 = float
     NumAny = float
+    NumGe0Le1 = float
     NumGe0Lt1 = float
     NumGe1 = float
     NumGe1Le100 = float
@@ -59,6 +61,7 @@ if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
 else:
     AngularAccelerationGt0 = Quantity("angular_acceleration", gt=0)
     AreaGt0 = Quantity("area", gt=0)
+    Current = Quantity("current")
     CurrentGt0 = Quantity("current", gt=0)
     DampingGe0 = Quantity("damping", ge=0)
     FluxDensityGt0 = Quantity("flux_density", gt=0)
@@ -72,6 +75,7 @@ else:
     LengthGt0 = Quantity("length", gt=0)
     MassGt0 = Quantity("mass", gt=0)
     NumAny = Number()
+    NumGe0Le1 = Number(ge=0, le=1)
     NumGe0Lt1 = Number(ge=0, lt=1)
     NumGe1 = Number(ge=1)
     NumGe1Le100 = Number(ge=1, le=100)
@@ -411,11 +415,112 @@ class PlantSpec(_Section):
         return self
 
 
-class MeasuredSpec(_Section):
-    """Measured-data files, relative to the spec file."""
+#: a MATLAB variable name (MATLAB allows 63 characters: namelengthmax)
+VariableName = Annotated[str, Field(pattern=r"^[A-Za-z][A-Za-z0-9_]{0,62}$")]
 
-    frf: str | None = Field(None, description="Plant frequency response CSV.")
-    actuator_force: str | None = Field(None, description="Force against gap CSV for the leakage fit.")
+
+def _unit_text(value: str | None, kind: str, *, decibel: bool = False) -> str | None:
+    """A unit given in the spec for a data file, checked by the spec's unit grammar."""
+    from ambdesign.measured.columns import unit_factor
+
+    if value is None:
+        return None
+    if len(value) > 100:
+        raise ValueError(f"expected a unit of at most 100 characters, instead received {len(value):,}")
+    unit_factor(value, kind, decibel=decibel)
+    return value
+
+
+class FrfFileSpec(_Section):
+    """A measured frequency-response file and how to read it (docs/measured.md)."""
+
+    file: str = Field(description="The file, relative to the spec file.")
+    format: Literal["auto", "csv", "uff58", "mat"] = Field(
+        "auto", description="auto: by the suffix (.mat: MATLAB; .uff, .unv: UFF dataset 58; else CSV)."
+    )
+    frequency: VariableName | None = Field(None, description="MATLAB: the frequency variable.")
+    frequency_unit: str | None = Field(
+        None, description="MATLAB: the frequency variable's unit (Hz, rad/s, rpm); UFF: overrides the label."
+    )
+    response: VariableName | None = Field(
+        None, description="MATLAB: the complex response variable (position per coil current)."
+    )
+    response_unit: str | None = Field(
+        None, description="MATLAB: the response's unit (m/A, um/A); UFF: overrides the labels."
+    )
+    coherence: VariableName | None = Field(None, description="MATLAB: an optional coherence variable.")
+    coherence_min: NumGe0Le1 = Field(
+        0.8, description="Points whose coherence is below this are left out (and counted)."
+    )
+    record: Annotated[StrictInt, Field(ge=1, le=10_000)] | None = Field(
+        None, description="UFF: the dataset 58 to read (1-based) when the file holds several."
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _file_name_alone(cls, value: Any) -> Any:
+        return {"file": value} if isinstance(value, str) else value
+
+    @field_validator("frequency_unit")
+    @classmethod
+    def _frequency_unit(cls, v: str | None) -> str | None:
+        return _unit_text(v, "frequency")
+
+    @field_validator("response_unit")
+    @classmethod
+    def _response_unit(cls, v: str | None) -> str | None:
+        return _unit_text(v, "receptance")
+
+
+class ForceFileSpec(_Section):
+    """A measured actuator force file and how to read it (docs/measured.md)."""
+
+    file: str = Field(description="The file, relative to the spec file.")
+    format: Literal["auto", "csv", "mat"] = Field("auto", description="auto: by the suffix (.mat: MATLAB).")
+    current: VariableName | None = Field(None, description="MATLAB: the coil current variable.")
+    gap: VariableName | None = Field(None, description="MATLAB: the air gap variable.")
+    force: VariableName | None = Field(None, description="MATLAB: the pull variable.")
+    current_unit: str | None = Field(None, description="MATLAB: the current's unit (A, mA).")
+    gap_unit: str | None = Field(None, description="MATLAB: the gap's unit (mm, um, m).")
+    force_unit: str | None = Field(None, description="MATLAB: the pull's unit (N, mN).")
+    current_value: Current | None = Field(
+        None, description="The one coil current of a curve without a current column or variable."
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _file_name_alone(cls, value: Any) -> Any:
+        return {"file": value} if isinstance(value, str) else value
+
+    @field_validator("current_unit")
+    @classmethod
+    def _current_unit(cls, v: str | None) -> str | None:
+        return _unit_text(v, "current")
+
+    @field_validator("gap_unit")
+    @classmethod
+    def _gap_unit(cls, v: str | None) -> str | None:
+        return _unit_text(v, "length")
+
+    @field_validator("force_unit")
+    @classmethod
+    def _force_unit(cls, v: str | None) -> str | None:
+        return _unit_text(v, "force")
+
+
+class MeasuredSpec(_Section):
+    """Measured-data files, relative to the spec file: a file name, or a mapping saying how to read it."""
+
+    # a file name alone is the mapping {file: NAME} (each class's before-validator), so that a
+    # mistake inside the mapping is reported once, at its own key, not against both forms
+    frf: FrfFileSpec | None = Field(
+        None, description="Plant frequency response, a file name or a mapping: CSV with units in its "
+        "header, UFF dataset 58 or MATLAB."
+    )
+    actuator_force: ForceFileSpec | None = Field(
+        None, description="Force against gap, a file name or a mapping: CSV with units, or MATLAB; for the "
+        "leakage fit."
+    )
 
 
 class SweepSpec(_Section):
