@@ -138,7 +138,7 @@ def _print_data_files(outcome: CheckOutcome) -> None:
     lines = [results.get("frf", {}).get("summary"), results.get("actuator_fit", {}).get("data")]
     for line in lines:
         if line and not line.startswith("no measured"):
-            console().print(f"[dim]data read: {escape(line)}[/dim]", soft_wrap=True)
+            console().print(f"[dim]data read: {escape(line)}[/dim]")
 
 
 def _print_verdict(outcome: CheckOutcome, *, prefix: str = "") -> None:

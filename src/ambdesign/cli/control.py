@@ -546,7 +546,9 @@ def fit(
         ..., metavar="FRF", help="Measured frequency response: CSV with units in its header, .uff or .mat."
     ),
     *,
-    frequency_var: str = typer.Option(None, "--frequency", metavar="VAR", help=".mat: the frequency variable."),
+    frequency_var: str = typer.Option(
+        None, "--frequency", metavar="VAR", help=".mat: the frequency variable."
+    ),
     frequency_unit: str = typer.Option(
         None, "--frequency-unit", metavar="UNIT", help=".mat: its unit (Hz, rad/s); .uff: overrides the label."
     ),
