@@ -550,16 +550,19 @@ def fit(
         None, "--frequency", metavar="VAR", help=".mat: the frequency variable."
     ),
     frequency_unit: str = typer.Option(
-        None, "--frequency-unit", metavar="UNIT", help=".mat: its unit (Hz, rad/s); .uff: overrides the label."
+        None, "--frequency-unit", metavar="UNIT",
+        help=".mat: its unit (Hz, rad/s); .uff: overrides the label.",
     ),
     response_var: str = typer.Option(
         None, "--response", metavar="VAR", help=".mat: the complex response variable."
     ),
     response_unit: str = typer.Option(
-        None, "--response-unit", metavar="UNIT", help=".mat: its unit (m/A, um/A); .uff: overrides the labels."
+        None, "--response-unit", metavar="UNIT",
+        help=".mat: its unit (m/A, um/A); .uff: overrides the labels.",
     ),
     coherence_min: float = typer.Option(
-        None, "--coherence-min", metavar="X", help="Leave out points whose coherence is below X (default 0.8)."
+        None, "--coherence-min", metavar="X",
+        help="Leave out points whose coherence is below X (default 0.8).",
     ),
     record: int = typer.Option(None, "--record", metavar="N", help=".uff: the dataset 58 to read (1-based)."),
     order: int = typer.Option(
