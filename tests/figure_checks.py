@@ -83,3 +83,183 @@ def texts(fig: Any) -> list[str]:
     from matplotlib.text import Text
 
     return [t.get_text() for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+
+
+# --- what a figure draws: legends against the drawn artists, axes against the data ---------------
+
+
+def _rgba(c: Any) -> tuple[float, ...]:
+    from matplotlib.colors import to_rgba
+
+    return tuple(round(v, 3) for v in to_rgba(c)[:3])
+
+
+def _ls(line: Any) -> str:
+    """A line's style as a name ("-", "--", ":", "-.", "None"), from its dash pattern."""
+    ls = line.get_linestyle()
+    names = {"solid": "-", "dashed": "--", "dotted": ":", "dashdot": "-.", "none": "None", "": "None"}
+    return names.get(ls, ls)
+
+
+def _visible_points(artist: Any, ax: Any, renderer: Any) -> int:
+    """How many finite points of a line or scatter fall inside the axes' box (in pixels)."""
+    import numpy as np
+    from matplotlib.collections import PathCollection
+    from matplotlib.lines import Line2D
+
+    if isinstance(artist, Line2D):
+        xy = artist.get_transform().transform(np.asarray(artist.get_xydata(), dtype=float))
+    elif isinstance(artist, PathCollection):
+        off = artist.get_offsets()
+        if len(off) == 0:
+            return 0
+        xy = artist.get_offset_transform().transform(np.asarray(off, dtype=float))
+    else:
+        return 0
+    box = ax.get_window_extent(renderer)
+    ok = np.all(np.isfinite(xy), axis=1)
+    x, y = xy[ok, 0], xy[ok, 1]
+    t = TOLERANCE
+    inside = (x >= box.x0 - t) & (x <= box.x1 + t) & (y >= box.y0 - t) & (y <= box.y1 + t)
+    return int(np.count_nonzero(inside))
+
+
+def drawn_lines(ax: Any, renderer: Any) -> list[Any]:
+    """The lines of ``ax`` (and of axes sharing its box: a twin) with a point inside the axes."""
+    fig = ax.get_figure()
+    box = ax.get_position().bounds
+    axes = [a for a in fig.axes if a.get_visible() and a.get_position().bounds == box]
+    return [ln for a in axes for ln in a.get_lines() if ln.get_visible() and _visible_points(ln, a, renderer)]
+
+
+def legend_problems(fig: Any) -> list[str]:
+    """Every legend entry that names nothing drawn, or shows a style no drawn artist has.
+
+    - a line entry must match a drawn line with a point inside the axes by
+      colour, line style and marker; a black entry (a style key, e.g.
+      "backward whirl" over coloured curves) by line style and marker only;
+    - a scatter entry must match a drawn scatter with points, by face colour;
+    - a patch entry (a shading, a bar, a colour key) must match a drawn patch
+      or span by face colour, or a drawn line by colour (the colour key of
+      curves drawn in several styles);
+    - no two entries have the same text.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.collections import PathCollection, PolyCollection
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    problems: list[str] = []
+    for ax in fig.axes:
+        legend = ax.get_legend()
+        if legend is None or not legend.get_visible():
+            continue
+        lines = drawn_lines(ax, renderer)
+        scatters = [c for c in ax.collections
+                    if isinstance(c, PathCollection) and _visible_points(c, ax, renderer)]
+        faces = {_rgba(p.get_facecolor()) for p in ax.patches if p.get_visible()}
+        faces |= {_rgba(c.get_facecolor()[0]) for c in ax.collections
+                  if isinstance(c, PolyCollection) and len(c.get_facecolor())}
+        line_colours = {_rgba(ln.get_color()) for ln in lines}
+        labels = [t.get_text() for t in legend.get_texts()]
+        problems.extend(f"legend entry {dup!r} appears {labels.count(dup)} times"
+                        for dup in {t for t in labels if labels.count(t) > 1})
+        for handle, text in zip(legend.legend_handles, labels, strict=True):
+            if isinstance(handle, Line2D):
+                key = (_ls(handle), handle.get_marker())
+                same_style = [ln for ln in lines if (_ls(ln), ln.get_marker()) == key]
+                coloured = [ln for ln in same_style if _rgba(ln.get_color()) == _rgba(handle.get_color())]
+                style_key = _rgba(handle.get_color()) == (0.0, 0.0, 0.0)
+                if not coloured and not (style_key and same_style):
+                    problems.append(f"legend entry {text!r} ({key}, {handle.get_color()}) matches "
+                                    "no drawn line")
+            elif isinstance(handle, PathCollection):
+                fc = _rgba(handle.get_facecolor()[0]) if len(handle.get_facecolor()) else None
+                if not any(len(c.get_facecolor()) and _rgba(c.get_facecolor()[0]) == fc for c in scatters):
+                    problems.append(f"legend entry {text!r} matches no drawn points")
+            elif isinstance(handle, Patch):
+                fc = _rgba(handle.get_facecolor())
+                if fc not in faces and fc not in line_colours:
+                    problems.append(f"legend entry {text!r} (patch {fc}) matches nothing drawn")
+    return problems
+
+
+def coverage(ax: Any, renderer: Any) -> tuple[float, float]:
+    """Share of the axes' width and height that the drawn lines and points span (in pixels, 0-1)."""
+    import numpy as np
+    from matplotlib.collections import PathCollection
+
+    box = ax.get_window_extent(renderer)
+    pts = []
+    for ln in drawn_lines(ax, renderer):
+        xy = ln.get_transform().transform(np.asarray(ln.get_xydata(), dtype=float))
+        pts.append(xy[np.all(np.isfinite(xy), axis=1)])
+    for c in ax.collections:
+        if isinstance(c, PathCollection) and len(c.get_offsets()):
+            xy = c.get_offset_transform().transform(np.asarray(c.get_offsets(), dtype=float))
+            pts.append(xy[np.all(np.isfinite(xy), axis=1)])
+    if not pts:
+        return 0.0, 0.0
+    xy = np.concatenate(pts)
+    x = np.clip(xy[:, 0], box.x0, box.x1)
+    y = np.clip(xy[:, 1], box.y0, box.y1)
+    return float((x.max() - x.min()) / box.width), float((y.max() - y.min()) / box.height)
+
+
+def clipped(ax: Any, renderer: Any) -> list[str]:
+    """Lines with finite points outside the axes' box (drawn data the axes cut off).
+
+    On a logarithmic y axis, points below the bottom are allowed: a log axis
+    cannot reach zero, and the bottom is chosen a few decades below the limit.
+    """
+    import numpy as np
+
+    box = ax.get_window_extent(renderer)
+    log_y = ax.get_yscale() == "log"
+    out = []
+    for ln in ax.get_lines():
+        if not ln.get_visible():
+            continue
+        xy = ln.get_transform().transform(np.asarray(ln.get_xydata(), dtype=float))
+        xy = xy[np.all(np.isfinite(xy), axis=1)]
+        t = TOLERANCE
+        outside = (xy[:, 0] < box.x0 - t) | (xy[:, 0] > box.x1 + t) | (xy[:, 1] > box.y1 + t)
+        if not log_y:
+            outside |= xy[:, 1] < box.y0 - t
+        if outside.any():
+            out.append(f"{ln.get_label()!r}: {int(np.count_nonzero(outside))} points outside the axes")
+    return out
+
+
+def data_problems(fig: Any, *, min_coverage: float = 0.6) -> list[str]:
+    """Axes that cut drawn data off, or whose drawn data spans less than ``min_coverage`` of them.
+
+    Axes that say why they have no data (a text in axes coordinates) are only
+    checked for clipping.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    problems = []
+    for ax in fig.axes:
+        if not ax.get_visible():
+            continue
+        problems += [f"{ax.get_title()[:40]!r}: {c}" for c in clipped(ax, renderer)]
+        if why_no_data(ax) or (not ax.get_lines() and not ax.collections):
+            continue
+        w, h = coverage(ax, renderer)
+        if min(w, h) < min_coverage:
+            problems.append(f"{ax.get_title()[:40]!r}: the data spans {w:.0%} of the width, {h:.0%} "
+                            f"of the height")
+    return problems
+
+
+def why_no_data(ax: Any) -> str:
+    """The text an axes shows in place of missing data (placed in axes coordinates), or ''."""
+    return "\n".join(t.get_text() for t in ax.texts
+                     if t.get_transform() == ax.transAxes and t.get_text().strip())

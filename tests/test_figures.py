@@ -106,7 +106,7 @@ def _budget(d: Design, r: Results) -> Any:
 def _loop(d: Design, r: Results) -> Any:
     from ambdesign.plots.control import plot_loop
 
-    return plot_loop(r["controller"])
+    return plot_loop(r["controller"], sampled=r["sampled_loop"])  # as `ambdesign ltr --plot` draws it
 
 
 def _sweep(d: Design, r: Results) -> Any:

@@ -34,6 +34,12 @@ def plot_liftoff(
 ) -> Figure:
     """Gap and coil current against time during lift-off.
 
+    The current panel spans the currents drawn and the limits drawn (the
+    negative coil current limit only when the current goes negative); the
+    time the current command spends beyond the coil current limit is shaded
+    and its total given in the legend (:func:`saturation`). A run that does
+    not settle says so in the title. The legends sit beside the panels.
+
     Parameters
     ----------
     result : LiftOffResult
@@ -51,7 +57,7 @@ def plot_liftoff(
     Figure
     """
     if ax is None:
-        fig, axes = figure(nrows=2, ncols=1, sharex=True, figsize=(7.0, 5.6))
+        fig, axes = figure(nrows=2, ncols=1, sharex=True, figsize=(9.0, 5.6))
         ax_gap, ax_cur = axes[0], axes[1]
     else:
         ax_gap, ax_cur = ax[0], ax[1]
@@ -77,19 +83,59 @@ def plot_liftoff(
         lim_t = limits["liftoff-settling"]
         ax_gap.axvline(lim_t.value, color=COLORS[4], lw=1.2, ls="-.", label=lim_t.label)
     ax_gap.set_ylabel("actuator gap [mm]")
-    ax_gap.set_title(f"lift-off from the {result.stop_side} stop "
-                     f"({result.touchdown_gap * 1e3:g} mm to {g0:g} mm)")
-    ax_gap.legend(loc="best")
+    title = (f"lift-off from the {result.stop_side} stop "
+             f"({result.touchdown_gap * 1e3:g} mm to {g0:g} mm)")
+    settled = math.isfinite(result.settling_time)
+    if not settled:
+        title += f"\nnot settled within the {float(result.time[-1]):.2g} s simulated"
+    ax_gap.set_title(title, color="black" if settled else "#b2182b")
+    beside = {"loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "borderaxespad": 0, "fontsize": 8}
+    ax_gap.legend(**beside)
     lim = result.current_limit
-    ax_cur.axhline(lim, color=COLORS[7], lw=0.8, ls=":", label=f"amplifier limit ±{lim:g} A")
-    ax_cur.axhline(-lim, color=COLORS[7], lw=0.8, ls=":")
+    drawn = [result.current, *(o.current for o in others)]
+    ax_cur.axhline(lim, color=COLORS[7], lw=0.8, ls=":", label=f"coil current limit ±{lim:g} A")
+    levels = [lim]
+    if min(float(c.min()) for c in drawn) < 0:  # the negative limit only where the current goes
+        ax_cur.axhline(-lim, color=COLORS[7], lw=0.8, ls=":")
+        levels.append(-lim)
     for gid, colour in (("liftoff-peak-current", COLORS[4]), ("liftoff-steady-current", COLORS[3])):
         if gid in limits:
             ax_cur.axhline(limits[gid].value, color=colour, lw=1.2, ls="-.", label=limits[gid].label)
+            levels.append(limits[gid].value)
+    at_limit = saturation(result)
+    if at_limit:
+        total = sum(b - a for a, b in at_limit)
+        for k, (a, b) in enumerate(at_limit):
+            ax_cur.axvspan(a, b, color="#b2182b", alpha=0.12, lw=0,
+                           label=f"at the limit {total * 1e3:,.0f} ms\n(command beyond ±{lim:g} A)"
+                           if k == 0 else None)
+    lo = min(0.0, *levels, *(float(c.min()) for c in drawn))
+    hi = max(*levels, *(float(c.max()) for c in drawn))
+    pad = 0.06 * (hi - lo)
+    ax_cur.set_ylim(lo - pad, hi + pad)
+    ax_cur.set_xlim(float(result.time[0]), float(result.time[-1]))
     ax_cur.set_xlabel("time [s]")
     ax_cur.set_ylabel("coil current [A]")
-    ax_cur.legend(loc="best")
+    ax_cur.legend(**beside)
     return fig
+
+
+def saturation(result: LiftOffResult) -> list[tuple[float, float]]:
+    """The intervals [s] in which the current command lies beyond the coil current limit.
+
+    Each sample of the record with ``|command| > limit`` counts one step
+    (the rule of ``LiftOffResult.saturated_time``); a run of such samples is
+    one interval from its first sample to one step past its last.
+    """
+    import numpy as np
+
+    t = np.asarray(result.time, dtype=float)
+    if t.size < 2:
+        return []
+    dt = float(t[1] - t[0])
+    over = np.abs(np.asarray(result.current_command, dtype=float)) > result.current_limit
+    edges = np.flatnonzero(np.diff(np.r_[0, over.astype(np.int8), 0]))
+    return [(float(t[a]), float(t[b - 1] + dt)) for a, b in zip(edges[::2], edges[1::2], strict=True)]
 
 
 def plot_stiffness(

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -36,20 +36,27 @@ def _objective_axis(result: StudyResult, of: str) -> tuple[str, float]:
 
 
 def plot_yields(result: StudyResult, *, ax: Axes | None = None) -> Figure:
-    """Yield of every gate and overall, with the confidence intervals as error bars."""
+    """Yield of every gate and overall.
+
+    A Monte Carlo study draws each yield's confidence interval as an error
+    bar; a grid is deterministic (every point evaluated, nothing sampled), so
+    its bars are the share of grid points passing, without error bars.
+    """
     fig, ax = figure(ax)
     s = result.study
+    sampled = s.mode != "grid"
     rows = [(gid, result.gate_yield(j), s.severity[j]) for j, gid in enumerate(s.gates)]
     rows = [r for r in rows if r[1].count > 0]
     rows.append(("overall (error gates)", result.overall(), "error"))
     y = np.arange(len(rows))[::-1]
     val = np.array([r[1].value for r in rows]) * 100
-    lo = np.array([r[1].low for r in rows]) * 100
-    hi = np.array([r[1].high for r in rows]) * 100
+    lo = np.array([r[1].low for r in rows]) * 100 if sampled else val
+    hi = np.array([r[1].high for r in rows]) * 100 if sampled else val
     colors = [COLORS[0] if sev == "error" else COLORS[4] for _, _, sev in rows]
     colors[-1] = COLORS[7]
     ax.barh(y, val, color=colors, alpha=0.8)
-    ax.errorbar(val, y, xerr=[val - lo, hi - val], fmt="none", ecolor="black", capsize=2, linewidth=1)
+    if sampled:
+        ax.errorbar(val, y, xerr=[val - lo, hi - val], fmt="none", ecolor="black", capsize=2, linewidth=1)
     ax.set_yticks(y, [r[0] for r in rows], fontsize=7)
     # the yield in figures: a 0 % bar has no length
     for yy, v, lo_v, hi_v in zip(y, val, lo, hi, strict=True):
@@ -57,8 +64,13 @@ def plot_yields(result: StudyResult, *, ax: Axes | None = None) -> Figure:
         ax.text(lo_v - 1.5 if inside else hi_v + 1.5, yy, f"{v:.1f} %", va="center", fontsize=6.5,
                 ha="right" if inside else "left", color="white" if inside else "black")
     ax.set_xlim(0, 100)
-    ax.set_xlabel(f"yield [%] ({s.confidence:.0%} interval; blue: error gates, orange: warnings)")
-    ax.set_title(f"yield per gate, {len(result.index):,} samples")
+    key = "blue: error gates" + (", orange: warnings" if any(r[2] != "error" for r in rows) else "")
+    if sampled:
+        ax.set_xlabel(f"yield [%] ({s.confidence:.0%} interval; {key})")
+        ax.set_title(f"yield per gate, {len(result.index):,} samples")
+    else:
+        ax.set_xlabel(f"grid points passing [%] ({key})")
+        ax.set_title(f"share of the grid passing each gate, {len(result.index):,} points")
     return fig
 
 
@@ -72,54 +84,80 @@ def plot_margin(result: StudyResult, *, ax: Axes | None = None) -> Figure:
     x = result.values[:, j] * factor
     m = result.worst_margin
     ok = result.sample_passed
-    shown = np.isfinite(m)
-    ax.scatter(x[ok & shown], m[ok & shown] * 100, s=6, color=PASS, label="passes every error gate")
-    ax.scatter(x[~ok & shown], m[~ok & shown] * 100, s=6, color=FAIL, label="fails")
+    drew_ok = _scatter(ax, x, m * 100, ok, "passes every error gate", s=6, color=PASS)
+    drew_fail = _scatter(ax, x, m * 100, ~ok, "fails", s=6, color=FAIL)
     ax.axhline(0.0, color="black", linewidth=0.8)
     ax.set_xlabel(label)
     ax.set_ylabel("worst error-gate margin [%]")
     rho = f"\n(the parameter that drives it most: Spearman rho {sens[0]['rho']:+.2f})" if sens else ""
-    ax.set_title(f"worst error-gate margin of each sample{rho}", fontsize=9)
-    ax.legend(loc="best")
+    none = "" if ok.any() else f"; none of {len(m):,} passes"
+    ax.set_title(f"worst error-gate margin of each sample{none}{rho}", fontsize=9)
+    if drew_ok or drew_fail:
+        ax.legend(loc="best")
+    else:
+        ax.text(0.5, 0.5, "no sample has a worst margin to draw", transform=ax.transAxes, ha="center",
+                va="center", color=FAIL)
     return fig
 
 
+def _scatter(ax: Axes, x: Any, y: Any, sel: Any, label: str, **kw: Any) -> bool:
+    """Scatter the selected points with their count in the label; nothing (no legend entry) when none."""
+    sel = np.asarray(sel, bool) & np.isfinite(x) & np.isfinite(y)
+    n = int(np.count_nonzero(sel))
+    if n:
+        ax.scatter(x[sel], y[sel], label=f"{label} ({n:,})", **kw)
+    return n > 0
+
+
+_BESIDE: dict[str, Any] = {"loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "borderaxespad": 0,
+                           "fontsize": 8}
+
+
 def plot_exploration(result: StudyResult, *, ax: Axes | None = None) -> Figure:
-    """Feasible map over the first two grid parameters, or the Pareto front of the two objectives."""
+    """Feasible map over the first two grid parameters, or the Pareto front of the two objectives.
+
+    Only the kinds of point present are drawn and listed (the count beside
+    each); with no feasible point the title says so. The legend sits beside
+    the axes, clear of the grid.
+    """
     fig, ax = figure(ax)
     s = result.study
     ok = result.sample_passed
+    none = "" if ok.any() else f": none of the {len(ok):,} points is feasible"
     if len(s.objectives) == 2:
         (a, b) = s.objectives
         (la, fa), (lb, fb) = _objective_axis(result, a.of), _objective_axis(result, b.of)
         xa, xb = result.objective(a.of) * fa, result.objective(b.of) * fb
-        front = result.pareto()
-        ax.scatter(xa[~ok], xb[~ok], s=8, marker="x", color=FAIL, label="infeasible")
-        ax.scatter(xa[ok], xb[ok], s=8, color=COLORS[5], label="feasible")
-        order = np.argsort(xa[front])
-        ax.plot(xa[front][order], xb[front][order], "o-", color=COLORS[0], label="Pareto front")
+        _scatter(ax, xa, xb, ~ok, "infeasible", s=8, marker="x", color=FAIL)
+        _scatter(ax, xa, xb, ok, "feasible", s=8, color=COLORS[5])
+        front = result.pareto()  # a mask over the samples
+        if front.any():
+            order = np.argsort(xa[front])
+            ax.plot(xa[front][order], xb[front][order], "o-", color=COLORS[0],
+                    label=f"Pareto front ({int(np.count_nonzero(front)):,})")
         ax.set_xlabel(f"{la} ({a.goal}imise)")
         ax.set_ylabel(f"{lb} ({b.goal}imise)")
-        ax.set_title("feasible designs and their Pareto front")
-        ax.legend(loc="best")
+        ax.set_title("feasible designs and their Pareto front" + none)
+        ax.legend(**_BESIDE)
         return fig
     if len(s.parameters) == 1:
         label, factor = _axis(result, s.parameters[0].path)
         x = result.values[:, 0] * factor
         m = result.worst_margin * 100
-        ax.plot(x, m, color=COLORS[0])
-        ax.scatter(x[ok], m[ok], s=10, color=PASS, label="feasible")
-        ax.scatter(x[~ok], m[~ok], s=10, color=FAIL, label="infeasible")
+        ax.plot(x, m, color=COLORS[0], label="worst error-gate margin")
+        _scatter(ax, x, m, ok, "feasible", s=10, color=PASS)
+        _scatter(ax, x, m, ~ok, "infeasible", s=10, color=FAIL)
         ax.axhline(0.0, color="black", linewidth=0.8)
         ax.set_xlabel(label)
         ax.set_ylabel("worst error-gate margin [%]")
-        ax.legend(loc="best")
+        ax.set_title("worst error-gate margin along the grid" + none)
+        ax.legend(**_BESIDE)
         return fig
     lx, fx = _axis(result, s.parameters[0].path)
     ly, fy = _axis(result, s.parameters[1].path)
     x, y = result.values[:, 0] * fx, result.values[:, 1] * fy
-    ax.scatter(x[ok], y[ok], s=14, color=PASS, marker="s", label="feasible (every error gate)")
-    ax.scatter(x[~ok], y[~ok], s=14, color=FAIL, marker="x", label="infeasible")
+    _scatter(ax, x, y, ok, "feasible (every error gate)", s=14, color=PASS, marker="s")
+    _scatter(ax, x, y, ~ok, "infeasible", s=14, color=FAIL, marker="x")
     ax.set_xlabel(lx)
     ax.set_ylabel(ly)
     more = (
@@ -127,8 +165,8 @@ def plot_exploration(result: StudyResult, *, ax: Axes | None = None) -> Figure:
         if len(s.parameters) > 2
         else ""
     )
-    ax.set_title("feasible map" + more)
-    ax.legend(loc="best")
+    ax.set_title("feasible map" + more + none)
+    ax.legend(**_BESIDE)
     return fig
 
 
