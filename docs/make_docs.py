@@ -2,7 +2,8 @@
 
 - docs/spec.md: every spec section and field, from the pydantic schema;
 - docs/gates.md: every gate, from the gate registry;
-- docs/json.md: the JSON document of ``check``, from the analyses' result dataclasses.
+- docs/json.md: the JSON document of ``check``, from the analyses' result dataclasses;
+- README.md: the ``check`` output, and the figures with their captions (docs/make_figures.py).
 
 Run ``python docs/make_docs.py`` after changing the schema, a gate or a result;
 ``tests/test_docs.py`` fails when a page is out of date.
@@ -413,8 +414,11 @@ README = DOCS.parent / "README.md"
 START, END = "<!-- check-output:start -->", "<!-- check-output:end -->"
 
 
-def readme_text() -> str:
-    """README.md with the block between the markers replaced by today's ``ambdesign check``."""
+def readme_text(figures: list[Any] | None = None) -> str:
+    """README.md with today's ``ambdesign check`` and figure captions between their markers.
+
+    ``figures``: the README figures (docs/make_figures.py), computed once when also written.
+    """
     import subprocess
 
     proc = subprocess.run(
@@ -425,7 +429,19 @@ def readme_text() -> str:
     text = README.read_text(encoding="utf-8")
     head, _, rest = text.partition(START)
     _, _, tail = rest.partition(END)
-    return f"{head}{START}\n```console\n$ ambdesign check\n{body}\n```\n{END}{tail}"
+    text = f"{head}{START}\n```console\n$ ambdesign check\n{body}\n```\n{END}{tail}"
+    return _with_figures(text, figures)
+
+
+def _with_figures(text: str, figures: list[Any] | None) -> str:
+    """``text`` with the block between the figure markers replaced by the captions of today's figures."""
+    import make_figures
+
+    head, found, rest = text.partition(make_figures.START)
+    if not found:
+        return text
+    _, _, tail = rest.partition(make_figures.END)
+    return head + make_figures.readme_block(figures) + tail
 
 
 def main() -> int:
@@ -440,7 +456,13 @@ def main() -> int:
         else:
             path.write_text(text, encoding="utf-8")
             print(f"wrote {path}")
-    readme = readme_text()
+    import make_figures
+
+    figures = make_figures.figures()
+    readme = readme_text(figures)
+    if not check:
+        for path in make_figures.write(figures):
+            print(f"wrote {path}")
     if check:
         if README.read_text(encoding="utf-8") != readme:
             stale.append("README.md (check output)")

@@ -19,7 +19,23 @@ def _inside(inner: Any, outer: Any, tol: float = TOLERANCE) -> bool:
     )
 
 
-def layout_problems(fig: Any) -> list[str]:
+def draw(fig: Any) -> Any:
+    """Draw ``fig`` on an Agg canvas (as savefig would) and return its renderer."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    return canvas.get_renderer()
+
+
+def problems(fig: Any) -> list[str]:
+    """:func:`layout_problems`, :func:`legend_problems` and :func:`data_problems` of one drawing."""
+    renderer = draw(fig)
+    return (layout_problems(fig, renderer) + legend_problems(fig, renderer)
+            + data_problems(fig, renderer))
+
+
+def layout_problems(fig: Any, renderer: Any = None) -> list[str]:
     """Every text that runs outside the figure, every annotation outside its axes, every overprint.
 
     - every visible text (titles, labels, tick labels, legends, annotations)
@@ -28,11 +44,7 @@ def layout_problems(fig: Any) -> list[str]:
       data coordinates) lies inside that axes' box;
     - no two such texts of one axes overlap, and none overlaps the axes' legend.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    canvas = FigureCanvasAgg(fig)
-    canvas.draw()
-    renderer = canvas.get_renderer()
+    renderer = renderer or draw(fig)
     box = fig.bbox
     problems: list[str] = []
     from matplotlib.axis import Tick
@@ -108,7 +120,13 @@ def _visible_points(artist: Any, ax: Any, renderer: Any) -> int:
     from matplotlib.lines import Line2D
 
     if isinstance(artist, Line2D):
+        from matplotlib.path import Path
+
         xy = artist.get_transform().transform(np.asarray(artist.get_xydata(), dtype=float))
+        finite = xy[np.all(np.isfinite(xy), axis=1)]
+        box = ax.get_window_extent(renderer)
+        if len(finite) >= 2 and Path(finite).intersects_bbox(box, filled=False):
+            return max(1, _inside_count(finite, box))  # a segment crosses the axes
     elif isinstance(artist, PathCollection):
         off = artist.get_offsets()
         if len(off) == 0:
@@ -116,7 +134,12 @@ def _visible_points(artist: Any, ax: Any, renderer: Any) -> int:
         xy = artist.get_offset_transform().transform(np.asarray(off, dtype=float))
     else:
         return 0
-    box = ax.get_window_extent(renderer)
+    return _inside_count(xy, ax.get_window_extent(renderer))
+
+
+def _inside_count(xy: Any, box: Any) -> int:
+    import numpy as np
+
     ok = np.all(np.isfinite(xy), axis=1)
     x, y = xy[ok, 0], xy[ok, 1]
     t = TOLERANCE
@@ -132,7 +155,7 @@ def drawn_lines(ax: Any, renderer: Any) -> list[Any]:
     return [ln for a in axes for ln in a.get_lines() if ln.get_visible() and _visible_points(ln, a, renderer)]
 
 
-def legend_problems(fig: Any) -> list[str]:
+def legend_problems(fig: Any, renderer: Any = None) -> list[str]:
     """Every legend entry that names nothing drawn, or shows a style no drawn artist has.
 
     - a line entry must match a drawn line with a point inside the axes by
@@ -144,14 +167,11 @@ def legend_problems(fig: Any) -> list[str]:
       curves drawn in several styles);
     - no two entries have the same text.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.collections import PathCollection, PolyCollection
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    canvas = FigureCanvasAgg(fig)
-    canvas.draw()
-    renderer = canvas.get_renderer()
+    renderer = renderer or draw(fig)
     problems: list[str] = []
     for ax in fig.axes:
         legend = ax.get_legend()
@@ -214,6 +234,8 @@ def clipped(ax: Any, renderer: Any) -> list[str]:
 
     On a logarithmic y axis, points below the bottom are allowed: a log axis
     cannot reach zero, and the bottom is chosen a few decades below the limit.
+    A straight line of two points (a reference line such as k_p = 2 k_r,
+    drawn across the axes) is not data and may run past them.
     """
     import numpy as np
 
@@ -225,6 +247,8 @@ def clipped(ax: Any, renderer: Any) -> list[str]:
             continue
         xy = ln.get_transform().transform(np.asarray(ln.get_xydata(), dtype=float))
         xy = xy[np.all(np.isfinite(xy), axis=1)]
+        if len(xy) == 2:
+            continue
         t = TOLERANCE
         outside = (xy[:, 0] < box.x0 - t) | (xy[:, 0] > box.x1 + t) | (xy[:, 1] > box.y1 + t)
         if not log_y:
@@ -234,17 +258,13 @@ def clipped(ax: Any, renderer: Any) -> list[str]:
     return out
 
 
-def data_problems(fig: Any, *, min_coverage: float = 0.6) -> list[str]:
+def data_problems(fig: Any, renderer: Any = None, *, min_coverage: float = 0.6) -> list[str]:
     """Axes that cut drawn data off, or whose drawn data spans less than ``min_coverage`` of them.
 
     Axes that say why they have no data (a text in axes coordinates) are only
     checked for clipping.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    canvas = FigureCanvasAgg(fig)
-    canvas.draw()
-    renderer = canvas.get_renderer()
+    renderer = renderer or draw(fig)
     problems = []
     for ax in fig.axes:
         if not ax.get_visible():

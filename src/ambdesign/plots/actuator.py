@@ -86,10 +86,13 @@ def plot_force_curves(
     ax.set_ylabel("downward pull [N]")
     ax.set_xlim(gap_mm[0], gap_mm[-1])
     top = float(curves.force.max())
+    bottom = min(0.0, float(curves.force.min()))
     if data is not None:
         top = max(top, float(data.force.max()))
+        bottom = min(bottom, float(data.force.min()))
     if budget is not None:
         top = max(top, float(pull.max()))
-    ax.set_ylim(0, 1.5 * top)  # room for the legend above the curves
+        bottom = min(bottom, float(pull.min()))  # a rotor that must be pushed somewhere in the range
+    ax.set_ylim(bottom, top + 0.5 * (top - bottom))  # room for the legend above the curves
     ax.legend(ncols=2, loc="upper right")
     return fig
