@@ -36,8 +36,9 @@ def plot_liftoff(
 
     The current panel spans the currents drawn and the limits drawn (the
     negative coil current limit only when the current goes negative); the
-    time the current command spends beyond the coil current limit is shaded
-    and its total given in the legend (:func:`saturation`). A run that does
+    time the amplifier spends at the coil current limit is shaded (the
+    result's ``saturation_intervals``) and its total, ``saturated_time``, given
+    in the legend. A run that does
     not settle says so in the title. The legends sit beside the panels.
 
     Parameters
@@ -102,10 +103,9 @@ def plot_liftoff(
         if gid in limits:
             ax_cur.axhline(limits[gid].value, color=colour, lw=1.2, ls="-.", label=limits[gid].label)
             levels.append(limits[gid].value)
-    at_limit = saturation(result)
-    if at_limit:
-        total = sum(b - a for a, b in at_limit)
-        for k, (a, b) in enumerate(at_limit):
+    if result.saturation_intervals:
+        total = result.saturated_time
+        for k, (a, b) in enumerate(result.saturation_intervals):
             ax_cur.axvspan(a, b, color="#b2182b", alpha=0.12, lw=0,
                            label=f"at the limit {total * 1e3:,.0f} ms\n(command beyond ±{lim:g} A)"
                            if k == 0 else None)
@@ -118,24 +118,6 @@ def plot_liftoff(
     ax_cur.set_ylabel("coil current [A]")
     ax_cur.legend(**beside)
     return fig
-
-
-def saturation(result: LiftOffResult) -> list[tuple[float, float]]:
-    """The intervals [s] in which the current command lies beyond the coil current limit.
-
-    Each sample of the record with ``|command| > limit`` counts one step
-    (the rule of ``LiftOffResult.saturated_time``); a run of such samples is
-    one interval from its first sample to one step past its last.
-    """
-    import numpy as np
-
-    t = np.asarray(result.time, dtype=float)
-    if t.size < 2:
-        return []
-    dt = float(t[1] - t[0])
-    over = np.abs(np.asarray(result.current_command, dtype=float)) > result.current_limit
-    edges = np.flatnonzero(np.diff(np.r_[0, over.astype(np.int8), 0]))
-    return [(float(t[a]), float(t[b - 1] + dt)) for a, b in zip(edges[::2], edges[1::2], strict=True)]
 
 
 def plot_stiffness(
