@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import os
 import re
 import subprocess
 import sys
@@ -81,13 +82,22 @@ def test_example_verdict_is_the_clis(example_namespace: dict[str, Any]) -> None:
     assert [(g.id, g.status) for g in outcome.gates] == [(g["id"], g["status"]) for g in cli["gates"]]
     for g, c in zip(outcome.gates, cli["gates"], strict=True):
         for mine, theirs in ((g.value, c["value"]), (g.limit, c["limit"])):
-            if theirs is None:  # not run
-                assert g.status == "not-run"
-            elif theirs == "nan":  # JSON has no NaN: a gate with no value (an unstable rotor)
-                assert np.isnan(mine)
+            if theirs is None:  # not run, or no such quantity (an unstable rotor): None in both
+                assert mine is None
             else:
                 assert mine == pytest.approx(float(theirs), rel=1e-12)
-    assert "verdict:" in example_namespace["_printed"]
+    # a failing warning gate is "warn" in the API, the JSON and the CLI's table alike
+    warned = [g.id for g in outcome.gates if g.status == "warn"]
+    assert warned
+    assert all(not g.passed and g.severity == "warning" for g in outcome.gates if g.id in warned)
+    table = subprocess.run(
+        [sys.executable, "-m", "ambdesign", "check"], capture_output=True, text=True, check=False,
+        env={**os.environ, "COLUMNS": "200"},
+    ).stdout
+    for gid in warned:
+        assert any(line.split()[:4] == ["│", "warn", "│", gid] for line in table.splitlines()), gid
+    assert f"verdict: {outcome.summary}" in example_namespace["_printed"]
+    assert f"verdict: {outcome.summary}" in table.splitlines()[0]
 
 
 def test_plant_and_controller_units_and_sign(fan_design: Any) -> None:

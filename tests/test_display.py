@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from ambdesign.display import display, fmt, margin_text
+from ambdesign.display import NonFiniteError, difference_text, display, fmt, gate_margin, margin_text
 
 
 @pytest.mark.parametrize(
@@ -17,8 +17,6 @@ from ambdesign.display import display, fmt, margin_text
         (1.4e-5, "1.400e-05"),
         (0.0, "0"),
         (None, "-"),
-        (math.inf, "inf"),
-        (math.nan, "nan"),
         (2.5e7, "2.500e+07"),
     ],
 )
@@ -38,3 +36,31 @@ def test_margin_text() -> None:
     assert margin_text(0.339) == "+33.9%"
     assert margin_text(-0.000493) == "-0.049%"
     assert margin_text(416.85) == "x418"
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_formatting_refuses_non_finite_numbers(bad: float) -> None:
+    """A NaN or an infinity reaching a printer is a calculator's mistake: it raises, it never prints."""
+    for call in (
+        lambda: fmt(bad),
+        lambda: display(bad, "m"),
+        lambda: margin_text(bad),
+        lambda: margin_text(bad, limit=0.0, unit="N"),
+        lambda: difference_text(bad, "N"),
+    ):
+        with pytest.raises(NonFiniteError, match="expected a finite number"):
+            call()
+    assert isinstance(NonFiniteError("x"), ValueError)
+
+
+def test_gate_margin_relative_or_difference() -> None:
+    """Relative where it means something; the signed difference with the unit where it explodes."""
+    from types import SimpleNamespace as G
+
+    assert gate_margin(G(margin=0.133, difference=0.266, unit="1")) == "+13.3%"
+    # tilt-stability of a rotor that tips over: -5.768 against +0.04315 N m/rad (a sign change)
+    assert gate_margin(G(margin=None, difference=-5.811, unit="N*m/rad")) == "-5.811 N m/rad"
+    assert gate_margin(G(margin=None, difference=26.28, unit="N")) == "+26.28 N"
+    assert gate_margin(G(margin=None, difference=None, unit="m")) == "-"
+    assert margin_text(None) == "-"
+    assert display(None, "m") == "-"

@@ -3,9 +3,11 @@
 ``apply`` and ``margin`` (ambdesign.gates) are called directly, for every
 registered gate (each with its own sense and default severity). The rule
 under test is the module's own definition: a ``min`` gate passes when
-value >= limit, a ``max`` gate when value <= limit; the margin is
-(value - limit) / |limit| (``min``) or (limit - value) / |limit| (``max``),
-with |limit| replaced by 1 for a zero limit; a value that is NaN never passes.
+value >= limit, a ``max`` gate when value <= limit; the difference is
+value - limit (``min``) or limit - value (``max``), the margin that over
+|limit|, None against a zero limit or a value of the other sign (a relative
+margin means nothing there); a value that is NaN or None never passes, and no
+gate carries a non-finite number to its JSON.
 """
 
 from __future__ import annotations
@@ -20,12 +22,6 @@ from ambdesign.model import GateConfig
 DEFINITIONS = definitions()
 #: limits of both signs, zero, tiny and large magnitudes
 LIMITS = (0.0, 1.0, -2.5, 3.0e-7, 4.7e4)
-
-
-def _expected_pass(value: float, limit: float, sense: str) -> bool:
-    if math.isnan(value):
-        return False
-    return value >= limit if sense == "min" else value <= limit
 
 
 def _gate(defn: GateDef, value: float, limit: float, config: GateConfig | None = None):  # type: ignore[no-untyped-def]
@@ -45,7 +41,8 @@ def test_value_on_the_limit_passes_with_zero_margin(gid: str, limit: float) -> N
     defn = DEFINITIONS[gid]
     g = _gate(defn, limit, limit)
     assert g.passed is True
-    assert g.margin == 0.0
+    assert g.margin == (None if limit == 0 else 0.0)
+    assert g.difference == 0.0
     assert not g.blocking
     assert (g.id, g.sense, g.limit, g.value) == (gid, defn.sense, limit, limit)
 
@@ -59,23 +56,31 @@ def test_one_ulp_from_the_limit(gid: str, limit: float, direction: float) -> Non
     g = _gate(defn, value, limit)
     right_side = (direction > 0) == (defn.sense == "min")
     assert g.passed is right_side
-    assert (g.margin > 0) is right_side
-    assert g.margin != 0.0
+    assert g.difference is not None
+    assert (g.difference > 0) is right_side
     assert g.blocking is (not right_side and defn.severity == "error")
     d = value - limit if defn.sense == "min" else limit - value
-    assert g.margin == d / (abs(limit) if limit else 1.0)
+    assert g.difference == d
+    if limit == 0:
+        assert g.margin is None  # relative to 0 means nothing: the difference is the margin
+    else:
+        assert g.margin == d / abs(limit)
+        assert g.margin != 0.0
 
 
 @pytest.mark.parametrize("gid", list(DEFINITIONS))
 @pytest.mark.parametrize("limit", LIMITS)
 def test_nan_never_passes(gid: str, limit: float) -> None:
     defn = DEFINITIONS[gid]
-    g = _gate(defn, math.nan, limit)
-    assert g.passed is False
-    assert math.isnan(g.margin)
-    assert g.blocking is (defn.severity == "error")
-    assert g.to_dict()["margin"] == "nan"
-    assert g.to_dict()["value"] == "nan"
+    for missing in (math.nan, None):
+        g = _gate(defn, missing, limit)  # type: ignore[arg-type]
+        assert g.passed is False
+        assert (g.value, g.margin, g.difference, g.missing) == (None, None, None, "does not exist")
+        assert g.limit == limit  # a failing gate keeps its limit
+        assert g.blocking is (defn.severity == "error")
+        d = g.to_dict()
+        assert (d["value"], d["margin"], d["difference"], d["limit"]) == (None, None, None, limit)
+        assert d["status"] == ("fail" if defn.severity == "error" else "warn")
 
 
 @pytest.mark.parametrize("gid", list(DEFINITIONS))
@@ -85,19 +90,19 @@ def test_infinite_values(gid: str, limit: float, value: float) -> None:
     defn = DEFINITIONS[gid]
     g = _gate(defn, value, limit)
     right_side = (value > 0) == (defn.sense == "min")
-    assert g.passed is right_side
-    assert g.margin == (math.inf if right_side else -math.inf)
-    assert g.to_dict()["margin"] == ("inf" if right_side else "-inf")
+    assert g.passed is right_side  # compared as infinite
+    assert (g.value, g.margin, g.difference, g.missing) == (None, None, None, "unbounded")
+    assert math.isnan(g.score)  # a study ranks it by its verdict (-inf or +inf)
+    d = g.to_dict()
+    assert (d["value"], d["margin"], d["missing"]) == (None, None, "unbounded")
 
 
 @pytest.mark.parametrize("gid", list(DEFINITIONS))
-@pytest.mark.parametrize("limit", [math.inf, -math.inf])
-def test_infinite_limits_decide_by_the_sense(gid: str, limit: float) -> None:
-    """A finite value is below +inf and above -inf (the margin is then undefined: inf / inf)."""
-    defn = DEFINITIONS[gid]
-    g = _gate(defn, 1.0, limit)
-    assert g.passed is _expected_pass(1.0, limit, defn.sense)
-    assert g.passed is ((limit < 0) == (defn.sense == "min"))
+@pytest.mark.parametrize("limit", [math.inf, -math.inf, math.nan])
+def test_a_limit_is_finite(gid: str, limit: float) -> None:
+    """A limit is a number the table, the JSON and JUnit can print: a non-finite one is refused."""
+    with pytest.raises(ValueError, match="expected a finite limit"):
+        _gate(DEFINITIONS[gid], 1.0, limit)
 
 
 @pytest.mark.parametrize("gid", list(DEFINITIONS))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import stat
 from pathlib import Path
@@ -35,6 +36,15 @@ def test_permissions_follow_umask(tmp_path: Path) -> None:
 def test_json_is_deterministic_and_safe(tmp_path: Path) -> None:
     obj = {"b": float("inf"), "a": [1.0, float("nan")], "c": 1 + 2j}
     assert dumps_json(obj) == dumps_json(dict(reversed(obj.items())))
-    assert '"inf"' in dumps_json(obj)
+    # no non-finite number in any JSON: null (docs/json.md); a strict parser reads it
+    text = dumps_json(obj)
+    assert '"inf"' not in text
+    assert '"nan"' not in text
+    expected = {"a": [1.0, None], "b": None, "c": {"imag": 2.0, "real": 1.0}}
+    assert json.loads(text, parse_constant=_refuse) == expected
     write_json(tmp_path / "c.json", obj)
     assert (tmp_path / "c.json").read_text() == dumps_json(obj)
+
+
+def _refuse(name: str) -> None:
+    raise AssertionError(f"non-finite constant {name} in JSON")

@@ -312,9 +312,16 @@ def write_text(path: str | Path, text: str, *, force: bool = False) -> Path:
 
 
 def _clean(obj: Any) -> Any:
-    """Make floats JSON-safe (inf/nan become strings) and numpy values plain."""
+    """Make floats JSON-safe and numpy values plain: a NaN or an infinity is null (docs/json.md).
+
+    A result field that is not finite is a quantity that does not exist (the
+    resonance of a divergent rotor) or is unbounded (the gain margin of a loop
+    without phase crossover); JSON has no number for either, and a reader
+    parsing strictly must not meet ``NaN``, ``Infinity`` or a string in a
+    number's place. The gates say which (``missing``, ``because``).
+    """
     if isinstance(obj, float):
-        return obj if math.isfinite(obj) else ("inf" if obj > 0 else "-inf" if obj < 0 else "nan")
+        return obj if math.isfinite(obj) else None
     if isinstance(obj, dict):
         return {str(k): _clean(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):

@@ -93,10 +93,13 @@ def check(design: Design, *, label: str | None = None) -> CheckOutcome:
     Returns
     -------
     CheckOutcome
-        ``.passed`` (no error gate fails), ``.gates`` (each with ``id``,
-        ``status`` (pass / fail / not-run), ``passed``, ``value``, ``limit``,
-        ``unit``, ``margin``, ``severity``, ``explanation``), ``.warnings`` and
-        ``.to_dict()`` (the JSON of ``check --json``).
+        ``.passed`` (no error gate fails), ``.summary`` (the verdict line),
+        ``.root_causes``, ``.gates`` (each with ``id``, ``status`` (pass /
+        fail / warn / not-run: the word the CLI prints), ``passed``,
+        ``value`` (None where the quantity does not exist: ``missing``,
+        ``because``), ``limit``, ``unit``, ``margin``, ``difference``,
+        ``severity``, ``explanation``), ``.warnings`` and ``.to_dict()``
+        (the JSON of ``check --json``).
     """
     from ambdesign.gates.verdict import run_check
 

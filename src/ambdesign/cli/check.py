@@ -119,6 +119,7 @@ def _print_outcome(outcome: CheckOutcome) -> None:
     if STATE.quiet:  # -q: the verdict line and the gates that decide it, nothing else
         _print_verdict(outcome, prefix=f"{escape(outcome.spec)}: ")
         return
+    _print_verdict(outcome, first=True)  # the verdict opens the output and ends it (CI logs show the end)
     print_gates(
         outcome.gates,
         title=f"{escape(outcome.name)}  [dim]({escape(outcome.spec)})[/dim]",
@@ -141,27 +142,27 @@ def _print_data_files(outcome: CheckOutcome) -> None:
             console().print(f"[dim]data read: {escape(line)}[/dim]")
 
 
-def _print_verdict(outcome: CheckOutcome, *, prefix: str = "") -> None:
+def _print_verdict(outcome: CheckOutcome, *, prefix: str = "", first: bool = False) -> None:
+    """The one verdict line (:attr:`CheckOutcome.summary`), PASS/FAIL coloured.
+
+    ``first``: the line that opens the output (no spec warnings: they come once, before the last).
+    """
     from rich.markup import escape
 
     con = console()
-    n_err = sum(1 for g in outcome.gates if g.blocking)
-    n_warn = sum(1 for g in outcome.gates if g.ran and not g.passed and g.severity == "warning")
-    n_skip = sum(1 for g in outcome.gates if not g.ran)
-    if outcome.passed:
-        verdict = "[bold green]PASS[/bold green]"
-    else:
-        verdict = f"[bold red]FAIL[/bold red] ({n_err} error gate{'s' if n_err != 1 else ''})"
-    warn = f", {n_warn} warning{'s' if n_warn != 1 else ''}" if n_warn else ""
-    skip = f", {n_skip} not run" if n_skip else ""
-    for line in outcome.warnings:
-        print_warning(line)
+    word, _, rest = outcome.summary.partition(":")
+    colour = "green" if outcome.passed else "red"
+    line = f"[bold {colour}]{word}[/bold {colour}]:{escape(rest)}"
+    if first:
+        con.print(f"verdict: {line}", soft_wrap=True)
+        return
+    for warning in outcome.warnings:
+        print_warning(warning)
     if prefix:
         failed = ", ".join(escape(g.id) for g in outcome.gates if g.blocking)
-        con.print(f"{prefix}{verdict}  {len(outcome.gates)} gates{warn}{skip}"
-                  + (f"; failing: {failed}" if failed else ""), soft_wrap=True)
+        con.print(f"{prefix}{line}" + (f"; failing: {failed}" if failed else ""), soft_wrap=True)
         return
-    con.print(f"verdict: {verdict}  {len(outcome.gates)} gates{warn}{skip}\n")
+    con.print(f"verdict: {line}\n", soft_wrap=True)
 
 
 def _print_key_results(outcome: CheckOutcome) -> None:

@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import contextlib
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ambdesign.display import display, fmt, margin_text  # noqa: F401 - re-exported to the commands
+from ambdesign.display import display, fmt, gate_margin, margin_text  # re-exported to the commands
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -253,24 +253,70 @@ def gate_mark(passed: bool, severity: str, *, ran: bool = True) -> str:
     return "[bold red]FAIL[/bold red]" if severity == "error" else "[yellow]warn[/yellow]"
 
 
+def value_cell(g: Any) -> str:
+    """The value of a gate as shown: the number and unit, ``unbounded``, ``-`` (none exists), ``not run``."""
+    if getattr(g, "not_run", None) is not None:
+        return "not run"
+    if g.value is None:
+        return "unbounded" if g.missing == "unbounded" else "-"
+    return display(g.value, g.unit)
+
+
+def limit_cell(g: Any) -> str:
+    """``>= 2.000``, ``<= 250.0 um``; empty for a gate that did not run without a limit in the spec."""
+    if g.limit is None:
+        return ""
+    return f"{'>=' if g.sense == 'min' else '<='} {display(g.limit, g.unit)}"
+
+
 def _gate_cells(g: Any) -> tuple[str, str, str, str, str]:
     """result, gate id, value, limit, margin of one gate (plain text but the result's markup)."""
     from rich.markup import escape
 
-    sense = ">=" if g.sense == "min" else "<="
     ran = getattr(g, "not_run", None) is None
-    if not ran:
-        limit = "" if g.limit != g.limit else f"{sense} {display(g.limit, g.unit)}"  # NaN: no limit set
-        return gate_mark(False, g.severity, ran=False), escape(g.id), "not run", escape(limit), ""
-    if g.value != g.value:  # NaN: the gate failed without a value (e.g. an unstable rotor); its text says why
-        value, margin = "-", "-"
-    else:
-        value, margin = display(g.value, g.unit), margin_text(g.margin, limit=g.limit, unit=g.unit)
+    margin = gate_margin(g) if ran else ""
     return (
-        gate_mark(g.passed, g.severity),
+        gate_mark(g.passed, g.severity, ran=ran),
+        escape(g.id),
+        escape(value_cell(g)),
+        escape(limit_cell(g)),
+        escape(margin),
+    )
+
+
+def _bare(x: float | None, unit: str) -> str:
+    """A number in the display unit, without the unit (the compact table's unit column has it)."""
+    from ambdesign.display import display_unit
+
+    if x is None:
+        return "-"
+    return fmt(x * display_unit(unit)[1])
+
+
+def _compact_cells(g: Any) -> tuple[str, str, str, str, str, str]:
+    """result, gate id, value, limit, unit, margin: the units in their own column (80 columns)."""
+    from rich.markup import escape
+
+    from ambdesign.display import display_unit
+
+    ran = getattr(g, "not_run", None) is None
+    value = _bare(g.value, g.unit) if ran and g.value is not None else value_cell(g)
+    sense = ">=" if g.sense == "min" else "<="
+    limit = "" if g.limit is None else f"{sense} {_bare(g.limit, g.unit)}"
+    if not ran:
+        margin = ""
+    elif g.margin is not None:
+        margin = margin_text(g.margin)
+    elif g.difference is not None:
+        margin = ("+" if g.difference >= 0 else "-") + _bare(abs(g.difference), g.unit)
+    else:
+        margin = "-"
+    return (
+        gate_mark(g.passed, g.severity, ran=ran),
         escape(g.id),
         escape(value),
-        escape(f"{sense} {display(g.limit, g.unit)}"),
+        escape(limit),
+        escape(display_unit(g.unit)[0]),
         escape(margin),
     )
 
@@ -280,8 +326,9 @@ def gate_table(gates: Any, *, title: str, titles: bool, width: int) -> Any:
 
     Three layouts, the first that fits: the boxed table (with the gates' titles
     as a last, folding column when ``titles``); a borderless table of the
-    numbers, one line per gate (the titles left out: ``check`` at 80
-    columns); one block of lines per gate (stacked), titles included.
+    numbers, one line per gate, the units in their own column (the titles
+    left out: ``check`` at 80 columns); one block of lines per gate
+    (stacked), titles included.
     """
     from rich import box
     from rich.console import Group
@@ -292,10 +339,10 @@ def gate_table(gates: Any, *, title: str, titles: bool, width: int) -> Any:
     rows = [_gate_cells(g) for g in gates]
     heads = ("result", "gate", "value", "limit", "margin")
 
-    def longest(i: int) -> int:
-        return max([len(heads[i])] + [Text.from_markup(r[i]).cell_len for r in rows])
+    def longest(cells: Sequence[tuple[str, ...]], names: tuple[str, ...], i: int) -> int:
+        return max([len(names[i])] + [Text.from_markup(r[i]).cell_len for r in cells])
 
-    widths = [longest(i) for i in range(5)]
+    widths = [longest(rows, heads, i) for i in range(5)]
     # boxed: 5 (or 6) columns, each padded by 1 on both sides, plus the borders
     boxed = sum(widths) + 3 * 5 + 1
     if titles and boxed + 20 + 3 > width:
@@ -311,7 +358,9 @@ def gate_table(gates: Any, *, title: str, titles: bool, width: int) -> Any:
         for g, r in zip(gates, rows, strict=True):
             t.add_row(*r, *([f"[dim]{escape(g.title)}[/dim]"] if titles else []))
         return t
-    compact = sum(widths) + 4 * 2
+    cells = [_compact_cells(g) for g in gates]
+    cheads = ("result", "gate", "value", "limit", "unit", "margin")
+    compact = sum(longest(cells, cheads, i) for i in range(6)) + 5 * 2
     if compact <= width:
         t = Table(
             title=title, title_justify="left", box=box.SIMPLE_HEAD, show_edge=False,
@@ -319,10 +368,12 @@ def gate_table(gates: Any, *, title: str, titles: bool, width: int) -> Any:
         )
         t.add_column("result", no_wrap=True)
         t.add_column("gate", no_wrap=True)
-        for col in ("value", "limit", "margin"):
+        for col in ("value", "limit"):
             t.add_column(col, justify="right", no_wrap=True)
-        for r in rows:
-            t.add_row(*r)
+        t.add_column("unit", no_wrap=True)
+        t.add_column("margin", justify="right", no_wrap=True)
+        for c in cells:
+            t.add_row(*c)
         return t
     parts: list[Any] = [Text.from_markup(title)]
     for g, r in zip(gates, rows, strict=True):
@@ -337,6 +388,10 @@ def gate_table(gates: Any, *, title: str, titles: bool, width: int) -> Any:
 
 def print_gates(gates: Any, *, title: str = "gates", titles: bool = False, explain: str = "all") -> None:
     """Print gates as the one gate table of every command, then their explanations.
+
+    A gate that fails because another fails (``because``) gets no sentence of
+    its own: one line per root cause lists them (``because static-stability
+    fails: ...``), the cause itself explained once, in its own gate's line.
 
     Parameters
     ----------
@@ -354,14 +409,30 @@ def print_gates(gates: Any, *, title: str = "gates", titles: bool = False, expla
 
     con = console()
     con.print(gate_table(gates, title=title, titles=titles, width=con.width))
-    for g in gates:
-        ran = getattr(g, "not_run", None) is None
-        if explain == "none" or (explain == "failed" and g.passed and ran):
+    if explain == "none":
+        return
+    quiet_passes = explain == "failed"
+    shown = [g for g in gates if not (quiet_passes and g.passed and getattr(g, "not_run", None) is None)]
+    dependent: dict[str, list[Any]] = {}
+    for g in shown:
+        cause = getattr(g, "because", None)
+        if cause is not None:
+            dependent.setdefault(cause, []).append(g)
+    for g in shown:
+        if getattr(g, "because", None) is not None:
             continue
+        ran = getattr(g, "not_run", None) is None
         style = "dim" if (g.passed or not ran) else ("red" if g.severity == "error" else "yellow")
         con.print(f"[{style}]{escape(g.id)}[/{style}]: {escape(g.explanation)}", soft_wrap=False)
         if g.reason:
             con.print(f"  [dim]relaxed: {escape(g.reason)}[/dim]", soft_wrap=False)
+    for cause, deps in dependent.items():
+        ids = ", ".join(escape(d.id) for d in deps)
+        con.print(f"[red]because {escape(cause)} fails[/red] (no value exists): {ids}.", soft_wrap=False)
+        relaxed = [d.id for d in deps if d.reason]
+        if relaxed:
+            names = escape(", ".join(relaxed))
+            con.print(f"  [dim]relaxed in the spec (reasons in --json): {names}[/dim]", soft_wrap=False)
 
 
 def reset_consoles() -> None:

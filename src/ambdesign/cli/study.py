@@ -217,8 +217,8 @@ def _print(result: StudyResult) -> None:
             f"[{style}]{y.value:.2%}[/{style}]",
             f"{y.low:.2%} - {y.high:.2%}",
             f"{y.passed:,} / {y.count:,}",
-            display(float(result.value[k, j]), defs[gid].unit) if k is not None else "",
-            margin_text(float(m[k])) if k is not None else "",
+            _shown(float(result.value[k, j]), defs[gid].unit) if k is not None else "",
+            margin_text(float(m[k]) if math.isfinite(m[k]) else None) if k is not None else "",
         )
     con.print(t)
     o = result.overall()
@@ -267,3 +267,10 @@ def _unit(kind: str) -> str:
     from ambdesign.units import KINDS
 
     return KINDS[kind].si
+
+
+def _shown(value: float, unit: str) -> str:
+    """A value of the study's arrays, where NaN marks a gate without a value: ``-``."""
+    import math
+
+    return display(value if math.isfinite(value) else None, unit)

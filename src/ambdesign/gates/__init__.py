@@ -10,6 +10,13 @@ framework applies the user's settings from the spec (enabled, severity,
 limit, reason), decides pass/fail by the gate's sense (``min``: value >=
 limit, ``max``: value <= limit) and computes the margin.
 
+A quantity that does not exist (the resonance of a divergent rotor) is a
+value of None, and the gate fails; when another gate's failure is why, the
+gate returns :func:`because` (the root cause is explained once, in its own
+gate). An infinite value (no phase crossover: an unbounded gain margin) is
+compared as it is and reported as None with ``missing = "unbounded"``: no
+evaluated gate carries a non-finite number to a printer.
+
 Gate modules import only light modules at top level; heavy calculators are
 reached through ``results``.
 """
@@ -44,20 +51,43 @@ class Measure:
 
     Attributes
     ----------
-    value : float
-        Measured value [gate unit, SI].
+    value : float or None
+        Measured value [gate unit, SI]; None when the quantity does not
+        exist for this design (the gate then fails; say why in
+        ``explanation``). ``inf`` is allowed (unbounded) and compared as is.
     limit : float
-        Default limit [gate unit, SI] (the spec may override it).
+        Default limit [gate unit, SI] (the spec may override it), the same
+        whether the gate passes or fails.
     explanation : str or callable
         One sentence saying what the numbers mean for the design, or a
         function of no arguments returning it, for a sentence that needs
         numbers no value or verdict needs (it is called when the sentence is
         first read: :attr:`Gate.explanation`).
+    because : str or None
+        The id of the gate whose failure makes this one fail (its root
+        cause, explained there), see :func:`because`.
     """
 
-    value: float
+    value: float | None
     limit: float
     explanation: str | Callable[[], str]
+    because: str | None = None
+
+
+def because(gate_id: str, limit: float, words: str) -> Measure:
+    """The failing measure of a gate whose quantity does not exist because ``gate_id`` fails.
+
+    Parameters
+    ----------
+    gate_id : str
+        The root-cause gate (``"static-stability"``, ``"actuator-direction"``,
+        ``"closed-loop-stable"``); it explains the cause, this gate does not repeat it.
+    limit : float
+        This gate's default limit (the one it has when it passes).
+    words : str
+        A few words on what does not exist (``"a divergent rotor has no steady amplitude"``).
+    """
+    return Measure(None, limit, f"because {gate_id} fails: {words}.", because=gate_id)
 
 
 @dataclass(frozen=True)
@@ -78,7 +108,7 @@ GateFn = Callable[[Design, Any], "Measure | NotRun | None"]
 #: the reason given for a gate whose function returns None (says nothing more specific).
 NOT_APPLICABLE = "does not apply to this design"
 
-GateStatus = Literal["pass", "fail", "not-run"]
+GateStatus = Literal["pass", "fail", "warn", "not-run"]
 
 
 @dataclass(frozen=True)
@@ -117,14 +147,25 @@ class Gate:
     ----------
     id, title, unit : str
         From the definition.
-    value, limit : float
-        Measured value and the limit applied [unit] (NaN when the gate did not
-        run; the limit is then the spec's, when it sets one).
+    value : float or None
+        Measured value [unit], always finite; None when the gate did not run,
+        when the quantity does not exist (``missing`` says why) or is
+        unbounded (``missing == "unbounded"``).
+    limit : float or None
+        The limit applied [unit], the same object whether the gate passes or
+        fails; None only for a gate that did not run and whose limit the
+        spec does not set.
     passed : bool
         Whether the value is on the right side of the limit (False when not run).
-    margin : float
+    margin : float or None
         Relative margin: (value - limit) / |limit| for ``min`` gates,
         (limit - value) / |limit| for ``max`` gates; positive when passing.
+        None when there is no value, and when a relative margin means
+        nothing: a limit of 0, or a value of the other sign than the limit
+        (``difference`` is then the margin to read).
+    difference : float or None
+        The same distance in the gate's unit: value - limit (``min``) or
+        limit - value (``max``), positive when passing; None without a value.
     severity : {"error", "warning"}
         Severity applied (after the spec's override).
     sense : {"min", "max"}
@@ -135,20 +176,29 @@ class Gate:
         The spec's reason when the gate was relaxed or its limit changed.
     not_run : str or None
         Why the gate was not evaluated (None when it ran).
+    missing : str or None
+        Why ``value`` is None although the gate ran: ``"unbounded"``, or the
+        quantity does not exist (the explanation says why).
+    because : str or None
+        The gate whose failure is the root cause of this one's (it explains
+        the cause; this gate's explanation says ``because <id>``).
     """
 
     id: str
     title: str
-    value: float
-    limit: float
+    value: float | None
+    limit: float | None
     unit: str
     passed: bool
-    margin: float
+    margin: float | None
     severity: Severity
     sense: Sense
     text: str | Callable[[], str] = field(repr=False, compare=False)
     reason: str | None = None
     not_run: str | None = None
+    difference: float | None = None
+    missing: str | None = None
+    because: str | None = None
 
     @property
     def explanation(self) -> str:
@@ -166,53 +216,58 @@ class Gate:
 
     @property
     def status(self) -> GateStatus:
-        """``pass``, ``fail`` or ``not-run``."""
+        """``pass``, ``fail`` (an error gate fails), ``warn`` (a warning gate fails) or ``not-run``.
+
+        The word the CLI's table prints (``FAIL``, ``warn``), the JUnit kind
+        (failure, skipped) and the API agree.
+        """
         if self.not_run is not None:
             return "not-run"
-        return "pass" if self.passed else "fail"
+        if self.passed:
+            return "pass"
+        return "fail" if self.severity == "error" else "warn"
 
     @property
     def blocking(self) -> bool:
         """True when this gate fails the design (error severity, evaluated, not passed)."""
         return self.severity == "error" and self.ran and not self.passed
 
+    @property
+    def root_cause(self) -> bool:
+        """True when this gate fails the design and no other gate's failure is why."""
+        return self.blocking and self.because is None
+
+    @property
+    def score(self) -> float:
+        """The margin as one float for ranking variants (a study), never for display.
+
+        The relative margin, or the difference where a relative one means
+        nothing; NaN without a value (a study maps it to -inf or +inf by the verdict).
+        """
+        if self.value is None or self.limit is None:
+            return math.nan
+        return margin(self.value, self.limit, self.sense)
+
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (``value`` and ``margin`` are null for a gate that did not run)."""
-        if self.not_run is not None:
-            return {
-                "id": self.id,
-                "title": self.title,
-                "status": "not-run",
-                "passed": False,
-                "severity": self.severity,
-                "value": None,
-                "limit": None if math.isnan(self.limit) else _json_float(self.limit),
-                "unit": self.unit,
-                "sense": self.sense,
-                "margin": None,
-                "explanation": self.explanation,
-                "reason": self.reason,
-                "not_run_reason": self.not_run,
-            }
+        """JSON-ready dict (docs/json.md): no non-finite number, null where a quantity does not exist."""
         return {
             "id": self.id,
             "title": self.title,
             "status": self.status,
             "passed": self.passed,
             "severity": self.severity,
-            "value": _json_float(self.value),
-            "limit": _json_float(self.limit),
+            "value": self.value,
+            "limit": self.limit,
             "unit": self.unit,
             "sense": self.sense,
-            "margin": _json_float(self.margin),
+            "margin": self.margin,
+            "difference": self.difference,
+            "missing": self.missing,
+            "because": self.because,
             "explanation": self.explanation,
             "reason": self.reason,
-            "not_run_reason": None,
+            "not_run_reason": self.not_run,
         }
-
-
-def _json_float(x: float) -> float | str:
-    return x if math.isfinite(x) else ("inf" if x > 0 else "-inf" if x < 0 else "nan")
 
 
 _REGISTRY: dict[str, GateDef] = {}
@@ -254,31 +309,52 @@ def gate_ids() -> list[str]:
 
 
 def margin(value: float, limit: float, sense: Sense) -> float:
-    """Relative margin of ``value`` against ``limit`` (positive = passing)."""
+    """Relative margin of ``value`` against ``limit`` (positive = passing); the difference against 0."""
     d = value - limit if sense == "min" else limit - value
     scale = abs(limit) if limit != 0 else 1.0
     return d / scale
+
+
+def relative_margin(value: float, limit: float, sense: Sense) -> float | None:
+    """Relative margin, or None where it means nothing (a limit of 0, a value of the other sign)."""
+    if limit == 0 or value * limit < 0:
+        return None
+    return margin(value, limit, sense)
 
 
 def apply(defn: GateDef, measure: Measure, config: GateConfig | None) -> Gate:
     """Apply the spec's settings to a measured gate."""
     cfg = config or _DEFAULT_CONFIG
     limit = measure.limit if cfg.limit is None else cfg.limit
-    passed = measure.value >= limit if defn.sense == "min" else measure.value <= limit
-    if math.isnan(measure.value):
+    if not math.isfinite(limit):
+        raise ValueError(f"gate {defn.id}: expected a finite limit, instead received {limit!r}")
+    v = measure.value
+    value: float | None = None
+    missing: str | None = None
+    if v is None or math.isnan(v):
         passed = False
+        missing = "does not exist"
+    else:
+        passed = v >= limit if defn.sense == "min" else v <= limit
+        if math.isfinite(v):
+            value = float(v)
+        else:
+            missing = "unbounded"
     return Gate(
         id=defn.id,
         title=defn.title,
-        value=measure.value,
-        limit=limit,
+        value=value,
+        limit=float(limit),
         unit=defn.unit,
         passed=bool(passed),
-        margin=margin(measure.value, limit, defn.sense),
+        margin=None if value is None else relative_margin(value, limit, defn.sense),
         severity=cfg.severity or defn.severity,
         sense=defn.sense,
         text=measure.explanation,
         reason=cfg.reason,
+        difference=None if value is None else (value - limit if defn.sense == "min" else limit - value),
+        missing=missing,
+        because=measure.because,
     )
 
 
@@ -288,11 +364,11 @@ def not_run(defn: GateDef, reason: str, config: GateConfig | None) -> Gate:
     return Gate(
         id=defn.id,
         title=defn.title,
-        value=math.nan,
-        limit=math.nan if cfg.limit is None else cfg.limit,
+        value=None,
+        limit=cfg.limit,
         unit=defn.unit,
         passed=False,
-        margin=math.nan,
+        margin=None,
         severity=cfg.severity or defn.severity,
         sense=defn.sense,
         text=f"not run: {reason}.",

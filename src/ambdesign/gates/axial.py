@@ -17,20 +17,35 @@ Default limits and why:
   the ball-bearing fan, so levitation must cost a small fraction of the input.
 - ``zero-current-gap`` (warning): the gap where the static forces balance
   with no current, as a fraction of z0, is positive: a zero-power set-point
-  exists short of contact (NaN, failing, when it does not).
+  exists short of contact (no value, failing, when it does not).
+- The gates that need a pulling actuator (steady current, coil power,
+  headroom, the lift-off and stiffness gates of :mod:`ambdesign.gates.liftoff`)
+  fail ``because actuator-direction`` when it fails (:func:`pushing`).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from ambdesign.gates import Measure, gate
+from ambdesign.gates import Measure, because, gate
 from ambdesign.model import Design
 
 #: default limits (SI, the gates' units)
 STEADY_CURRENT_LIMIT = 0.1
 COIL_POWER_LIMIT = 0.5
 HEADROOM_FRACTION_LIMIT = 0.5
+
+
+def pushing(results: Any, limit: float) -> Measure | None:
+    """The failing measure of a gate that needs a pulling actuator when it would have to push, else None.
+
+    ``because actuator-direction fails``: no current holds the rotor at z0, so
+    there is no steady current, coil power, headroom or lift-off to judge; the
+    cause is explained once, in actuator-direction.
+    """
+    if results["budget"].pulls_one_way:
+        return None
+    return because("actuator-direction", limit, "no current holds a rotor the actuator would have to push")
 
 
 def _limit(design: Design, gate_id: str, default: float) -> float:
@@ -63,8 +78,9 @@ def steady_current(design: Design, results: Any) -> Measure:
     b = results["budget"]
     limit = _limit(design, "steady-current", STEADY_CURRENT_LIMIT)
     value = abs(b.steady_current)
-    if not b.pulls_one_way:
-        return Measure(float("nan"), limit, "No current holds the rotor: the actuator would have to push.")
+    bad = pushing(results, STEADY_CURRENT_LIMIT)
+    if bad is not None:
+        return bad
     if limit == b.target_current:
         # the budget solved the same equations (its target gaps), element by element
         lo, hi = b.target_gap_range
@@ -95,6 +111,9 @@ def steady_current(design: Design, results: Any) -> Measure:
 def coil_power(design: Design, results: Any) -> Measure:
     """Steady coil power at z0."""
     b = results["budget"]
+    bad = pushing(results, COIL_POWER_LIMIT)
+    if bad is not None:
+        return bad
     text = (
         f"{b.steady_current:.3g} A through {b.coil_resistance:.3g} ohm dissipates "
         f"{b.coil_power:.3g} W while levitating."
@@ -106,6 +125,9 @@ def coil_power(design: Design, results: Any) -> Measure:
 def current_headroom(design: Design, results: Any) -> Measure:
     """Fraction of the amplifier current limit left after the steady current."""
     b = results["budget"]
+    bad = pushing(results, HEADROOM_FRACTION_LIMIT)
+    if bad is not None:
+        return bad
     text = (
         f"{b.current_headroom:.3g} A of the {b.current_limit:.3g} A limit is left for control "
         f"after the steady {b.steady_current:.3g} A."
@@ -122,7 +144,11 @@ def current_headroom(design: Design, results: Any) -> Measure:
 )
 def zero_current_gap(design: Design, results: Any) -> Measure:
     """Gap where the static forces balance with no current, as a fraction of z0 (> 0: it exists)."""
+    import math
+
     b = results["budget"]
+    if not math.isfinite(b.zero_current_gap):
+        return Measure(None, 0.0, "With no current the static forces balance nowhere short of contact.")
     text = (
         f"With no current the forces balance at {b.zero_current_gap * 1e3:.4g} mm, "
         f"{b.zero_current_shift * 1e6:+.3g} um from the nominal {b.gap * 1e3:.3g} mm "

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ambdesign.gates import Measure, NotRun, gate
+from ambdesign.gates import Measure, NotRun, because, gate
 from ambdesign.model import Design
 
 #: Default smallest gain margin, as a factor in either direction (6 dB).
@@ -41,13 +41,9 @@ def _where(s: Any) -> str:
     return f"the sampled loop ({s.sample_rate / 1e3:g} kHz, {d}, ZOH plant: {s.plant_note})"
 
 
-def _unstable(s: Any, what: str) -> Measure:
-    return Measure(
-        math.nan if what != "stability" else s.decay_rate,
-        0.0,
-        f"{_where(s)} is unstable (largest closed-loop pole magnitude {s.radius:.4f} > 1), so "
-        f"the {what} does not exist; {s.remedy()}.",
-    )
+def _unstable(s: Any, what: str, limit: float) -> Measure:
+    """A margin of an unstable sampled loop: it does not exist, because closed-loop-stable fails."""
+    return because("closed-loop-stable", limit, f"an unstable loop has no {what}")
 
 
 def _design_name(c: Any) -> str:
@@ -160,7 +156,7 @@ def closed_loop_stable(design: Design, results: Any) -> Measure:
 def gain_margin(design: Design, results: Any) -> Measure:
     s = results["sampled_loop"]
     if not s.stable:
-        return _unstable(s, "gain margin")
+        return _unstable(s, "gain margin", GAIN_MARGIN)
     up, low = s.gain_margin_upper, s.gain_margin_lower
     value = min(up, 1.0 / low if low > 0 else math.inf)
     cu, cl = s.continuous["gain_margin_upper"], s.continuous["gain_margin_lower"]
@@ -179,7 +175,7 @@ def gain_margin(design: Design, results: Any) -> Measure:
 def phase_margin(design: Design, results: Any) -> Measure:
     s = results["sampled_loop"]
     if not s.stable:
-        return _unstable(s, "phase margin")
+        return _unstable(s, "phase margin", PHASE_MARGIN)
     cpm = s.continuous["phase_margin"]
     beside = (f"; continuous loop {math.degrees(cpm):.1f} deg at {s.continuous['crossover']:.0f} Hz"
               if math.isfinite(cpm) else "")
@@ -193,9 +189,9 @@ def phase_margin(design: Design, results: Any) -> Measure:
 @gate("delay-margin", title="Delay margin (one more sample)", unit="s", sense="min")
 def delay_margin(design: Design, results: Any) -> Measure:
     s = results["sampled_loop"]
-    if not s.stable:
-        return _unstable(s, "delay margin")
     limit = DELAY_MARGIN_SAMPLES * s.sample_period
+    if not s.stable:
+        return _unstable(s, "delay margin", limit)
     cdm = s.continuous["delay_margin"]
     beside = f"; continuous loop {cdm * 1e6:.4g} us" if math.isfinite(cdm) else ""
     return Measure(
@@ -216,7 +212,7 @@ def peak_sensitivity(design: Design, results: Any) -> Measure:
     s = results["sampled_loop"]
     ab, bc, cd = design.controller.sensitivity_zones
     if not s.stable:
-        return _unstable(s, "peak sensitivity")
+        return _unstable(s, "peak sensitivity", ab)
     db = 20 * math.log10(s.peak_sensitivity)
     cps = s.continuous["peak_sensitivity"]
     beside = f"; continuous loop {cps:.4g}" if math.isfinite(cps) else ""
@@ -285,9 +281,11 @@ def robust_stability(design: Design, results: Any) -> Measure | NotRun:
     source = "measured response" if r.error.source == "measured" else "structural modes"
     sf = f" x {r.safety_factor:g} safety factor" if r.safety_factor != 1 else ""
     who = (f"the {r.bandwidth:g} Hz design" if math.isfinite(r.bandwidth) else "the given controller")
+    if not results["sampled_loop"].stable:
+        return because("closed-loop-stable", 1.0, "the small-gain test needs a stable nominal loop")
     if not bool(t.stable[0]):
         return Measure(
-            0.0,
+            None,
             1.0,
             f"{who} does not stabilise the nominal plant: the small-gain test does not apply.",
         )
@@ -295,7 +293,7 @@ def robust_stability(design: Design, results: Any) -> Measure | NotRun:
     ev = r.evidence
     if ev is not None and not ev.ok:
         return Measure(
-            math.nan, 1.0,
+            None, 1.0,
             f"{at}, the small-gain test cannot pass on this evidence: {ev.problem()} ({ev.summary()}); "
             f"on the data it has, min 1 / (|dG|{sf} |K S|) = {ratio:.3f}.",
         )

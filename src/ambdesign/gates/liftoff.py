@@ -12,7 +12,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ambdesign.gates import Measure, NotRun, gate
+from ambdesign.gates import Measure, NotRun, because, gate
+from ambdesign.gates.axial import pushing
 from ambdesign.model import Design
 
 #: Paper sec. 5: "the controller can inhibit the transiency to within 0.3 sec" [s].
@@ -21,11 +22,22 @@ PAPER_SETTLING_TIME = 0.3
 PAPER_PEAK_CURRENT = 2.5
 
 
+def _cause(results: Any, limit: float) -> Measure | None:
+    """A lift-off needs a pulling actuator and a stable sampled loop: the failing measure when not."""
+    bad = pushing(results, limit)
+    if bad is None and not results["sampled_loop"].stable:
+        bad = because("closed-loop-stable", limit, "an unstable loop has no lift-off to judge")
+    return bad
+
+
 @gate("liftoff-settling", title="Lift-off settles in time", unit="s", sense="max")
 def liftoff_settling(design: Design, results: Any) -> Measure | NotRun:
     """Settling time of the simulated lift-off into the settling band (paper: within 0.3 s)."""
     if design.liftoff is None:
         return NotRun("no liftoff: section in the spec")
+    bad = _cause(results, PAPER_SETTLING_TIME)
+    if bad is not None:
+        return bad
     r = results["liftoff"]
     rate = f"{r.sample_rate / 1e3:g} kHz" if r.sample_rate else "continuous"
     cfg = design.gates.get("liftoff-settling")
@@ -36,9 +48,12 @@ def liftoff_settling(design: Design, results: Any) -> Measure | NotRun:
     sat = _saturation(r)
     held = f"; {sat}" if sat and not r.current_settled else ""
     if not math.isfinite(r.settling_time):
-        text = (f"The gap never stays within {r.settling_band:.0%} of the {travel} within the simulated "
-                f"{float(r.time[-1]):g} s: the lift-off does not settle{held} ({setup}).")
-    elif r.settling_time > limit:
+        return Measure(
+            None, PAPER_SETTLING_TIME,
+            f"The gap never stays within {r.settling_band:.0%} of the {travel} within the simulated "
+            f"{float(r.time[-1]):g} s: the lift-off does not settle{held} ({setup}).",
+        )
+    if r.settling_time > limit:
         text = (f"The gap settles within {r.settling_band:.0%} of the {travel} only after "
                 f"{r.settling_time * 1e3:.4g} ms, {(r.settling_time - limit) * 1e3:.4g} ms too late "
                 f"({setup}).")
@@ -74,6 +89,9 @@ def liftoff_peak_current(design: Design, results: Any) -> Measure | NotRun:
     """
     if design.liftoff is None:
         return NotRun("no liftoff: section in the spec")
+    bad = _cause(results, PAPER_PEAK_CURRENT)
+    if bad is not None:
+        return bad
     r = results["liftoff"]
     sat = _saturation(r)
     if sat:
@@ -100,6 +118,9 @@ def liftoff_steady_current(design: Design, results: Any) -> Measure | NotRun:
 
     if design.liftoff is None:
         return NotRun("no liftoff: section in the spec")
+    bad = _cause(results, PAPER_STEADY_CURRENT)
+    if bad is not None:
+        return bad
     r = results["liftoff"]
     n_tail = "the last 10 % of the record"
     if r.current_settled:
@@ -122,7 +143,7 @@ def liftoff_steady_current(design: Design, results: Any) -> Measure | NotRun:
     held = (f"the budget's steady current at the nominal gap is {budget:+.3g} A (steady-current)"
             if math.isfinite(budget) else "the budget finds no pulling current that holds the nominal gap")
     return Measure(
-        math.nan, PAPER_STEADY_CURRENT,
+        None, PAPER_STEADY_CURRENT,
         f"No steady current exists: {what}; {held} (paper: below 0.1 A).",
     )
 
@@ -131,6 +152,9 @@ def liftoff_steady_current(design: Design, results: Any) -> Measure | NotRun:
       sense="min", severity="warning")
 def static_stiffness(design: Design, results: Any) -> Measure:
     """Dynamic stiffness at a stated 1 Hz: with the integrator it is unbounded at DC."""
+    bad = _cause(results, 1.0e7)
+    if bad is not None:
+        return bad
     r = results["disturbance"]
     if r.static_unbounded:
         where = (f"; it exceeds 1e7 N/m below {r.paper_stiffness_frequency:.3g} Hz"

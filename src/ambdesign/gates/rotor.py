@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ambdesign.gates import Measure, NotRun, gate
+from ambdesign.gates import Measure, NotRun, because, gate
 from ambdesign.gates.stiffness import UNSTABLE, assumption, limit_of, unstable
 from ambdesign.gates.stiffness import rpm_text as _rpm
 from ambdesign.gates.stiffness import um_text as _um
@@ -92,9 +92,15 @@ def critical_speed_separation(design: Design, results: Any) -> Measure:
     c = results["campbell"]
     cfg = design.gates.get("critical-speed-separation")
     override = cfg.limit if cfg is not None else None
-    bad = unstable(results, 0.0, "critical speed")
-    if bad is not None:
-        return bad
+    if not results["static_stability"].stable:
+        from ambdesign.rotor.campbell import required_margin
+
+        # no crossing to take it from: API 684's margin for the rotor's damping (AF = 1 / (2 zeta))
+        zeta = design.rotor.damping_ratio
+        amplification = 1.0 / (2.0 * zeta) if zeta > 0 else math.inf
+        bad = unstable(results, required_margin(amplification, below=False), "critical speed")
+        if bad is not None:
+            return bad
     lo, hi = c.operating_range
     span = f"{lo * _RPM:,.0f}-{hi * _RPM:,.0f} rpm"
     if not c.critical_speeds:
@@ -163,8 +169,8 @@ def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
     r = results["runup"]
     if not r.stable:
         if r.acceleration is None and not design.runup:
-            return Measure(math.nan, r.limit, f"{UNSTABLE}: no run-up passes a divergent rotor.")
-        return Measure(math.nan, r.limit, f"{UNSTABLE}: no run-up peak and no minimum acceleration exist.")
+            return because("static-stability", r.limit, f"no run-up passes {UNSTABLE}")
+        return because("static-stability", r.limit, f"{UNSTABLE} has no run-up peak")
     m = r.minimum  # searched only when the sentence is written (DeferredMinimum): no verdict reads it
 
     def need() -> str:
@@ -187,7 +193,7 @@ def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
             )
         first = crossed[0]
         return Measure(
-            math.nan,
+            None,
             r.limit,
             lambda: (
                 f"Not run: the run-up passes {first.branch} at {_rpm(first.speed)} but the spec "

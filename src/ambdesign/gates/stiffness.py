@@ -22,22 +22,22 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ambdesign.gates import Measure, gate
+from ambdesign.gates import Measure, because, gate
 from ambdesign.model import Design
 
 _RPM = 60.0 / (2.0 * math.pi)
 
 
 def um_text(x: float) -> str:
-    return f"{x * 1e6:,.0f} um" if math.isfinite(x) else "inf"
+    return f"{x * 1e6:,.0f} um"
 
 
 def rpm_text(w: float) -> str:
     return f"{w * _RPM:,.0f} rpm"
 
 
-#: what every rotor gate of a statically unstable rotor says
-UNSTABLE = "rotor unstable (see static-stability)"
+#: what every rotor gate of a statically unstable rotor says (its ``because``: static-stability)
+UNSTABLE = "a divergent rotor"
 
 
 def limit_of(design: Design, gid: str, default: float) -> float:
@@ -53,11 +53,15 @@ def assumption(results: Any) -> str:
 
 
 def unstable(results: Any, limit: float, what: str) -> Measure | None:
-    """The failing measure of a dependent gate when the rotor is statically unstable, else None."""
+    """The failing measure of a dependent gate when the rotor is statically unstable, else None.
+
+    ``because static-stability fails: a divergent rotor has no <what>``: the
+    cause is explained once, in static-stability.
+    """
     s = results["static_stability"]
     if s.stable:
         return None
-    return Measure(math.nan, limit, f"{UNSTABLE}: no {what} exists for a divergent rotor.")
+    return because("static-stability", limit, f"{UNSTABLE} has no {what}")
 
 
 @gate(
@@ -199,11 +203,9 @@ def tilt_stability(design: Design, results: Any) -> Measure:
     lim = limit_of(design, "tilt-stability", b.tilt_stability)
     if s.model == "free":
         if s.radial_stiffness <= 0:
-            return Measure(
-                math.nan,
-                b.tilt_stability,
-                f"{'rotor unstable (see static-stability)'}: k_r <= 0, no tilt stiffness "
-                "with translation free exists.",
+            return because(
+                "static-stability", b.tilt_stability,
+                "with k_r <= 0 no tilt stiffness with translation free exists",
             )
         value = s.free_tilt_stiffness + b.tilt_stability
         what = (

@@ -44,6 +44,37 @@ class CheckOutcome:
         return not any(g.blocking for g in self.gates)
 
     @property
+    def root_causes(self) -> tuple[str, ...]:
+        """The gates that explain a failure: each failing error gate, or the gate it fails because of.
+
+        A gate failing ``because static-stability`` is not a cause of its
+        own; the unstable rotor is (even when that gate is relaxed to a
+        warning, it is what the failing error gates wait for).
+        """
+        out: dict[str, None] = {}
+        for g in self.gates:
+            if g.blocking:
+                out.setdefault(g.because or g.id, None)
+        return tuple(out)
+
+    @property
+    def summary(self) -> str:
+        """The verdict in one line: ``FAIL: 5 error gates fail (root cause static-stability); 26 gates``."""
+        n_err = sum(1 for g in self.gates if g.blocking)
+        n_warn = sum(1 for g in self.gates if g.ran and not g.passed and g.severity == "warning")
+        n_skip = sum(1 for g in self.gates if not g.ran)
+        counts = f"{len(self.gates)} gates"
+        counts += f", {n_warn} warning{'s' if n_warn != 1 else ''}" if n_warn else ""
+        counts += f", {n_skip} not run" if n_skip else ""
+        if self.passed:
+            return f"PASS: no error gate fails; {counts}"
+        causes = self.root_causes
+        return (
+            f"FAIL: {n_err} error gate{'s' if n_err != 1 else ''} fail{'s' if n_err == 1 else ''} "
+            f"(root cause{'s' if len(causes) != 1 else ''} {', '.join(causes)}); {counts}"
+        )
+
+    @property
     def model(self) -> dict[str, str]:
         """The rotor model the rotor gates ran on: ``{"rotor": "free" | "fixed-point", "note": ...}``."""
         s = self.results.get("static_stability") or {}
@@ -56,6 +87,8 @@ class CheckOutcome:
             "spec": self.spec,
             "name": self.name,
             "passed": self.passed,
+            "verdict": self.summary,
+            "root_causes": list(self.root_causes),
             "model": self.model,
             "gates": [g.to_dict() for g in self.gates],
             "warnings": list(self.warnings),
@@ -134,6 +167,27 @@ def run_check(
     )
 
 
+def junit_message(g: Gate) -> str:
+    """One line on an evaluated gate for JUnit: value, limit and margin, in SI; no non-finite number.
+
+    ``value -`` (and no margin) for a quantity that does not exist, with the
+    gate it fails because of; the margin relative when that means something,
+    else the difference in the gate's unit.
+    """
+    from ambdesign.display import finite
+
+    sense = ">=" if g.sense == "min" else "<="
+    limit = "none" if g.limit is None else f"{finite(g.limit):.6g} {g.unit}"
+    if g.value is None:
+        why = f" because {g.because} fails" if g.because else f" ({g.missing})" if g.missing else ""
+        return f"{g.title}: value -{why}, limit {limit} ({sense})"
+    if g.margin is not None:
+        margin = f"{finite(g.margin):+.2%}"
+    else:
+        margin = f"{finite(g.difference if g.difference is not None else 0.0):+.6g} {g.unit}"
+    return f"{g.title}: value {finite(g.value):.6g} {g.unit}, limit {limit} ({sense}), margin {margin}"
+
+
 def junit_xml(outcomes: Sequence[CheckOutcome | CheckError]) -> str:
     """JUnit XML: one testsuite per spec, one testcase per gate.
 
@@ -167,10 +221,7 @@ def junit_xml(outcomes: Sequence[CheckOutcome | CheckError]) -> str:
                 )
                 ns += 1
                 continue
-            msg = (
-                f"{g.title}: value {g.value:.6g} {g.unit}, limit {g.limit:.6g} {g.unit} "
-                f"({'>=' if g.sense == 'min' else '<='}), margin {g.margin:+.2%}"
-            )
+            msg = junit_message(g)
             if not g.passed and g.severity == "error":
                 f = ET.SubElement(case, "failure", message=msg, type="GateFailed")
                 f.text = g.explanation

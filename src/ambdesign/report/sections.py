@@ -28,7 +28,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, fields, is_dataclass
 from typing import TYPE_CHECKING, Any
 
-from ambdesign.display import display, fmt, margin_text
+from ambdesign.display import display, fmt
 from ambdesign.report.document import Body, Figure, Note, Omit, Table
 
 if TYPE_CHECKING:
@@ -209,20 +209,26 @@ def missing_analysis(name: str) -> str | None:
 
 def gates_table(gates: Sequence[Any], *, caption: str) -> Table:
     """Rows of evaluated gates: result, id, value, limit, margin, severity, explanation."""
+    from ambdesign.display import gate_margin
+
     rows = []
     for g in gates:
         ran = getattr(g, "not_run", None) is None
         mark = "pass" if g.passed else ("FAIL" if g.severity == "error" else "warn")
         sense = ">=" if g.sense == "min" else "<="
         text = g.explanation + (f" Relaxed: {g.reason}" if g.reason else "")
-        limit = f"{sense} {display(g.limit, g.unit)}" if g.limit == g.limit else ""  # NaN: none set
+        limit = "" if g.limit is None else f"{sense} {display(g.limit, g.unit)}"  # None: not run, none set
+        if not ran or g.value is not None:
+            value = display(g.value, g.unit)
+        else:  # no value: a dash, the reason once (in its explanation: "because static-stability fails")
+            value = "unbounded" if g.missing == "unbounded" else "-"
         rows.append(
             (
                 mark if ran else "not run",
                 g.id,
-                display(g.value, g.unit) if ran else "-",
+                value,
                 limit,
-                margin_text(g.margin, limit=g.limit, unit=g.unit) if ran else "-",
+                gate_margin(g) if ran else "-",
                 g.severity,
                 text,
             )

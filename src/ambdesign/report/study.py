@@ -64,9 +64,10 @@ def study_section(result: StudyResult) -> Section:
         have = ~np.isnan(m)
         lowest = float(m[have].min()) if have.any() else math.nan
         rows.append((gid, s.severity[j], _pct(y.value), f"{_pct(y.low)} - {_pct(y.high)}",
-                     f"{y.passed:,} / {y.count:,}", margin_text(lowest, unit=defs[gid].unit)))
+                     f"{y.passed:,} / {y.count:,}",
+                     margin_text(lowest if math.isfinite(lowest) else None, unit=defs[gid].unit)))
     rows.append(("overall (error gates)", "error", _pct(o.value), f"{_pct(o.low)} - {_pct(o.high)}",
-                 f"{o.passed:,} / {o.count:,}", margin_text(float(result.worst_margin.min()))))
+                 f"{o.passed:,} / {o.count:,}", _finite_margin(float(result.worst_margin.min()))))
     blocks.append(Table(("gate", "severity", "yield", f"{conf} interval", "passed", "worst margin"),
                         tuple(rows), caption="Yield per gate",
                         numeric=(False, False, True, True, True, True)))
@@ -119,3 +120,8 @@ def study_section(result: StudyResult) -> Section:
         ),
         summary=f"overall yield {_pct(o.value)} ({conf} interval {_pct(o.low)} - {_pct(o.high)})",
     )
+
+
+def _finite_margin(m: float) -> str:
+    """The worst margin of a study; ``-`` when a gate failed without a value (-inf) or none applied."""
+    return margin_text(m if math.isfinite(m) else None)

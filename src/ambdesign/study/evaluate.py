@@ -152,7 +152,10 @@ def evaluate_chunk(study: Study, k: int) -> ChunkResult:
             continue
         for gate in gates:
             j = col[gate.id]
-            value[i, j], limit[i, j], margin[i, j] = gate.value, gate.limit, gate.margin
+            # NaN marks "no number" in the arrays (never printed: the study's tables check it)
+            value[i, j] = np.nan if gate.value is None else gate.value
+            limit[i, j] = np.nan if gate.limit is None else gate.limit
+            margin[i, j] = gate.score
             passed[i, j] = 1.0 if gate.passed else 0.0
     for i in range(n):
         if errors[i]:
