@@ -30,7 +30,7 @@ from ambdesign.rotor.campbell import campbell_of_design
 from ambdesign.rotor.rigid import assemble, stations
 from ambdesign.rotor.stability import smallest_eigenvalue, static_stability
 
-UNSTABLE = "rotor unstable (see static-stability)"
+UNSTABLE = "because static-stability fails: "
 
 
 def with_bearings(base: Design, bearings: list[tuple[float, float, float]], *, L: float) -> Design:
@@ -143,6 +143,9 @@ def test_the_fans_rings_make_it_statically_unstable(fan_design: Design) -> None:
     for gid in ("unbalance-amplitude", "runup-amplitude", "critical-speed-separation", "tilt-crossing-free"):
         assert not gates[gid].passed
         assert gates[gid].explanation.startswith(UNSTABLE)
+        assert gates[gid].because == "static-stability"
+        assert gates[gid].value is None  # no such quantity: no number, not NaN
+        assert len(gates[gid].explanation) < 80  # the cause is explained once, in static-stability
     assert not gates["tilt-stability"].passed
     assert math.isnan(r["unbalance"].at_rated)
     assert not r["unbalance"].stable

@@ -157,7 +157,7 @@ parameters:
     for g in outcome.gates:
         j = s.gates.index(g.id)
         assert r.value[i, j] == pytest.approx(g.value, rel=1e-12, abs=1e-300), g.id
-        assert r.margin[i, j] == pytest.approx(g.margin, rel=1e-12, abs=1e-300), g.id
+        assert r.margin[i, j] == pytest.approx(g.score, rel=1e-12, abs=1e-300), g.id
         assert r.passed[i, j] == (1.0 if g.passed else 0.0), g.id
 
 

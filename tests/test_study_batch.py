@@ -69,7 +69,8 @@ def test_every_sample_of_a_chunk_equals_its_variant_alone(tmp_path: Path, case: 
         gates = evaluate(design, Results(design), only=only)
         assert [g.id for g in gates] == list(s.gates)
         for j, g in enumerate(gates):
-            for got, want in ((chunk.value[i, j], g.value), (chunk.margin[i, j], g.margin)):
+            value = np.nan if g.value is None else g.value
+            for got, want in ((chunk.value[i, j], value), (chunk.margin[i, j], g.score)):
                 if np.isnan(want):
                     assert np.isnan(got), (i, g.id)
                 else:

@@ -486,8 +486,9 @@ def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Axi
 def budget_force_curves(design: Design, budget: AxialBudget) -> Any:
     """The force law on the grid that shows the budget (the paper's Figure 7 with the fan's numbers).
 
-    Currents -0.5, 0, the steady current, 0.5 and 1 A; gaps from a quarter of
-    the nominal gap to the touchdown gap (at least 1.5 z0), 200 points.
+    Currents -0.5, 0, the steady current (when one exists: none holds a rotor
+    the actuator would have to push), 0.5 and 1 A; gaps from a quarter of the
+    nominal gap to the touchdown gap (at least 1.5 z0), 200 points.
 
     Returns
     -------
@@ -499,6 +500,7 @@ def budget_force_curves(design: Design, budget: AxialBudget) -> Any:
 
     z0 = design.active_bearing.nominal_gap
     top = design.liftoff.touchdown_gap if design.liftoff is not None else 2.5 * z0
-    currents = np.unique(np.round([-0.5, 0.0, budget.steady_current, 0.5, 1.0], 3))
+    steady = [budget.steady_current] if np.isfinite(budget.steady_current) else []
+    currents = np.unique(np.round([-0.5, 0.0, *steady, 0.5, 1.0], 3))
     gaps = np.linspace(0.25 * z0, max(top, 1.5 * z0), 200)
     return force_curves(design.active_bearing, currents, gaps)

@@ -250,6 +250,8 @@ def _print_actuator(design: Design, lin: Any, plant: Any, fit: Any, spec: Path |
 
 
 def _print_budget(design: Design, b: Any, gates: list[Any], spec: Path | None) -> None:
+    import math
+
     from rich.markup import escape
     from rich.table import Table
 
@@ -287,22 +289,39 @@ def _print_budget(design: Design, b: Any, gates: list[Any], spec: Path | None) -
     r.add_column("quantity")
     r.add_column("value", justify="right")
     r.add_row("pull the actuator must exert", f"{fmt(b.required_pull)} N (down)")
-    r.add_row(
-        "steady current", f"{fmt(b.steady_current)} A  (linear eq. 7: {fmt(b.steady_current_linear)} A)"
-    )
-    r.add_row("coil power I^2 R", f"{fmt(b.coil_power)} W  (R = {fmt(b.coil_resistance)} ohm)")
-    r.add_row("current headroom", f"{fmt(b.current_headroom)} A of {fmt(b.current_limit)} A")
-    r.add_row(
-        "zero-current gap",
-        f"{display(b.zero_current_gap, 'm')}  ({b.zero_current_shift * 1e6:+.3g} um)",
-    )
-    lo, hi = b.target_gap_range
-    r.add_row(
-        f"set-point gaps for |i| <= {fmt(b.target_current)} A",
-        f"{display(lo, 'm')} - {display(hi, 'm')}  (shift {b.target_gap_shift * 1e6:+.3g} um)",
-    )
-    flo, fhi = b.target_gap_range_fixed_passive
-    r.add_row("  same, stator shimmed (rotor fixed)", f"{display(flo, 'm')} - {display(fhi, 'm')}")
+    if b.pulls_one_way:
+        r.add_row(
+            "steady current", f"{fmt(b.steady_current)} A  (linear eq. 7: {fmt(b.steady_current_linear)} A)"
+        )
+        r.add_row("coil power I^2 R", f"{fmt(b.coil_power)} W  (R = {fmt(b.coil_resistance)} ohm)")
+        r.add_row("current headroom", f"{fmt(b.current_headroom)} A of {fmt(b.current_limit)} A")
+    else:  # no current holds the rotor: the quantities of a held rotor do not exist (said once, here)
+        r.add_row("steady current, coil power, headroom",
+                  "- (the actuator would have to push: see actuator-direction)")
+    if math.isfinite(b.zero_current_gap):
+        r.add_row(
+            "zero-current gap",
+            f"{display(b.zero_current_gap, 'm')}  ({b.zero_current_shift * 1e6:+.3g} um)",
+        )
+    else:
+        r.add_row("zero-current gap", "- (the static forces balance nowhere short of contact)")
+    if b.pulls_one_way:
+        lo, hi = b.target_gap_range
+        r.add_row(
+            f"set-point gaps for |i| <= {fmt(b.target_current)} A",
+            f"{display(lo, 'm')} - {display(hi, 'm')}  (shift {b.target_gap_shift * 1e6:+.3g} um)",
+        )
+        flo, fhi = b.target_gap_range_fixed_passive
+        r.add_row("  same, stator shimmed (rotor fixed)", _gap_range(flo, fhi))
     con.print(r)
 
     print_gates(gates, title="axial gates")
+
+
+def _gap_range(lo: float, hi: float) -> str:
+    """``lo - hi`` of set-point gaps [m] as shown; ``-`` with the reason when no such gap exists."""
+    import math
+
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return "- (no set-point gap within the current limit)"
+    return f"{display(lo, 'm')} - {display(hi, 'm')}"

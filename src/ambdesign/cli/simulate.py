@@ -204,6 +204,19 @@ def disturbance(
     check_outputs(json_out, plot, force=force)
     design = load_design(spec)
     results = Results(design)
+    # no operating point, or no stable loop about it: the verdict (exit 1), not a calculation error
+    cause = ("actuator-direction" if not results["budget"].pulls_one_way
+             else "closed-loop-stable" if not results["sampled_loop"].stable else None)
+    if cause is not None:
+        gates = evaluate(design, results, only={cause, *STIFFNESS_GATES})
+        if json_out != "-":
+            print_gates(gates)
+        if json_out is not None:
+            from ambdesign.io import write_json
+
+            write_json(json_out, {"spec": spec_label(spec), "disturbance": None, "sine_dwell": None,
+                                  "gates": [g.to_dict() for g in gates]}, force=force)
+        raise typer.Exit(1)
     from ambdesign.cli.common import progress
 
     with progress("disturbance", total=2 if dwell else 1) as step:
@@ -273,6 +286,8 @@ def _steady(x: LiftOffResult) -> str:
 
 def _print_liftoff(r: LiftOffResult, others: list[LiftOffResult], gates: list[Gate],
                    spec: Path | None, radius: dict[int, str]) -> None:
+    import math
+
     from rich.markup import escape
     from rich.table import Table
 
@@ -291,7 +306,13 @@ def _print_liftoff(r: LiftOffResult, others: list[LiftOffResult], gates: list[Ga
         t.add_row(name, *values, paper)
 
     row("rests on this stop at i = 0", ["yes" if x.rests_on_stop else "[red]no[/red]" for x in runs])
-    row("lift-off", [display(x.lift_off_time, "s") for x in runs])
+
+    def when(t: float | None) -> str:  # None or infinite: the event never happens within the simulation
+        if t is not None and math.isfinite(t):
+            return display(t, "s")
+        return f"[red]not within {display(float(r.time[-1]), 's')}[/red]"
+
+    row("lift-off", [when(x.lift_off_time) for x in runs])
     row("settling time", [display(x.settling_time, "s") if x.settled
                           else f"[red]not within {display(float(x.time[-1]), 's')}[/red]" for x in runs],
         "< 300 ms")

@@ -15,6 +15,10 @@ from ambdesign.report.document import Block, Body, Figure, Note, Omit, Paragraph
 from ambdesign.report.sections import Context, q, rpm, section
 
 
+#: what the report says once where a rotor the actuator would have to push has no held quantity
+PUSHING = "the actuator would have to push: see actuator-direction"
+
+
 @section("budget", title="Active bearing and axial budget", analyses=("actuator", "budget"))
 def _budget(ctx: Context) -> Body:
     b = ctx.results["budget"]
@@ -23,25 +27,35 @@ def _budget(ctx: Context) -> Body:
     forces = tuple((f.name, q(f.force, "N"), f.direction, f.source) for f in b.forces)
     stiff = tuple((k.name, q(k.stiffness, "N/m"), k.source) for k in b.stiffnesses)
     lo, hi = b.target_gap_range
+    held: tuple[tuple[str, str], ...]
+    if b.pulls_one_way:
+        held = (
+            ("steady current (nonlinear law)", q(b.steady_current, "A")),
+            ("steady current (linearised, for comparison)", q(b.steady_current_linear, "A")),
+            ("coil power", q(b.coil_power, "W")),
+            (
+                "current headroom for control",
+                f"{q(b.current_headroom, 'A')} ({b.headroom_fraction:.0%} of {q(b.current_limit, 'A')})",
+            ),
+        )
+    else:  # no current holds the rotor: the quantities of a held rotor do not exist (said once)
+        held = (("steady current, coil power, headroom", f"- ({PUSHING})"),)
+    zero = (
+        f"{q(b.zero_current_gap, 'mm', scale=1e3)} ({q(b.zero_current_shift, 'um', scale=1e6)} from nominal)"
+        if math.isfinite(b.zero_current_gap)
+        else "- (the static forces balance nowhere short of contact)"
+    )
+    gaps = (
+        f"{q(lo, 'mm', scale=1e3)} to {q(hi, 'mm', scale=1e3)}"
+        if math.isfinite(lo) and math.isfinite(hi)
+        else f"- ({PUSHING})" if not b.pulls_one_way else "- (none within the current limit)"
+    )
     results = (
         ("required pull of the actuator", q(b.required_pull, "N")),
         ("actuator pulls the way it can", "yes" if b.pulls_one_way else "NO"),
-        ("steady current (nonlinear law)", q(b.steady_current, "A")),
-        ("steady current (linearised, for comparison)", q(b.steady_current_linear, "A")),
-        ("coil power", q(b.coil_power, "W")),
-        (
-            "current headroom for control",
-            f"{q(b.current_headroom, 'A')} ({b.headroom_fraction:.0%} of {q(b.current_limit, 'A')})",
-        ),
-        (
-            "zero-current gap",
-            f"{q(b.zero_current_gap, 'mm', scale=1e3)} "
-            f"({q(b.zero_current_shift, 'um', scale=1e6)} from nominal)",
-        ),
-        (
-            f"gap range with |steady current| <= {q(b.target_current, 'A')}",
-            f"{q(lo, 'mm', scale=1e3)} to {q(hi, 'mm', scale=1e3)}",
-        ),
+        *held,
+        ("zero-current gap", zero),
+        (f"gap range with |steady current| <= {q(b.target_current, 'A')}", gaps),
     )
     blocks: list[Block] = [
         Table(
@@ -94,8 +108,11 @@ def _budget(ctx: Context) -> Body:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"steady current {q(b.steady_current, 'A', digits=3)}, "
-        f"coil power {q(b.coil_power, 'W', digits=3)}.",
+        summary=(
+            f"steady current {q(b.steady_current, 'A', digits=3)}, coil power {q(b.coil_power, 'W', digits=3)}."
+            if b.pulls_one_way
+            else f"no steady current: {PUSHING}."
+        ),
         assumptions=(
             "The actuator pulls the rotor down only; forces positive up.",
             "Passive forces move with the gap by their axial stiffnesses (linear about the nominal pose).",
@@ -397,9 +414,18 @@ def _robust(ctx: Context) -> Body | Omit:
 
 @section("liftoff", title="Lift-off", analyses=("liftoff",))
 def _liftoff(ctx: Context) -> Body | Omit:
+    if ctx.design.liftoff is None:
+        return Omit("the spec has no lift-off settings.")
+    if not ctx.results["budget"].pulls_one_way:
+        return Omit(f"because actuator-direction fails: no lift-off ends held ({PUSHING}).")
     lo = ctx.results["liftoff"]
     if lo is None:
         return Omit("the spec has no lift-off settings.")
+    end = f"never (within the simulated {float(lo.time[-1]):g} s)"
+
+    def when(t: float) -> str:
+        return q(t, "s") if math.isfinite(t) else end
+
     rate = "continuous" if lo.sample_rate is None else f"discrete at {q(lo.sample_rate, 'Hz')}"
     rows = (
         ("controller", f"{rate} ({lo.mode})"),
@@ -408,8 +434,8 @@ def _liftoff(ctx: Context) -> Body | Omit:
             "from touchdown gap to nominal",
             f"{q(lo.touchdown_gap, 'mm', scale=1e3)} to {q(lo.nominal_gap, 'mm', scale=1e3)}",
         ),
-        ("lift-off time", q(lo.lift_off_time, "s")),
-        (f"settling time ({lo.settling_band:.0%} band)", q(lo.settling_time, "s")),
+        ("lift-off time", when(lo.lift_off_time)),
+        (f"settling time ({lo.settling_band:.0%} band)", when(lo.settling_time)),
         ("overshoot", f"{lo.overshoot:.1%} of the travel"),
         (
             "peak current",
@@ -439,8 +465,10 @@ def _liftoff(ctx: Context) -> Body | Omit:
         blocks.append(gt)
     return Body(
         blocks=tuple(blocks),
-        summary=f"settles in {q(lo.settling_time, 's', digits=3)}, peak {q(lo.peak_current, 'A', digits=3)}, "
-        f"steady {q(lo.steady_current, 'A', digits=3)}.",
+        summary=(
+            f"settles in {q(lo.settling_time, 's', digits=3)}" if math.isfinite(lo.settling_time)
+            else "does not settle"
+        ) + f", peak {q(lo.peak_current, 'A', digits=3)}, steady {q(lo.steady_current, 'A', digits=3)}.",
         assumptions=(
             "Nonlinear axial dynamics: eq. 6 force law with leakage, passive forces moving with the gap "
             "by their stiffnesses, weight, a touchdown stop.",
@@ -456,7 +484,10 @@ def _liftoff(ctx: Context) -> Body | Omit:
 
 
 @section("disturbance", title="Disturbance rejection and axial stiffness", analyses=("disturbance",))
-def _disturbance(ctx: Context) -> Body:
+def _disturbance(ctx: Context) -> Body | Omit:
+    if not ctx.results["budget"].pulls_one_way:
+        return Omit(f"because actuator-direction fails: no operating point to reject disturbances about "
+                    f"({PUSHING}).")
     d = ctx.results["disturbance"]
     rows = (
         (f"|k| at {q(d.static_frequency, 'Hz')}", q(d.static_stiffness, "N/m")),
