@@ -14,7 +14,6 @@ from typing import Any
 from ambdesign.report.document import Block, Body, Figure, Note, Omit, Paragraph, Table
 from ambdesign.report.sections import Context, q, rpm, section
 
-
 #: what the report says once where a rotor the actuator would have to push has no held quantity
 PUSHING = "the actuator would have to push: see actuator-direction"
 
@@ -109,7 +108,8 @@ def _budget(ctx: Context) -> Body:
     return Body(
         blocks=tuple(blocks),
         summary=(
-            f"steady current {q(b.steady_current, 'A', digits=3)}, coil power {q(b.coil_power, 'W', digits=3)}."
+            f"steady current {q(b.steady_current, 'A', digits=3)}, "
+            f"coil power {q(b.coil_power, 'W', digits=3)}."
             if b.pulls_one_way
             else f"no steady current: {PUSHING}."
         ),
@@ -423,8 +423,8 @@ def _liftoff(ctx: Context) -> Body | Omit:
         return Omit("the spec has no lift-off settings.")
     end = f"never (within the simulated {float(lo.time[-1]):g} s)"
 
-    def when(t: float) -> str:
-        return q(t, "s") if math.isfinite(t) else end
+    def when(t: float | None) -> str:  # None or infinite: it never happens within the simulation
+        return q(t, "s") if t is not None and math.isfinite(t) else end
 
     rate = "continuous" if lo.sample_rate is None else f"discrete at {q(lo.sample_rate, 'Hz')}"
     rows = (
