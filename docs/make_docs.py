@@ -168,8 +168,9 @@ def json_page() -> str:
         "| `spec` | the spec as named on the command line (`fan.yaml (bundled)` by default) |",
         "| `name` | the design's name |",
         "| `passed` | true when no error-severity gate fails |",
-        "| `verdict` | the verdict in one line, as `check` prints it first and last (`PASS: ...` or "
-        "`FAIL: 5 error gates fail (root cause static-stability); ...`) |",
+        "| `verdict` | the verdict in one line, as `check` prints it first and last (`PASS: 26 gates, "
+        "7 warnings` or `FAIL: 5 error gates, 7 warnings; cause static-stability, tilt-stability`; "
+        "at most three causes named) |",
         "| `root_causes` | ids of the gates that explain the failure: each failing error gate, or "
         "the gate it fails `because` of; empty when the design passes |",
         "| `model` | the rotor model the rotor gates ran on: `rotor` (`free` or `fixed-point`) and `note` "

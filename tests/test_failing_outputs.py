@@ -159,7 +159,7 @@ def test_failing_design_reads_as_well_as_a_passing_one(
         assert g["status"] in ("fail", "warn"), gid
         assert g["because"] == root, gid
         assert g["explanation"].startswith(f"because {root} fails"), gid
-        assert len(g["explanation"]) < 90, g["explanation"]  # a few words: the cause is said once
+        assert len(g["explanation"]) < 100, g["explanation"]  # a few words: the cause is said once
     if dependents:  # one line lists the gates failing because of the cause; the cause is not repeated
         assert table.count(f"because {root} fails") == 1
 

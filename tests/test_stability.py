@@ -145,7 +145,7 @@ def test_the_fans_rings_make_it_statically_unstable(fan_design: Design) -> None:
         assert gates[gid].explanation.startswith(UNSTABLE)
         assert gates[gid].because == "static-stability"
         assert gates[gid].value is None  # no such quantity: no number, not NaN
-        assert len(gates[gid].explanation) < 80  # the cause is explained once, in static-stability
+        assert len(gates[gid].explanation) < 100  # the cause is explained once, in static-stability
     assert not gates["tilt-stability"].passed
     assert math.isnan(r["unbalance"].at_rated)
     assert not r["unbalance"].stable

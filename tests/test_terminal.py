@@ -39,15 +39,29 @@ def test_gate_table_fits_the_width_and_keeps_every_id_whole(columns: int, spec: 
 
 
 def test_numbers_are_whole_at_80_columns() -> None:
-    """Every value, limit and margin of the JSON appears in the 80-column table as the wide table shows it."""
+    """Every value, limit and margin the wide table shows is on the gate's one line of the 80-column table.
+
+    At 80 columns the units stand in a column of their own (issue 21: the table fits 80 columns
+    instead of stacking), so each cell's number, sense and unit are found whole on that line.
+    """
     wide = _run("check", columns=200).stdout
     narrow = _run("check", columns=80).stdout
+    lines = {line.split()[1]: line.split() for line in narrow.splitlines()
+             if line.split()[:1] in (["pass"], ["FAIL"], ["warn"], ["n/a"])}
+    assert len(lines) == len(gate_ids())  # one line per gate: not stacked
     rows = [line for line in wide.splitlines() if line.startswith("│") and "│" in line[1:]]
-    cells = [c.strip() for line in rows for c in line.strip("│").split("│")[2:5]]
-    cells = [c for c in cells if c]
-    assert len(cells) >= 3 * 20
-    for c in cells:
-        assert c in narrow, f"{c!r} is cut at 80 columns"
+    n = 0
+    for row in rows:
+        cells = [c.strip() for c in row.strip("│").split("│")]
+        gid = cells[1]
+        if gid not in lines:  # the stiffness-bounds table below the gates
+            continue
+        shown = " ".join(lines[gid])
+        for cell in cells[2:5]:
+            for token in cell.split():
+                assert token in shown.split() or token in shown, f"{gid}: {token!r} is cut at 80 columns"
+                n += 1
+    assert n >= 3 * 20
 
 
 def test_piped_output_follows_columns() -> None:
@@ -123,7 +137,7 @@ def test_closed_stdout_is_not_an_error() -> None:
         proc.stdout.close()  # like head after one line
         err = proc.stderr.read()
         code = proc.wait(timeout=120)
-    assert first.startswith("Yeh (2015)")
+    assert first.startswith("verdict: FAIL")  # the verdict opens the output (and ends it)
     full = _run("check", *[fan] * 12)  # the same command with a reader that reads everything
     assert len(full.stdout) > 65536
     assert code == full.returncode, err

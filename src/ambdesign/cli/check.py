@@ -154,15 +154,16 @@ def _print_verdict(outcome: CheckOutcome, *, prefix: str = "", first: bool = Fal
     colour = "green" if outcome.passed else "red"
     line = f"[bold {colour}]{word}[/bold {colour}]:{escape(rest)}"
     if first:
-        con.print(f"verdict: {line}", soft_wrap=True)
+        con.print(f"verdict: {line}")
         return
     for warning in outcome.warnings:
         print_warning(warning)
     if prefix:
         failed = ", ".join(escape(g.id) for g in outcome.gates if g.blocking)
-        con.print(f"{prefix}{line}" + (f"; failing: {failed}" if failed else ""), soft_wrap=True)
+        con.print(f"{prefix}{line}; {len(outcome.gates)} gates" + (f"; failing: {failed}" if failed else ""),
+                  soft_wrap=True)
         return
-    con.print(f"verdict: {line}\n", soft_wrap=True)
+    con.print(f"verdict: {line}\n")
 
 
 def _print_key_results(outcome: CheckOutcome) -> None:

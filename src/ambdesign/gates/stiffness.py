@@ -151,7 +151,7 @@ def _paper(results: Any) -> str:
 def radial_resonance_free(design: Design, results: Any) -> Measure:
     """Total radial stiffness >= m W_r^2: no radial resonance up to rated speed (paper eq. 1-2)."""
     b = results["bounds"]
-    bad = unstable(results, b.radial_resonance_free, "radial resonance-free speed range")
+    bad = unstable(results, b.radial_resonance_free, "resonance-free speed range")
     if bad is not None:
         return bad
     lim = limit_of(design, "radial-resonance-free", b.radial_resonance_free)

@@ -59,20 +59,23 @@ class CheckOutcome:
 
     @property
     def summary(self) -> str:
-        """The verdict in one line: ``FAIL: 5 error gates fail (root cause static-stability); 26 gates``."""
+        """The verdict in one line: ``FAIL: 5 error gates, 7 warnings; cause static-stability, tilt-stability``.
+
+        ``PASS: 26 gates, 7 warnings`` when no error gate fails. At most
+        three root causes are named (``and 6 more``): the line stays one
+        line of a CI log.
+        """
         n_err = sum(1 for g in self.gates if g.blocking)
         n_warn = sum(1 for g in self.gates if g.ran and not g.passed and g.severity == "warning")
         n_skip = sum(1 for g in self.gates if not g.ran)
-        counts = f"{len(self.gates)} gates"
-        counts += f", {n_warn} warning{'s' if n_warn != 1 else ''}" if n_warn else ""
-        counts += f", {n_skip} not run" if n_skip else ""
+        notes = [f"{n_warn} warning{'s' if n_warn != 1 else ''}"] if n_warn else []
+        notes += [f"{n_skip} not run"] if n_skip else []
+        tail = "".join(f", {n}" for n in notes)
         if self.passed:
-            return f"PASS: no error gate fails; {counts}"
+            return f"PASS: {len(self.gates)} gates{tail}"
         causes = self.root_causes
-        return (
-            f"FAIL: {n_err} error gate{'s' if n_err != 1 else ''} fail{'s' if n_err == 1 else ''} "
-            f"(root cause{'s' if len(causes) != 1 else ''} {', '.join(causes)}); {counts}"
-        )
+        named = ", ".join(causes[:3]) + (f" and {len(causes) - 3} more" if len(causes) > 3 else "")
+        return f"FAIL: {n_err} error gate{'s' if n_err != 1 else ''}{tail}; cause {named}"
 
     @property
     def model(self) -> dict[str, str]:
