@@ -59,7 +59,7 @@ class CheckOutcome:
 
     @property
     def summary(self) -> str:
-        """The verdict in one line: ``FAIL: 5 error gates, 7 warnings; cause static-stability, tilt-stability``.
+        """The verdict in one line (``FAIL: 5 error gates, 7 warnings; cause static-stability, ...``).
 
         ``PASS: 26 gates, 7 warnings`` when no error gate fails. At most
         three root causes are named (``and 6 more``): the line stays one
