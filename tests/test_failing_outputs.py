@@ -142,6 +142,8 @@ def test_failing_design_reads_as_well_as_a_passing_one(
     assert doc["verdict"] == lines[0].removeprefix("verdict: ")
     for x in _numbers(doc):
         assert not (isinstance(x, str) and NON_FINITE.fullmatch(x.strip())), x
+    for g in doc["gates"]:  # the sentences too: no "nan um", no "inf ms"
+        assert not NON_FINITE.search(g["explanation"]), g["explanation"]
     gates = {g["id"]: g for g in doc["gates"]}
     assert gates[root]["status"] == "fail"
     assert gates[root]["because"] is None

@@ -87,9 +87,13 @@ def test_verdict_holds_the_gates_with_independent_numbers(
     order = list(definitions())
     assert [gt["id"] for gt in doc["gates"]] == sorted(gates, key=order.index)  # report order, no repeats
     for gt in doc["gates"]:
-        value, limit = (float(gt[k]) for k in ("value", "limit"))
+        limit = float(gt["limit"])  # every gate of the fan runs: its limit is there, passing or failing
+        if gt["value"] is None:  # no such quantity (a divergent rotor): it fails, a cause said why
+            assert gt["passed"] is (gt["missing"] == "unbounded" and gt["sense"] == "min"), gt["id"]
+            continue
+        value = float(gt["value"])
         rule = value >= limit if gt["sense"] == "min" else value <= limit
-        assert gt["passed"] is (rule and not math.isnan(value)), gt["id"]
+        assert gt["passed"] is (rule and math.isfinite(value)), gt["id"]
     blocking = [gt["id"] for gt in doc["gates"] if gt["severity"] == "error" and not gt["passed"]]
     assert doc["passed"] is (not blocking)
     assert fan_report.passed is doc["passed"]

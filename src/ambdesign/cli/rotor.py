@@ -155,7 +155,7 @@ def _print_campbell(result: Any, spec: Path | None) -> None:
         for col in ("branch", "line", "speed", "whirl", "zeta", "AF", "margin", "required", "unbalance"):
             t.add_column(col, justify="left" if col in ("branch", "unbalance") else "right")
         for c in diag.critical_speeds:
-            af = "inf" if not math.isfinite(c.amplification_factor) else f"{c.amplification_factor:.1f}"
+            af = "undamped" if not math.isfinite(c.amplification_factor) else f"{c.amplification_factor:.1f}"
             t.add_row(
                 c.branch,
                 f"{c.harmonic:g}x",

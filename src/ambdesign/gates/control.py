@@ -31,9 +31,10 @@ DELAY_MARGIN_SAMPLES = 1.0
 
 
 def _gm(up: float, low: float) -> str:
-    lo_db = 20 * math.log10(low) if low > 0 else -math.inf
-    up_db = 20 * math.log10(up) if math.isfinite(up) else math.inf
-    return f"x{low:.3g} to x{up:.4g} ({lo_db:.1f} dB to +{up_db:.1f} dB)"
+    """``x0.4 to x2.3 (-8.0 dB to +7.1 dB)``; an edge without a crossover is unbounded (no number)."""
+    lo = f"x{low:.3g} ({20 * math.log10(low):.1f} dB)" if low > 0 else "x0 (unbounded)"
+    hi = f"x{up:.4g} (+{20 * math.log10(up):.1f} dB)" if math.isfinite(up) else "unbounded"
+    return f"{lo} to {hi}"
 
 
 def _where(s: Any) -> str:

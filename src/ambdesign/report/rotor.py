@@ -143,7 +143,7 @@ def _campbell(ctx: Context) -> Body:
             x.branch,
             q(x.frequency, "Hz"),
             q(x.damping_ratio, digits=3),
-            "inf" if math.isinf(x.amplification_factor) else q(x.amplification_factor, digits=3),
+            "undamped" if math.isinf(x.amplification_factor) else q(x.amplification_factor, digits=3),
             f"{x.required_margin:.0%}",
             f"{x.margin:+.1%}",
             "yes" if x.unbalance_excited else "no",
