@@ -71,12 +71,12 @@ CASES: dict[str, tuple[Any, str, tuple[str, ...], dict[str, float]]] = {
          "liftoff-settling", "liftoff-peak-current"),
         {},
     ),
-    # a 1 A amplifier for a lift-off that needs 2.4 A (paper Fig. 12)
+    # a 1 A amplifier for a lift-off that needs 2.4 A (paper Fig. 12): held at the limit, it never settles
     "current-limit-too-small": (
         lambda: _replace(_paper_reading(), "current_limit: 3 A", "current_limit: 1 A"),
-        "liftoff-peak-current",
+        "liftoff-settling",
         (),
-        {"liftoff-peak-current": 1.0},  # min(2.5 A, the amplifier's limit): the limit is the spec's
+        {},
     ),
 }
 

@@ -74,7 +74,7 @@ def plant_consistency(design: Design, results: Any) -> Measure | NotRun:
     have = frf is not None and frf.available
     c = consistency(p, frf.frequency if have else None, frf.response if have else None)
     usage = c.usage
-    value = math.nan if c.pole_mismatch else max(usage.values())
+    value = None if c.pole_mismatch else max(usage.values())  # None: no factor measures a missing pole
     return Measure(value, 1.0, lambda: _consistency_text(design, p, c))
 
 
