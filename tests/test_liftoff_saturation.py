@@ -88,7 +88,7 @@ def test_no_steady_current_while_held_by_the_limit(small_amp: tuple[Design, Resu
     assert r.steady_saturated_fraction > 0.5
     assert not r.current_settled
     (g,) = gates.evaluate(d, results, only={"liftoff-steady-current"})
-    assert math.isnan(g.value)
+    assert g.value is None  # no steady current exists: no number (the explanation says why)
     assert not g.passed
     assert "settles at" not in g.explanation
     assert "held by the limit, not settled" in g.explanation

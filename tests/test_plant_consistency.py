@@ -85,7 +85,7 @@ def test_heavier_rotor_after_init_raises_it(heavy: Path) -> None:
     p = Results(design)["plant"]
     pole_ratio = EQ10_POLE / math.sqrt(p.total_stiffness / 0.5)
     assert pole_ratio == pytest.approx(1.397, abs=1e-3)
-    assert g.status == "fail"
+    assert g.status == "warn"  # a failing warning gate: the word the table prints
     assert g.severity == "warning"
     assert g.value == pytest.approx(math.log(pole_ratio) / math.log(math.sqrt(1.5)), rel=1e-9)
     text = g.explanation
@@ -173,7 +173,7 @@ def test_no_unstable_pole_in_one_model_is_a_disagreement() -> None:
     c = plant.consistency(Results(design)["plant"])
     assert c.pole_mismatch
     assert c.pole_ratio is None
-    assert g.status == "fail"
+    assert g.status == "warn"  # a failing warning gate: the word the table prints
     assert "has an unstable pole and the identified model none" in g.explanation
 
 
