@@ -189,3 +189,23 @@ def test_markdown_report_of_a_failing_design_has_no_non_finite_number(case: str,
     assert f"because {root} fails" in md
     text = re.sub(r"data:[^\"']+", "", html)  # the figures' base64 is no number
     assert NON_FINITE.search(text) is None
+
+
+def test_force_figure_of_a_pushing_actuator_names_no_holding_current(tmp_path: Path) -> None:
+    """No current holds the nominal gap when the actuator would have to push: the legend says so
+    instead of quoting a current that does not exist ("holds at z0 with nan A")."""
+    from ambdesign.analyses import Results
+    from ambdesign.axial.budget import budget_force_curves
+    from ambdesign.plots.actuator import plot_force_curves
+    from ambdesign.spec import load_spec
+
+    make, _, _, _ = CASES["pushing-actuator"]
+    design = load_spec(_write_spec(tmp_path, make(), "spec.yaml"))
+    budget = Results(design)["budget"]
+    fig = plot_force_curves(budget_force_curves(design, budget), budget=budget)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "no current holds z0 (the actuator would have to push)" in labels
+    assert not any(NON_FINITE.search(label) for label in labels)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)

@@ -67,13 +67,13 @@ def plot_force_curves(
         ax.axvline(
             budget.gap * 1e3, color="0.5", lw=0.8, ls=":", label=f"nominal gap {budget.gap * 1e3:g} mm"
         )
-        ax.plot(
-            budget.gap * 1e3,
-            budget.required_pull,
-            "ks",
-            ms=6,
-            label=f"holds at z0 with {budget.steady_current:.3g} A",
+        current = budget.steady_current
+        holds = (
+            f"holds at z0 with {current:.3g} A"
+            if current is not None and np.isfinite(current)
+            else "no current holds z0 (the actuator would have to push)"
         )
+        ax.plot(budget.gap * 1e3, budget.required_pull, "ks", ms=6, label=holds)
         zc = budget.zero_current_gap
         if np.isfinite(zc):
             pull_zc = budget.required_pull + budget.passive_stiffness * (zc - budget.gap)
