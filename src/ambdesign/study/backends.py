@@ -9,7 +9,8 @@ backend and worker count. Dask (``dask.distributed``) is imported only for
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any
 
 from ambdesign.study.evaluate import ChunkResult, evaluate_chunk
@@ -57,6 +58,23 @@ def run_chunks(
 def _run_dask(
     study: Study, *, workers: int | None, scheduler: str | None, progress: Progress | None
 ) -> list[ChunkResult]:
+    with dask_client(workers=workers, scheduler=scheduler) as client:
+        return run_on_client(client, study, progress=progress)
+
+
+@contextmanager
+def dask_client(*, workers: int | None, scheduler: str | None) -> Iterator[Any]:
+    """A ``dask.distributed.Client`` on a new LocalCluster (``workers``) or a running scheduler.
+
+    The one way a study or a design synthesis (which submits a population per
+    generation to the same client) reaches Dask; the client, and a cluster
+    started here, are closed on leaving.
+
+    Raises
+    ------
+    AmbDesignError
+        dask.distributed is not installed, or the scheduler cannot be reached.
+    """
     from ambdesign.errors import AmbDesignError
 
     try:
@@ -81,7 +99,7 @@ def _run_dask(
             cluster = local_cluster(workers)
             client = Client(cluster)
         try:
-            return run_on_client(client, study, progress=progress)
+            yield client
         finally:
             client.close()
     finally:

@@ -15,6 +15,7 @@ written with its values (tests/test_study.py).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -45,6 +46,9 @@ class ChunkResult:
         NaN where the gate does not apply to the variant (``check`` leaves it out).
     errors : tuple of str
         Per sample: why its gates could not be evaluated ("" when they were).
+    quantities : ndarray, shape (n, q), or None
+        What the caller's ``quantities`` function read from each variant's design and
+        results (:func:`evaluate_values`; NaN for an invalid variant), None when not asked.
     """
 
     start: int
@@ -54,12 +58,17 @@ class ChunkResult:
     margin: FloatArray
     passed: FloatArray
     errors: tuple[str, ...]
+    quantities: FloatArray | None = None
 
 
 def _with_values(
     data: dict[str, Any], locs: list[tuple[str | int, ...]], values: FloatArray
 ) -> dict[str, Any]:
-    """A copy of the spec data with ``values`` (SI numbers) at ``locs``; untouched branches are shared."""
+    """A copy of the spec data with ``values`` (SI numbers) at ``locs``; untouched branches are shared.
+
+    A whole number goes where the spec has an integer (a ring count) as an int, so that a
+    strict integer field takes it; every other value is a float.
+    """
     out = dict(data)
     for loc, v in zip(locs, values, strict=True):
         node: Any = out
@@ -68,7 +77,9 @@ def _with_values(
             child = dict(child) if isinstance(child, dict) else list(child)
             node[part] = child
             node = child
-        node[loc[-1]] = float(v)
+        old = node[loc[-1]]
+        whole = isinstance(old, int) and not isinstance(old, bool) and float(v).is_integer()
+        node[loc[-1]] = int(v) if whole else float(v)
     return out
 
 
@@ -120,19 +131,49 @@ def evaluate_chunk(study: Study, k: int) -> ChunkResult:
     -------
     ChunkResult
     """
+    start, _ = chunk_range(study, k)
+    return evaluate_values(study, chunk_values(study, k), start=start)
+
+
+def evaluate_values(
+    study: Study,
+    values: FloatArray,
+    *,
+    start: int = 0,
+    quantities: Callable[[Any, Any], Sequence[float]] | None = None,
+) -> ChunkResult:
+    """Evaluate the variants with parameter values ``values`` as one chunk.
+
+    :func:`evaluate_chunk` is this function on a chunk of the study's samples; a
+    design synthesis (``ambdesign.design``) hands it a population of candidates.
+
+    Parameters
+    ----------
+    study : Study
+    values : ndarray, shape (n, p)
+        Parameter values [SI], one row per variant.
+    start : int
+        Index of the first variant (names it in messages).
+    quantities : callable, optional
+        ``quantities(design, results) -> q floats`` read from each valid variant after its
+        gates (a picklable callable for a Dask worker); its rows are ``ChunkResult.quantities``.
+
+    Returns
+    -------
+    ChunkResult
+    """
     from ambdesign.analyses import batch_group
     from ambdesign.errors import CALCULATION, AmbDesignError
     from ambdesign.gates import evaluate
 
-    start, stop = chunk_range(study, k)
-    values = chunk_values(study, k)
-    n, g = stop - start, len(study.gates)
+    n, g = len(values), len(study.gates)
     col = {gid: j for j, gid in enumerate(study.gates)}
     value = np.full((n, g), np.nan)
     limit = np.full((n, g), np.nan)
     margin = np.full((n, g), np.nan)
     passed = np.full((n, g), np.nan)
     errors = [""] * n
+    extra: list[Sequence[float] | None] = [None] * n
     designs: list[Any] = [None] * n
     for i in range(n):
         try:
@@ -157,7 +198,19 @@ def evaluate_chunk(study: Study, k: int) -> ChunkResult:
             limit[i, j] = np.nan if gate.limit is None else gate.limit
             margin[i, j] = gate.score
             passed[i, j] = 1.0 if gate.passed else 0.0
+        if quantities is not None:
+            try:
+                extra[i] = quantities(designs[i], results[i])
+            except CALCULATION as exc:
+                errors[i] = f"{type(exc).__name__}: {exc}".splitlines()[0]
     for i in range(n):
         if errors[i]:
             passed[i, :] = 0.0  # not evaluated: no evidence that it passes
-    return ChunkResult(start, values, value, limit, margin, passed, tuple(errors))
+    table = None
+    if quantities is not None:
+        q = max((len(row) for row in extra if row is not None), default=0)
+        table = np.full((n, q), np.nan)
+        for i, row in enumerate(extra):
+            if row is not None and not errors[i]:
+                table[i, :] = row
+    return ChunkResult(start, values, value, limit, margin, passed, tuple(errors), table)
