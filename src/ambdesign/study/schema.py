@@ -16,6 +16,7 @@ from __future__ import annotations
 import re
 import types
 import typing
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -301,42 +302,12 @@ def load_study(
 
         problems.append(Problem(located.file, line, col, dotted(loc), msg))
 
-    if spec is not None:
-        spec_path = Path(spec)
-        label = str(spec)
-    elif model.spec is not None:
-        from ambdesign.io import excerpt, inside
-
-        spec_path = (p.parent / model.spec) if not Path(model.spec).is_absolute() else Path(model.spec)
-        label = model.spec
-        try:
-            outside = not inside(spec_path.resolve(), p.resolve().parent)
-        except (OSError, RuntimeError):
-            outside = True
-        if outside and not allow_data_outside:
-            problem(
-                ("spec",),
-                f"expected a spec inside the study file's folder, instead received {excerpt(model.spec)}, "
-                "which resolves outside it (pass --allow-data-outside, or --spec on the command line)",
-            )
-            raise SpecError(problems)
-    else:
-        from ambdesign.spec import bundled_spec_path
-
-        spec_path, label = bundled_spec_path(), "fan.yaml (bundled)"
-    spec_data = load_yaml_file(spec_path, display=label)
-    if model.overrides:
-        import copy
-
-        from ambdesign.spec.variants import set_path
-
-        data = copy.deepcopy(spec_data.data)
-        for key, value in model.overrides.items():
-            try:
-                set_path(data, key, value)
-            except SpecError as exc:
-                problem(("overrides", key), exc.problems[0].message.replace("--study: ", ""))
-        spec_data = Located(data, spec_data.positions, spec_data.key_positions, spec_data.file)
+    spec_path, label = locate_spec(
+        p, model.spec, spec=spec, allow_data_outside=allow_data_outside, problem=problem
+    )
+    if problems:
+        raise SpecError(problems)
+    spec_data = with_overrides(load_yaml_file(spec_path, display=label), model.overrides, problem)
     if problems:
         raise SpecError(problems)
     from ambdesign.spec import _build
@@ -418,6 +389,64 @@ def load_study(
         allow_data_outside=allow_data_outside,
         overrides=tuple((k, str(v)) for k, v in model.overrides.items()),
     )
+
+
+def locate_spec(
+    file: Path,
+    named: str | None,
+    *,
+    spec: str | Path | None,
+    allow_data_outside: bool,
+    problem: Callable[[Loc, str], None],
+    what: str = "study",
+) -> tuple[Path, str]:
+    """The design spec of a study (or design problem) file and how it is named in output.
+
+    ``spec`` (the command line) wins; else ``named`` (the file's ``spec:``, relative to
+    the file, which must lie inside the file's folder unless ``allow_data_outside``: a
+    file from someone else must not make ambdesign read, and quote, another file; the
+    refusal is reported through ``problem``); else the bundled fan.
+    """
+    if spec is not None:
+        return Path(spec), str(spec)
+    if named is not None:
+        from ambdesign.io import excerpt, inside
+
+        spec_path = (file.parent / named) if not Path(named).is_absolute() else Path(named)
+        try:
+            outside = not inside(spec_path.resolve(), file.resolve().parent)
+        except (OSError, RuntimeError):
+            outside = True
+        if outside and not allow_data_outside:
+            problem(
+                ("spec",),
+                f"expected a spec inside the {what} file's folder, instead "
+                f"received {excerpt(named)}, which resolves outside it (pass --allow-data-outside, "
+                "or --spec on the command line)",
+            )
+        return spec_path, named
+    from ambdesign.spec import bundled_spec_path
+
+    return bundled_spec_path(), "fan.yaml (bundled)"
+
+
+def with_overrides(
+    spec_data: Located, overrides: dict[str, Any], problem: Callable[[Loc, str], None]
+) -> Located:
+    """The spec's data with a file's fixed ``overrides`` (dotted path -> value as in the spec)."""
+    if not overrides:
+        return spec_data
+    import copy
+
+    from ambdesign.spec.variants import set_path
+
+    data = copy.deepcopy(spec_data.data)
+    for key, value in overrides.items():
+        try:
+            set_path(data, key, value)
+        except SpecError as exc:
+            problem(("overrides", key), exc.problems[0].message.replace("--study: ", ""))
+    return Located(data, spec_data.positions, spec_data.key_positions, spec_data.file)
 
 
 class _PathError(ValueError):
