@@ -18,7 +18,7 @@ import pytest
 PKG = Path(__file__).resolve().parents[1] / "src" / "ambdesign"
 
 #: consumers may use presentation and file-format libraries; everything else is model or calculator.
-CONSUMERS = ("cli/", "plots/", "spec/", "io.py", "report/", "study/")
+CONSUMERS = ("cli/", "plots/", "spec/", "io.py", "report/", "study/", "design/")
 FORBIDDEN = {"typer", "rich", "yaml", "pydantic", "matplotlib", "click"}
 
 
@@ -82,6 +82,7 @@ LAYERS: tuple[str, ...] = (
     "gates",
     "spec",
     "study",
+    "design",
     "plots",
     "report",
     "api",

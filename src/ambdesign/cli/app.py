@@ -28,6 +28,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "ambdesign.cli.simulate",
     "ambdesign.cli.report",
     "ambdesign.cli.study",
+    "ambdesign.cli.design",
 )
 
 app = typer.Typer(
