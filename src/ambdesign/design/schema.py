@@ -526,7 +526,7 @@ def load_problem(
             read_gates.append(_gate_values()[what])
     flush_cache()
     if problems:
-        raise SpecError(problems)
+        raise SpecError(sorted(problems, key=lambda x: (x.line or 0, x.column or 0)))
     name = model.algorithm.name or ("ga" if len(objectives) == 1 else "nsga2")
 
     from ambdesign.study.schema import Parameter, Study
@@ -622,7 +622,7 @@ def _loc_of(path: str, data: Any) -> Loc | None:
 def _variables(model: ProblemSpec, spec_data: Located, problem: Any) -> tuple[list[Variable], int]:
     """The searched variables (file order) and then the tied ones; how many are searched."""
     from ambdesign.study.schema import field_kind, resolve_path
-    from ambdesign.units import UnitError, to_si
+    from ambdesign.units import KINDS, UnitError, to_si
 
     searched: list[Variable] = []
     tied: list[tuple[int, VariableSpec, Loc, str, float]] = []
@@ -691,7 +691,10 @@ def _variables(model: ProblemSpec, spec_data: Located, problem: Any) -> tuple[li
                 continue
             low, high = read("low", v.low), read("high", v.high)
             if not high > low:
-                raise ValueError(f"high: expected a value above low ({low:g}), instead received {v.high!r}")
+                si = "" if kind in ("integer", "dimensionless") else f" {KINDS[kind].si}"
+                raise ValueError(
+                    f"high: expected a value above low ({low:g}{si}), instead received {v.high!r}"
+                )
             if v.scale == "log" and not low > 0:
                 raise ValueError(f"low: expected a value > 0 for scale: log, instead received {v.low!r}")
             searched.append(
