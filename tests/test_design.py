@@ -267,3 +267,34 @@ def test_same_seed_gives_byte_identical_json_in_process_and_on_a_local_cluster(t
             main(["-q", "design", str(problem), "--json", str(path), *extra])
         assert exc.value.code == 0
     assert a.read_bytes() == b.read_bytes()
+
+
+def test_check_suggest_offers_only_changes_that_check_passes(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    # the fan read at its fixed point fails only runup-amplitude; every line offered, pasted into
+    # the spec, must make check pass (checked here again, independently of the search)
+    from ambdesign.gates.verdict import run_check
+    from ambdesign.spec import bundled_spec_path, load_spec_text
+
+    src = bundled_spec_path()
+    at = "  damping_ratio: 0.02 "
+    text = src.read_text().replace(at, "  model: fixed-point\n" + at, 1)
+    spec = tmp_path / "fan.yaml"
+    spec.write_text(text)
+    for name in ("fan-frf.csv", "actuator-force.csv"):
+        (tmp_path / name).write_bytes((src.parent / name).read_bytes())
+    with pytest.raises(SystemExit) as exc:
+        main(["check", str(spec), "--suggest"])
+    assert exc.value.code == 1  # the spec itself still fails
+    out = capsys.readouterr().out
+    lines = [ln.strip() for ln in out.splitlines() if "suggested by `ambdesign check --suggest`" in ln]
+    assert 1 <= len(lines) <= 3
+    rel = [float(x.split()[-1].rstrip("%:")) for x in out.splitlines() if x.strip().startswith("line ")]
+    assert rel == sorted(rel, key=abs)
+    for line in lines:
+        key = line.split(":", 1)[0]
+        edited = "\n".join(
+            (ln[: len(ln) - len(ln.lstrip())] + line) if ln.strip().startswith(f"{key}:") else ln
+            for ln in text.splitlines()
+        )
+        design = load_spec_text(edited, file="pasted.yaml", base=tmp_path)
+        assert run_check(design, spec_label="pasted.yaml").passed, line

@@ -35,6 +35,7 @@ def check(
     specs: list[Path] = typer.Argument(
         None, help="Spec files (default: the bundled fan).", show_default=False
     ),
+    *,
     json_out: str = typer.Option(
         None, "--json", metavar="FILE", help="Write the verdict as JSON ('-' = stdout)."
     ),
@@ -43,6 +44,9 @@ def check(
     ),
     frf: Path = typer.Option(
         None, "--frf", metavar="CSV", help="Measured plant FRF overriding the spec's."
+    ),
+    suggest: bool = typer.Option(
+        False, "--suggest", help="For a failing spec: search one-value changes that pass (checked)."
     ),
     force: bool = FORCE_OPT,
 ) -> None:
@@ -92,6 +96,10 @@ def check(
         outcomes.append(outcome)
         if json_out != "-":
             _print_outcome(outcome)
+            if suggest and not outcome.passed and frf is None:
+                from ambdesign.cli.design import print_suggestions
+
+                print_suggestions(path, label, outcome)
         worst = max(worst, 0 if outcome.passed else 1)
 
     from ambdesign.io import write_json, write_text

@@ -254,3 +254,34 @@ def _objective(x: float, unit: str, source: str) -> str:
     if source == "gate-margin":
         return margin_text(x)
     return display(x, unit or "1")
+
+
+def print_suggestions(path: Path | None, label: str, outcome: object) -> None:
+    """``check --suggest``: the verified one-value changes, as spec lines to paste."""
+    import time
+
+    from rich.markup import escape
+
+    from ambdesign.cli.common import default_spec_path
+    from ambdesign.design.suggest import suggest
+
+    spec_path = path if path is not None else default_spec_path()
+    failing = [g.id for g in getattr(outcome, "gates", ()) if g.blocking]
+    t0 = time.perf_counter()
+    found = suggest(spec_path, label=label, spec_text=spec_path.read_text(encoding="utf-8"), failing=failing,
+                    allow_data_outside=STATE.allow_data_outside)
+    took = time.perf_counter() - t0
+    con = console()
+    if not found:
+        con.print(
+            f"suggest: no single change of the values {escape(', '.join(failing))} depend on makes every "
+            f"error gate pass (searched x0.25 to x4 each, {took:.1f} s); `ambdesign design` searches several "
+            "at once (docs/design.md)",
+            soft_wrap=True,
+        )
+        return
+    con.print(f"suggest: {len(found)} change{'s' if len(found) != 1 else ''} each making every error gate "
+              f"pass (each checked; {took:.1f} s), the smallest first; paste one line into {escape(label)}:")
+    for s in found:
+        con.print(f"  [dim]line {s.line}, {escape(s.path)} {s.relative:+.1%}:[/dim]", soft_wrap=True)
+        con.print(f"  {escape(s.text.strip())}", soft_wrap=True, highlight=False)
