@@ -159,9 +159,9 @@ def suggest(
         how = "suggested by `ambdesign check --suggest`"
         # three significant digits, rounded away from the spec's value, when check still passes
         unit = _unit_factor(problem, v)
-        shown = new / unit
-        step = 10.0 ** (np.floor(np.log10(shown)) - 2)
-        rounded = float((np.ceil if new > v.nominal else np.floor)(shown / step) * step) * unit
+        in_unit = new / unit
+        step = 10.0 ** (np.floor(np.log10(in_unit)) - 2)
+        rounded = float((np.ceil if new > v.nominal else np.floor)(in_unit / step) * step) * unit
         text = edited_spec(problem, np.array([rounded]), how)
         if rounded > 0 and verify(problem, text).passed:
             new = rounded
