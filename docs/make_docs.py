@@ -236,7 +236,52 @@ def json_page() -> str:
         if isinstance(ret, type) and dataclasses.is_dataclass(ret):
             out.extend([f"`{ret.__name__}`:", "", "```text", _attributes(ret), "```", ""])
     out.extend(study_json_section())
+    out.extend(design_json_section())
     return "\n".join(out).rstrip() + "\n"
+
+
+def design_json_section() -> list[str]:
+    """The JSON of ``ambdesign design --json`` (docs/design.md)."""
+    return [
+        "## The JSON of `ambdesign design`",
+        "",
+        "`ambdesign design PROBLEM.yaml --json FILE` writes one object (docs/design.md). The same",
+        "problem file and seed give byte-identical JSON in-process and on any Dask cluster. Values",
+        "are SI; a value that does not exist is null.",
+        "",
+        "| key | meaning |",
+        "|---|---|",
+        "| `ambdesign` | version of ambdesign that wrote it |",
+        "| `problem`, `spec` | the problem file and the spec as named |",
+        "| `algorithm` | `{name, population, generations}` (`ga`, `de` or `nsga2`) |",
+        "| `seed` | the optimiser's seed |",
+        "| `feasible` | true when a candidate met every constraint and `check` on its written spec agrees |",
+        "| `evaluations`, `invalid` | candidates evaluated, and how many of them were invalid specs |",
+        "| `variables` | list of `{path, unit, nominal, low, high, scale, integer}`, `{..., choices}` "
+        "or `{..., tie: {field, factor, offset}}` (tied fields and the fixed fields they read last) |",
+        "| `objectives` | list of `{label, sense, unit}` |",
+        "| `constraints` | the constraint columns: gate ids, then `target:<quantity>` |",
+        "| `best` | candidate object of the chosen design (the closest one when none is feasible), plus "
+        "`gates` (every gate of `check` on the written spec: `{id, status, value, limit, margin, unit, "
+        "severity}`) and `check_passed` (check's verdict on it) |",
+        "| `front` | several objectives: the feasible non-dominated candidates, by the first objective |",
+        "| `unpassed` | constraint columns that no candidate satisfied |",
+        "| `convergence` | per generation: `{generation, evaluations, feasible, best, least_violation}` |",
+        "",
+        "### Candidate object",
+        "",
+        "```text",
+        "index        : int    position among every candidate evaluated (the --table row)",
+        "generation   : int    the generation that evaluated it (1 = the random start)",
+        "values       : {path: float}   every variable's value [SI], tied fields included",
+        "objectives   : {label: float}  each objective as read [its unit; a margin is a fraction]",
+        "feasible     : bool   every constraint G <= 0",
+        "binding      : [str]  constraint gates within 1 % of their limit (or failing)",
+        "constraints  : {name: float}   G of each constraint (<= 0 met; the gate's relative margin",
+        "                      with the sign flipped, less any extra margin; 1e6: no evidence)",
+        "```",
+        "",
+    ]
 
 
 def study_json_section() -> list[str]:

@@ -194,9 +194,9 @@ def _print(result: DesignResult) -> None:
     )
     t.add_column("", no_wrap=True)
     for v in p.variables[: p.searched]:
-        t.add_column(escape(v.path), justify="right", overflow="fold")
+        t.add_column(escape(_short(v.path)), justify="right", overflow="fold")
     for o in p.objectives:
-        t.add_column(f"{o.sense} {escape(o.label)}", justify="right", overflow="fold")
+        t.add_column(f"{o.sense} {escape(_short(o.label))}", justify="right", overflow="fold")
     t.add_column("binding gates", overflow="fold")
     if len(rows) > 20:  # an even sample of the front, the chosen design among it
         import numpy as np
@@ -244,6 +244,14 @@ def _print(result: DesignResult) -> None:
         ),
         soft_wrap=True,
     )
+
+
+def _short(path: str) -> str:
+    """A column title: ``passive_bearings[II].stated.radial_stiffness`` -> ``II radial_stiffness``."""
+    import re
+
+    m = re.match(r"^passive_bearings\[([^\]]+)\]\.(?:stated\.)?(.+)$", path)
+    return f"{m.group(1)} {m.group(2)}" if m else path
 
 
 def _objective(x: float, unit: str, source: str) -> str:
