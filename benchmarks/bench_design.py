@@ -1,0 +1,109 @@
+"""Design-synthesis timings: candidates per second, batched, against a loop of checks; optimiser vs random.
+
+Rows (seconds, one run each; the machine has 2 cores shared with others):
+
+- the candidates of ``configs/fan-pass.design.yaml`` (five stated values of the
+  bundled fan, every error gate but the time-domain ones) evaluated as
+  populations of ``--population`` through ``ambdesign.design.evaluate``
+  (study chunks, analyses batched): candidates per second;
+- the same candidates as a Python loop of in-process checks (the spec text
+  written with the values, loaded, ``run_check`` restricted to the same
+  gates), over the first ``--loop``: the obvious way, timed in the same run,
+  and the ratio (target >= 50x);
+- the same loop with every gate (``check`` as a user runs it, lift-off
+  simulation included) for scale;
+- the optimiser's best (GA, the problem's seed) against the best of random
+  search over the same number of evaluations (uniform in the same genes):
+  the optimiser must be better.
+
+Run: ``python benchmarks/bench_design.py [--population 64] [--loop 10] [--fixed-point]
+[--no-optimise]`` (``--fixed-point``: the rotor read at its fixed point, the study's reading,
+with the bundled spec from this folder's ``fan.yaml``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+PROBLEM = ROOT / "configs" / "fan-pass.design.yaml"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--population", type=int, default=64)
+    ap.add_argument("--loop", type=int, default=10)
+    ap.add_argument("--fixed-point", action="store_true", help="Read the rotor at its fixed point.")
+    ap.add_argument("--no-optimise", action="store_true", help="Only the evaluation rows.")
+    args = ap.parse_args()
+
+    from ambdesign.design.evaluate import backend, complete, evaluate
+    from ambdesign.design.optimise import choose, decode, genes_bounds
+    from ambdesign.design.outputs import edited_spec, run_design
+    from ambdesign.design.schema import load_problem
+    from ambdesign.gates.verdict import run_check
+    from ambdesign.spec import load_spec_text
+
+    path = PROBLEM
+    if args.fixed_point:
+        import tempfile
+
+        folder = Path(tempfile.mkdtemp())
+        path = folder / PROBLEM.name
+        text = PROBLEM.read_text().replace("spec: fan.yaml\n", "overrides: {rotor.model: fixed-point}\n")
+        path.write_text(text)
+    problem = load_problem(path)
+    lo, hi, _ = genes_bounds(problem)
+    rng = np.random.default_rng(0)
+    genes = lo + (hi - lo) * rng.random((args.population, len(lo)))
+    values = complete(problem, decode(problem, genes))
+    with backend() as b:
+        evaluate(problem, values[:2], b)  # imports and first-use caches out of the timing
+        t0 = time.perf_counter()
+        ev = evaluate(problem, values, b)
+        batched = time.perf_counter() - t0
+    per = batched / len(values)
+    print(f"batched: {len(values)} candidates in {batched:.2f} s = {1 / per:.1f} candidates/s "
+          f"({per * 1e3:.2f} ms each; {int(ev.feasible.sum())} feasible)")
+
+    only = set(problem.constraint_gates)
+    base = problem.spec_path.resolve().parent
+    for label, gates in (("the same gates", only), ("every gate (check as run)", None)):
+        t0 = time.perf_counter()
+        for i in range(args.loop):
+            text = edited_spec(problem, values[i], "bench")
+            design = load_spec_text(text, file="bench.yaml", base=base)
+            run_check(design, spec_label="bench.yaml", only=gates)
+        loop = (time.perf_counter() - t0) / args.loop
+        print(f"loop of checks, {label}: {loop * 1e3:.1f} ms each ({args.loop} candidates); "
+              f"batched is {loop / per:.0f}x faster")
+
+    if args.no_optimise:
+        return
+    with backend() as b:
+        t0 = time.perf_counter()
+        r = run_design(problem, b)
+        took = time.perf_counter() - t0
+    ev = r.evaluated
+    n = len(ev.errors)
+    best = float(ev.objectives[r.choice.best, 0]) if r.feasible else float("nan")
+    print(f"optimiser ({problem.algorithm}, seed {problem.seed}): {n} evaluations in {took:.1f} s, "
+          f"best {best:.1f} (feasible {r.feasible})")
+    rnd = dataclasses.replace(problem)
+    genes = lo + (hi - lo) * np.random.default_rng(problem.seed).random((n, len(lo)))
+    with backend() as b:
+        rev = evaluate(rnd, complete(rnd, decode(rnd, genes)), b)
+    c = choose(rnd, rev)
+    rbest = float(rev.objectives[c.best, 0]) if c.feasible else float("nan")
+    print(f"random search, {n} evaluations: best {rbest:.1f} (feasible {c.feasible}, "
+          f"{int(rev.feasible.sum())} feasible candidates); optimiser "
+          f"{'better' if best < rbest else 'NOT better'} by {(rbest - best) / rbest:+.2%}")
+
+
+if __name__ == "__main__":
+    main()
