@@ -206,7 +206,10 @@ def _print(result: DesignResult) -> None:
     for r in rows:
         cells = ["[bold]>[/bold]" if r == i else ""]
         cells += [
-            display(float(ev.values[r, j]), v.unit or "1") for j, v in enumerate(p.variables[: p.searched])
+            str(int(ev.values[r, j]))
+            if v.kind == "integer"
+            else display(float(ev.values[r, j]), v.unit or "1")
+            for j, v in enumerate(p.variables[: p.searched])
         ]
         cells += [
             _objective(float(ev.objectives[r, k]), o.unit, o.source) for k, o in enumerate(p.objectives)
@@ -223,9 +226,7 @@ def _print(result: DesignResult) -> None:
     if not result.feasible:
         unpassed = [names[j] for j in result.choice.unpassed]
         closest = ", ".join(
-            f"{names[k]} {margin_text(-float(ev.constraints[i, k]))}"
-            for k in range(len(names))
-            if ev.constraints[i, k] > 0
+            _violated(result, k, names[k]) for k in range(len(names)) if ev.constraints[i, k] > 0
         )
         con.print(
             "[bold red]no feasible design[/bold red]: "
@@ -244,6 +245,24 @@ def _print(result: DesignResult) -> None:
         ),
         soft_wrap=True,
     )
+
+
+def _violated(result: DesignResult, k: int, name: str) -> str:
+    """How the closest candidate misses constraint ``k``: a gate's margin, or a target's value."""
+    import math
+
+    p = result.problem
+    ev = result.evaluated
+    i = result.choice.best
+    n = len(p.constraint_gates)
+    if k < n:
+        g = float(ev.constraints[i, k])
+        return f"{name} (no margin: not run or no value)" if g >= 1e6 else f"{name} {margin_text(-g)}"
+    t = p.targets[k - n]
+    q = float(ev.quantities[i, p.quantities.index(t.quantity)])
+    unit = t.unit or "1"
+    got = display(q, unit) if math.isfinite(q) else "no value"
+    return f"{t.quantity} {got} against {display(t.value, unit)} +- {display(t.tolerance, unit)}"
 
 
 def _short(path: str) -> str:
@@ -276,8 +295,13 @@ def print_suggestions(path: Path | None, label: str, outcome: object) -> None:
     spec_path = path if path is not None else default_spec_path()
     failing = [g.id for g in getattr(outcome, "gates", ()) if g.blocking]
     t0 = time.perf_counter()
-    found = suggest(spec_path, label=label, spec_text=spec_path.read_text(encoding="utf-8"), failing=failing,
-                    allow_data_outside=STATE.allow_data_outside)
+    found = suggest(
+        spec_path,
+        label=label,
+        spec_text=spec_path.read_text(encoding="utf-8"),
+        failing=failing,
+        allow_data_outside=STATE.allow_data_outside,
+    )
     took = time.perf_counter() - t0
     con = console()
     if not found:
@@ -288,8 +312,10 @@ def print_suggestions(path: Path | None, label: str, outcome: object) -> None:
             soft_wrap=True,
         )
         return
-    con.print(f"suggest: {len(found)} change{'s' if len(found) != 1 else ''} each making every error gate "
-              f"pass (each checked; {took:.1f} s), the smallest first; paste one line into {escape(label)}:")
+    con.print(
+        f"suggest: {len(found)} change{'s' if len(found) != 1 else ''} each making every error gate "
+        f"pass (each checked; {took:.1f} s), the smallest first; paste one line into {escape(label)}:"
+    )
     for s in found:
         con.print(f"  [dim]line {s.line}, {escape(s.path)} {s.relative:+.1%}:[/dim]", soft_wrap=True)
         con.print(f"  {escape(s.text.strip())}", soft_wrap=True, highlight=False)
