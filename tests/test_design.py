@@ -298,3 +298,48 @@ def test_check_suggest_offers_only_changes_that_check_passes(tmp_path: Path, cap
         )
         design = load_spec_text(edited, file="pasted.yaml", base=tmp_path)
         assert run_check(design, spec_label="pasted.yaml").passed, line
+
+
+RING = """
+variables:
+  - {path: "passive_bearings[I].rotor_rings[0].outer_radius", low: 10 mm, high: 16 mm}
+  - path: "passive_bearings[I].stator_rings[0].outer_radius"
+    tie: "passive_bearings[I].rotor_rings[0].outer_radius"
+objectives:
+  - {minimize: magnet_volume}
+constraints:
+  gates: []
+  targets:
+    - {quantity: "passive_bearings[I].geometry.radial_stiffness", value: 8000 N/m, tolerance: 1 %}
+algorithm: {population: 12, generations: 12}
+seed: 2
+"""
+
+
+def test_a_target_is_met_by_the_rings_and_check_reads_the_same_rings(tmp_path: Path) -> None:
+    # bearing I's rings were solved for 8,000 N/m at r_o = 12.941 mm (the bundled spec's comment);
+    # the least magnet meeting 8,000 N/m +- 1 % is the smallest radius whose stiffness is 7,920 N/m
+    from ambdesign.magnets.rings import compute_bearing
+    from ambdesign.spec import load_spec_text
+
+    problem = load_problem(_problem(tmp_path, RING))
+    with backend() as b:
+        r = run_design(problem, b)
+    assert r.feasible
+    ev = r.evaluated
+    i = r.choice.best
+    k = ev.quantities[i, problem.quantities.index("passive_bearings[I].geometry.radial_stiffness")]
+    assert 7920.0 <= k <= 8080.0
+    assert k < 7920.0 * 1.005  # at the band's lower edge: less magnet is less stiffness
+    assert 12.0e-3 < ev.values[i, 0] < 12.941e-3
+    # the rings of the written spec give the same stiffness, computed again from the spec
+    design = load_spec_text(r.spec_text, file="best.yaml", base=problem.spec_path.parent)
+    assert compute_bearing(design.passive_bearings[0]).radial_stiffness == k
+
+
+def test_a_spec_outside_the_problem_folder_is_refused(tmp_path: Path) -> None:
+    (tmp_path / "inner").mkdir()
+    p = _problem(tmp_path / "inner", KR.replace("overrides:", "spec: ../fan.yaml\noverrides:"))
+    with pytest.raises(SpecError) as info:
+        load_problem(p)
+    assert "expected a spec inside the problem file's folder" in str(info.value.problems[0])
