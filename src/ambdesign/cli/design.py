@@ -158,7 +158,9 @@ def _write_spec(result: DesignResult, out: Path, *, force: bool) -> None:
     folder = out.parent if str(out.parent) else Path(".")
     base = p.spec_path.resolve().parent
     data = p.study.spec_data.data.get("measured") or {}
-    names = [str(data[k]) for k in ("frf", "actuator_force") if isinstance(data.get(k), str)]
+    entries = [data.get(k) for k in ("frf", "actuator_force")]  # a file name, or a mapping {file: ...}
+    named = [e.get("file") if isinstance(e, dict) else e for e in entries]
+    names = [str(n) for n in named if isinstance(n, str)]
     copies = {n: base / n for n in names if folder.resolve() != base and not Path(n).is_absolute()}
     copies = {n: src for n, src in copies.items() if "/" not in n and src.is_file()}
     if not copies:
