@@ -253,6 +253,8 @@ def verify(problem: Problem, text: str) -> Verified:
 def _clears(gate: Any, extra: float) -> bool:
     if extra == 0.0:
         return True
+    if gate.value is None or gate.limit is None:  # a quantity that does not exist clears no margin
+        return False
     return bool(gate.value >= gate.limit + extra if gate.sense == "min" else gate.value <= gate.limit - extra)
 
 
@@ -371,8 +373,10 @@ def constraint_names(problem: Problem) -> list[str]:
     return [*problem.constraint_gates, *(f"target:{t.quantity}" for t in problem.targets)]
 
 
-def _num(x: float) -> float | None:
+def _num(x: float | None) -> float | None:
     """A finite float, or None (JSON null) for a value that does not exist."""
+    if x is None:
+        return None
     x = float(x)
     return x if math.isfinite(x) else None
 
