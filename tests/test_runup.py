@@ -67,19 +67,25 @@ def test_undamped_tilt_response_resonates_at_the_forward_crossing(fan_fixed: Des
 def test_unbalance_analysis_and_gate_for_the_fan(fan_fixed: Design) -> None:
     res = Results(fan_fixed)
     u = res["unbalance"]
-    assert u.plane_names == ("active", "CG")
+    # the spec's clearances: bearing II's radial air gap at both ends of its stacks' overlap
+    assert u.plane_names == ("II bottom", "II top")
     # one transient band, around the forward tilt critical speed (3,201 rpm)
     (band,) = u.excluded
     assert band[0] < 3201 / RPM < band[1]
     assert u.worst == pytest.approx(u.at_rated)
-    assert u.at_rated == pytest.approx(248.2e-6, rel=1e-3)
+    # at rated speed: |U_r + z U_phi| of the steady response at each plane's height
+    U = unbalance.steady_response(model_of(fan_fixed), np.array([fan_fixed.rotor.rated_speed]))[0]
+    np.testing.assert_allclose(
+        u.rated_displacement, np.abs(U[0] + np.array(u.plane_z) * U[1]), rtol=1e-12
+    )
+    assert u.at_rated == u.rated_displacement.max()
     (g,) = evaluate(fan_fixed, res, only={"unbalance-amplitude"})
     assert g.passed
-    assert g.limit == fan_fixed.rotor.vibration_limit
+    assert g.limit == pytest.approx(0.25e-3)  # half the paper's 0.5 mm gap (sec. 2)
 
 
 def test_unbalance_gate_fails_when_the_limit_shrinks(fan_fixed: Design) -> None:
-    d = with_rotor(fan_fixed, vibration_limit=0.2e-3)
+    d = with_rotor(fan_fixed, vibration_limit=0.1e-3)  # planes' limits 0.1 / 0.5 of 0.5 mm: 100 um < 116 um
     (g,) = evaluate(d, Results(d), only={"unbalance-amplitude"})
     assert not g.passed
 
@@ -90,7 +96,7 @@ def test_plot_unbalance_draws_the_planes(fan_fixed: Design) -> None:
     u = Results(fan_fixed)["unbalance"]
     ax = plot_unbalance(u).axes[0]
     lines = {ln.get_label(): ln for ln in ax.get_lines()}
-    np.testing.assert_allclose(lines["plane CG (z = 22 mm)"].get_ydata(), u.displacement[:, 1] * 1e6)
+    np.testing.assert_allclose(lines["plane II top (z = 28.1 mm)"].get_ydata(), u.displacement[:, 1] * 1e6)
     np.testing.assert_allclose(lines["limit 250 um"].get_ydata(), [250.0, 250.0])
 
 
@@ -109,7 +115,9 @@ def test_constant_speed_reproduces_the_steady_response(fan_fixed: Design, rpm: f
 
 
 def _rk45_peak(design: Design, alpha: float) -> tuple[float, float]:
-    """Reference: the real 4-DOF equations with the alpha G q term, scipy's RK45, dense sampling."""
+    """Reference: the real 4-DOF equations with the alpha G q term, scipy's RK45, dense sampling.
+
+    Peaks of the radial displacement at the model's two clearance planes."""
     from scipy.integrate import solve_ivp
 
     model = model_of(design)
@@ -120,8 +128,11 @@ def _rk45_peak(design: Design, alpha: float) -> tuple[float, float]:
     t = np.linspace(0, t_end, 40_000)
     sol = solve_ivp(rhs, (0, t_end), np.zeros(8), t_eval=t, rtol=1e-9, atol=1e-13, method="RK45")
     x, y, tx, ty = sol.y[:4]
-    cg = np.abs(x + 1j * y + r.cg_to_pivot * (ty - 1j * tx))
-    return float(np.abs(x + 1j * y).max()), float(cg.max())
+    z0, z1 = (p.z for p in model.planes)
+    return (
+        float(np.abs(x + 1j * y + z0 * (ty - 1j * tx)).max()),
+        float(np.abs(x + 1j * y + z1 * (ty - 1j * tx)).max()),
+    )
 
 
 @pytest.mark.slow
@@ -218,14 +229,14 @@ def test_runup_analysis_and_gate_for_the_fan(fan_fixed: Design) -> None:
     res = Results(fan_fixed)
     r = res["runup"]
     assert r.acceleration == fan_fixed.runup.acceleration
-    assert r.limit == fan_fixed.rotor.bearing_gap
-    assert r.peak_plane == "CG"
+    assert r.limit == pytest.approx(0.5e-3)  # bearing II's radial air gap, the paper's 0.5 mm
+    assert r.peak_plane == "II top"  # the higher end: the tilt's lever arm is longer there
     # past the 3,201 rpm forward tilt resonance: the peak lags the crossing in a fast sweep
     assert 3201 < r.peak_speed * RPM < 4000
     (g,) = evaluate(fan_fixed, res, only={"runup-amplitude"})
     assert g.value == r.peak_displacement
     assert g.passed == (r.acceleration >= r.minimum.acceleration)
-    assert g.passed  # the bundled 700 rad/s^2 is above the ~607 rad/s^2 minimum
+    assert not g.passed  # the bundled 700 rad/s^2 is below the ~1,400 rad/s^2 minimum at bearing II
     json.dumps(r.to_dict())
     # a slow run-up (100 rad/s^2) peaks closer to the resonance, higher, and fails the gate
     slow = dataclasses.replace(fan_fixed, runup=RunUp(acceleration=100.0))
@@ -264,7 +275,7 @@ def test_no_runup_section_fails_the_gate_when_a_resonance_is_passed(fan_fixed: D
 def test_cli_runup(tmp_path: Path, fan_fixed_path: Path) -> None:
     runner = CliRunner()
     res = runner.invoke(app, ["runup", str(fan_fixed_path), "--plot", str(tmp_path / "r.png")])
-    assert res.exit_code == 0, res.output  # the bundled fan's run-up rate clears the minimum
+    assert res.exit_code == 1, res.output  # the bundled 700 rad/s^2 is below the ~1,400 rad/s^2 minimum
     assert "minimum acceleration" in res.output
     assert (tmp_path / "r.png").stat().st_size > 10_000
     res = runner.invoke(app, ["runup", str(fan_fixed_path), "--acceleration", "100", "--json", "-"])
@@ -292,5 +303,5 @@ def test_plot_runup_draws_the_envelope(fan_fixed: Design) -> None:
     r = Results(fan_fixed)["runup"]
     ax = plot_runup(r).axes[0]
     lines = {ln.get_label(): ln for ln in ax.get_lines()}
-    np.testing.assert_allclose(lines["plane CG"].get_ydata(), r.displacement[:, 1] * 1e6)
+    np.testing.assert_allclose(lines["plane II top"].get_ydata(), r.displacement[:, 1] * 1e6)
     assert ax.get_xlabel() == "time [s]"

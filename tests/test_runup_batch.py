@@ -16,12 +16,12 @@ import pytest
 
 from ambdesign.analyses import BATCHED, Results, compute_batch
 from ambdesign.magnets.bearings import totals
-from ambdesign.model import Design, RunUp
+from ambdesign.model import Clearance, Design, RunUp
 from ambdesign.rotor import ramp, runup, runup_search, unbalance
 from ambdesign.rotor.rigid import assemble, eig_blocks
 
 
-def _rotor(design: Design, **kw: float) -> Design:
+def _rotor(design: Design, **kw: object) -> Design:
     return dataclasses.replace(design, rotor=dataclasses.replace(design.rotor, **kw))
 
 
@@ -45,7 +45,18 @@ def _variants(fan_fixed: Design) -> list[Design]:
         dataclasses.replace(fan_fixed, runup=None),  # no acceleration: the search only
         _stated(fan_fixed, 0, tilt_stiffness=120.0),  # no crossing below rated: quasi-static passes
         _stated(fan_fixed, 0, tilt_stiffness=-1.38),  # total tilt 0.02 N m/rad < m g L: statically unstable
-        dataclasses.replace(fan_fixed, passive_bearings=positioned),  # free rotor: coupled, three planes
+        # free rotor: coupled, three clearance planes of different limits
+        dataclasses.replace(
+            _rotor(
+                fan_fixed,
+                clearances=(
+                    Clearance("I", 0.0, 0.5e-3),
+                    Clearance("II", 0.01, 0.4e-3, 0.15e-3),
+                    Clearance("tips", 0.04, 1e-3),
+                ),
+            ),
+            passive_bearings=positioned,
+        ),
         _rotor(fan_fixed, mass=0.195, rated_speed=400.0),
     ]
 

@@ -138,7 +138,8 @@ def test_the_fans_rings_make_it_statically_unstable(fan_design: Design) -> None:
     g = gates["static-stability"]
     assert g.blocking
     assert "coupling" in g.explanation
-    assert "Fix: add at least" in g.explanation
+    assert "Fix (checked: applied to a copy of the design, static-stability passes" in g.explanation
+    assert "move bearing I's plane by +12.5 mm" in g.explanation
     assert "Spinning does not rescue it" in g.explanation
     for gid in ("unbalance-amplitude", "runup-amplitude", "critical-speed-separation", "tilt-crossing-free"):
         assert not gates[gid].passed
@@ -213,7 +214,9 @@ def test_fixed_point_tilt_below_mgl_names_the_cause_and_the_tilt_fix(fan_fixed: 
     assert not s.stable
     assert s.cause == "k_t < m g L"
     (g,) = evaluate(d, Results(d), only={"static-stability"})
-    assert "add at least 1 N m/rad of tilting stiffness about O" in g.explanation
+    # K_t = -1 N m/rad: the least tilt stiffness to add is 1 N m/rad, printed 1 % above and rounded up
+    assert "stated tilt stiffness about O by 1.01 N m/rad" in g.explanation
+    assert "(the least is 1 N m/rad)" in g.explanation
     assert "Assumed: fixed-point model" in g.explanation
 
 

@@ -26,6 +26,30 @@ Severity = Literal["error", "warning"]
 
 
 @dataclass(frozen=True)
+class Clearance:
+    """A plane where the rotor can touch: a radial gap that a radial orbit closes.
+
+    Attributes
+    ----------
+    name : str
+        Name used in tables and explanations (e.g. ``"II"``, ``"blade tips"``).
+    z : float
+        Height of the plane above the pivot O [m].
+    radial : float
+        Radial clearance at that plane [m]: the run-up may reach it, not pass it.
+    limit : float or None
+        Steady vibration limit at the plane [m]; None: the fraction of the
+        clearance the rotor's ``vibration_limit`` is of its ``bearing_gap``
+        (half, as in the paper's sec. 2).
+    """
+
+    name: str
+    z: float
+    radial: float
+    limit: float | None = None
+
+
+@dataclass(frozen=True)
 class Rotor:
     """The rigid rotor.
 
@@ -57,6 +81,10 @@ class Rotor:
         Rotor model (``ambdesign.rotor.rigid``): ``auto`` takes the free rigid
         rotor whenever every bearing plane is known (stated positions or ring
         geometry), else the paper's fixed-point model.
+    clearances : tuple of Clearance or None
+        Where the rotor can touch (``rotor.clearances``); None: the defaults of
+        :func:`ambdesign.rotor.clearance.clearances` (the radial air gaps of
+        concentric ring stacks, ``bearing_gap`` at the other bearings' planes).
     """
 
     mass: float
@@ -70,6 +98,7 @@ class Rotor:
     balance_grade: float | None = None
     damping_ratio: float = 0.0
     model: Literal["auto", "fixed-point", "free"] = "auto"
+    clearances: tuple[Clearance, ...] | None = None
 
 
 @dataclass(frozen=True)

@@ -18,6 +18,18 @@ rotor:
   rated_speed: 4000 rpm            # abstract and sec. 2
   bearing_gap: 0.5 mm              # sec. 2, "0.25 mm (which equals half of the bearing gap)"
   vibration_limit: 0.25 mm         # sec. 2, half of the bearing gap
+  clearances:                      # where the rotor can touch (docs/rotor.md, "Clearance planes")
+    # Bearing II's radial air gap between its concentric stacks (Fig. 6): the paper's 0.5 mm
+    # bearing gap (sec. 2), at both ends of the stacks' axial overlap, the housing stack's foot and
+    # top (22.065 mm and 3 x 2 mm above; the orbit |x_O + z theta| is largest at one end). Steady
+    # limit: half of it, 0.25 mm (sec. 2). Bearing I's rings face each other axially (Fig. 5):
+    # moving radially they touch nothing, so they add no clearance. Bearing II's ring geometry below
+    # (chosen for Table 1) has a 1.031 mm gap, not the paper's 0.5 mm: with a 0.5 mm gap (housing
+    # radii 15.5-17.5 mm) the same rings give 85,900 N/m and 4.38 N*m/rad, not Table 1's 38,000 and
+    # 1.4, so the geometry does not reproduce Table 1 at the paper's gap (docs/passive.md). These
+    # planes state the paper's gap; the rings would default to their own 1.031 mm.
+    - {name: II bottom, z: 22.065 mm, radial: 0.5 mm}   # sec. 2 gap; z: housing stack foot
+    - {name: II top, z: 28.065 mm, radial: 0.5 mm}      # sec. 2 gap; z: housing stack top
   damping_ratio: 0.02              # assumed: the paper gives no damping (air-borne rotor, eddy
                                    # currents in the magnets); needed for finite resonance amplitudes
   # model: the free rigid rotor (translation and tilt coupled) is the default whenever every

@@ -9,14 +9,16 @@
   the operating range. Backward crossings count too (conservative: an
   isotropic rotor's unbalance does not drive them, but support anisotropy or
   a rub does).
-- ``unbalance-amplitude``: the steady unbalance response at the checked
-  planes stays within ``Rotor.vibration_limit`` at rated speed and over the
-  operating range outside the transient resonances the run-up passes
-  (:func:`ambdesign.rotor.unbalance.transient_bands`).
+- ``unbalance-amplitude``: the steady unbalance orbit at every clearance
+  plane (:mod:`ambdesign.rotor.clearance`) stays within that plane's limit at
+  rated speed and over the operating range outside the transient resonances
+  the run-up passes (:func:`ambdesign.rotor.unbalance.transient_bands`). The
+  value is the binding plane's orbit, the plane where orbit / limit is
+  largest, and the limit is that plane's.
 - ``runup-amplitude``: with the spec's run-up acceleration the peak during
-  the run-up and the dwell at rated speed stays within the run-up limit
-  (default the radial bearing gap: no contact, the paper's criterion for an
-  accepted resonance; see :func:`ambdesign.rotor.runup.runup_limit`). This is the
+  the run-up and the dwell at rated speed stays within each plane's radial
+  clearance (no contact, the paper's criterion for an accepted resonance;
+  see :func:`ambdesign.rotor.runup.runup_limits`), binding plane as above. This is the
   gate that checks the paper's "as long as the rotor accelerates fast
   enough" when the crossing-free tilt gate is relaxed.
 
@@ -136,6 +138,13 @@ def critical_speed_separation(design: Design, results: Any) -> Measure:
     return Measure(worst.margin, worst.required_margin, f"{text} ({c.assembly} model).{assumption(results)}")
 
 
+def _planes_text(names: tuple[str, ...], orbits: Any, limits: Any) -> str:
+    """``II bottom 116 of 516 um, II top 109 of 516 um``: every clearance plane's orbit against its limit."""
+    return ", ".join(
+        f"{n} {_um(float(x))} of {_um(float(lim))}" for n, x, lim in zip(names, orbits, limits, strict=True)
+    )
+
+
 @gate(
     "unbalance-amplitude",
     title="Steady unbalance amplitude within the vibration limit",
@@ -143,20 +152,25 @@ def critical_speed_separation(design: Design, results: Any) -> Measure:
     sense="max",
 )
 def unbalance_amplitude(design: Design, results: Any) -> Measure:
+    """Steady orbit at every clearance plane against that plane's limit; the binding plane is reported."""
     limit = design.rotor.vibration_limit
     bad = unstable(results, limit, "steady unbalance amplitude")
     if bad is not None:
         return bad
     u = results["unbalance"]
-    lim = limit_of(design, "unbalance-amplitude", limit)
+    lim = u.limit  # the binding plane's (the spec's gate limit at every plane when it sets one)
     bands = ", ".join(f"{a * _RPM:,.0f}-{b * _RPM:,.0f} rpm" for a, b in u.excluded)
     skip = f"; transient resonance band(s) {bands} left to the run-up gate" if bands else ""
-    where = f"at plane {u.worst_plane} at {_rpm(u.worst_speed)} ({_um(u.at_rated)} at rated speed){skip}"
+    planes = _planes_text(u.plane_names, u.plane_worst, u.plane_limits)
+    where = (
+        f"at clearance {u.worst_plane} at {_rpm(u.worst_speed)} ({_um(u.at_rated)} there at rated speed; "
+        f"every plane: {planes}){skip}"
+    )
     if u.worst <= lim:
-        text = f"Largest steady amplitude {_um(u.worst)} {where}, within {_um(lim)}."
+        text = f"Binding orbit {_um(u.worst)} {where}, within {_um(lim)}."
     else:
-        text = f"Steady amplitude {_um(u.worst)} exceeds {_um(lim)} by {_um(u.worst - lim)} {where}."
-    return Measure(u.worst, limit, text + assumption(results))
+        text = f"Steady orbit {_um(u.worst)} exceeds {_um(lim)} by {_um(u.worst - lim)} {where}."
+    return Measure(u.worst, lim, text + assumption(results))
 
 
 @gate(
@@ -166,6 +180,7 @@ def unbalance_amplitude(design: Design, results: Any) -> Measure:
     sense="max",
 )
 def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
+    """Run-up peak at every clearance plane against its clearance; the binding plane is reported."""
     r = results["runup"]
     if not r.stable:
         if r.acceleration is None and not design.runup:
@@ -176,8 +191,9 @@ def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
     def need() -> str:
         if not math.isfinite(m.acceleration):
             return "no acceleration in the search range keeps it"
-        return f"needs >= {m.acceleration:,.0f} rad/s^2" + (
-            f" and <= {m.maximum:,.0f} rad/s^2" if math.isfinite(m.maximum) else ""
+        # the passing end of the search's bracket, rounded outwards so that the printed value passes
+        return f"needs >= {math.ceil(m.acceleration):,.0f} rad/s^2" + (
+            f" and <= {math.floor(m.maximum):,.0f} rad/s^2" if math.isfinite(m.maximum) else ""
         )
 
     if r.acceleration is None:
@@ -197,21 +213,22 @@ def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
             r.limit,
             lambda: (
                 f"Not run: the run-up passes {first.branch} at {_rpm(first.speed)} but the spec "
-                f"gives no runup acceleration or motor torque; within {_um(r.limit)} it {need()}."
+                f"gives no runup acceleration or motor torque; within every clearance it {need()}."
             ),
         )
-    lim = limit_of(design, "runup-amplitude", r.limit)
+    lim = r.limit  # the binding plane's (the spec's gate limit at every plane when it sets one)
+    planes = _planes_text(r.plane_names, r.plane_peaks, r.plane_limits)
     at = (
-        f"At {r.acceleration:,.4g} rad/s^2 (0 to rated in {r.duration:.2g} s) the peak is "
-        f"{_um(r.peak_displacement)} at plane {r.peak_plane} near {_rpm(r.peak_speed)} "
-        f"(tilt {r.peak_tilt * 1e3:.3g} mrad)"
+        f"At {r.acceleration:,.4g} rad/s^2 (0 to rated in {r.duration:.2g} s) the binding peak is "
+        f"{_um(r.peak_displacement)} at clearance {r.peak_plane} near {_rpm(r.peak_speed)} "
+        f"(tilt {r.peak_tilt * 1e3:.3g} mrad; every plane: {planes})"
     )
     note = assumption(results)
     if r.peak_displacement <= lim:
-        return Measure(r.peak_displacement, r.limit, lambda: f"{at}, within {_um(lim)}; it {need()}." + note)
+        return Measure(r.peak_displacement, lim, lambda: f"{at}, within {_um(lim)}; it {need()}." + note)
     return Measure(
         r.peak_displacement,
-        r.limit,
-        lambda: f"{at}, {_um(r.peak_displacement - lim)} beyond {_um(lim)}; within the limit it {need()}."
-        + note,
+        lim,
+        lambda: f"{at}, {_um(r.peak_displacement - lim)} beyond {_um(lim)}; within every clearance it "
+        f"{need()}." + note,
     )

@@ -4,7 +4,10 @@
 (:mod:`ambdesign.rotor.stability`; as the pencil ``Kc phi = lambda Mc phi``,
 in 1/s^2) against zero. Every other rotor gate fails with "rotor unstable
 (see static-stability)" when it fails: a divergent rotor has no steady
-amplitude, no run-up peak and no meaningful critical speed.
+amplitude, no run-up peak and no meaningful critical speed. Its "Fix:"
+names only remedies :mod:`ambdesign.gates.remedies` has applied to a copy of
+the design and re-evaluated (written when the sentence is read, so a design
+study that records verdicts only does not pay for them).
 
 Each compares the design's bearing totals (passive bearings plus the active
 bearing's contributions) with a bound of :mod:`ambdesign.rotor.bounds`: the
@@ -100,22 +103,6 @@ def static_stability(design: Design, results: Any) -> Measure:
             f"the coupling outweighs k_r (k_t - m g L) although both are positive (k_r = "
             f"{s.radial_stiffness:,.0f} N/m, k_t - m g L = {s.tilt_stiffness:.4g} N m/rad): {about}"
         )
-    fixes = []
-    if math.isfinite(s.added_radial) and s.added_radial > 0:
-        fixes.append(
-            f"add at least {s.added_radial:,.0f} N/m of radial stiffness at z = "
-            f"{s.added_radial_plane * 1e3:.4g} mm"
-        )
-    if s.move_bearing:
-        fixes.append(f"move bearing {s.move_bearing}'s plane by {s.move * 1e3:+.3g} mm")
-    if s.tilt_stiffness <= 0 or not fixes:
-        need = (
-            s.coupling**2 / s.radial_stiffness - s.tilt_stiffness
-            if s.radial_stiffness > 0
-            else -s.tilt_stiffness
-        )
-        if need > 0:
-            fixes.append(f"add at least {need:.4g} N m/rad of tilting stiffness about O")
     lo, hi = s.spin_unstable_speeds
     if math.isfinite(lo):
         spin = (
@@ -127,12 +114,27 @@ def static_stability(design: Design, results: Any) -> Measure:
             "The spinning rotor's eigenvalues have no positive real part on the speed grid: gyroscopic "
             "stabilisation, which damping in the stationary frame destroys (Kelvin-Tait-Chetaev)"
         )
-    text = (
+    head = (
         f"Statically unstable by {lam:.4g} 1/s^2 (a divergent mode, growing as "
-        f"e^(t/{1e3 / s.growth_rate:.3g} ms)): "
-        f"{cause}. Fix: {' or '.join(fixes) if fixes else 'stiffen the bearings'}. {spin}."
+        f"e^(t/{1e3 / s.growth_rate:.3g} ms)): {cause}."
     )
-    return Measure(lam, 0.0, text + assumption(results))
+
+    def text() -> str:
+        # the remedies are applied to copies of the design and evaluated when the sentence is read
+        from ambdesign.gates import remedies
+
+        found = remedies.check(design, results, "static-stability", remedies.stability_candidates(design, results))
+        if found:
+            fix = (
+                " Fix (checked: applied to a copy of the design, static-stability passes; smallest first by "
+                "the relative change of one spec value): "
+                + " ".join(f"({i}) {c.text(design)}." for i, c in enumerate(found, 1))
+            )
+        else:
+            fix = " No remedy found that the tool could check (added radial stiffness, a bearing plane moved)."
+        return f"{head}{fix} {spin}.{assumption(results)}"
+
+    return Measure(lam, 0.0, text)
 
 
 def _paper(results: Any) -> str:

@@ -271,7 +271,7 @@ def plot_unbalance(result: UnbalanceResponse, *, ax: Axes | None = None) -> Figu
     if not radial_at and (np.isfinite(radial) & (radial > 0)).any():
         ax.semilogy(speed, radial, ":", color="0.3", label="translation of O")
     limit = result.limit * UM
-    ax.axhline(limit, color="black", lw=1.2, ls="--", label=f"limit {limit:,.0f} um")
+    _limit_lines(ax, result.plane_names, result.plane_limits, result.limit, "limit")
     for k, (a, b) in enumerate(result.excluded):
         ax.axvspan(
             a * RPM,
@@ -305,7 +305,7 @@ def plot_unbalance(result: UnbalanceResponse, *, ax: Axes | None = None) -> Figu
     if drawn:
         data = np.concatenate(drawn)
         lo = max(float(data.min()), limit * 1e-3)
-        hi = max(float(data.max()), limit) * 2
+        hi = max(float(data.max()), limit, *(x * UM for x in result.plane_limits)) * 2
     else:  # nothing but the limit to show: a decade either side of it
         lo, hi = limit / 10, limit * 10
     ax.set_yscale("log")
@@ -327,6 +327,18 @@ def _no_data_text(ax: Axes, text: str) -> None:
             color=UNSTABLE_COLOUR)
 
 
+def _limit_lines(
+    ax: Axes, names: tuple[str, ...], limits: tuple[float, ...], limit: float, what: str
+) -> None:
+    """One dashed line at the limit shared by every clearance plane, or one per plane in its colour."""
+    if len(set(limits)) <= 1:
+        ax.axhline(limit * UM, color="black", lw=1.2, ls="--", label=f"{what} {limit * UM:,.0f} um")
+        return
+    for i, (name, lim) in enumerate(zip(names, limits, strict=True)):
+        label = f"{what} {name} {lim * UM:,.0f} um"
+        ax.axhline(lim * UM, color=COLORS[i % len(COLORS)], lw=1.2, ls="--", label=label)
+
+
 def plot_runup(result: RunUp, *, ax: Axes | None = None) -> Figure:
     """Run-up envelope at each plane against time, speed on a second axis, limit and peak marked.
 
@@ -339,9 +351,7 @@ def plot_runup(result: RunUp, *, ax: Axes | None = None) -> Figure:
     for i, name in enumerate(result.plane_names):
         if t.size:
             ax.plot(t, result.displacement[:, i] * UM, color=COLORS[i % len(COLORS)], label=f"plane {name}")
-    ax.axhline(
-        result.limit * UM, color="black", lw=1.2, ls="--", label=f"run-up limit {result.limit * UM:,.0f} um"
-    )
+    _limit_lines(ax, result.plane_names, tuple(result.plane_limits), result.limit, "run-up limit")
     if result.vibration_limit != result.limit:
         ax.axhline(
             result.vibration_limit * UM,
@@ -353,7 +363,9 @@ def plot_runup(result: RunUp, *, ax: Axes | None = None) -> Figure:
     peak = _number(result.peak_displacement) if t.size else None
     sp = None
     if t.size:
-        k = int(result.displacement.max(axis=1).argmax())
+        # the binding plane's peak (the plane whose peak is the largest fraction of its limit)
+        col = result.plane_names.index(result.peak_plane) if result.peak_plane in result.plane_names else None
+        k = int((result.displacement.max(axis=1) if col is None else result.displacement[:, col]).argmax())
         if peak is not None:
             ax.plot([t[k]], [peak * UM], "o", mfc="white", mec="black", zorder=5)
         ax.set_xlim(0, float(t[-1]))
@@ -370,7 +382,7 @@ def plot_runup(result: RunUp, *, ax: Axes | None = None) -> Figure:
         duration = _number(result.duration)
         ax.set_xlim(0, duration if duration is not None and duration > 0 else 1.0)
         ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
-    ax.set_ylim(0, max(peak or 0.0, result.limit) * UM * 1.15)
+    ax.set_ylim(0, max(peak or 0.0, result.limit, *result.plane_limits) * UM * 1.15)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("radial displacement envelope [um]")
     acc = (

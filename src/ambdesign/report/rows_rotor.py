@@ -276,22 +276,92 @@ def _unbalance_rows(design: Design, results: Any) -> list[Row]:
         return []
     from ambdesign.analyses import Results
 
-    u = Results(fixed_point_design(design))["unbalance"]  # the paper's model (Table 1, pivot held)
-    return [
+    fixed = Results(fixed_point_design(design))
+    u = fixed["unbalance"]  # the paper's model (Table 1, pivot held)
+    rows = [
         inequality(
             "crossings",
-            "Steady radial vibration at rated speed within half the bearing gap (fixed-point model)",
+            "Steady radial vibration at rated speed within half the bearing gap, at the clearance planes "
+            "(fixed-point model)",
             "sec. 2, 5, Fig. 15",
-            limit=design.rotor.bearing_gap / 2 * 1e6,
+            limit=u.limit * 1e6,
             value=u.at_rated * 1e6,
             sense="below",
             unit="um",
             expect="agrees",
             printed="< 250 um (half the 0.5 mm gap)",
             reason=f"Damped steady response (modal damping {design.rotor.damping_ratio:g}, assumed) with "
-            "47,000 N/m: just inside, as the paper's 'just enough' says.",
+            f"47,000 N/m, at the spec's clearance planes (bearing II's radial air gap, the paper's 0.5 mm): "
+            f"binding at {u.worst_plane}, well inside. At O alone (the paper's eq. 1 amplitude, no "
+            "clearance there: the thrust disk's gap is axial) it is 248 um, 'just enough'.",
         )
     ]
+    return rows + _runup_rows(design, fixed, results)
+
+
+def _runup_rows(design: Design, fixed: Any, results: Any) -> list[Row]:
+    """The paper's "as long as the rotor accelerates fast enough" at the clearance planes, both readings."""
+    from ambdesign.analyses import Results
+
+    t = "crossings"
+    r = fixed["runup"]
+    if r.acceleration is None or not r.stable:
+        return []
+    paper_ia = Results(with_polar_inertia(fixed_point_design(design), PAPER_POLAR_INERTIA))["runup"]
+    acc = f"{r.acceleration:,.0f} rad/s^2"
+    rows = [
+        inequality(
+            t,
+            f"Run-up through the tilt resonance without contact at the clearance planes (fixed-point "
+            f"model, printed I_a, the spec's assumed {acc})",
+            "sec. 3",
+            limit=r.limit * 1e6,
+            value=r.peak_displacement * 1e6,
+            sense="below",
+            unit="um",
+            expect="differs",
+            bounds=(550.0, 700.0),
+            printed="'as long as the rotor accelerates fast enough, it will not collide'",
+            reason=f"Binding at {r.peak_plane} (bearing II's 0.5 mm radial air gap): {r.peak_displacement * 1e6:,.0f} "
+            f"um near {r.peak_speed * RPM:,.0f} rpm. With the printed I_a = 1.4e-4 kg m^2 the forward tilt "
+            f"resonance (3,201 rpm) is slow to pass: 'fast enough' is about 1,400 rad/s^2 here, twice the "
+            "assumed rate (the paper gives none). Bounds: 550 to 700 um (the peak falls as the rate rises).",
+        ),
+        inequality(
+            t,
+            f"Run-up without contact at the clearance planes, fixed-point model with I_a = 1.4e-5 kg m^2 "
+            f"(the paper's own 2,200 rpm), {acc}",
+            "sec. 3",
+            limit=paper_ia.limit * 1e6,
+            value=paper_ia.peak_displacement * 1e6,
+            sense="below",
+            unit="um",
+            expect="agrees",
+            printed="'it will not collide with the stator'",
+            reason=f"Binding at {paper_ia.peak_plane}: with the I_a the paper's resonance speed implies the "
+            "rotor passes its tilt resonance within bearing II's radial air gap at the assumed rate.",
+        ),
+    ]
+    free = results["static_stability"]
+    if free.model == "free":
+        rows.append(
+            claim(
+                t,
+                "Steady unbalance and run-up within the clearance planes, free rigid body on the chosen rings",
+                "sec. 2-3",
+                printed="within 0.25 mm steady; no contact in the run-up",
+                holds=bool(free.stable),
+                value_text=f"no orbit: statically unstable ({free.smallest_eigenvalue:,.0f} 1/s^2)",
+                value=free.smallest_eigenvalue,
+                unit="1/s^2",
+                expect="differs",
+                bounds=(-40_000.0, -20_000.0),
+                reason="With Table 1 at the chosen rings' force centres the free rotor diverges (rows above, "
+                "static-stability): no steady orbit and no run-up exist at any clearance plane. Bounds: the "
+                "smallest eigenvalue of the stiffness pencil, -28,593 1/s^2.",
+            )
+        )
+    return rows
 
 
 _TABLE1 = (

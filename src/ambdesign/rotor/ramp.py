@@ -83,6 +83,11 @@ class Stack:
     z : ndarray, shape (V, p)
         Plane heights [m].
     decoupled : bool
+    weight : ndarray, shape (V, p)
+        Each plane's weight: the peaks are ``max_p weight_p |u_r + z_p u_phi|``
+        (ones: the displacement [m]; one over each plane's limit: the peak as
+        a fraction of its limit, so the binding plane is the one whose orbit
+        is the largest fraction of its own clearance).
     """
 
     mass: FloatArray
@@ -92,10 +97,15 @@ class Stack:
     unbalance: FloatArray
     z: FloatArray
     decoupled: bool
+    weight: FloatArray
 
     @classmethod
-    def of(cls, models: Sequence[RotorModel]) -> Stack:
-        """Stack models of one structure (see :func:`structure`)."""
+    def of(cls, models: Sequence[RotorModel], *, limits: FloatArray | None = None) -> Stack:
+        """Stack models of one structure (see :func:`structure`).
+
+        ``limits`` (V, p): each plane's limit [m]; the weights are their
+        inverses (default ones: peaks in metres).
+        """
         keys = {structure(m) for m in models}
         if len(keys) != 1:
             raise ValueError(
@@ -109,6 +119,7 @@ class Stack:
             np.array([m.unbalance for m in models], float),
             np.array([[p.z for p in m.planes] for m in models], float),
             models[0].decoupled,
+            np.ones((len(models), len(models[0].planes))) if limits is None else 1.0 / np.asarray(limits, float),
         )
 
     @property
@@ -126,6 +137,7 @@ class Stack:
             self.unbalance[idx],
             self.z[idx],
             self.decoupled,
+            self.weight[idx],
         )
 
     def gyroscopic(self) -> ComplexArray:
@@ -291,15 +303,15 @@ class Basis:
         e : ndarray, shape (V, 4, N)
         q : ndarray, shape (V, 2, N)
         q_planes : ndarray, shape (V, p, N)
-            ``q_r + z_p q_phi``.
+            ``(q_r + z_p q_phi) weight_p``.
         rows_planes : ndarray, shape (V, p, 4)
-            ``V_h[0] + z_p V_h[1]``: the displacement at plane p of eigen-coordinates.
+            ``(V_h[0] + z_p V_h[1]) weight_p``: the weighted displacement at plane p of eigen-coordinates.
         n_dwell : ndarray of int, shape (V,)
         """
         e, q, _ = dwell_tables(self, np.arange(self.stack.size))
-        z = self.stack.z  # (V, p)
-        q_planes = q[:, :, :1] + z[:, None, :] * q[:, :, 1:2]
-        rows_planes = self.hold_rows[:, None, 0, :] + z[..., None] * self.hold_rows[:, None, 1, :]
+        z, wt = self.stack.z, self.stack.weight  # (V, p)
+        q_planes = (q[:, :, :1] + z[:, None, :] * q[:, :, 1:2]) * wt[:, None, :]
+        rows_planes = (self.hold_rows[:, None, 0, :] + z[..., None] * self.hold_rows[:, None, 1, :]) * wt[..., None]
         return (
             np.ascontiguousarray(e.transpose(0, 2, 1)),  # sample times last: BLAS products
             np.ascontiguousarray(q.transpose(0, 2, 1)),
@@ -462,7 +474,8 @@ class Runs:
     Attributes
     ----------
     peak : ndarray, shape (C,)
-        Peak displacement over the planes, ramp and dwell [m]; with a
+        Peak weighted displacement over the planes, ramp and dwell
+        (:attr:`Stack.weight`; [m] with unit weights); with a
         ``limit``, a case dropped once above it keeps the value that crossed it.
     history : dict of int to ndarray, shape (n + n_dwell, 2)
         For the kept cases: ``[u_r, u_phi]`` in the rotating frame at the
@@ -491,6 +504,7 @@ class _Cases:
         self.acc = acc
         self.h = (basis.rated[vi] / basis.steps) / acc  # step durations [s]
         self.z = np.ascontiguousarray(basis.stack.z[vi].T)  # (p, C)
+        self.wt = np.ascontiguousarray(basis.stack.weight[vi].T)  # (p, C)
         self.x = np.zeros((4, vi.size), complex)
         self.buffers(basis, min(STEP_BLOCK, basis.steps))
 
@@ -515,6 +529,7 @@ class _Cases:
     def keep_only(self, basis: Basis, cols: IntArray) -> None:
         self.ids, self.vi, self.acc, self.h = self.ids[cols], self.vi[cols], self.acc[cols], self.h[cols]
         self.z = np.ascontiguousarray(self.z[:, cols])
+        self.wt = np.ascontiguousarray(self.wt[:, cols])
         self.x = np.ascontiguousarray(self.x[:, cols])
         self.buffers(basis, self.zh.shape[0])
 
@@ -544,7 +559,7 @@ class _Cases:
         np.take(basis.transfer[k0:k1], self.vi, axis=3, out=self.tf[:nb], mode="clip")
 
     def outputs(self, basis: Basis, k0: int, k1: int) -> tuple[ComplexArray, ComplexArray, FloatArray]:
-        """``u_r``, ``u_phi`` at the ends of steps k0..k1 and the largest plane displacement, (nb, C)."""
+        """``u_r``, ``u_phi`` at the ends of steps k0..k1 and the largest weighted plane displacement, (nb, C)."""
         nb = k1 - k0
         xi, u_r, u_phi, work = self.xi[:nb], self.u_r[:nb], self.u_phi[:nb], self.work[:nb]
         if basis.stack.decoupled:
@@ -564,7 +579,9 @@ class _Cases:
         for i, zp in enumerate(self.z):
             np.multiply(u_phi, zp, out=work)
             work += u_r
-            np.abs(work, out=disp if i == 0 else scratch)
+            target = disp if i == 0 else scratch
+            np.abs(work, out=target)
+            target *= self.wt[i]
             if i:
                 np.maximum(disp, scratch, out=disp)
         return u_r, u_phi, disp

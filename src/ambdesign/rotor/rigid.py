@@ -55,10 +55,21 @@ unbalance (Genta 2005, sec. 4.6: rotors with I_a > I_t have none).
 
 Damping
 -------
-``Rotor.damping_ratio`` zeta is applied as modal damping of the non-spinning
-undamped modes, ``Dc += Mc Phi diag(2 zeta w_i) Phi^T Mc`` with
-mass-normalised modes Phi (Friswell et al. 2010, sec. 2.3.2). A passive
-bearing's ``radial_damping`` c acts at its plane like its stiffness:
+One damping model acts on every mode the same way: ``Rotor.damping_ratio``
+zeta is modal damping of the non-spinning undamped modes,
+``Dc += Mc Phi diag(2 zeta w_i) Phi^T Mc`` with mass-normalised modes Phi
+(``Phi^T Mc Phi = I``, ``Phi^T Kc Phi = diag(lambda_i)``) and
+``w_i = sqrt(|lambda_i|)`` (Friswell et al. 2010, sec. 2.3.2), which is
+``2 zeta Mc^(1/2) |Mc^(-1/2) Kc Mc^(-1/2)|^(1/2) Mc^(1/2)``, the square-root
+member of Caughey's series (Caughey and O'Kelly 1965). A divergent mode
+(``lambda_i < 0``) gets the same ratio of its rate as a stable one gets of
+its frequency, so the spinning rotor's stability figures do not depend on
+which modes are stable. The fixed-point model's Kc and Mc are diagonal, so
+its damping is the paper's decoupled equations with the same ratio,
+``2 zeta sqrt(k_r m)`` on translation and ``2 zeta sqrt(|k_t - m g L| I_t)`` on
+tilt. The same Dc is used by the Campbell diagram, the spinning-rotor
+stability, the unbalance response and the run-up. A passive bearing's
+``radial_damping`` c acts at its plane like its stiffness:
 ``[[c, c z], [c z, c z^2]]``; in the fixed-point model only the diagonal
 terms are kept, and the tilt term only for bearings with a position.
 
@@ -66,7 +77,9 @@ References
 ----------
 Yeh (2015), eq. 1-5. M. I. Friswell, J. E. T. Penny, S. D. Garvey,
 A. W. Lees, *Dynamics of Rotating Machines*, Cambridge University Press,
-2010. G. Genta, *Dynamics of Rotating Systems*, Springer, 2005.
+2010. G. Genta, *Dynamics of Rotating Systems*, Springer, 2005. T. K. Caughey
+and M. E. J. O'Kelly, "Classical normal modes in damped linear dynamic
+systems", J. Appl. Mech. 32 (1965) 583-588.
 """
 
 from __future__ import annotations
@@ -88,18 +101,24 @@ Assembly = Literal["fixed-point", "free"]
 
 @dataclass(frozen=True)
 class Plane:
-    """An axial plane where the radial displacement is checked.
+    """An axial plane where the radial displacement is checked: a clearance plane.
 
     Attributes
     ----------
     name : str
-        Plane name (bearing name, ``"active"`` or ``"CG"``).
+        Plane name (``"II bottom"``, a ``rotor.clearances`` name, ``"CG"``).
     z : float
         Height above the pivot O [m].
+    radial : float
+        Radial clearance at the plane [m] (the run-up's limit; inf: none stated).
+    limit : float
+        Steady vibration limit at the plane [m] (inf: none stated).
     """
 
     name: str
     z: float
+    radial: float = float("inf")
+    limit: float = float("inf")
 
 
 @dataclass(frozen=True)
@@ -260,7 +279,7 @@ class RotorModel:
             "damping_matrix": self.damping_matrix.tolist(),
             "stiffness_matrix": self.stiffness_matrix.tolist(),
             "inertia_polar": self.inertia_polar,
-            "planes": [{"name": p.name, "z": p.z} for p in self.planes],
+            "planes": [{"name": p.name, "z": p.z, "radial": p.radial, "limit": p.limit} for p in self.planes],
             "note": self.note,
         }
 
@@ -317,8 +336,9 @@ def modal_damping(mass: FloatArray, stiffness: FloatArray, ratio: float) -> Floa
     """Damping matrix giving every non-spinning undamped mode the damping ratio ``ratio``.
 
     ``D = M Phi diag(2 zeta w_i) Phi^T M`` with ``Phi^T M Phi = I`` (Friswell et
-    al. 2010, sec. 2.3.2). Modes with a negative stiffness (unstable) get none.
-    :func:`modal_damping_batch` on a stack of one.
+    al. 2010, sec. 2.3.2), with ``w_i = sqrt(|lambda_i|)``: a mode of negative
+    stiffness (a divergent one) is damped by the same ratio of its rate as the
+    others. :func:`modal_damping_batch` on a stack of one.
 
     Parameters
     ----------
@@ -358,7 +378,7 @@ def modal_damping_batch(mass: FloatArray, stiffness: FloatArray, ratio: FloatArr
     linv_t = np.swapaxes(linv, -1, -2)
     lam, vec = np.linalg.eigh(linv @ k @ linv_t)
     phi = linv_t @ vec  # mass-normalised
-    omega = np.sqrt(np.clip(lam, 0.0, None))
+    omega = np.sqrt(np.abs(lam))  # a divergent mode (lambda < 0) is damped by the same ratio
     mphi = m @ phi
     diag = np.zeros_like(m)
     idx = np.arange(m.shape[-1])
@@ -505,26 +525,10 @@ def model_note(design: Design, kind: Assembly, station_list: tuple[Station, ...]
 
 
 def planes(design: Design) -> tuple[Plane, ...]:
-    """Planes where the radial displacement is checked.
+    """The clearance planes where the radial displacement is checked (:mod:`ambdesign.rotor.clearance`)."""
+    from ambdesign.rotor.clearance import clearances
 
-    The active bearing's plane (when it has a position) and each passive
-    bearing with a known plane (:func:`bearing_plane`); when no passive
-    bearing has one, the CG plane (z = L) stands for them (an assumption the
-    docs state).
-    """
-    out = []
-    ab = design.active_bearing
-    if ab.position is not None:
-        out.append(Plane("active", ab.position))
-    passive = []
-    for b in design.passive_bearings:
-        z, _ = bearing_plane(b)
-        if z is not None:
-            passive.append(Plane(b.name, z))
-    out.extend(passive)
-    if not passive:
-        out.append(Plane("CG", design.rotor.cg_to_pivot))
-    return tuple(out)
+    return tuple(Plane(c.name, c.z, c.radial, c.limit) for c in clearances(design))
 
 
 def assemble(design: Design, bearings: Any, *, assembly: Assembly | None = None) -> RotorModel:

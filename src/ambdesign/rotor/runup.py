@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -360,8 +360,13 @@ def _minimum(
     passes: BoolArray,
     settings: _Search,
     extra: tuple[IntArray, FloatArray] = (np.zeros(0, int), np.zeros(0)),
+    reported: FloatArray | None = None,
 ) -> tuple[list[MinimumAcceleration], ramp.Runs]:
-    """The searches of every rotor of ``basis`` (none where the quasi-static peak ``passes``)."""
+    """The searches of every rotor of ``basis`` (none where the quasi-static peak ``passes``).
+
+    ``limit`` is in the units of the basis' weighted peaks; ``reported`` the
+    limit each result names [m] (default ``limit``).
+    """
     lo = settings.search_range[0]
     todo = np.nonzero(~passes)[0]
     found = runup_search.search(
@@ -374,12 +379,13 @@ def _minimum(
         search_range=settings.search_range,
         extra=extra,
     )
-    out = [MinimumAcceleration(0.0, math.inf, float(lim), (0.0, lo), 0) for lim in limit]
+    named = limit if reported is None else reported
+    out = [MinimumAcceleration(0.0, math.inf, float(lim), (0.0, lo), 0) for lim in named]
     for s, v in enumerate(todo):
         out[v] = MinimumAcceleration(
             float(found.acceleration[s]),
             float(found.maximum[s]),
-            float(limit[v]),
+            float(named[v]),
             (float(found.bracket[s, 0]), float(found.bracket[s, 1])),
             int(found.evaluations[s]),
         )
@@ -389,9 +395,10 @@ def _minimum(
 class _DeferredSearch:
     """The minimum-acceleration searches of one stack of rotors, run together when first asked for."""
 
-    def __init__(self, basis: ramp.Basis, limit: FloatArray, settings: _Search) -> None:
+    def __init__(self, basis: ramp.Basis, limit: FloatArray, settings: _Search, reported: FloatArray) -> None:
         self._basis: ramp.Basis | None = basis
         self._limit = limit
+        self._reported = reported
         self._settings = settings
         self._found: list[MinimumAcceleration] | None = None
 
@@ -401,7 +408,7 @@ class _DeferredSearch:
             basis = self._basis
             assert basis is not None
             passes = runup_search.quasi_static_passes(basis.stack, basis.rated, self._limit, points=4000)
-            self._found = _minimum(basis, self._limit, passes, self._settings)[0]
+            self._found = _minimum(basis, self._limit, passes, self._settings, reported=self._reported)[0]
             self._basis = None  # the eigen-data are no longer needed
         return self._found[k]
 
@@ -483,18 +490,19 @@ def acceleration_of(design: Design) -> tuple[float | None, str]:
     return None, "none"
 
 
-def runup_limit(design: Design) -> float:
-    """Peak displacement the run-up may reach [m].
+def runup_limits(design: Design, model: RotorModel) -> FloatArray:
+    """Peak displacement the run-up may reach at each clearance plane [m], shape (p,).
 
-    The spec's limit of the ``runup-amplitude`` gate when set, else the radial
-    bearing gap: the paper's criterion for an accepted transient resonance is
-    that the rotor "will not collide with the stator" (sec. 3). The steady
-    ``vibration_limit`` applies where the rotor dwells (``unbalance-amplitude``).
+    The spec's limit of the ``runup-amplitude`` gate at every plane when set,
+    else each plane's radial clearance (:mod:`ambdesign.rotor.clearance`): the
+    paper's criterion for an accepted transient resonance is that the rotor
+    "will not collide with the stator" (sec. 3). The steady limits apply where
+    the rotor dwells (``unbalance-amplitude``).
     """
     cfg = design.gates.get("runup-amplitude")
     if cfg is not None and cfg.limit is not None:
-        return cfg.limit
-    return design.rotor.bearing_gap
+        return np.full(len(model.planes), cfg.limit)
+    return np.array([p.radial for p in model.planes], float)
 
 
 @dataclass(frozen=True)
@@ -512,28 +520,37 @@ class RunUp:
     duration : float
         Ramp time rated_speed / acceleration [s] (nan without acceleration).
     limit : float
-        Peak displacement allowed [m] (:func:`runup_limit`).
+        Peak displacement allowed at the binding plane [m] (:func:`runup_limits`;
+        the smallest plane's without a run-up).
     vibration_limit : float
-        The steady limit, for comparison [m].
+        The steady limit of that plane, for comparison [m].
     peak_radial : float
         Peak radial amplitude of the pivot O [m].
     peak_tilt : float
         Peak tilt amplitude [rad].
     peak_displacement : float
-        Peak displacement over the planes [m].
+        Peak displacement at the binding plane [m]: the plane whose peak is the
+        largest fraction of its limit (not necessarily the largest peak).
     peak_plane : str
+        The binding plane.
     peak_speed : float
-        Spin speed at the peak [rad/s].
+        Spin speed at that peak [rad/s].
     plane_names : tuple of str
     minimum : MinimumAcceleration or DeferredMinimum
-        Minimum acceleration against ``limit`` (searched when first read:
-        :class:`DeferredMinimum`).
+        Minimum acceleration keeping every plane within its own limit
+        (searched when first read: :class:`DeferredMinimum`).
     time, speed : ndarray, shape (n,)
         History [s], [rad/s] (empty without acceleration).
     radial, tilt : ndarray, shape (n,)
         Envelopes [m], [rad].
     displacement : ndarray, shape (n, p)
         Plane envelopes [m].
+    plane_limits : ndarray, shape (p,)
+        Each plane's run-up limit [m].
+    plane_peaks : ndarray, shape (p,)
+        Each plane's peak [m] (nan without a run-up).
+    plane_speeds : ndarray, shape (p,)
+        Speed at each plane's peak [rad/s] (nan without a run-up).
     stable : bool
         False when the rotor is statically unstable
         (:mod:`ambdesign.rotor.stability`): then nothing is integrated, every
@@ -561,6 +578,9 @@ class RunUp:
     radial: FloatArray
     tilt: FloatArray
     displacement: FloatArray
+    plane_limits: FloatArray = field(default_factory=lambda: np.zeros(0))
+    plane_peaks: FloatArray = field(default_factory=lambda: np.zeros(0))
+    plane_speeds: FloatArray = field(default_factory=lambda: np.zeros(0))
     stable: bool = True
     note: str = ""
 
@@ -581,7 +601,17 @@ class RunUp:
             "peak_displacement": self.peak_displacement,
             "peak_plane": self.peak_plane,
             "peak_speed": self.peak_speed,
-            "planes": list(self.plane_names),
+            "planes": [
+                {
+                    "name": n,
+                    "limit": float(lim),
+                    "peak": float(pk) if math.isfinite(pk) else None,
+                    "speed": float(w) if math.isfinite(w) else None,
+                }
+                for n, lim, pk, w in zip(
+                    self.plane_names, self.plane_limits, self.plane_peaks, self.plane_speeds, strict=True
+                )
+            ],
             "minimum_acceleration": self.minimum.to_dict(),
             "history": {
                 "time": self.time[::step].tolist(),
@@ -603,8 +633,8 @@ def runup(
     source: str = "acceleration",
     rtol: float = 2e-3,
 ) -> RunUp:
-    """Run-up at the given acceleration and the minimum acceleration against ``limit``."""
-    case = _Case(model, acceleration, source, rated_speed, limit, vibration_limit)
+    """Run-up at the given acceleration and the minimum acceleration against ``limit`` at every plane."""
+    case = _Case(model, acceleration, source, rated_speed, np.full(len(model.planes), limit), vibration_limit)
     return _runups([case], rtol=rtol)[0]
 
 
@@ -616,8 +646,17 @@ class _Case:
     acceleration: float | None
     source: str
     rated_speed: float
-    limit: float
-    vibration_limit: float
+    limits: FloatArray
+    vibration_limit: float | None
+
+    @property
+    def limit(self) -> float:
+        """The smallest plane limit [m] (what a result without a binding plane names)."""
+        return float(np.min(self.limits))
+
+    def steady(self, p: int) -> float:
+        """The steady limit of plane p [m] (the case's when it gives one)."""
+        return self.model.planes[p].limit if self.vibration_limit is None else self.vibration_limit
 
 
 def _runups(cases: Sequence[_Case], *, rtol: float) -> list[RunUp]:
@@ -630,13 +669,15 @@ def _runups(cases: Sequence[_Case], *, rtol: float) -> list[RunUp]:
     for members in groups.values():
         cs = [cases[i] for i in members]
         rated = np.array([c.rated_speed for c in cs], float)
-        limit = np.array([c.limit for c in cs], float)
-        basis = ramp.prepare(ramp.Stack.of([c.model for c in cs]), rated, steps=RAMP_STEPS)
+        limits = np.array([c.limits for c in cs], float)
+        # peaks as fractions of each plane's limit: every plane within its own is a peak <= 1
+        stack = ramp.Stack.of([c.model for c in cs], limits=limits)
+        basis = ramp.prepare(stack, rated, steps=RAMP_STEPS)
         given = [k for k, c in enumerate(cs) if c.acceleration is not None]
         accs = _accelerations(np.array([cs[k].acceleration for k in given], float))
         runs = ramp.run(basis, np.array(given, int), accs, keep=range(len(given)))
         histories = {k: runs.history[e] for e, k in enumerate(given)}
-        search = _DeferredSearch(basis, limit, settings)
+        search = _DeferredSearch(basis, np.ones(len(cs)), settings, limits.min(axis=1))
         for k, c in enumerate(cs):
             out[members[k]] = _result(c, basis, k, DeferredMinimum(search, k), histories.get(k))
     return [r for r in out if r is not None]
@@ -652,6 +693,7 @@ def _result(
     """The RunUp of rotor k of a basis from its rotating-frame history (None: no acceleration)."""
     names = tuple(p.name for p in c.model.planes)
     nan = math.nan
+    none = np.full(len(names), nan)
     if c.acceleration is None or history is None:
         empty = np.zeros(0)
         return RunUp(
@@ -660,7 +702,7 @@ def _result(
             c.rated_speed,
             nan,
             c.limit,
-            c.vibration_limit,
+            c.steady(int(np.argmin(c.limits))),
             nan,
             nan,
             nan,
@@ -673,6 +715,9 @@ def _result(
             empty,
             empty,
             np.zeros((0, len(names))),
+            plane_limits=c.limits.copy(),
+            plane_peaks=none,
+            plane_speeds=none.copy(),
         )
     acceleration = c.acceleration
     time, speed = _history_axes(
@@ -680,19 +725,21 @@ def _result(
     )
     disp = _planes(c.model, history)
     radial, tilt = np.abs(history[:, 0]), np.abs(history[:, 1])
-    i, p = np.unravel_index(int(np.argmax(disp)), disp.shape)
+    at = np.argmax(disp, axis=0)  # each plane's peak sample
+    peaks = disp[at, np.arange(len(names))]
+    p = int(np.argmax(peaks / c.limits))  # the binding plane: largest peak / limit
     return RunUp(
         acceleration=acceleration,
         acceleration_source=c.source,
         rated_speed=c.rated_speed,
         duration=c.rated_speed / acceleration,
-        limit=c.limit,
-        vibration_limit=c.vibration_limit,
+        limit=float(c.limits[p]),
+        vibration_limit=c.steady(p),
         peak_radial=float(radial.max()),
         peak_tilt=float(tilt.max()),
-        peak_displacement=float(disp[i, p]),
+        peak_displacement=float(peaks[p]),
         peak_plane=names[p],
-        peak_speed=float(speed[i]),
+        peak_speed=float(speed[at[p]]),
         plane_names=names,
         minimum=minimum,
         time=time,
@@ -700,6 +747,9 @@ def _result(
         radial=radial,
         tilt=tilt,
         displacement=disp,
+        plane_limits=c.limits.copy(),
+        plane_peaks=peaks,
+        plane_speeds=speed[at],
     )
 
 
@@ -711,11 +761,13 @@ def unstable_runup(
     rated_speed: float,
     limit: float,
     vibration_limit: float,
+    plane_limits: FloatArray | None = None,
 ) -> RunUp:
     """The run-up result of a statically unstable rotor: no numbers, only the fact."""
     nan = math.nan
     empty = np.zeros(0)
     names = tuple(p.name for p in model.planes)
+    lims = np.full(len(names), limit) if plane_limits is None else np.asarray(plane_limits, float)
     return RunUp(
         acceleration,
         source,
@@ -735,6 +787,9 @@ def unstable_runup(
         empty,
         empty,
         np.zeros((0, len(names))),
+        plane_limits=lims,
+        plane_peaks=np.full(len(names), nan),
+        plane_speeds=np.full(len(names), nan),
         stable=False,
         note=model.note,
     )
@@ -755,9 +810,7 @@ def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Run
     for i, (design, res) in enumerate(zip(designs, results, strict=True)):
         acc, source = acceleration_of(design)
         model = analyse_model(design, res)
-        case = _Case(
-            model, acc, source, design.rotor.rated_speed, runup_limit(design), design.rotor.vibration_limit
-        )
+        case = _Case(model, acc, source, design.rotor.rated_speed, runup_limits(design, model), None)
         if res["static_stability"].stable:
             stable.append(i)
             cases.append(case)
@@ -768,7 +821,8 @@ def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Run
                 source=source,
                 rated_speed=case.rated_speed,
                 limit=case.limit,
-                vibration_limit=case.vibration_limit,
+                vibration_limit=case.steady(int(np.argmin(case.limits))),
+                plane_limits=case.limits,
             )
     for i, r, c in zip(stable, _runups(cases, rtol=2e-3), cases, strict=True):
         out[i] = dataclasses.replace(r, note=c.model.note)

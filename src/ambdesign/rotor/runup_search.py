@@ -23,7 +23,9 @@ BoolArray = NDArray[Any]
 
 
 def quasi_static_peaks(stack: ramp.Stack, rated: FloatArray, *, points: int, stride: int = 1) -> FloatArray:
-    """Largest steady plane amplitude from 0 to rated speed per rotor [m], shape (V,).
+    """Largest weighted steady plane amplitude from 0 to rated speed per rotor, shape (V,).
+
+    Weighted by :attr:`ambdesign.rotor.ramp.Stack.weight` ([m] with unit weights).
 
     :func:`ambdesign.rotor.unbalance.steady_response` and ``plane_amplitudes``
     stacked, the same operations element by element, on ``np.linspace(0,
@@ -43,7 +45,9 @@ def quasi_static_peaks(stack: ramp.Stack, rated: FloatArray, *, points: int, str
         u1 = (a * f[..., 1] - c * f[..., 0]) / det
     u0 = np.where(np.isfinite(u0), u0, np.inf)
     u1 = np.where(np.isfinite(u1), u1, np.inf)
-    out: FloatArray = np.abs(u0[..., None] + stack.z[:, None, :] * u1[..., None]).max(axis=(1, 2))
+    out: FloatArray = (np.abs(u0[..., None] + stack.z[:, None, :] * u1[..., None]) * stack.weight[:, None, :]).max(
+        axis=(1, 2)
+    )
     return out
 
 

@@ -118,21 +118,27 @@ class UnbalanceResponse:
     displacement : ndarray, shape (n, p)
         Radial amplitude at each plane [m].
     limit : float
-        Rotor.vibration_limit [m].
+        Steady limit of the binding plane [m] (the plane's, or the gate's from the spec).
     rated_speed : float
         [rad/s].
     at_rated : float
-        Largest plane amplitude at rated speed [m].
+        Amplitude of the binding plane at rated speed [m].
     rated_displacement : ndarray, shape (p,)
         Amplitude at each plane at rated speed [m].
     excluded : tuple of (float, float)
         Speed bands excluded as transient resonances [rad/s].
     worst : float
-        Largest plane amplitude over the operating range outside the
-        excluded bands, and at rated speed [m].
+        Amplitude of the binding plane, the plane and speed where amplitude /
+        limit is largest over the operating range outside the excluded bands
+        and at rated speed [m].
     worst_speed : float
         Where it occurs [rad/s].
     worst_plane : str
+        The binding plane.
+    plane_limits : tuple of float
+        Steady limit of each plane [m].
+    plane_worst : ndarray, shape (p,)
+        Each plane's largest amplitude over the same speeds [m].
     stable : bool
         False for a statically unstable rotor (:mod:`ambdesign.rotor.stability`):
         no steady response exists, every amplitude is nan.
@@ -154,6 +160,8 @@ class UnbalanceResponse:
     worst: float
     worst_speed: float
     worst_plane: str
+    plane_limits: tuple[float, ...] = ()
+    plane_worst: FloatArray = dataclasses.field(default_factory=lambda: np.zeros(0))
     stable: bool = True
     note: str = ""
 
@@ -165,7 +173,12 @@ class UnbalanceResponse:
             "speed": self.speed.tolist(),
             "radial": self.radial.tolist(),
             "tilt": self.tilt.tolist(),
-            "planes": [{"name": n, "z": z} for n, z in zip(self.plane_names, self.plane_z, strict=True)],
+            "planes": [
+                {"name": n, "z": z, "limit": lim, "worst": _json(float(x))}
+                for n, z, lim, x in zip(
+                    self.plane_names, self.plane_z, self.plane_limits, self.plane_worst, strict=True
+                )
+            ],
             "displacement": self.displacement.T.tolist(),
             "limit": self.limit,
             "rated_speed": self.rated_speed,
@@ -176,6 +189,11 @@ class UnbalanceResponse:
             "worst_speed": self.worst_speed,
             "worst_plane": self.worst_plane,
         }
+
+
+def _json(x: float) -> float | None:
+    """A finite number, or None (a divergent rotor has no amplitude)."""
+    return x if np.isfinite(x) else None
 
 
 def plane_amplitudes(model: RotorModel, u: ComplexArray) -> FloatArray:
@@ -208,7 +226,7 @@ def unbalance_response_batch(
     speeds: Sequence[FloatArray],
     *,
     rated_speeds: Sequence[float],
-    limits: Sequence[float],
+    limits: Sequence[float | None],
     operating_ranges: Sequence[tuple[float, float]],
     excluded: Sequence[Sequence[tuple[float, float]]] | None = None,
 ) -> list[UnbalanceResponse]:
@@ -219,8 +237,11 @@ def unbalance_response_batch(
     models : sequence of RotorModel
     speeds : sequence of ndarray, shape (n_i,)
         Each variant's speeds [rad/s].
-    rated_speeds, limits : sequence of float
-        Rated speed [rad/s] (always checked) and vibration limit [m] of each.
+    rated_speeds : sequence of float
+        Rated speed [rad/s] of each (always checked).
+    limits : sequence of float or None
+        The gate's limit from the spec [m] for every plane of each, None: each
+        plane's own (:class:`ambdesign.rotor.rigid.Plane`).
     operating_ranges : sequence of (float, float)
         [rad/s].
     excluded : sequence of sequence of (float, float), optional
@@ -246,8 +267,10 @@ def unbalance_response_batch(
         u_rated = steady_response_batch(stack, rated_w)  # (g, 1, 2)
         width = max(len(m.planes) for m in ms)
         z = np.full((len(idx), width), np.nan)
-        for j, m in enumerate(ms):
+        lim = np.full((len(idx), width), np.nan)
+        for j, (i, m) in enumerate(zip(idx, ms, strict=True)):
             z[j, : len(m.planes)] = [p.z for p in m.planes]
+            lim[j, : len(m.planes)] = _limits(m, limits[i])
         valid = ~np.isnan(z)
         disp = _plane_amplitudes(z, u)  # (g, n, p)
         rated = _plane_amplitudes(z, u_rated)[:, 0]  # (g, p)
@@ -262,24 +285,31 @@ def unbalance_response_batch(
                     bands[j, : len(bands_all[i])] = bands_all[i]
             inside = (w[:, :, None] >= bands[:, None, :, 0]) & (w[:, :, None] <= bands[:, None, :, 1])
             keep &= ~inside.any(axis=-1)
-        r_masked = np.where(valid, rated, -np.inf)
-        r_arg = np.argmax(r_masked, axis=-1)
+        # orbit / limit: the binding plane is where it is largest, not where the orbit is
+        with np.errstate(invalid="ignore"):
+            r_ratio = np.where(valid, rated / lim, -np.inf)
+            ratio = np.where(keep[:, :, None] & valid[:, None, :], disp / lim[:, None, :], -np.inf)
+        r_arg = np.argmax(r_ratio, axis=-1)
         rows = np.arange(len(idx))
-        r_max = r_masked[rows, r_arg]
-        sub = np.where(keep[:, :, None] & valid[:, None, :], disp, -np.inf).reshape(len(idx), -1)
+        r_max = r_ratio[rows, r_arg]
+        sub = ratio.reshape(len(idx), -1)
         flat = np.argmax(sub, axis=-1)
         s_max = sub[rows, flat]
         # worst over the kept speeds when above the rated speed's (nan compares as the old argmax did)
         over = keep.any(axis=-1) & (s_max > r_max)
         k_at, p_at = np.divmod(flat, width)
+        # each plane's largest orbit where the rotor dwells (kept speeds and rated speed)
+        per = np.maximum(np.where(keep[:, :, None], disp, -np.inf).max(axis=1), rated)  # (g, p)
         for j, i in enumerate(idx):
             m = ms[j]
             p = len(m.planes)
             names = tuple(pl.name for pl in m.planes)
             if over[j]:
-                worst, worst_speed, worst_plane = float(s_max[j]), float(w[j, k_at[j]]), names[int(p_at[j])]
+                k, q = int(k_at[j]), int(p_at[j])
+                worst, worst_speed = float(disp[j, k, q]), float(w[j, k])
             else:
-                worst, worst_speed, worst_plane = float(r_max[j]), rated_speeds[i], names[int(r_arg[j])]
+                q = int(r_arg[j])
+                worst, worst_speed = float(rated[j, q]), rated_speeds[i]
             out[i] = UnbalanceResponse(
                 speed=w[j],
                 radial=np.abs(u[j, :, 0]),
@@ -287,16 +317,23 @@ def unbalance_response_batch(
                 plane_names=names,
                 plane_z=tuple(pl.z for pl in m.planes),
                 displacement=disp[j, :, :p],
-                limit=limits[i],
+                limit=float(lim[j, q]),
                 rated_speed=rated_speeds[i],
-                at_rated=float(r_max[j]),
+                at_rated=float(rated[j, q]),
                 rated_displacement=rated[j, :p],
                 excluded=bands_all[i],
                 worst=worst,
                 worst_speed=worst_speed,
-                worst_plane=worst_plane,
+                worst_plane=names[q],
+                plane_limits=tuple(float(x) for x in lim[j, :p]),
+                plane_worst=per[j, :p],
             )
     return [r for r in out if r is not None]
+
+
+def _limits(model: RotorModel, override: float | None) -> list[float]:
+    """Each plane's steady limit [m]: the gate's limit from the spec for every plane, else the plane's own."""
+    return [p.limit if override is None else override for p in model.planes]
 
 
 def _plane_amplitudes(z: FloatArray, u: ComplexArray) -> FloatArray:
@@ -310,7 +347,7 @@ def unbalance_response(
     speed: FloatArray,
     *,
     rated_speed: float,
-    limit: float,
+    limit: float | None = None,
     operating_range: tuple[float, float],
     excluded: list[tuple[float, float]] | tuple[tuple[float, float], ...] = (),
 ) -> UnbalanceResponse:
@@ -323,8 +360,8 @@ def unbalance_response(
         [rad/s].
     rated_speed : float
         [rad/s] (always checked).
-    limit : float
-        Vibration limit [m].
+    limit : float, optional
+        Vibration limit at every plane [m] (default each plane's own).
     operating_range : (float, float)
         [rad/s].
     excluded : sequence of (float, float)
@@ -356,7 +393,7 @@ def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Unb
         models,
         [speed_grid(d) for d in designs],
         rated_speeds=[d.rotor.rated_speed for d in designs],
-        limits=[d.rotor.vibration_limit for d in designs],
+        limits=[_override(d) for d in designs],
         operating_ranges=ops,
         excluded=[
             transient_bands(r["campbell"], d.rotor.rated_speed, op)
@@ -367,6 +404,12 @@ def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Unb
         _with_stability(out, model, stable=bool(r["static_stability"].stable))
         for out, model, r in zip(outs, models, results, strict=True)
     ]
+
+
+def _override(design: Design) -> float | None:
+    """The ``unbalance-amplitude`` limit the spec sets for every plane, or None."""
+    cfg = design.gates.get("unbalance-amplitude")
+    return None if cfg is None else cfg.limit
 
 
 def _with_stability(out: UnbalanceResponse, model: RotorModel, *, stable: bool) -> UnbalanceResponse:
@@ -382,6 +425,7 @@ def _with_stability(out: UnbalanceResponse, model: RotorModel, *, stable: bool) 
         displacement=np.full_like(out.displacement, np.nan),
         at_rated=float("nan"),
         rated_displacement=np.full_like(out.rated_displacement, np.nan),
+        plane_worst=np.full_like(out.plane_worst, np.nan),
         worst=float("nan"),
         worst_speed=float("nan"),
         worst_plane="",

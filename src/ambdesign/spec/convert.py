@@ -271,6 +271,9 @@ def to_design(
         vibration_limit=r.vibration_limit if r.vibration_limit is not None else r.bearing_gap / 2.0,
         damping_ratio=r.damping_ratio,
         model=r.model or "auto",
+        clearances=None
+        if r.clearances is None
+        else tuple(m.Clearance(c.name, c.z, c.radial, c.limit) for c in r.clearances),
     )
     passive = []
     for i, b in enumerate(spec.passive_bearings):

@@ -122,6 +122,27 @@ class UnbalanceSpec(_Section):
         return self
 
 
+class ClearanceSpec(_Section):
+    """A plane where the rotor can touch: a radial air gap, a touchdown bearing, blade tips."""
+
+    name: str = Field(min_length=1, max_length=40, description="Name used in tables and explanations.")
+    z: Length = Field(description="Height of the plane above the pivot O (up +).")
+    radial: LengthGt0 = Field(description="Radial clearance at the plane: the run-up must not close it.")
+    limit: LengthGt0 | None = Field(
+        None,
+        description="Steady vibration limit at the plane (default: the clearance times "
+        "vibration_limit / bearing_gap, half as in the paper).",
+    )
+
+    @model_validator(mode="after")
+    def _limit(self) -> ClearanceSpec:
+        if self.limit is not None and self.limit > self.radial:
+            raise ValueError(
+                f"expected limit <= radial ({self.radial:g} m), instead received {self.limit:g} m"
+            )
+        return self
+
+
 class RotorSpec(_Section):
     """The rigid rotor (paper sec. 2, eq. 1-4)."""
 
@@ -142,6 +163,14 @@ class RotorSpec(_Section):
         description="Rotor model: default the free rigid rotor when every bearing plane is known "
         "(positions or ring geometry), else the paper's fixed-point model.",
     )
+    clearances: list[ClearanceSpec] | None = Field(
+        None,
+        min_length=1,
+        max_length=64,
+        description="Planes where the rotor can touch (default: each pair of concentric ring "
+        "stacks' radial air gap at both ends of their overlap; bearing_gap at the plane of each "
+        "bearing without ring geometry; axially facing rings add none).",
+    )
 
     @model_validator(mode="after")
     def _limit(self) -> RotorSpec:
@@ -149,6 +178,12 @@ class RotorSpec(_Section):
             raise ValueError(
                 f"expected vibration_limit <= bearing_gap ({self.bearing_gap:g} m), "
                 f"instead received {self.vibration_limit:g} m"
+            )
+        names = [c.name for c in self.clearances or ()]
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:
+            raise ValueError(
+                f"expected a different name for every clearance, instead received {', '.join(twice)} twice"
             )
         return self
 
