@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 import pytest
+from tests.conftest import FAN, ROOT
 
 from ambdesign.analyses import Results
 from ambdesign.gates import evaluate
@@ -20,7 +21,6 @@ from ambdesign.model import Clearance, Design, PassiveBearing, Ring, RunUp, Stat
 from ambdesign.rotor.campbell import speed_grid
 from ambdesign.rotor.clearance import bearing_clearances, clearances, ring_gap
 from ambdesign.spec import load_spec
-from tests.conftest import FAN, ROOT
 
 HEAVY = ROOT / "tests" / "data" / "heavy_rings.yaml"
 
@@ -89,7 +89,9 @@ def test_stated_clearances_and_bearing_gap_defaults() -> None:
 def _stiff_fixed_point(fan_fixed: Design, planes: tuple[Clearance, ...]) -> Design:
     """No resonance up to 1.25 x rated: k_r = 800 kN/m (+ 1 kN/m active), k_t = 200 + 200 (+ 0.01) N m/rad."""
     pbs = tuple(
-        dataclasses.replace(b, stated=dataclasses.replace(b.stated, radial_stiffness=4e5, tilt_stiffness=200.0))
+        dataclasses.replace(
+            b, stated=dataclasses.replace(b.stated, radial_stiffness=4e5, tilt_stiffness=200.0)
+        )
         for b in fan_fixed.passive_bearings
     )
     d = dataclasses.replace(fan_fixed, passive_bearings=pbs, runup=RunUp(acceleration=20.0))
@@ -102,7 +104,9 @@ def _closed_form_orbits(d: Design, w: np.ndarray, z: np.ndarray) -> np.ndarray:
     k_r = 2 * 4e5 + d.active_bearing.radial_stiffness
     k = 2 * 200.0 + d.active_bearing.tilt_stiffness - r.mass * 9.80665 * r.cg_to_pivot
     u_r = r.mass * r.eccentricity * w**2 / (k_r - r.mass * w**2)
-    u_phi = r.mass * r.eccentricity * r.cg_to_pivot * w**2 / (k - (r.inertia_transverse - r.inertia_polar) * w**2)
+    u_phi = (
+        r.mass * r.eccentricity * r.cg_to_pivot * w**2 / (k - (r.inertia_transverse - r.inertia_polar) * w**2)
+    )
     return np.abs(u_r[:, None] + z[None, :] * u_phi[:, None])
 
 
@@ -114,7 +118,8 @@ def test_gates_bind_where_orbit_over_limit_is_largest_not_at_the_largest_orbit(f
     w = speed_grid(d)
     kept = w[w <= d.rotor.rated_speed]
     expect = np.maximum(
-        _closed_form_orbits(d, kept, z).max(axis=0), _closed_form_orbits(d, np.array([d.rotor.rated_speed]), z)[0]
+        _closed_form_orbits(d, kept, z).max(axis=0),
+        _closed_form_orbits(d, np.array([d.rotor.rated_speed]), z)[0],
     )
     assert expect[0] > expect[1]  # A's orbit is the larger ...
     assert expect[1] / 3e-6 > expect[0] / 10e-6  # ... B's the larger fraction of its limit
@@ -127,7 +132,8 @@ def test_gates_bind_where_orbit_over_limit_is_largest_not_at_the_largest_orbit(f
     (g,) = evaluate(d, res, only={"unbalance-amplitude"})
     assert (g.value, g.limit) == (u.worst, 3e-6)
     assert g.passed == (expect[1] <= 3e-6)
-    assert "clearance B" in g.explanation and "A " in g.explanation
+    assert "clearance B" in g.explanation
+    assert "every plane: A " in g.explanation
     # the run-up: a slow ramp far below every resonance is quasi-static, its peaks the steady
     # orbits at rated speed plus the free vibration the start excites, which no damping takes away
     # (a few per cent here: 10 % allowed); the limits are the clearances
@@ -152,7 +158,8 @@ def test_fixed_point_and_free_readings_agree_on_a_centred_rotor(fan_fixed: Desig
     """L = 0 and sum k_i z_i = 0 (8,000 z_I + 38,000 z_II = 0): the free rotor is the fixed-point one."""
     z_i, z_ii = 0.038, -8000.0 * 0.038 / 38000.0
     pbs = tuple(
-        dataclasses.replace(b, position=z) for b, z in zip(fan_fixed.passive_bearings, (z_i, z_ii), strict=True)
+        dataclasses.replace(b, position=z)
+        for b, z in zip(fan_fixed.passive_bearings, (z_i, z_ii), strict=True)
     )
     planes = (Clearance("top", 0.045, 0.5e-3), Clearance("bottom", -0.02, 0.4e-3))
     base = dataclasses.replace(_rotor(fan_fixed, cg_to_pivot=0.0, clearances=planes), passive_bearings=pbs)

@@ -75,9 +75,7 @@ def test_unbalance_analysis_and_gate_for_the_fan(fan_fixed: Design) -> None:
     assert u.worst == pytest.approx(u.at_rated)
     # at rated speed: |U_r + z U_phi| of the steady response at each plane's height
     U = unbalance.steady_response(model_of(fan_fixed), np.array([fan_fixed.rotor.rated_speed]))[0]
-    np.testing.assert_allclose(
-        u.rated_displacement, np.abs(U[0] + np.array(u.plane_z) * U[1]), rtol=1e-12
-    )
+    np.testing.assert_allclose(u.rated_displacement, np.abs(U[0] + np.array(u.plane_z) * U[1]), rtol=1e-12)
     assert u.at_rated == u.rated_displacement.max()
     (g,) = evaluate(fan_fixed, res, only={"unbalance-amplitude"})
     assert g.passed

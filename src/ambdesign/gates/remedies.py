@@ -99,15 +99,16 @@ class Remedy:
             return (
                 f"add {self.stiffness:,.0f} N/m of radial stiffness at z = {self.z * 1e3:.4g} mm "
                 f"(a stated passive bearing there: tilt stiffness k z^2 = "
-                f"{self.stiffness * self.z**2:.4g} N m/rad about O, axial instability 2 k; the least over the "
-                f"rotor's length is {self.exact:,.0f} N/m)"
+                f"{self.stiffness * self.z**2:.4g} N m/rad about O, axial instability 2 k; the least over "
+                f"the rotor's length is {self.exact:,.0f} N/m)"
             )
         b = _bearing(design, self.bearing)
         if self.kind == "raise-tilt":
             assert b.stated is not None
             return (
-                f"raise bearing {b.name}'s stated tilt stiffness about O by {self.stiffness:.4g} N m/rad to "
-                f"{b.stated.tilt_stiffness + self.stiffness:.6g} N m/rad (the least is {self.exact:.4g} N m/rad)"
+                f"raise bearing {b.name}'s stated tilt stiffness about O by {self.stiffness:.4g} N m/rad "
+                f"to {b.stated.tilt_stiffness + self.stiffness:.6g} N m/rad (the least is "
+                f"{self.exact:.4g} N m/rad)"
             )
         where = f"{self.z * 1e3:+.4g} mm"
         if _moves_rings(b):
@@ -125,7 +126,7 @@ def _bearing(design: Design, name: str) -> PassiveBearing:
 
 def _moves_rings(b: PassiveBearing) -> bool:
     """Whether the analyses read this bearing's rings (then a move moves the rings)."""
-    return b.has_geometry and b.position is None and (b.use == "geometry" or (b.use == "auto"))
+    return b.has_geometry and b.position is None and b.use in {"geometry", "auto"}
 
 
 def _moved_stated(design: Design, b: PassiveBearing, d: float) -> tuple[float, StatedBearingProperties]:
@@ -172,7 +173,9 @@ def apply(design: Design, remedy: Remedy) -> Design:
             tilt = float(f"{stated.tilt_stiffness:.6g}")  # as printed
             out.append(
                 dataclasses.replace(
-                    b, position=float(f"{z * 1e3:.4g}") * 1e-3, stated=dataclasses.replace(stated, tilt_stiffness=tilt)
+                    b,
+                    position=float(f"{z * 1e3:.4g}") * 1e-3,
+                    stated=dataclasses.replace(stated, tilt_stiffness=tilt),
                 )
             )
     return dataclasses.replace(design, passive_bearings=tuple(out))
@@ -183,7 +186,7 @@ def _shifted(rings: Sequence[Ring], d: float) -> tuple[Ring, ...]:
 
 
 def rotor_span(design: Design) -> tuple[float, float]:
-    """The rotor's axial extent [m]: its rings, bearing planes, the pivot O, the CG and the clearance planes."""
+    """The rotor's axial extent [m]: its rings, bearing planes, O, the CG and the clearance planes."""
     from ambdesign.rotor.clearance import clearances
     from ambdesign.rotor.rigid import bearing_plane
 
@@ -335,10 +338,8 @@ def check(design: Design, results: Any, gate_id: str, candidates: Sequence[Remed
     if not candidates:
         return []
     from ambdesign.analyses import batch_group
-    from ambdesign.gates import evaluate
-
     from ambdesign.errors import CALCULATION
-    from ambdesign.gates import definitions
+    from ambdesign.gates import definitions, evaluate
 
     def status(gates: Sequence[Any]) -> dict[str, str]:
         return {g.id: g.status for g in gates}

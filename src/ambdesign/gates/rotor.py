@@ -229,6 +229,8 @@ def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
     return Measure(
         r.peak_displacement,
         lim,
-        lambda: f"{at}, {_um(r.peak_displacement - lim)} beyond {_um(lim)}; within every clearance it "
-        f"{need()}." + note,
+        lambda: (
+            f"{at}, {_um(r.peak_displacement - lim)} beyond {_um(lim)}; within every clearance it "
+            f"{need()}." + note
+        ),
     )

@@ -87,13 +87,13 @@ def static_stability(design: Design, results: Any) -> Measure:
     )
     if s.stable:
         f = math.sqrt(lam) / (2 * math.pi)
-        text = (
+        stable_text = (
             f"The stiffness matrix is positive definite: the softest non-spinning mode is at {f:.4g} Hz "
             f"(k_r = {s.radial_stiffness:,.0f} N/m, k_t - m g L = {s.tilt_stiffness:.4g} N m/rad"
             + (f", {about}" if about else "")
             + ")."
         )
-        return Measure(lam, 0.0, text + assumption(results))
+        return Measure(lam, 0.0, stable_text + assumption(results))
     if s.cause == "negative radial stiffness":
         cause = f"the total radial stiffness k_r = {s.radial_stiffness:,.4g} N/m is not positive"
     elif s.cause == "k_t < m g L":
@@ -123,7 +123,9 @@ def static_stability(design: Design, results: Any) -> Measure:
         # the remedies are applied to copies of the design and evaluated when the sentence is read
         from ambdesign.gates import remedies
 
-        found = remedies.check(design, results, "static-stability", remedies.stability_candidates(design, results))
+        found = remedies.check(
+            design, results, "static-stability", remedies.stability_candidates(design, results)
+        )
         if found:
             fix = (
                 " Fix (checked: applied to a copy of the design, static-stability passes; smallest first by "
@@ -131,7 +133,7 @@ def static_stability(design: Design, results: Any) -> Measure:
                 + " ".join(f"({i}) {c.text(design)}." for i, c in enumerate(found, 1))
             )
         else:
-            fix = " No remedy found that the tool could check (added radial stiffness, a bearing plane moved)."
+            fix = " No remedy the tool could check (radial stiffness added, a plane moved, tilt stiffness)."
         return f"{head}{fix} {spin}.{assumption(results)}"
 
     return Measure(lam, 0.0, text)

@@ -322,10 +322,11 @@ def _runup_rows(design: Design, fixed: Any, results: Any) -> list[Row]:
             expect="differs",
             bounds=(550.0, 700.0),
             printed="'as long as the rotor accelerates fast enough, it will not collide'",
-            reason=f"Binding at {r.peak_plane} (bearing II's 0.5 mm radial air gap): {r.peak_displacement * 1e6:,.0f} "
-            f"um near {r.peak_speed * RPM:,.0f} rpm. With the printed I_a = 1.4e-4 kg m^2 the forward tilt "
-            f"resonance (3,201 rpm) is slow to pass: 'fast enough' is about 1,400 rad/s^2 here, twice the "
-            "assumed rate (the paper gives none). Bounds: 550 to 700 um (the peak falls as the rate rises).",
+            reason=f"Binding at {r.peak_plane} (bearing II's 0.5 mm radial air gap): "
+            f"{r.peak_displacement * 1e6:,.0f} um near {r.peak_speed * RPM:,.0f} rpm. With the printed "
+            "I_a = 1.4e-4 kg m^2 the forward tilt resonance (3,201 rpm) is slow to pass: 'fast enough' is "
+            "about 1,400 rad/s^2 here, twice the assumed rate (the paper gives none). Bounds: 550 to "
+            "700 um (the peak falls as the rate rises).",
         ),
         inequality(
             t,
@@ -347,7 +348,7 @@ def _runup_rows(design: Design, fixed: Any, results: Any) -> list[Row]:
         rows.append(
             claim(
                 t,
-                "Steady unbalance and run-up within the clearance planes, free rigid body on the chosen rings",
+                "Steady unbalance and run-up within the clearance planes, free rigid body on the rings",
                 "sec. 2-3",
                 printed="within 0.25 mm steady; no contact in the run-up",
                 holds=bool(free.stable),
@@ -490,8 +491,11 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
                     tolerance=0.05,
                     expect="differs" if forced or force_ii else "agrees",
                     # I: 2 k_r with k_r within 5 % of 8,000 N/m; II: what the stiffness-matched rings give
-                    bounds=(2 * 8_000 * 0.95 / 26_300 - 1, 2 * 8_000 * 1.05 / 26_300 - 1) if forced
-                    else (-0.35, -0.15) if force_ii else None,
+                    bounds=(2 * 8_000 * 0.95 / 26_300 - 1, 2 * 8_000 * 1.05 / 26_300 - 1)
+                    if forced
+                    else (-0.35, -0.15)
+                    if force_ii
+                    else None,
                     reason=(
                         "Earnshaw: rigid magnets give exactly 2 k_r, so no geometry reaches Table 1's "
                         "26,300 N/m with 8,000 N/m radial (bounds: 2 k_r with k_r within 5 % of 8,000)."
@@ -519,9 +523,7 @@ def _ring_count_rows() -> list[Row]:
 
     params, variants = study_variants(bundled_spec_path(), [_RING_STUDY], label="fan.yaml (bundled)")
     result = study(variants, parameters=tuple(params), studied=("II",))
-    radial = {
-        p.label: next(b.radial_stiffness for b in p.bearings if b.name == "II") for p in result.points
-    }
+    radial = {p.label: next(b.radial_stiffness for b in p.bearings if b.name == "II") for p in result.points}
     t = "passive"
     rows = [
         equal(

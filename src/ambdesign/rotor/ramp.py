@@ -119,7 +119,9 @@ class Stack:
             np.array([m.unbalance for m in models], float),
             np.array([[p.z for p in m.planes] for m in models], float),
             models[0].decoupled,
-            np.ones((len(models), len(models[0].planes))) if limits is None else 1.0 / np.asarray(limits, float),
+            np.ones((len(models), len(models[0].planes)))
+            if limits is None
+            else 1.0 / np.asarray(limits, float),
         )
 
     @property
@@ -311,7 +313,9 @@ class Basis:
         e, q, _ = dwell_tables(self, np.arange(self.stack.size))
         z, wt = self.stack.z, self.stack.weight  # (V, p)
         q_planes = (q[:, :, :1] + z[:, None, :] * q[:, :, 1:2]) * wt[:, None, :]
-        rows_planes = (self.hold_rows[:, None, 0, :] + z[..., None] * self.hold_rows[:, None, 1, :]) * wt[..., None]
+        rows_planes = (self.hold_rows[:, None, 0, :] + z[..., None] * self.hold_rows[:, None, 1, :]) * wt[
+            ..., None
+        ]
         return (
             np.ascontiguousarray(e.transpose(0, 2, 1)),  # sample times last: BLAS products
             np.ascontiguousarray(q.transpose(0, 2, 1)),
@@ -559,7 +563,7 @@ class _Cases:
         np.take(basis.transfer[k0:k1], self.vi, axis=3, out=self.tf[:nb], mode="clip")
 
     def outputs(self, basis: Basis, k0: int, k1: int) -> tuple[ComplexArray, ComplexArray, FloatArray]:
-        """``u_r``, ``u_phi`` at the ends of steps k0..k1 and the largest weighted plane displacement, (nb, C)."""
+        """``u_r``, ``u_phi`` at the ends of steps k0..k1 and the largest weighted plane orbit, (nb, C)."""
         nb = k1 - k0
         xi, u_r, u_phi, work = self.xi[:nb], self.u_r[:nb], self.u_phi[:nb], self.work[:nb]
         if basis.stack.decoupled:

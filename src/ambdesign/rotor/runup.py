@@ -360,6 +360,7 @@ def _minimum(
     passes: BoolArray,
     settings: _Search,
     extra: tuple[IntArray, FloatArray] = (np.zeros(0, int), np.zeros(0)),
+    *,
     reported: FloatArray | None = None,
 ) -> tuple[list[MinimumAcceleration], ramp.Runs]:
     """The searches of every rotor of ``basis`` (none where the quasi-static peak ``passes``).

@@ -45,9 +45,9 @@ def quasi_static_peaks(stack: ramp.Stack, rated: FloatArray, *, points: int, str
         u1 = (a * f[..., 1] - c * f[..., 0]) / det
     u0 = np.where(np.isfinite(u0), u0, np.inf)
     u1 = np.where(np.isfinite(u1), u1, np.inf)
-    out: FloatArray = (np.abs(u0[..., None] + stack.z[:, None, :] * u1[..., None]) * stack.weight[:, None, :]).max(
-        axis=(1, 2)
-    )
+    out: FloatArray = (
+        np.abs(u0[..., None] + stack.z[:, None, :] * u1[..., None]) * stack.weight[:, None, :]
+    ).max(axis=(1, 2))
     return out
 
 
