@@ -40,10 +40,11 @@ rotor:
 runup:
   acceleration: 700 rad/s^2        # assumed, 0.6 s to rated. The paper says only "as long as the
                                    # rotor accelerates fast enough" (sec. 3) and reports a successful
-                                   # run-up; with the printed I_a and 2 % damping that needs at least
-                                   # 607 rad/s^2 (`ambdesign runup`), about 0.1 N m of net motor torque,
-                                   # a lot for a 127 mm fan. With I_a = 1.4e-5 (which the paper's
-                                   # 55 N m/rad and 2,200 rpm imply) 102 rad/s^2 suffice.
+                                   # run-up; with the printed I_a and 2 % damping, read with the
+                                   # fixed-point model, no contact at bearing II's 0.5 mm air gap needs
+                                   # at least 1,411 rad/s^2 (`ambdesign runup`), about 0.2 N m of net
+                                   # motor torque, a lot for a 127 mm fan. With I_a = 1.4e-5 (which the
+                                   # paper's 55 N m/rad and 2,200 rpm imply) 262 rad/s^2 suffice.
 
 passive_bearings:
   # Ring geometry: the paper gives no dimensions. These are CHOSEN (benchmarks/design_fan_passive.py,
