@@ -50,6 +50,13 @@ from numpy.typing import NDArray
 from ambdesign.model import Design
 from ambdesign.rotor import ramp, runup_search
 from ambdesign.rotor.rigid import RotorModel
+from ambdesign.rotor.runup_search import (  # the search's results, re-exported here where they are read
+    DeferredMinimum,
+    DeferredSearch,
+    MinimumAcceleration,
+    SearchSettings,
+    minima,
+)
 
 # numpy's dtype inference through exp/broadcast_to is looser than float64/complex128
 FloatArray = NDArray[Any]
@@ -254,45 +261,6 @@ def quasi_static_peak(model: RotorModel, rated_speed: float, *, points: int = 40
     return float(runup_search.quasi_static_peaks(stack, np.array([rated_speed], float), points=points)[0])
 
 
-@dataclass(frozen=True)
-class MinimumAcceleration:
-    """Result of :func:`minimum_acceleration`.
-
-    Attributes
-    ----------
-    acceleration : float
-        Smallest constant acceleration [rad/s^2] keeping the peak within
-        ``limit``: 0 when even a quasi-static run-up does (no resonance of
-        concern), inf when none in the search range does.
-    maximum : float
-        Upper end of that passing window [rad/s^2]: a very fast start also
-        rings the modes near rated speed; inf when every faster acceleration
-        of the search grid passes too.
-    limit : float
-        [m].
-    bracket : (float, float)
-        Final bracket of ``acceleration`` [rad/s^2] (failing, passing).
-    evaluations : int
-        Run-ups integrated.
-    """
-
-    acceleration: float
-    maximum: float
-    limit: float
-    bracket: tuple[float, float]
-    evaluations: int
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (SI)."""
-        return {
-            "acceleration": self.acceleration,
-            "maximum": self.maximum,
-            "limit": self.limit,
-            "bracket": list(self.bracket),
-            "evaluations": self.evaluations,
-        }
-
-
 def minimum_acceleration(
     model: RotorModel | Plan,
     limit: float,
@@ -341,138 +309,9 @@ def minimum_acceleration(
     """
     pl = _plan_of(model, rated_speed, steps, "minimum_acceleration")
     lim = np.array([limit], float)
-    settings = _Search(rtol, batch, grid_points, search_range)
+    settings = SearchSettings(rtol, batch, grid_points, search_range)
     passes = runup_search.quasi_static_passes(pl.basis.stack, pl.basis.rated, lim, points=4000)
-    return _minimum(pl.basis, lim, passes, settings)[0][0]
-
-
-@dataclass(frozen=True)
-class _Search:
-    rtol: float
-    batch: int
-    grid_points: int
-    search_range: tuple[float, float]
-
-
-def _minimum(
-    basis: ramp.Basis,
-    limit: FloatArray,
-    passes: BoolArray,
-    settings: _Search,
-    extra: tuple[IntArray, FloatArray] = (np.zeros(0, int), np.zeros(0)),
-    *,
-    reported: FloatArray | None = None,
-) -> tuple[list[MinimumAcceleration], ramp.Runs]:
-    """The searches of every rotor of ``basis`` (none where the quasi-static peak ``passes``).
-
-    ``limit`` is in the units of the basis' weighted peaks; ``reported`` the
-    limit each result names [m] (default ``limit``).
-    """
-    lo = settings.search_range[0]
-    todo = np.nonzero(~passes)[0]
-    found = runup_search.search(
-        basis,
-        todo,
-        limit[todo],
-        rtol=settings.rtol,
-        batch=settings.batch,
-        grid_points=settings.grid_points,
-        search_range=settings.search_range,
-        extra=extra,
-    )
-    named = limit if reported is None else reported
-    out = [MinimumAcceleration(0.0, math.inf, float(lim), (0.0, lo), 0) for lim in named]
-    for s, v in enumerate(todo):
-        out[v] = MinimumAcceleration(
-            float(found.acceleration[s]),
-            float(found.maximum[s]),
-            float(named[v]),
-            (float(found.bracket[s, 0]), float(found.bracket[s, 1])),
-            int(found.evaluations[s]),
-        )
-    return out, found.extra
-
-
-class _DeferredSearch:
-    """The minimum-acceleration searches of one stack of rotors, run together when first asked for."""
-
-    def __init__(self, basis: ramp.Basis, limit: FloatArray, settings: _Search, reported: FloatArray) -> None:
-        self._basis: ramp.Basis | None = basis
-        self._limit = limit
-        self._reported = reported
-        self._settings = settings
-        self._found: list[MinimumAcceleration] | None = None
-
-    def result(self, k: int) -> MinimumAcceleration:
-        """Rotor k's search (every rotor's, by one lockstep search, on the first call)."""
-        if self._found is None:
-            basis = self._basis
-            assert basis is not None
-            passes = runup_search.quasi_static_passes(basis.stack, basis.rated, self._limit, points=4000)
-            self._found = _minimum(basis, self._limit, passes, self._settings, reported=self._reported)[0]
-            self._basis = None  # the eigen-data are no longer needed
-        return self._found[k]
-
-
-class DeferredMinimum:
-    """The :class:`MinimumAcceleration` of one rotor of a run-up batch, searched on first use.
-
-    The search is the dearest part of the run-up (tens of integrations per
-    rotor) and no gate's value or verdict reads it: ``runup-amplitude`` judges
-    the peak at the spec's acceleration, and the minimum acceleration only
-    completes the sentence that explains it. ``check`` shows that sentence, so
-    it searches (as before, a batch of one); a design study records values and
-    verdicts only, so its variants are not searched unless their explanation
-    is read. The first access searches every rotor of the batch at once
-    (:func:`ambdesign.rotor.runup_search.search`).
-    """
-
-    __slots__ = ("_k", "_search")
-
-    def __init__(self, search: _DeferredSearch, k: int) -> None:
-        self._search = search
-        self._k = k
-
-    def resolve(self) -> MinimumAcceleration:
-        """The search result."""
-        return self._search.result(self._k)
-
-    @property
-    def acceleration(self) -> float:
-        """See :class:`MinimumAcceleration`."""
-        return self.resolve().acceleration
-
-    @property
-    def maximum(self) -> float:
-        """See :class:`MinimumAcceleration`."""
-        return self.resolve().maximum
-
-    @property
-    def limit(self) -> float:
-        """See :class:`MinimumAcceleration`."""
-        return self.resolve().limit
-
-    @property
-    def bracket(self) -> tuple[float, float]:
-        """See :class:`MinimumAcceleration`."""
-        return self.resolve().bracket
-
-    @property
-    def evaluations(self) -> int:
-        """See :class:`MinimumAcceleration`."""
-        return self.resolve().evaluations
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (SI)."""
-        return self.resolve().to_dict()
-
-    def __eq__(self, other: object) -> bool:
-        """Equal to a :class:`MinimumAcceleration` (or deferred one) with the same result."""
-        if isinstance(other, DeferredMinimum):
-            other = other.resolve()
-        return isinstance(other, MinimumAcceleration) and self.resolve() == other
-
-    __hash__ = None  # type: ignore[assignment]  # equal by value, like the frozen dataclass it stands for
+    return minima(pl.basis, lim, passes, settings)[0][0]
 
 
 def acceleration_of(design: Design) -> tuple[float | None, str]:
@@ -666,7 +505,7 @@ def _runups(cases: Sequence[_Case], *, rtol: float) -> list[RunUp]:
     groups: dict[tuple[bool, int], list[int]] = {}
     for i, c in enumerate(cases):
         groups.setdefault(ramp.structure(c.model), []).append(i)
-    settings = _Search(rtol, 3, 12, SEARCH_RANGE)
+    settings = SearchSettings(rtol, 3, 12, SEARCH_RANGE)
     for members in groups.values():
         cs = [cases[i] for i in members]
         rated = np.array([c.rated_speed for c in cs], float)
@@ -678,7 +517,7 @@ def _runups(cases: Sequence[_Case], *, rtol: float) -> list[RunUp]:
         accs = _accelerations(np.array([cs[k].acceleration for k in given], float))
         runs = ramp.run(basis, np.array(given, int), accs, keep=range(len(given)))
         histories = {k: runs.history[e] for e, k in enumerate(given)}
-        search = _DeferredSearch(basis, np.ones(len(cs)), settings, limits.min(axis=1))
+        search = DeferredSearch(basis, np.ones(len(cs)), settings, limits.min(axis=1))
         for k, c in enumerate(cs):
             out[members[k]] = _result(c, basis, k, DeferredMinimum(search, k), histories.get(k))
     return [r for r in out if r is not None]

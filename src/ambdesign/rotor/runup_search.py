@@ -9,6 +9,7 @@ rotor needs a search at all.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -67,7 +68,7 @@ def quasi_static_passes(stack: ramp.Stack, rated: FloatArray, limit: FloatArray,
 
 @dataclass(frozen=True)
 class Search:
-    """Result of :func:`search` per searched rotor (see :class:`ambdesign.rotor.runup.MinimumAcceleration`).
+    """Result of :func:`search` per searched rotor (see :class:`MinimumAcceleration`).
 
     Attributes
     ----------
@@ -170,3 +171,173 @@ def search(
     maximum[owner[up_b]] = a_pass[up_b]
     extra_runs = ramp.Runs(first.peak[n_grid:], {e: first.history[n_grid + e] for e in range(ev.size)})
     return Search(acc, maximum, bracket, evaluations, extra_runs)
+
+
+@dataclass(frozen=True)
+class MinimumAcceleration:
+    """Result of :func:`minimum_acceleration`.
+
+    Attributes
+    ----------
+    acceleration : float
+        Smallest constant acceleration [rad/s^2] keeping the peak within
+        ``limit``: 0 when even a quasi-static run-up does (no resonance of
+        concern), inf when none in the search range does.
+    maximum : float
+        Upper end of that passing window [rad/s^2]: a very fast start also
+        rings the modes near rated speed; inf when every faster acceleration
+        of the search grid passes too.
+    limit : float
+        [m].
+    bracket : (float, float)
+        Final bracket of ``acceleration`` [rad/s^2] (failing, passing).
+    evaluations : int
+        Run-ups integrated.
+    """
+
+    acceleration: float
+    maximum: float
+    limit: float
+    bracket: tuple[float, float]
+    evaluations: int
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (SI)."""
+        return {
+            "acceleration": self.acceleration,
+            "maximum": self.maximum,
+            "limit": self.limit,
+            "bracket": list(self.bracket),
+            "evaluations": self.evaluations,
+        }
+
+
+@dataclass(frozen=True)
+class SearchSettings:
+    rtol: float
+    batch: int
+    grid_points: int
+    search_range: tuple[float, float]
+
+
+def minima(
+    basis: ramp.Basis,
+    limit: FloatArray,
+    passes: BoolArray,
+    settings: SearchSettings,
+    extra: tuple[IntArray, FloatArray] = (np.zeros(0, int), np.zeros(0)),
+    *,
+    reported: FloatArray | None = None,
+) -> tuple[list[MinimumAcceleration], ramp.Runs]:
+    """The searches of every rotor of ``basis`` (none where the quasi-static peak ``passes``).
+
+    ``limit`` is in the units of the basis' weighted peaks; ``reported`` the
+    limit each result names [m] (default ``limit``).
+    """
+    lo = settings.search_range[0]
+    todo = np.nonzero(~passes)[0]
+    found = search(
+        basis,
+        todo,
+        limit[todo],
+        rtol=settings.rtol,
+        batch=settings.batch,
+        grid_points=settings.grid_points,
+        search_range=settings.search_range,
+        extra=extra,
+    )
+    named = limit if reported is None else reported
+    out = [MinimumAcceleration(0.0, math.inf, float(lim), (0.0, lo), 0) for lim in named]
+    for s, v in enumerate(todo):
+        out[v] = MinimumAcceleration(
+            float(found.acceleration[s]),
+            float(found.maximum[s]),
+            float(named[v]),
+            (float(found.bracket[s, 0]), float(found.bracket[s, 1])),
+            int(found.evaluations[s]),
+        )
+    return out, found.extra
+
+
+class DeferredSearch:
+    """The minimum-acceleration searches of one stack of rotors, run together when first asked for."""
+
+    def __init__(
+        self, basis: ramp.Basis, limit: FloatArray, settings: SearchSettings, reported: FloatArray
+    ) -> None:
+        self._basis: ramp.Basis | None = basis
+        self._limit = limit
+        self._reported = reported
+        self._settings = settings
+        self._found: list[MinimumAcceleration] | None = None
+
+    def result(self, k: int) -> MinimumAcceleration:
+        """Rotor k's search (every rotor's, by one lockstep search, on the first call)."""
+        if self._found is None:
+            basis = self._basis
+            assert basis is not None
+            passes = quasi_static_passes(basis.stack, basis.rated, self._limit, points=4000)
+            self._found = minima(basis, self._limit, passes, self._settings, reported=self._reported)[0]
+            self._basis = None  # the eigen-data are no longer needed
+        return self._found[k]
+
+
+class DeferredMinimum:
+    """The :class:`MinimumAcceleration` of one rotor of a run-up batch, searched on first use.
+
+    The search is the dearest part of the run-up (tens of integrations per
+    rotor) and no gate's value or verdict reads it: ``runup-amplitude`` judges
+    the peak at the spec's acceleration, and the minimum acceleration only
+    completes the sentence that explains it. ``check`` shows that sentence, so
+    it searches (as before, a batch of one); a design study records values and
+    verdicts only, so its variants are not searched unless their explanation
+    is read. The first access searches every rotor of the batch at once
+    (:func:`ambdesign.rotor.runup_search.search`).
+    """
+
+    __slots__ = ("_k", "_search")
+
+    def __init__(self, search: DeferredSearch, k: int) -> None:
+        self._search = search
+        self._k = k
+
+    def resolve(self) -> MinimumAcceleration:
+        """The search result."""
+        return self._search.result(self._k)
+
+    @property
+    def acceleration(self) -> float:
+        """See :class:`MinimumAcceleration`."""
+        return self.resolve().acceleration
+
+    @property
+    def maximum(self) -> float:
+        """See :class:`MinimumAcceleration`."""
+        return self.resolve().maximum
+
+    @property
+    def limit(self) -> float:
+        """See :class:`MinimumAcceleration`."""
+        return self.resolve().limit
+
+    @property
+    def bracket(self) -> tuple[float, float]:
+        """See :class:`MinimumAcceleration`."""
+        return self.resolve().bracket
+
+    @property
+    def evaluations(self) -> int:
+        """See :class:`MinimumAcceleration`."""
+        return self.resolve().evaluations
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (SI)."""
+        return self.resolve().to_dict()
+
+    def __eq__(self, other: object) -> bool:
+        """Equal to a :class:`MinimumAcceleration` (or deferred one) with the same result."""
+        if isinstance(other, DeferredMinimum):
+            other = other.resolve()
+        return isinstance(other, MinimumAcceleration) and self.resolve() == other
+
+    __hash__ = None  # type: ignore[assignment]  # equal by value, like the frozen dataclass it stands for
