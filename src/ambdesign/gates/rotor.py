@@ -138,6 +138,16 @@ def critical_speed_separation(design: Design, results: Any) -> Measure:
     return Measure(worst.margin, worst.required_margin, f"{text} ({c.assembly} model).{assumption(results)}")
 
 
+def _clearance(design: Design, name: str) -> str:
+    """``II top (z = 28.07 mm, rotor.clearances)``: a clearance plane and which clearance it is."""
+    from ambdesign.rotor.clearance import clearances
+
+    for c in clearances(design):
+        if c.name == name:
+            return f"{name} (z = {c.z * 1e3:.4g} mm, {c.source})"
+    return name
+
+
 def _planes_text(names: tuple[str, ...], orbits: Any, limits: Any) -> str:
     """``II bottom 116 of 516 um, II top 109 of 516 um``: every clearance plane's orbit against its limit."""
     return ", ".join(
@@ -163,7 +173,8 @@ def unbalance_amplitude(design: Design, results: Any) -> Measure:
     skip = f"; transient resonance band(s) {bands} left to the run-up gate" if bands else ""
     planes = _planes_text(u.plane_names, u.plane_worst, u.plane_limits)
     where = (
-        f"at clearance {u.worst_plane} at {_rpm(u.worst_speed)} ({_um(u.at_rated)} there at rated speed; "
+        f"at clearance {_clearance(design, u.worst_plane)} at {_rpm(u.worst_speed)} ({_um(u.at_rated)} there "
+        "at rated speed; "
         f"every plane: {planes}){skip}"
     )
     if u.worst <= lim:
@@ -220,7 +231,8 @@ def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
     planes = _planes_text(r.plane_names, r.plane_peaks, r.plane_limits)
     at = (
         f"At {r.acceleration:,.4g} rad/s^2 (0 to rated in {r.duration:.2g} s) the binding peak is "
-        f"{_um(r.peak_displacement)} at clearance {r.peak_plane} near {_rpm(r.peak_speed)} "
+        f"{_um(r.peak_displacement)} at clearance {_clearance(design, r.peak_plane)} near "
+        f"{_rpm(r.peak_speed)} "
         f"(tilt {r.peak_tilt * 1e3:.3g} mrad; every plane: {planes})"
     )
     note = assumption(results)
