@@ -28,7 +28,9 @@ def run(*args: str) -> tuple[int, str, str]:
 
 def test_check_bundled_fan_fails_static_stability(fan_fixed_path: Path) -> None:
     """The chosen rings make the fan statically unstable as a free body (docs/rotor.md); the
-    paper's reading (Table 1 alone, fixed-point model) passes, its model named as an assumption."""
+    paper's reading (Table 1 alone, fixed-point model) fails only the run-up at bearing II's
+    0.5 mm radial air gap (docs/rotor.md: 700 rad/s^2 against ~1,400 needed), its model named as
+    an assumption."""
     result = runner.invoke(app, ["check"])
     assert result.exit_code == 1, result.output
     assert "verdict: FAIL" in result.output
@@ -39,20 +41,25 @@ def test_check_bundled_fan_fails_static_stability(fan_fixed_path: Path) -> None:
     assert " nan " not in rows[0]
     assert "│              - │" in rows[0], rows
     result = runner.invoke(app, ["check", str(fan_fixed_path)])
-    assert result.exit_code == 0, result.output
-    assert "verdict: PASS" in result.output
+    assert result.exit_code == 1, result.output
+    assert "verdict: FAIL (1 error gate)" in result.output
+    assert "binding peak is 617 um at clearance II top" in result.output
     assert "radial-resonance-free" in result.output
     assert "Assumed: fixed-point model" in result.output
 
 
 def test_check_json_schema_and_determinism(tmp_path: Path, fan_fixed_path: Path) -> None:
     a, b = tmp_path / "a.json", tmp_path / "b.json"
-    assert runner.invoke(app, ["check", str(fan_fixed_path), "--json", str(a)]).exit_code == 0
-    assert runner.invoke(app, ["check", str(fan_fixed_path), "--json", str(b)]).exit_code == 0
+    assert runner.invoke(app, ["check", str(fan_fixed_path), "--json", str(a)]).exit_code == 1
+    assert runner.invoke(app, ["check", str(fan_fixed_path), "--json", str(b)]).exit_code == 1
     assert a.read_bytes() == b.read_bytes()
     doc = json.loads(a.read_text())
     assert {"ambdesign", "spec", "passed", "model", "gates", "results"} <= set(doc)
-    assert doc["passed"] is True
+    assert doc["passed"] is False
+    assert [g["id"] for g in doc["gates"] if g["status"] == "fail" and g["severity"] == "error"] == [
+        "runup-amplitude"
+    ]
+    assert [p["name"] for p in doc["results"]["runup"]["planes"]] == ["II bottom", "II top"]
     assert doc["model"]["rotor"] == "fixed-point"
     assert doc["model"]["note"].startswith("Assumed: fixed-point model")
     for g in doc["gates"]:
