@@ -206,3 +206,44 @@ def test_heavy_rings_default_planes() -> None:
     planes = clearances(d)
     assert [c.name for c in planes] == ["II bottom", "II top", "III bottom", "III top"]
     assert [c.z for c in planes[2:]] == pytest.approx([-0.040, -0.040 + 4 * 2e-3])
+
+
+def test_the_binding_plane_below_rated_speed_is_found_by_orbit_over_limit(fan_fixed: Design) -> None:
+    """A radial critical near 2,000 rpm (passed, its band excluded): the worst orbit is at the band's
+    upper edge (just past the resonance), not at rated speed, and the tighter plane binds there.
+
+    Closed form of the damped fixed-point rotor (modal damping 2 zeta sqrt(k m) on translation,
+    2 zeta sqrt(K I_t) on tilt): ``U_r = m e W^2 / (k_r - m W^2 + j c W)``,
+    ``U_phi = m e L W^2 / (K - (I_t - I_a) W^2 + j c_t W)``.
+    """
+    r = fan_fixed.rotor
+    k_r = r.mass * (2000 * math.pi / 30) ** 2  # radial critical at 2,000 rpm
+    pbs = tuple(
+        dataclasses.replace(b, stated=dataclasses.replace(b.stated, radial_stiffness=k, tilt_stiffness=200.0))
+        for b, k in zip(fan_fixed.passive_bearings, (k_r / 2 - 500.0, k_r / 2 - 500.0), strict=True)
+    )
+    planes = (Clearance("A", 0.0, 2e-3, 1e-3), Clearance("B", 0.010, 1.4e-3, 0.7e-3))
+    d = _rotor(dataclasses.replace(fan_fixed, passive_bearings=pbs), clearances=planes, model="fixed-point")
+    res = Results(d)
+    u = res["unbalance"]
+    (band,) = u.excluded
+    w = speed_grid(d)
+    kept = w[(w <= d.rotor.rated_speed) & ~((w >= band[0]) & (w <= band[1]))]
+    zeta, m, e, L = r.damping_ratio, r.mass, r.eccentricity, r.cg_to_pivot
+    k_t = 400.0 + d.active_bearing.tilt_stiffness - m * 9.80665 * L
+    u_r = m * e * kept**2 / (k_r - m * kept**2 + 1j * 2 * zeta * math.sqrt(k_r * m) * kept)
+    u_phi = m * e * L * kept**2 / (
+        k_t - (r.inertia_transverse - r.inertia_polar) * kept**2
+        + 1j * 2 * zeta * math.sqrt(k_t * r.inertia_transverse) * kept
+    )
+    orbit = np.abs(u_r[:, None] + np.array([0.0, 0.010])[None, :] * u_phi[:, None])
+    ratio = orbit / np.array([1e-3, 0.7e-3])
+    k, p = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    assert band[1] < kept[k] < 0.9 * d.rotor.rated_speed  # past the band, well below rated speed
+    # above the radial resonance U_r turns against U_phi: the orbit 10 mm above O is the smaller
+    assert orbit[:, 0].max() > orbit[:, 1].max()  # A has the larger orbit ...
+    assert p == 1  # ... B binds
+    assert u.worst_plane == "B"
+    assert u.worst_speed == pytest.approx(kept[k], rel=1e-12)
+    assert u.worst == pytest.approx(orbit[k, 1], rel=1e-6)
+    np.testing.assert_allclose(u.plane_worst, orbit.max(axis=0), rtol=1e-6)
