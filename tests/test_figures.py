@@ -342,15 +342,23 @@ def test_unbalance_of_an_unstable_rotor_says_why_it_has_no_curve(loaded: FanResu
 
 
 def test_unbalance_draws_the_translation_of_o_once(loaded: FanResults) -> None:
-    """The active plane sits at O (z = 0): its curve is the translation of O, drawn once and named so."""
+    """A clearance plane at O (z = 0): its curve is the translation of O, drawn once and named so;
+    without one (the fan's clearances are bearing II's ends) O's translation is its own dotted curve."""
+    import dataclasses
+
+    from ambdesign.model import Clearance
+
     d, r = loaded["fixed-point"]
-    u = r["unbalance"]
-    ax = _unbalance(d, r).axes[0]
-    lines = _lines(ax)
+    lines = _lines(_unbalance(d, r).axes[0])
+    np.testing.assert_allclose(lines["translation of O"].get_ydata(), r["unbalance"].radial * 1e6, rtol=1e-9)
+    planes = (Clearance("O", 0.0, 0.5e-3), *d.rotor.clearances)
+    at_o = dataclasses.replace(d, rotor=dataclasses.replace(d.rotor, clearances=planes))
+    r_o = Results(at_o)
+    lines = _lines(_unbalance(at_o, r_o).axes[0])
     assert "translation of O" not in lines
-    (active,) = [ln for name, ln in lines.items() if name.startswith("plane active")]
-    assert "translation of O" in str(active.get_label())
-    np.testing.assert_allclose(active.get_ydata(), u.radial * 1e6, rtol=1e-9)
+    (o,) = [ln for name, ln in lines.items() if name.startswith("plane O")]
+    assert "translation of O" in str(o.get_label())
+    np.testing.assert_allclose(o.get_ydata(), r_o["unbalance"].radial * 1e6, rtol=1e-9)
 
 
 def test_runup_of_an_unstable_rotor_spans_the_planned_ramp(loaded: FanResults) -> None:
