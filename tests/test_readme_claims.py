@@ -34,7 +34,8 @@ def _beside_the_fan(tmp_path: Path, text: str) -> Path:
 
 
 def test_init_verdict_stated_in_the_readme(tmp_path: Path) -> None:
-    m = re.search(r"reports (\d+) error gates where the bundled spec reports (\d+)", README.replace("\n", " "))
+    prose = README.replace("\n", " ")
+    m = re.search(r"reports (\d+) error gates where the bundled spec reports (\d+)", prose)
     assert m, "README states init's verdict"
     started = _errors(_beside_the_fan(tmp_path, starter_spec(FAN.read_text(encoding="utf-8"))))
     bundled = _errors(FAN)
