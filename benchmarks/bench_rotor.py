@@ -144,6 +144,57 @@ def _bisection(pl, limit: float, rtol: float) -> tuple[float, int]:
     return hi, n
 
 
+def _cpu_ms(fn: Callable[[], object], runs: int) -> float:
+    """Median process (CPU) time [ms]: on a machine shared with other work, wall time overstates."""
+    fn()
+    samples = []
+    for _ in range(runs):
+        t0 = time.process_time()
+        fn()
+        samples.append(time.process_time() - t0)
+    return statistics.median(samples) * 1e3
+
+
+def _bending_rows(runs: int) -> list[tuple[str, float, str]]:
+    """Campbell with bending modes: a 20-element steel shaft, two disks, two bearings, 2,000 speeds."""
+    from ambdesign.model import Disk, Material, RotorGeometry, ShaftSection
+    from ambdesign.rotor.bending import DEFAULT_MODES, Support, support, whirl, whirl_full
+
+    steel = Material("steel", 7850.0, 210e9, 81e9)
+    disks = (Disk(0.18, 4.0, 0.02, 0.011), Disk(0.45, 2.0, 0.01, 0.006))  # at nodes: 20 elements
+    geometry = RotorGeometry((ShaftSection(0.6, 0.025, 0.0, steel),), 0.0, disks)
+    rotor = support(geometry, (Support("a", 0.0, 2e6), Support("b", 0.6, 2e6)), gravity=False, elements=20)
+    assert rotor.shaft.elements == 20
+    speed = np.linspace(0.0, 2000.0, 2000)
+    damped = dataclasses.replace(rotor, damping_matrix=np.diag(np.where(np.arange(42) % 2 == 0, 50.0, 0.0)))
+    rows = [
+        (
+            f"Campbell with bending, 2,000 speeds, 20 elements, {modes} modes, batched eigh",
+            _median_ms(lambda m=modes: whirl(rotor, speed, modes=m), runs),  # type: ignore[misc]
+            f"CPU {_cpu_ms(lambda m=modes: whirl(rotor, speed, modes=m), runs):.1f} ms",  # type: ignore[misc]
+        )
+        for modes in (DEFAULT_MODES, 8)
+    ]
+    rows.append(
+        (
+            f"  same, damped bearings ({DEFAULT_MODES} modes, complex eig)",
+            _median_ms(lambda: whirl(damped, speed), max(1, runs // 2)),
+            "",
+        )
+    )
+    t0 = time.perf_counter()
+    for w in speed[:40]:
+        whirl_full(rotor, float(w))
+    rows.append(
+        (
+            "  full model per speed (84x84 eig), scaled from 40 speeds",
+            (time.perf_counter() - t0) * 1e3 * speed.size / 40,
+            "",
+        )
+    )
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=7)
@@ -270,6 +321,7 @@ def main() -> None:
         ("check path: campbell + unbalance + runup analyses of the fan", _median_ms(check_path, runs), "")
     )
     rows.append(("import of the rotor modules (subprocess)", _import_ms(runs), ""))
+    rows += _bending_rows(runs)
 
     width = max(len(r[0]) for r in rows)
     print(f"{'case'.ljust(width)}  {'median ms':>10}  note")

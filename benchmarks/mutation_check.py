@@ -57,6 +57,7 @@ GATES = "test_gate_boundaries test_cli_check"
 LIFTOFF = "test_integrators test_simulate"
 PASSIVE = "test_passive test_bearings"
 ROTOR = "test_rotor test_campbell"
+BENDING = "test_bending test_bending_gate test_bending_reference"
 ACTUATOR = "test_actuator test_budget"
 CONTROL = "test_ltr test_robust"
 
@@ -225,6 +226,21 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("rows-tolerance", "report/rows.py", "agrees = abs(value - paper) <= tolerance * abs(paper)",
        "agrees = abs(value - paper) <= 2 * tolerance * abs(paper)", "test_validation",
        "validation rows compared at twice their tolerance"),
+    # --- bending (issue 26)
+    _m("beam-rotary-m8", "rotor/beam.py", "m7, m8 = 6 / 5, 1 / 10 - phi / 2",
+       "m7, m8 = 6 / 5, 1 / 10 + phi / 2", BENDING,
+       "the Timoshenko rotary-inertia coupling term with the wrong shear sign"),
+    _m("beam-polar-factor", "rotor/beam.py", "return k, mt + mr, 2 * mr", "return k, mt + mr, mr",
+       BENDING,
+       "the shaft's polar inertia taken as its diametral one (gyroscopic coupling halved)"),
+    _m("beam-shear-phi", "rotor/beam.py", "phi = 12 * e * inertia / (kappa * g * area * l**2)",
+       "phi = 12 * e * inertia / (kappa * g * area * l)", BENDING,
+       "the shear parameter with l instead of l^2"),
+    _m("bending-moment-spring", "rotor/bending.py", "s.tilt_stiffness - s.radial_stiffness * z * z",
+       "s.tilt_stiffness", BENDING, "a bearing's tilting stiffness counted twice (k z^2 and k_t)"),
+    _m("bending-api617-above", "rotor/bending.py", "required_margin(af, below=False)",
+       "required_margin(af, below=True)", BENDING,
+       "the API margin below the range asked above it (16 % for 26 %)"),
 )
 
 

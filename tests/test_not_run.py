@@ -70,7 +70,7 @@ def test_every_known_gate_is_listed_with_its_reason(tmp_path: Path, fan_path: Pa
     assert re.search(r"warning:.*gates\.liftoff-settling relaxes a gate that did not run", proc.stderr)
     assert doc["warnings"]
     assert "liftoff-settling" in doc["warnings"][0]
-    assert "4 not run" in proc.stdout
+    assert "6 not run" in proc.stdout  # the four above and the two shaft gates (no rotor.shaft)
 
 
 def test_a_disabled_gate_is_not_run_and_does_not_fail(

@@ -31,6 +31,7 @@ ORDER = [
     "unbalance",
     "runup",
     "bearings",
+    "bending",
     "budget",
     "plant",
     "controller",
@@ -87,6 +88,10 @@ def test_verdict_holds_the_gates_with_independent_numbers(
     order = list(definitions())
     assert [gt["id"] for gt in doc["gates"]] == sorted(gates, key=order.index)  # report order, no repeats
     for gt in doc["gates"]:
+        if gt["status"] == "not-run":  # the shaft gates: no rotor.shaft in fan.yaml
+            assert gt["passed"] is False
+            assert gt["value"] is None
+            continue
         limit = float(gt["limit"])  # every gate of the fan runs: its limit is there, passing or failing
         if gt["value"] is None:  # no such quantity (a divergent rotor): it fails, a cause said why
             assert gt["passed"] is (gt["missing"] == "unbounded" and gt["sense"] == "min"), gt["id"]
@@ -372,14 +377,17 @@ def test_report_renders_in_headless_chromium(tmp_path: Path, fan_report: documen
 
 @pytest.fixture(scope="module")
 def geometry_frf_report() -> document.Report:
-    """The fan with ring geometry and the synthetic measured response: every optional section."""
+    """The fan with ring geometry, its shaft and the synthetic measured response: every optional section."""
     import dataclasses
 
     from ambdesign.cli.common import load_design
+    from ambdesign.spec import load_spec
 
     fan = load_design(ROOT / "configs" / "fan.yaml", frf=ROOT / "configs" / "fan-frf.csv")
     rings = tuple(dataclasses.replace(b, use="geometry") for b in fan.passive_bearings)
-    design = dataclasses.replace(fan, passive_bearings=rings)
+    shaft = load_spec(ROOT / "configs" / "fan-shaft.yaml").rotor.geometry
+    rotor = dataclasses.replace(fan.rotor, geometry=shaft)
+    design = dataclasses.replace(fan, passive_bearings=rings, rotor=rotor)
     return build.build_report(design, spec_label="configs/fan.yaml (rings in use)", generated=STAMP)
 
 

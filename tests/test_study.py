@@ -153,9 +153,14 @@ parameters:
 
     expected = [g for g, d in definitions().items() if d.fn.__module__ != "ambdesign.gates.liftoff"]
     assert [g.id for g in outcome.gates] == list(s.gates) == expected  # all but the time-domain gates
-    assert np.isfinite(r.value[i]).all()
+    ran = np.array([g.ran for g in outcome.gates])
+    assert np.isfinite(r.value[i][ran]).all()
+    assert set(np.array(s.gates)[~ran]) == {"rigid-body-validity", "shaft-mass-properties"}  # no rotor.shaft
     for g in outcome.gates:
         j = s.gates.index(g.id)
+        if not g.ran:  # not evaluated: does not apply to the sample (NaN), as it never blocks check
+            assert np.isnan(r.passed[i, j]), g.id
+            continue
         assert r.value[i, j] == pytest.approx(g.value, rel=1e-12, abs=1e-300), g.id
         assert r.margin[i, j] == pytest.approx(g.score, rel=1e-12, abs=1e-300), g.id
         assert r.passed[i, j] == (1.0 if g.passed else 0.0), g.id

@@ -75,6 +75,9 @@ def test_every_sample_of_a_chunk_equals_its_variant_alone(tmp_path: Path, case: 
                     assert np.isnan(got), (i, g.id)
                 else:
                     assert got == pytest.approx(want, rel=1e-12, abs=1e-300), (i, g.id)
+            if not g.ran:  # not evaluated (no rotor.shaft): does not apply, as it never blocks check
+                assert np.isnan(chunk.passed[i, j]), (i, g.id)
+                continue
             assert chunk.passed[i, j] == (1.0 if g.passed else 0.0), (i, g.id)
             verdicts.add((g.id, g.passed))
     # the variants are not all alike: some gates pass for some samples and fail for others

@@ -38,6 +38,7 @@ ANALYSES: dict[str, str] = {
     "campbell": "ambdesign.rotor.campbell:analyse",
     "unbalance": "ambdesign.rotor.unbalance:analyse",
     "runup": "ambdesign.rotor.runup:analyse",
+    "bending": "ambdesign.rotor.bending:analyse",
     "actuator": "ambdesign.axial.actuator:analyse",
     "budget": "ambdesign.axial.budget:analyse",
     "plant": "ambdesign.axial.plant:analyse",

@@ -50,6 +50,92 @@ class Clearance:
 
 
 @dataclass(frozen=True)
+class Material:
+    """An isotropic elastic shaft material.
+
+    Attributes
+    ----------
+    name : str
+        Name shown in tables (``steel``, ``aluminium``, ``titanium`` or ``custom``).
+    density : float
+        rho [kg/m^3].
+    youngs_modulus : float
+        E [Pa].
+    shear_modulus : float
+        G [Pa].
+    """
+
+    name: str
+    density: float
+    youngs_modulus: float
+    shear_modulus: float
+
+
+@dataclass(frozen=True)
+class ShaftSection:
+    """One axial section of the shaft: a hollow (or solid) circular cylinder.
+
+    Attributes
+    ----------
+    length : float
+        Axial length [m].
+    outer_diameter, inner_diameter : float
+        Diameters [m] (inner 0: solid).
+    material : Material
+    """
+
+    length: float
+    outer_diameter: float
+    inner_diameter: float
+    material: Material
+
+
+@dataclass(frozen=True)
+class Disk:
+    """A rigid disk (hub, impeller, magnet carrier) on the shaft.
+
+    Attributes
+    ----------
+    z : float
+        Height of its centre of mass in the rotor frame [m] (O at 0, up +).
+    mass : float
+        [kg].
+    inertia_polar : float
+        Polar inertia about the spin axis [kg m^2].
+    inertia_transverse : float
+        Diametral inertia about its own centre of mass [kg m^2].
+    """
+
+    z: float
+    mass: float
+    inertia_polar: float
+    inertia_transverse: float
+
+
+@dataclass(frozen=True)
+class RotorGeometry:
+    """The rotor as a shaft of sections and rigid disks, for its bending modes.
+
+    Attributes
+    ----------
+    sections : tuple of ShaftSection
+        From the bottom up, end to end.
+    bottom : float
+        Height of the shaft's lower end in the rotor frame [m].
+    disks : tuple of Disk
+    """
+
+    sections: tuple[ShaftSection, ...]
+    bottom: float = 0.0
+    disks: tuple[Disk, ...] = ()
+
+    @property
+    def top(self) -> float:
+        """Height of the shaft's upper end [m]."""
+        return self.bottom + sum(s.length for s in self.sections)
+
+
+@dataclass(frozen=True)
 class Rotor:
     """The rigid rotor.
 
@@ -85,6 +171,9 @@ class Rotor:
         Where the rotor can touch (``rotor.clearances``); None: the defaults of
         :func:`ambdesign.rotor.clearance.clearances` (the radial air gaps of
         concentric ring stacks, ``bearing_gap`` at the other bearings' planes).
+    geometry : RotorGeometry or None
+        Shaft sections and disks (``rotor.shaft``, ``rotor.disks``), for the
+        bending modes (:mod:`ambdesign.rotor.bending`); None when not given.
     """
 
     mass: float
@@ -99,6 +188,7 @@ class Rotor:
     damping_ratio: float = 0.0
     model: Literal["auto", "fixed-point", "free"] = "auto"
     clearances: tuple[Clearance, ...] | None = None
+    geometry: RotorGeometry | None = None
 
 
 @dataclass(frozen=True)

@@ -129,6 +129,8 @@ KINDS: dict[str, Kind] = {
         _k("compliance", "m/N", "1e-7 m/N", (1e-15, 1e3), mass=-1, time=2),
         _k("current_gain", "N/A", "16 N/A", (1e-12, 1e9), mass=1, length=1, time=-2, current=-1),
         _k("receptance", "m/A", "1e-4 m/A", (1e-15, 1e3), length=1, current=-1),
+        _k("density", "kg/m^3", "7850 kg/m^3", (1e-6, 1e6), mass=1, length=-3),
+        _k("modulus", "Pa", "210 GPa", (1e-3, 5e12), mass=1, length=-1, time=-2),
     )
 }
 

@@ -39,6 +39,7 @@ GATE_MODULES: tuple[str, ...] = (
     "ambdesign.gates.stiffness",
     "ambdesign.gates.passive",
     "ambdesign.gates.rotor",
+    "ambdesign.gates.bending",
     "ambdesign.gates.axial",
     "ambdesign.gates.control",
     "ambdesign.gates.liftoff",
@@ -271,6 +272,8 @@ class Gate:
 
 
 _REGISTRY: dict[str, GateDef] = {}
+#: whether :data:`_REGISTRY` has been put in report order (once every module is imported)
+_ORDERED = False
 
 #: the settings of a gate the spec does not mention (frozen: one object serves every gate)
 _DEFAULT_CONFIG = GateConfig()
@@ -282,9 +285,11 @@ def gate(
     """Register a gate function (decorator)."""
 
     def deco(fn: GateFn) -> GateFn:
+        global _ORDERED
         if id in _REGISTRY and _REGISTRY[id].fn is not fn:
             raise RuntimeError(f"gate id {id!r} registered twice")
         _REGISTRY[id] = GateDef(id, title, unit, sense, severity, fn)
+        _ORDERED = False
         return fn
 
     return deco
@@ -296,10 +301,22 @@ def definitions() -> dict[str, GateDef]:
 
 
 def _registry() -> dict[str, GateDef]:
-    """The registry itself, every gate module imported (not to be changed by the caller)."""
+    """The registry itself, every gate module imported, in report order (not to be changed by the caller).
+
+    Report order is :data:`GATE_MODULES`' order, then definition order within a
+    module, whatever order the modules were first imported in (a test or a
+    caller may import one topic module before the registry is asked for).
+    """
+    global _ORDERED
     for module in GATE_MODULES:
         if module not in sys.modules:  # an import statement's own first test, without its machinery
             importlib.import_module(module)
+    if not _ORDERED:
+        rank = {m: i for i, m in enumerate(GATE_MODULES)}
+        items = sorted(_REGISTRY.items(), key=lambda kv: rank.get(kv[1].fn.__module__, len(rank)))
+        _REGISTRY.clear()
+        _REGISTRY.update(items)  # sorted() is stable: definition order within a module is kept
+        _ORDERED = True
     return _REGISTRY
 
 

@@ -561,6 +561,63 @@ def _ring_count_rows() -> list[Row]:
     return rows
 
 
+@provider(
+    "bending",
+    title="Rigid rotor: bending modes of a chosen shaft and hub (sec. 2)",
+    modules=("ambdesign.rotor.bending",),
+)
+def _bending_rows(design: Design, results: Any) -> list[Row]:
+    """The paper's rigid-rotor premise, on the shaft and hub of configs/fan-shaft.yaml (bundled copy)."""
+    from importlib.resources import files
+
+    from ambdesign.analyses import Results
+    from ambdesign.gates.bending import RIGID_TOLERANCE
+    from ambdesign.spec import load_spec
+
+    t = "bending"
+    shafted = load_spec(str(files("ambdesign") / "data" / "fan-shaft.yaml"), display="fan-shaft.yaml")
+    b = Results(shafted)["bending"]
+    first = b.first
+    if b.reason is not None or first is None:
+        return [_not_computed(t, "First bending critical speed", b.reason or "no bending critical speed")]
+    top = b.max_speed * RPM
+    asked = (1 + first.required_margin) * top
+    chosen = (
+        "The paper gives no shaft drawing: configs/fan-shaft.yaml chooses an 8 mm steel shaft 60 mm long "
+        "with the magnets and impeller as rigid disks, its mass properties within 0.03 % of sec. 2's."
+    )
+    return [
+        inequality(
+            t,
+            "First bending critical speed above the maximum operating speed by the API 617 margin",
+            "sec. 2 (rigid rotor assumed); API 617",
+            limit=asked,
+            value=first.speed * RPM,
+            sense="above",
+            unit="rpm",
+            expect="agrees",
+            printed=f"rigid rotor (assumed); API 617 asks > {asked:,.0f} rpm",
+            reason=f"{chosen} The {b.elements}-element Timoshenko model puts its first bending critical "
+            f"{first.margin:+.0%} above {top:,.0f} rpm, undamped ({first.required_margin:.0%} asked).",
+            digits=5,
+        ),
+        inequality(
+            t,
+            "Rigid model's whirl eigenvalues against the beam model's rigid-body ones (largest difference)",
+            "sec. 2, eq. 3-4",
+            limit=RIGID_TOLERANCE * 100,
+            value=b.rigid_difference * 100,
+            sense="below",
+            unit="%",
+            expect="agrees",
+            printed=f"rigid rotor (assumed); < {RIGID_TOLERANCE:.0%} asked",
+            reason=f"{chosen} At 0 and {top:,.0f} rpm the shaft's flexibility moves the rigid-body modes by "
+            f"{b.rigid_difference:.2%}, against the {RIGID_TOLERANCE:.0%} tolerance of rigid-body-validity.",
+            digits=3,
+        ),
+    ]
+
+
 def _not_computed(topic: str, quantity: str, reason: str) -> Row:
     return Row(
         topic=topic,

@@ -169,6 +169,7 @@ class SectionDef:
 SECTION_MODULES: tuple[str, ...] = (
     "ambdesign.report.overview",
     "ambdesign.report.rotor",
+    "ambdesign.report.bending",
     "ambdesign.report.axial",
 )
 

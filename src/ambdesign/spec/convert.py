@@ -119,6 +119,37 @@ def _file_loc(section: Any, key: str) -> Loc:
     return ("measured", key) if section.model_fields_set == {"file"} else ("measured", key, "file")
 
 
+def _geometry(r: s.RotorSpec, ctx: _Ctx) -> m.RotorGeometry | None:
+    """``rotor.shaft`` and ``rotor.disks`` in SI; a disk off the shaft is a problem at its z."""
+    from ambdesign.spec.materials import MATERIALS
+
+    if r.shaft is None:
+        return None
+    sections = []
+    for x in r.shaft:
+        mat = x.material
+        values = (mat.density, mat.youngs_modulus, mat.shear_modulus)
+        name = next(
+            (k for k, v in MATERIALS.items() if (v.density, v.youngs_modulus, v.shear_modulus) == values),
+            "custom",
+        )
+        material = m.Material(name, *values)
+        sections.append(m.ShaftSection(x.length, x.outer_diameter, x.inner_diameter, material))
+    geometry = m.RotorGeometry(tuple(sections), r.shaft_bottom)
+    lo, hi = geometry.bottom, geometry.top
+    disks = []
+    for i, d in enumerate(r.disks):
+        if not lo <= d.z <= hi:
+            ctx.problem(
+                ("rotor", "disks", i, "z"),
+                f"expected a disk on the shaft (z from {lo * 1e3:g} to {hi * 1e3:g} mm), "
+                f"instead received z = {d.z * 1e3:g} mm",
+            )
+            continue
+        disks.append(m.Disk(d.z, d.mass, d.inertia_polar, d.inertia_transverse))
+    return dataclasses.replace(geometry, disks=tuple(disks))
+
+
 def _data_path(value: str | None, loc: Loc, ctx: _Ctx) -> str | None:
     """A data file named by the spec: inside the spec's folder (symlinks resolved), regular.
 
@@ -260,6 +291,7 @@ def to_design(
             f"CG, I_t - m L^2, is positive), instead received {r.inertia_transverse:.4g} kg*m^2",
         )
     rotor = m.Rotor(
+        geometry=_geometry(r, ctx),
         mass=r.mass,
         inertia_transverse=r.inertia_transverse,
         inertia_polar=r.inertia_polar,

@@ -20,6 +20,7 @@ from pydantic import (
 )
 
 from ambdesign.spec.quantity import Number, Quantity
+from ambdesign.spec.shaft import DiskSpec, ShaftSectionSpec
 
 if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
     AngularAccelerationGt0 = float
@@ -163,6 +164,12 @@ class RotorSpec(_Section):
         description="Rotor model: default the free rigid rotor when every bearing plane is known "
         "(positions or ring geometry), else the paper's fixed-point model.",
     )
+    shaft: list[ShaftSectionSpec] | None = Field(None, min_length=1, max_length=200)
+    """Shaft sections from the bottom up, for the bending modes (rigid-body-validity)."""
+    shaft_bottom: Length = 0.0
+    """Height of the shaft's lower end in the rotor frame (pivot O at 0, up +)."""
+    disks: list[DiskSpec] = Field(default_factory=list, max_length=50)
+    """Rigid disks on the shaft (needs rotor.shaft)."""
     clearances: list[ClearanceSpec] | None = Field(
         None,
         min_length=1,
@@ -171,6 +178,12 @@ class RotorSpec(_Section):
         "stacks' radial air gap at both ends of their overlap; bearing_gap at the plane of each "
         "bearing without ring geometry; axially facing rings add none).",
     )
+
+    @model_validator(mode="after")
+    def _geometry(self) -> RotorSpec:
+        if self.shaft is None and self.disks:
+            raise ValueError("expected rotor.shaft with rotor.disks, instead received no shaft")
+        return self
 
     @model_validator(mode="after")
     def _limit(self) -> RotorSpec:

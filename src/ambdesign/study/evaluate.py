@@ -15,6 +15,7 @@ written with its values (tests/test_study.py).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -197,7 +198,8 @@ def evaluate_values(
             value[i, j] = np.nan if gate.value is None else gate.value
             limit[i, j] = np.nan if gate.limit is None else gate.limit
             margin[i, j] = gate.score
-            passed[i, j] = 1.0 if gate.passed else 0.0
+            # a gate that could not be evaluated does not apply (NaN, as in check: it never blocks)
+            passed[i, j] = math.nan if not gate.ran else (1.0 if gate.passed else 0.0)
         if quantities is not None:
             try:
                 extra[i] = quantities(designs[i], results[i])
