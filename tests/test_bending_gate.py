@@ -141,7 +141,8 @@ def test_mass_properties_differing_from_the_stated_warn(fan_shaft: Design) -> No
     heavier = dataclasses.replace(g, disks=(*g.disks[:3], dataclasses.replace(g.disks[3], mass=0.16)))
     gates = gates_of(with_geometry(fan_shaft, heavier, restate=False))
     m = gates["shaft-mass-properties"]
-    assert m.status == "fail"
+    assert m.status == "warn"  # a failing warning gate (main's status name)
+    assert not m.passed
     assert m.severity == "warning"
     assert not m.blocking
     assert m.value == pytest.approx((mass_properties(heavier).mass - 0.2) / 0.2, rel=1e-9)
