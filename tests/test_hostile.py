@@ -376,50 +376,80 @@ def test_numpy_warnings_become_messages(monkeypatch: pytest.MonkeyPatch) -> None
 # --- output integrity --------------------------------------------------------------------------
 
 
-def _interrupt(args: list[str], sig: int, folder: Path, after: float) -> subprocess.CompletedProcess[str]:
+PAUSED_CLI = ROOT / "tests" / "paused_cli.py"
+
+
+def _interrupt(args: list[str], sig: int, folder: Path, point: str) -> subprocess.CompletedProcess[str]:
+    """``ambdesign ARGS`` in ``folder``/work, sent ``sig`` once it has reached ``point``.
+
+    The CLI runs under ``tests/paused_cli.py``, which stops it at ``point`` and touches a
+    marker; the signal is sent only then, so it lands where the test says whatever the
+    machine's speed or load (a fixed delay once came after an idle machine's report
+    had finished). ``folder`` holds the marker; the CLI's working folder is ``folder/work``.
+    """
+    work = folder / "work"
+    work.mkdir(exist_ok=True)
+    marker = folder / "paused"
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "AMBDESIGN_NO_CACHE": "1"}
     proc = subprocess.Popen(
-        [sys.executable, "-m", "ambdesign", *args], cwd=folder, env=env,
+        [sys.executable, str(PAUSED_CLI), str(marker), point, *args], cwd=work, env=env,
         # a signal can cut the table mid-character: decode leniently, the test reads stderr's last line
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, encoding="utf-8", errors="replace",
     )
-    time.sleep(after)
-    proc.send_signal(sig)
-    out, err = proc.communicate(timeout=60)
+    try:
+        deadline = time.monotonic() + 300.0  # start-up and the work before the point, on a loaded machine
+        while not marker.exists() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+        if not marker.exists():
+            proc.kill()
+            out, err = proc.communicate(timeout=60)
+            pytest.fail(f"the CLI never reached {point} (exit {proc.returncode}): {err[-500:]}")
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
     return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
 
 
+@pytest.mark.parametrize("point", ["report-building", "report-staging"])
 @pytest.mark.parametrize(("sig", "code", "word"), [(signal.SIGINT, 130, "aborted"),
                                                    (signal.SIGTERM, 143, "aborted (terminated)")])
-def test_interrupted_report_leaves_nothing(tmp_path: Path, sig: int, code: int, word: str) -> None:
-    # the report takes about 9 s: the signal arrives while it is being built
-    done = _interrupt(["report", "-o", "out", "-q"], sig, tmp_path, after=3.0)
+def test_interrupted_report_leaves_nothing(tmp_path: Path, sig: int, code: int, word: str,
+                                           point: str) -> None:
+    # the signal arrives while the report is built, or once its first file is staged
+    done = _interrupt(["report", "-o", "out", "-q"], sig, tmp_path, point)
     assert done.returncode == code, done.stderr
     assert done.stderr.strip().splitlines()[-1] == word
     assert "Traceback" not in done.stderr
-    assert list(tmp_path.iterdir()) == []  # no report, no half report, no temporary folder
+    assert list((tmp_path / "work").iterdir()) == []  # no report, no half report, no temporary folder
 
 
-def test_interrupted_report_into_an_existing_report_keeps_it(tmp_path: Path) -> None:
-    out = tmp_path / "out"
+@pytest.mark.parametrize("point", ["report-building", "report-staging"])
+def test_interrupted_report_into_an_existing_report_keeps_it(tmp_path: Path, point: str) -> None:
+    out = tmp_path / "work" / "out"
     (out / "figures").mkdir(parents=True)
     for name in ("report.html", "report.md", "check.json", "figures/campbell.png"):
         (out / name).write_text(f"an earlier report's {name}")
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
-    done = _interrupt(["report", "-o", "out", "-q", "--force"], signal.SIGTERM, tmp_path, after=3.0)
-    assert done.returncode == 143
+    done = _interrupt(["report", "-o", "out", "-q", "--force"], signal.SIGTERM, tmp_path, point)
+    assert done.returncode == 143, done.stderr
     after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     assert after == before
-    assert [p.name for p in tmp_path.iterdir()] == ["out"]
+    if point == "report-staging":  # the staging folder sits inside the existing report folder
+        assert sorted(p.name for p in out.iterdir()) == ["check.json", "figures", "report.html", "report.md"]
+    assert [p.name for p in (tmp_path / "work").iterdir()] == ["out"]
 
 
 def test_ctrl_c_during_check_prints_aborted(tmp_path: Path) -> None:
-    # twelve specs, about 0.5 s each after start-up: still running when Ctrl-C comes
-    spec = spec_with(tmp_path, "name: Yeh", "name: Yeh")
-    done = _interrupt(["check", *[str(spec)] * 12, "--json", "v.json"], signal.SIGINT, tmp_path, after=2.5)
-    assert done.returncode == 130
+    # the first of the twelve specs is checked, the second about to be read when Ctrl-C comes
+    spec_with(tmp_path, "name: Yeh", "name: Yeh")
+    done = _interrupt(["check", *[str(tmp_path / "spec.yaml")] * 12, "--json", "v.json"], signal.SIGINT,
+                      tmp_path, "check-second-spec")
+    assert done.returncode == 130, done.stderr
     assert done.stderr.strip().splitlines()[-1] == "aborted"
-    assert not (tmp_path / "v.json").exists()
+    assert not (tmp_path / "work" / "v.json").exists()
 
 
 def test_init_is_all_or_nothing(tmp_path: Path) -> None:
