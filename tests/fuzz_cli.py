@@ -4,7 +4,7 @@ A case is the bundled fan spec with some numeric leaves perturbed (times 10^k fo
 [-30, 30], sign flips, special values), some optional sections dropped and some data
 paths swapped for hostile ones (outside the folder, devices, a FIFO, a folder). It runs
 ``ambdesign check`` in-process through the real error boundary (:func:`ambdesign.cli.app.main`)
-and must end in exit 0, 1 or 2, with no traceback and within :data:`CASE_SECONDS`.
+and must end in exit 0, 1 or 2, with no traceback and within :data:`CASE_SECONDS` of CPU time.
 """
 
 from __future__ import annotations
@@ -27,10 +27,12 @@ ROOT = Path(__file__).resolve().parents[1]
 FAN = ROOT / "configs" / "fan.yaml"
 FAN_DATA = yaml.safe_load(FAN.read_text(encoding="utf-8"))
 
-#: per-case wall-clock bound [s]: a bundled-fan check takes ~0.3 s in-process and the
+#: per-case CPU-time bound [s] (run_cli): a bundled-fan check takes ~0.3 s in-process and the
 #: slowest a spec may ask (five simulations at MAX_STEPS) a few seconds; 30 s on a shared
 #: 2-core machine means a hang, not a slow case
 CASE_SECONDS = 30.0
+#: The wall-clock backstop of :func:`run_cli`, as a multiple of its CPU-time bound.
+WALL_FACTOR = 10.0
 
 #: sections the schema lets a spec leave out
 OPTIONAL = (
@@ -179,11 +181,18 @@ def run_cli(args: list[str], *, seconds: float = CASE_SECONDS) -> Outcome:
     out, err = io.StringIO(), io.StringIO()
     common.reset_consoles()
 
+    # The bound is on CPU time (ITIMER_PROF: this process's own work), so a loaded machine
+    # cannot turn a slow case into a "hang"; a blocking hang (a FIFO opened for reading)
+    # uses no CPU and is caught by the wall-clock backstop at WALL_FACTOR times the bound.
     def alarm(signum: int, frame: Any) -> None:
-        raise Hang(f"more than {seconds:g} s")
+        if signum == signal.SIGPROF:
+            raise Hang(f"more than {seconds:g} s of CPU time")
+        raise Hang(f"more than {WALL_FACTOR * seconds:g} s of wall time (blocked)")
 
     old = signal.signal(signal.SIGALRM, alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    old_prof = signal.signal(signal.SIGPROF, alarm)
+    signal.setitimer(signal.ITIMER_PROF, seconds)
+    signal.setitimer(signal.ITIMER_REAL, WALL_FACTOR * seconds)
     crash = None
     code: Any = None
     t0 = time.perf_counter()
@@ -202,7 +211,9 @@ def run_cli(args: list[str], *, seconds: float = CASE_SECONDS) -> Outcome:
         crash = "".join(traceback.format_exception(exc))
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.setitimer(signal.ITIMER_PROF, 0)
         signal.signal(signal.SIGALRM, old)
+        signal.signal(signal.SIGPROF, old_prof)
         common.reset_consoles()
     dt = time.perf_counter() - t0
     if crash is None and code not in (0, 1, 2):

@@ -50,10 +50,10 @@ def cache_file(cache_dir: Path) -> Path:
      "1 " + "m*" * 20 + "m", "1" * 60 + " m", "1 m " + "x" * 200, "__import__('os') m", "1 m; 2 m"],
 )
 def test_grammar_refuses_what_pint_would_evaluate(text: str) -> None:
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time: the work done, not the machine's load
     with pytest.raises(UnitError, match="instead received"):
         to_si(text, "mass")
-    assert time.perf_counter() - t0 < 1.0
+    assert time.process_time() - t0 < 1.0
 
 
 @pytest.mark.parametrize(
