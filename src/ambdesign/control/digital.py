@@ -120,11 +120,16 @@ class SampledLoop:
         """What would pass, when this loop does not (empty when it does)."""
         if self.meets_defaults:
             return ""
+        # printed to 3 digits rounded towards the passing side: the found rate is the lowest
+        # that passes and the found bandwidth the largest, so rounding to nearest could print
+        # a value just outside (4983 Hz printed as 4.98 kHz failed)
         parts = []
         if self.passing_sample_rate is not None:
-            parts.append(f"a sample rate of {self.passing_sample_rate / 1e3:.3g} kHz")
+            rate = _three_digits(self.passing_sample_rate, up=True)
+            parts.append(f"a sample rate of {rate / 1e3:g} kHz")
         if self.passing_bandwidth is not None:
-            parts.append(f"a designated bandwidth of {self.passing_bandwidth:.3g} Hz")
+            band = _three_digits(self.passing_bandwidth, up=False)
+            parts.append(f"a designated bandwidth of {band:g} Hz")
         if not parts:
             return ("no sample rate up to 64 x and no smaller bandwidth found passes: "
                     "the controller itself must change")
@@ -162,6 +167,12 @@ class SampledLoop:
             "passing_sample_rate": self.passing_sample_rate,
             "passing_bandwidth": self.passing_bandwidth,
         }
+
+
+def _three_digits(x: float, *, up: bool) -> float:
+    """``x > 0`` to three significant digits, rounded up or down (never to nearest)."""
+    scale = 10.0 ** (math.floor(math.log10(x)) - 2)
+    return (math.ceil(x / scale) if up else math.floor(x / scale)) * scale
 
 
 def passing_sample_rates(plants: Sequence[StateSpace], continuous: Sequence[StateSpace], *,
