@@ -9,15 +9,19 @@ into one temporary folder (once), writes the mutated file there, runs those
 tests with ``pytest -x`` against the copy and restores the file. The
 working tree is never written: a planted bug cannot be left behind.
 
-A mutant is *killed* when the tests fail, *survives* when they pass, and is
-*stale* when its snippet no longer occurs exactly once (the code moved on:
-update the list). Not part of CI; run it after changing tests or physics::
+A mutant is *killed* when the tests fail and *survives* when they pass.
+Before anything runs, every chosen mutant's snippet must occur exactly once
+in its file (:func:`snippet_problems`, which ``tests/test_mutation_check.py``
+runs on the working tree): a snippet the code no longer holds would test
+nothing, so it is an error of the script (exit 2, nothing run), never a line
+of the report. Not part of CI; run it after changing tests or physics::
 
     python benchmarks/mutation_check.py               # every mutant (about 15 min on one core)
     python benchmarks/mutation_check.py --list        # the list, nothing run
     python benchmarks/mutation_check.py units-hz gate-min-boundary   # some of them
 
-Exit status 0 when every mutant was killed, 1 when any survived or is stale.
+Exit status 0 when every mutant was killed, 1 when any survived, 2 when a snippet does not
+match exactly once (or a named test file is missing).
 """
 
 from __future__ import annotations
@@ -162,14 +166,14 @@ MUTANTS: tuple[Mutant, ...] = (
        "self.drive.imag[:] = self.acc * self.h", "test_runup test_integrators",
        "the tangential (alpha) part of the unbalance force with the wrong sign"),
     # --- axial actuator and budget
-    _m("actuator-current-gain", "axial/actuator.py", "current_gain=2.0 * c * kN * mmf0 / u**2,",
-       "current_gain=c * kN * mmf0 / u**2,", ACTUATOR, "k_i of eq. 7 without the factor 2"),
-    _m("actuator-negative-stiffness", "axial/actuator.py", "negative_stiffness=2.0 * bias / u,",
-       "negative_stiffness=3.0 * bias / u,", ACTUATOR, "k_s = 3 F_b / u instead of 2 F_b / u"),
+    _m("actuator-current-gain", "axial/actuator.py", "gain = 2.0 * c * kN * mmf0 / u**2",
+       "gain = c * kN * mmf0 / u**2", ACTUATOR, "k_i of eq. 7 without the factor 2"),
+    _m("actuator-negative-stiffness", "axial/actuator.py", "stiffness = 2.0 * bias / u",
+       "stiffness = 3.0 * bias / u", ACTUATOR, "k_s = 3 F_b / u instead of 2 F_b / u"),
     _m("actuator-leakage", "axial/actuator.py", "a = eta * active.magnet_thickness / active.magnet_mu_r",
        "a = active.magnet_thickness / active.magnet_mu_r", ACTUATOR, "the leakage factor eta dropped"),
-    _m("budget-weight", "axial/budget.py", "weight = -design.rotor.mass * GRAVITY",
-       "weight = -design.rotor.mass", ACTUATOR, "the weight in kg instead of N"),
+    _m("budget-weight", "axial/budget.py", "weights = [-d.rotor.mass * GRAVITY for d in designs]",
+       "weights = [-d.rotor.mass for d in designs]", ACTUATOR, "the weight in kg instead of N"),
     _m("budget-net-force", "axial/budget.py", "net0 = required - lin.bias_force",
        "net0 = required + lin.bias_force", ACTUATOR, "the magnet's bias pull counted upward"),
     _m("plant-instability-sign", "axial/plant.py",
@@ -191,8 +195,8 @@ MUTANTS: tuple[Mutant, ...] = (
     # --- control
     _m("ltr-low-frequency-noise", "control/lqg.py", "L_L = 1.0 / dc", "L_L = dc", CONTROL,
        "the LTR noise shaping L_L = G(0) instead of G(0)^-1"),
-    _m("ltr-kalman-gain", "control/lqg.py", "H = S @ aug.C.T / k.reshape(-1, 1, 1)",
-       "H = S @ aug.C.T * k.reshape(-1, 1, 1)", CONTROL, "H = S C' mu instead of S C' / mu"),
+    _m("ltr-kalman-gain", "control/lqg.py", "H = S @ _t(aug.C) / k.reshape(-1, 1, 1)",
+       "H = S @ _t(aug.C) * k.reshape(-1, 1, 1)", CONTROL, "H = S C' mu instead of S C' / mu"),
     # control/margins.py computes the margins the gates use
     _m("margin-phase", "control/margins.py", "pm_all = np.angle(-Lc)", "pm_all = np.angle(Lc)",
        CONTROL + " test_loop_margins", "the phase margin not measured from -180 deg"),
@@ -204,8 +208,8 @@ MUTANTS: tuple[Mutant, ...] = (
        "dm_all = np.mod(pm_all, 2 * np.pi) / wc", CONTROL + " test_loop_margins",
        "the delay margin with the crossover in Hz taken as rad/s"),
     _m("margin-sensitivity", "control/margins.py",
-       "ps, fs = _peak(loop, grid, S, lambda v: np.abs(1.0 / (1.0 + v)))",
-       "ps, fs = _peak(loop, grid, S, lambda v: np.abs(1.0 / (1.0 - v)))", CONTROL + " test_loop_margins",
+       "ps, fs = _peak(loop, gk, lg, S, lambda v: np.abs(1.0 / (1.0 + v)))",
+       "ps, fs = _peak(loop, gk, lg, S, lambda v: np.abs(1.0 / (1.0 - v)))", CONTROL + " test_loop_margins",
        "the peak sensitivity refined on positive feedback"),
     _m("tustin-factor", "control/loop.py", "k = 2.0 / dt", "k = 1.0 / dt",
        "test_ltr test_simulate test_export",
@@ -242,6 +246,31 @@ MUTANTS: tuple[Mutant, ...] = (
        "required_margin(af, below=True)", BENDING,
        "the API margin below the range asked above it (16 % for 26 %)"),
 )
+
+
+def snippet_problems(mutants: tuple[Mutant, ...] | list[Mutant], root: Path = ROOT) -> list[str]:
+    """The script's matching step: one line per mutant that cannot be planted under ``root``.
+
+    A mutant can be planted when its file exists, its snippet occurs exactly once, the
+    replacement differs from it, and every test file it names exists.
+    """
+    out = []
+    for m in mutants:
+        target = root / m.path
+        if not target.is_file():
+            out.append(f"{m.id}: {m.path} does not exist")
+            continue
+        count = target.read_text(encoding="utf-8").count(m.old)
+        if count != 1:
+            out.append(f"{m.id}: snippet found {count} times in {m.path} (expected exactly once)")
+        if m.new == m.old:
+            out.append(f"{m.id}: the replacement equals the snippet")
+        missing = [t for t in m.tests if not (root / t).is_file()]
+        if missing:
+            out.append(f"{m.id}: test file{'s' if len(missing) > 1 else ''} {', '.join(missing)} missing")
+    ids = [m.id for m in mutants]
+    out.extend(f"{i}: id used twice" for i in sorted({i for i in ids if ids.count(i) > 1}))
+    return out
 
 
 def _copy_tree(dest: Path) -> None:
@@ -288,14 +317,20 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{m.id:34s} {m.path.removeprefix('src/ambdesign/'):28s} {m.why}")
         return 0
 
+    problems = snippet_problems(chosen)
+    if problems:
+        for line in problems:
+            print(f"error: {line}", file=sys.stderr)
+        print(f"error: {len(problems)} mutant(s) cannot be planted: update MUTANTS to the code "
+              "(nothing was run)", file=sys.stderr)
+        return 2
     killed: list[str] = []
     survived: list[str] = []
-    stale: list[str] = []
     with tempfile.TemporaryDirectory(prefix="ambdesign-mutants-") as tmp:
         copy = Path(tmp)
         _copy_tree(copy)
         if args.baseline:
-            files = tuple(sorted({t for m in chosen for t in m.tests if (copy / t).is_file()}))
+            files = tuple(sorted({t for m in chosen for t in m.tests}))
             ok, secs, last = _run_tests(copy, files, args.timeout)
             print(f"baseline ({len(files)} files): {'green' if ok else 'RED'} in {secs:.0f} s: {last}")
             if not ok:
@@ -303,29 +338,18 @@ def main(argv: list[str] | None = None) -> int:
         for m in chosen:
             target = copy / m.path
             original = target.read_text(encoding="utf-8")
-            if original.count(m.old) != 1:
-                stale.append(m.id)
-                print(f"STALE     {m.id}: snippet found {original.count(m.old)} times in {m.path}")
-                continue
-            tests = tuple(t for t in m.tests if (copy / t).is_file())
-            if not tests:
-                survived.append(m.id)
-                print(f"SURVIVED  {m.id:34s}     0 s  none of {', '.join(m.tests)} exists", flush=True)
-                continue
             target.write_text(original.replace(m.old, m.new), encoding="utf-8")
             try:
-                ok, secs, last = _run_tests(copy, tests, args.timeout)
+                ok, secs, last = _run_tests(copy, m.tests, args.timeout)
             finally:
                 target.write_text(original, encoding="utf-8")
             (survived if ok else killed).append(m.id)
             print(f"{'SURVIVED' if ok else 'killed  '}  {m.id:34s} {secs:5.0f} s  {last}", flush=True)
     total = len(chosen)
-    print(f"\n{len(killed)} of {total} killed, {len(survived)} survived, {len(stale)} stale")
+    print(f"\n{len(killed)} of {total} killed, {len(survived)} survived")
     if survived:
         print("survivors: " + ", ".join(survived))
-    if stale:
-        print("stale: " + ", ".join(stale))
-    return 0 if not survived and not stale else 1
+    return 0 if not survived else 1
 
 
 if __name__ == "__main__":
