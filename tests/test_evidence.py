@@ -95,3 +95,75 @@ def test_sweep_states_and_checks_its_evidence(fan_design: Design, tmp_path: Path
     assert full is not None
     assert full.evidence is not None
     assert full.evidence.ok
+
+
+# --- the evidence rules on their boundaries (synthetic data: every expected value by hand) -------
+
+
+def _measured(f: np.ndarray) -> robust.ModellingError:
+    z = np.zeros(f.size, complex)
+    return robust.ModellingError("measured", np.asarray(f, float), z, z, z)
+
+
+def test_loop_band_ends_at_the_first_point_where_t_has_fallen_below_a_tenth() -> None:
+    """L = f_c / (j f) on a grid: crossover f_c, |T| = 1 / |1 + j f / f_c| = 0.1 at f = sqrt(99) f_c."""
+    from ambdesign.control.evidence import loop_band
+
+    f = np.geomspace(1.0, 1e4, 801)
+    fc_true = 37.0
+    L = fc_true / (1j * f)
+    lo, hi = loop_band(f, L)
+    # the highest grid point with |L| >= 1 is the crossover the band is stated from
+    fc = f[np.flatnonzero(np.abs(L) >= 1.0)[-1]]
+    assert lo == fc / 10.0
+    T = np.abs(L / (1 + L))
+    # by hand: the first grid point above f_c from which |T| stays below 0.1 (|T| falls monotonically)
+    first_below = f[(f > fc) & (T < 0.1)][0]
+    assert first_below > np.sqrt(99) * fc_true
+    assert f[np.flatnonzero(f == first_below)[0] - 1] <= np.sqrt(99) * fc_true  # its neighbour is not
+    assert hi == first_below
+
+
+def test_points_per_decade_on_the_boundary() -> None:
+    """Band 1-10 Hz: 21 points are 20 intervals in one decade (dense), 20 points are 19 (not)."""
+    from ambdesign.control.evidence import MIN_POINTS_PER_DECADE, evidence
+
+    assert MIN_POINTS_PER_DECADE == 20.0
+    on = evidence(_measured(np.geomspace(1.0, 10.0, 21)), (1.0, 10.0))
+    assert on.points_in_band == 21
+    assert on.points_per_decade == pytest.approx(20.0, rel=1e-12)
+    assert on.covered
+    assert on.dense
+    short = evidence(_measured(np.geomspace(1.0, 10.0, 20)), (1.0, 10.0))
+    assert short.points_per_decade == pytest.approx(19.0, rel=1e-12)
+    assert not short.dense
+    assert "20 points in that band, 19 per decade" in short.problem()
+
+
+def test_ten_points_in_the_band_on_the_boundary() -> None:
+    """20 per decade but a band of 0.45 decade holds 10 points (enough); 0.4 decade holds 9 (not)."""
+    from ambdesign.control.evidence import evidence
+
+    f = 10.0 ** (np.arange(0, 41) / 20.0)  # 20 per decade from 1 to 100 Hz
+    ten = evidence(_measured(f), (1.0, 10.0 ** (9 / 20)))
+    assert ten.points_in_band == 10
+    assert ten.points_per_decade == pytest.approx(20.0, rel=1e-9)
+    assert ten.dense
+    nine = evidence(_measured(f), (1.0, 10.0 ** (8 / 20)))
+    assert nine.points_in_band == 9
+    assert not nine.dense
+
+
+def test_coverage_on_the_boundary() -> None:
+    """Data ending exactly on the band's ends cover it; a point short at either end does not."""
+    from ambdesign.control.evidence import evidence
+
+    f = np.geomspace(1.0, 100.0, 201)
+    exact = evidence(_measured(f), (float(f[0]), float(f[-1])))
+    assert exact.covered
+    assert exact.problem() == ""
+    low_short = evidence(_measured(f[1:]), (float(f[0]), float(f[-1])))
+    assert not low_short.covered
+    high_short = evidence(_measured(f[:-1]), (float(f[0]), float(f[-1])))
+    assert not high_short.covered
+    assert "do not cover" in high_short.problem()
