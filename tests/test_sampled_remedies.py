@@ -126,7 +126,7 @@ def test_gate_values_against_python_control(fan_design: Design, rate: float) -> 
     r = Results(design)
     s, c = r["sampled_loop"], r["controller"]
     ok, radius, low, up, pm = sampled_verdict(_ss(s.plant), _ss(c.controller), rate, s.delay)
-    only = {"closed-loop-stable", "gain-margin", "phase-margin"}
+    only = {"closed-loop-stable", "gain-margin", "phase-margin", "delay-margin"}
     g = {x.id: x for x in gates.evaluate(design, r, only=only)}
     assert g["closed-loop-stable"].value == pytest.approx(math.log(radius) * rate, rel=1e-8)
     nearer = min(up, 1 / low)
@@ -134,6 +134,7 @@ def test_gate_values_against_python_control(fan_design: Design, rate: float) -> 
     assert g["gain-margin"].passed == (nearer >= 2.0)
     assert g["phase-margin"].value == pytest.approx(pm, rel=1e-8)
     assert s.meets_defaults == ok
+    assert g["delay-margin"].limit == pytest.approx(1.0 / rate, rel=1e-15)  # one more sample of delay
     if rate == 2500.0:  # the case: FAIL at x1.10, where the farther edge (x2.06) would pass
         assert nearer == pytest.approx(1.10, abs=0.005)
         assert 1 / low > 2.0

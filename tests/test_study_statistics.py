@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -154,3 +155,23 @@ def test_lognormal_has_the_stated_mean_and_std(three_gates: Study, mean: float, 
     # the median is exp(mu) = mean / sqrt(1 + cv^2) (closed form of the lognormal's moments)
     median = mean / math.sqrt(1 + (std / mean) ** 2)
     assert to_values(p, np.array([0.5]))[0] == pytest.approx(median, rel=1e-12)
+
+
+def test_sobol_chunks_are_slices_of_one_sequence(tmp_path: Path) -> None:
+    """Chunked Sobol points, concatenated, are scipy's one scrambled sequence of the study's seed."""
+    from scipy.stats import qmc
+
+    s = _study(tmp_path, """
+samples: 100
+chunk_size: 32
+sampler: sobol
+seed: 9
+parameters:
+  - {path: rotor.mass, distribution: normal, std: 1 %}
+  - {path: rotor.rated_speed, distribution: uniform, low: 3000 rpm, high: 5000 rpm}
+""")
+    ours = np.concatenate([unit_points(s, k) for k in range(s.chunks)])
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*balance properties.*", category=UserWarning)
+        ref = qmc.Sobol(2, scramble=True, rng=np.random.default_rng(9)).random(100)
+    np.testing.assert_array_equal(ours, ref)
