@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import control as ct
 import numpy as np
@@ -44,8 +45,6 @@ def sampled_verdict(plant: ct.StateSpace, controller: ct.StateSpace | ct.Transfe
     (passes, radius, lower GM, upper GM, smallest PM [rad])
         ``passes``: radius < 1, ``min(upper, 1 / lower) >= 2`` and PM >= 30 deg.
     """
-    from scipy.optimize import brentq
-
     T = 1.0 / fs
     Gd = ct.c2d(ct.ss(plant), T, "zoh")
     Kd = ct.c2d(ct.ss(controller), T, "tustin", prewarp_frequency=prewarp)
@@ -58,7 +57,21 @@ def sampled_verdict(plant: ct.StateSpace, controller: ct.StateSpace | ct.Transfe
     def resp(w: float | np.ndarray) -> np.ndarray:
         return np.asarray(L(np.exp(1j * np.asarray(w, float) * T))).ravel()
 
-    w = np.geomspace(nyq * 1e-5, nyq, points)
+    low, up, pm = refined_margins(resp, np.geomspace(nyq * 1e-5, nyq, points), end_is_real=True)
+    gm = min(up, 1.0 / low if low > 0 else math.inf)
+    passes = bool(radius < 1.0 and gm >= 2.0 and pm >= math.radians(30.0))
+    return passes, radius, low, up, pm
+
+
+def refined_margins(resp: Any, w: np.ndarray, *, end_is_real: bool = False) -> tuple[float, float, float]:
+    """(lower GM, upper GM, smallest PM [rad]) of the response ``resp(w)`` [w in rad/s].
+
+    Every sign change of ``log|L|`` and of ``Im L`` on the grid ``w`` is refined by
+    ``scipy.optimize.brentq`` on ``resp`` itself; with ``end_is_real`` (a discrete loop at
+    Nyquist) the last point is a phase crossover when ``L`` is negative there.
+    """
+    from scipy.optimize import brentq
+
     r = resp(w)
     g = np.log(np.abs(r))
     pms = []
@@ -71,12 +84,14 @@ def sampled_verdict(plant: ct.StateSpace, controller: ct.StateSpace | ct.Transfe
         v = resp(wp)[0]
         if v.real < 0:
             ks.append(-1.0 / v.real)
-    if r[-1].real < 0:
+    if end_is_real and r[-1].real < 0:
         ks.append(-1.0 / r[-1].real)
     k = np.array(ks)
     low = float(k[k < 1].max()) if np.any(k < 1) else 0.0
     up = float(k[k > 1].min()) if np.any(k > 1) else math.inf
-    pm = min(pms) if pms else math.nan
-    gm = min(up, 1.0 / low if low > 0 else math.inf)
-    passes = bool(radius < 1.0 and gm >= 2.0 and pm >= math.radians(30.0))
-    return passes, radius, low, up, pm
+    return low, up, (min(pms) if pms else math.nan)
+
+
+def continuous_margins(L: ct.StateSpace, w: np.ndarray) -> tuple[float, float, float]:
+    """:func:`refined_margins` of a continuous python-control loop on ``j w``."""
+    return refined_margins(lambda x: np.asarray(L(1j * np.atleast_1d(np.asarray(x, float)))).ravel(), w)

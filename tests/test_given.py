@@ -20,7 +20,7 @@ from ambdesign.control import given
 from ambdesign.errors import SpecError
 from ambdesign.lti import StateSpace
 from ambdesign.model import Design, GivenController
-from loop_reference import dense_margins
+from loop_reference import sampled_verdict
 
 #: A PD with integral action and a 2 kHz derivative filter that stabilises eq. 10 (found by
 #: hand: its continuous phase margin is 30 deg, the sampled loop's much less).
@@ -54,11 +54,15 @@ def test_given_pid_sampled_loop_matches_python_control(fan_design: Design) -> No
     L = ct.ss2tf(Gd) * Kd * ct.tf([1], [1, 0], T)
     cl = ct.feedback(ct.ss(L), 1)
     assert s.radius == pytest.approx(float(np.max(np.abs(ct.poles(cl)))), rel=1e-5)
-    # stability_margins warns (polynomial method inaccurate) on this loop: read it densely
-    low, up, pm = dense_margins(ct.ss(L), np.geomspace(1.0, math.pi / T, 100_000))
-    assert s.gain_margin_upper == pytest.approx(up, rel=0.01)
-    assert s.gain_margin_lower == pytest.approx(low, rel=0.01)
-    assert math.degrees(s.phase_margin) == pytest.approx(pm, rel=0.01)
+    # stability_margins warns (polynomial method inaccurate) on this loop: its crossings are
+    # refined by brentq on python-control's response instead (loop_reference.sampled_verdict),
+    # which the exact response supports to ~1e-11: 1e-8, not the 1 % of a dense grid reading
+    _, radius, low, up, pm = sampled_verdict(ct.ss(P.A, P.B, P.C, P.D), _pc_pid(PID), 1 / T,
+                                             design.controller.delay)
+    assert s.radius == pytest.approx(radius, rel=1e-9)
+    assert s.gain_margin_upper == pytest.approx(up, rel=1e-8)
+    assert s.gain_margin_lower == pytest.approx(low, rel=1e-8)
+    assert s.phase_margin == pytest.approx(pm, rel=1e-8)
     # continuous figures beside: python-control on G K
     # python-control's stability_margins warns on this continuous loop (its polynomial method
     # is inaccurate here): read the phase margin off its dense frequency response instead

@@ -21,7 +21,7 @@ from ambdesign.analyses import Results
 from ambdesign.control import lqg, ltr, sampled_loop
 from ambdesign.lti import StateSpace
 from ambdesign.model import Design
-from loop_reference import dense_margins as _dense
+from loop_reference import continuous_margins, sampled_verdict
 
 
 @pytest.fixture(scope="module")
@@ -69,9 +69,19 @@ def test_fan_sampled_loop_matches_python_control(fan: Design, delay: int) -> Non
     assert s.stable
     assert radius < 1
     low, up = _bracket(gm)
+    # stability_margins goes through polynomial coefficients: 1 % is what it supports
     assert s.gain_margin_lower == pytest.approx(low, rel=0.01)
     assert s.gain_margin_upper == pytest.approx(up, rel=0.01)
     assert math.degrees(s.phase_margin) == pytest.approx(float(np.min(pm)), rel=0.01)
+    # crossings refined by brentq on python-control's state-space response agree to ~1e-11
+    # (measured); 1e-8 is what the exact response supports, where 1 % would hide a crossing
+    # taken from the wrong bracket or a grid one point short
+    _, radius2, low2, up2, pm2 = sampled_verdict(ct.ss(*_m(s.plant)), ct.ss(*_m(c.controller)),
+                                                 c.sample_rate, delay)
+    assert s.radius == pytest.approx(radius2, rel=1e-9)
+    assert s.gain_margin_lower == pytest.approx(low2, rel=1e-8)
+    assert s.gain_margin_upper == pytest.approx(up2, rel=1e-8)
+    assert s.phase_margin == pytest.approx(pm2, rel=1e-8)
 
 
 def test_fan_sampled_figures_beside_continuous(fan: Design) -> None:
@@ -160,12 +170,8 @@ def test_wide_bandwidth_fails_with_a_remedy(fan: Design) -> None:
     fs = s.passing_sample_rate
     r2, *_ = _independent(s.plant, c.controller, fs, 1)
     assert r2 < 1
-    Gd = ct.c2d(ct.ss(*_m(s.plant)), 1 / fs, "zoh")
-    Kd = ct.c2d(ct.ss(*_m(c.controller)), 1 / fs, "tustin")
-    L = Gd * Kd * ct.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], 1 / fs)  # z^-1
-    low, up, pm = _dense(L, np.geomspace(1.0, math.pi * fs, 40_000))
-    assert min(up, 1 / low) >= 2.0 * 0.999
-    assert pm >= 30 * 0.999
+    # the default margins hold there, with every crossing refined (no 0.1 % slack of a grid reading)
+    assert sampled_verdict(ct.ss(*_m(s.plant)), ct.ss(*_m(c.controller)), fs, 1)[0]
     assert s.passing_bandwidth is not None
     assert s.passing_bandwidth < 2000
 
@@ -175,11 +181,14 @@ def test_wide_bandwidth_margins_come_from_crossings(fan: Design, bandwidth: floa
     """Above 500 Hz the upper margin was `inf` (crossing beyond the grid): now it is found."""
     c = Results(_with(fan, bandwidth=bandwidth))["controller"]
     L = ct.ss(*_m(c.plant)) * ct.ss(*_m(c.controller))
-    low, up, pm = _dense(L, np.geomspace(0.1, 1e7, 40_000))
+    # every crossing bracketed on a dense grid and refined by brentq on python-control's
+    # response (a grid reading supported only the 1 % used before): the two realisations of
+    # these wide-band LTR loops agree to 3e-8 on the lower margin (measured), so 1e-6
+    low, up, pm = continuous_margins(L, np.geomspace(0.1, 1e7, 40_000))
     assert math.isfinite(c.gain_margin_upper)
-    assert c.gain_margin_upper == pytest.approx(up, rel=0.01)
-    assert c.gain_margin_lower == pytest.approx(low, rel=0.01)
-    assert math.degrees(c.phase_margin) == pytest.approx(pm, rel=0.01)
+    assert c.gain_margin_upper == pytest.approx(up, rel=1e-6)
+    assert c.gain_margin_lower == pytest.approx(low, rel=1e-6)
+    assert c.phase_margin == pytest.approx(pm, rel=1e-6)
     assert c.peak_sensitivity >= 1.0
 
 
