@@ -135,9 +135,9 @@ def test_gate_values_against_python_control(fan_design: Design, rate: float) -> 
     assert g["phase-margin"].value == pytest.approx(pm, rel=1e-8)
     assert s.meets_defaults == ok
     assert g["delay-margin"].limit == pytest.approx(1.0 / rate, rel=1e-15)  # one more sample of delay
-    if rate == 2500.0:  # the case: FAIL at x1.10, where the farther edge (x2.06) would pass
-        assert nearer == pytest.approx(1.10, abs=0.005)
-        assert 1 / low > 2.0
+    if rate == 2500.0:  # the case (x1.10 and x2.06 today): the edges lie either side of 2,
+        # so a gate taking the farther edge would pass this failing loop
+        assert nearer < 2.0 <= max(up, 1 / low)
         assert not g["gain-margin"].passed
 
 
