@@ -413,12 +413,15 @@ def _interrupt(args: list[str], sig: int, folder: Path, point: str) -> subproces
     return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
 
 
-@pytest.mark.parametrize("point", ["report-building", "report-staging"])
-@pytest.mark.parametrize(("sig", "code", "word"), [(signal.SIGINT, 130, "aborted"),
-                                                   (signal.SIGTERM, 143, "aborted (terminated)")])
+@pytest.mark.parametrize(("sig", "code", "word", "point"), [
+    (signal.SIGINT, 130, "aborted", "report-building"),
+    (signal.SIGTERM, 143, "aborted (terminated)", "report-building"),
+    (signal.SIGTERM, 143, "aborted (terminated)", "report-staging"),
+])
 def test_interrupted_report_leaves_nothing(tmp_path: Path, sig: int, code: int, word: str,
                                            point: str) -> None:
-    # the signal arrives while the report is built, or once its first file is staged
+    # the signal arrives while the report is built, or once its first file is staged (both
+    # signals take the same path through the CLI's handler: the staging case once)
     done = _interrupt(["report", "-o", "out", "-q"], sig, tmp_path, point)
     assert done.returncode == code, done.stderr
     assert done.stderr.strip().splitlines()[-1] == word
@@ -428,6 +431,7 @@ def test_interrupted_report_leaves_nothing(tmp_path: Path, sig: int, code: int, 
 
 @pytest.mark.parametrize("point", ["report-building", "report-staging"])
 def test_interrupted_report_into_an_existing_report_keeps_it(tmp_path: Path, point: str) -> None:
+    # staged inside the existing folder: the half-written set must go, the earlier report stay
     out = tmp_path / "work" / "out"
     (out / "figures").mkdir(parents=True)
     for name in ("report.html", "report.md", "check.json", "figures/campbell.png"):
