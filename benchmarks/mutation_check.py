@@ -269,9 +269,10 @@ MUTANTS: tuple[Mutant, ...] = (
     _m("margins-nyquist-at-fs", "control/margins.py", "        nyq = 0.5 / dt\n        f = f[f < nyq]",
        "        nyq = 1.0 / dt\n        f = f[f < nyq]", SAMPLED,
        "a discrete loop's grid extended to the sample rate instead of half of it"),
-    _m("margins-grid-without-nyquist", "control/margins.py", "extra.append(np.array([nyq]))",
-       "extra.append(np.array([0.5 * nyq]))", SAMPLED,
-       "the discrete grid one point short of the Nyquist frequency"),
+    # (replacing the explicit Nyquist point, extra.append(np.array([nyq])), is equivalent: the
+    # decades up to it end on it exactly, np.geomspace pins its endpoints, np.unique drops the copy)
+    _m("margins-grid-without-nyquist", "control/margins.py", "g = g[g <= 0.5 / dt]",
+       "g = g[g < 0.5 / dt]", SAMPLED, "the discrete grid one point short of the Nyquist frequency"),
     _m("margins-upper-farthest", "control/margins.py",
        'gm_up, f_up = _argreduce(di2[up], kk[up], wp[up], k, how="min", empty=math.inf)',
        'gm_up, f_up = _argreduce(di2[up], kk[up], wp[up], k, how="max", empty=math.inf)', SAMPLED,
@@ -306,7 +307,7 @@ MUTANTS: tuple[Mutant, ...] = (
        "free_kt = np.where(kr > 0, kt - c / kr, np.nan)", "test_stability test_rotor_measures",
        "the free tilt stiffness k_t - c / k_r (the coupling not squared)"),
     _m("stability-growth", "rotor/stability.py", "growth = np.sqrt(np.where(stable, 0.0, -lam1))",
-       "growth = np.sqrt(np.where(stable, 0.0, -lam1 / 2))", "test_stability test_gate_explanations",
+       "growth = np.sqrt(np.where(stable, 0.0, -lam1 / 2))", "test_rotor_measures test_stability",
        "the divergence rate sqrt(-lambda / 2) instead of sqrt(-lambda)"),
     _m("gate-free-tilt-gravity-twice", "gates/stiffness.py",
        "value = s.free_tilt_stiffness + b.tilt_stability",

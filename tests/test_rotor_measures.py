@@ -114,3 +114,21 @@ def test_free_rotor_tilt_value_counts_gravity_once(fan_design: Design) -> None:
     assert g.value == pytest.approx(free_kt, rel=1e-9)
     assert g.limit == pytest.approx(mgl, rel=1e-12)
     assert g.passed == (free_kt > mgl)
+
+
+def test_divergence_rate_of_the_unstable_free_rotor(fan_design: Design) -> None:
+    """M q'' + K q = 0 with q = phi e^{sigma t}: sigma^2 = -lambda_1 of K phi = lambda M phi (scipy)."""
+    import scipy.linalg
+
+    r = Results(fan_design)
+    s = r["static_stability"]
+    model = r["rotor_model"]
+    assert not s.stable
+    lam = scipy.linalg.eigh(model.stiffness_matrix, model.mass_matrix, eigvals_only=True)
+    assert lam[0] < 0
+    assert s.growth_rate == pytest.approx(math.sqrt(-lam[0]), rel=1e-12)
+    # and the mode grows as e^{sigma t}: sigma^2 M phi + K phi = 0 for the eigenvector
+    _, vec = scipy.linalg.eigh(model.stiffness_matrix, model.mass_matrix)
+    phi = vec[:, 0]
+    residual = s.growth_rate**2 * model.mass_matrix @ phi + model.stiffness_matrix @ phi
+    assert np.linalg.norm(residual) <= 1e-9 * np.linalg.norm(model.stiffness_matrix @ phi)
