@@ -123,7 +123,10 @@ def local_cluster(workers: int) -> Any:
     environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
     environ.pop("MALLOC_TRIM_THRESHOLD_", None)
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
-        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        # the scheduler's HTTP server on a free port: ``dashboard_address=None`` still takes the
+        # default 8787, and with another cluster there (a second study, a colleague's) the
+        # "port in use" warning is an error in the CLI, so the study failed to start
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
 
 
 def run_on_client(client: Any, study: Study, *, progress: Progress | None = None) -> list[ChunkResult]:
