@@ -414,6 +414,32 @@ gates: [radial-resonance-free, tilt-crossing-free, actuator-direction, current-h
     assert seen == list(range(1, s.chunks + 1))
 
 
+def test_local_cluster_starts_while_the_default_dashboard_port_is_taken() -> None:
+    """Another cluster on port 8787 (a second study, another user's) must not stop this one.
+
+    Seen in the suite while another test run held 8787: Dask's "port in use" UserWarning,
+    an error under the CLI's warning filter and the suite's, failed the cluster's start.
+    """
+    import socket
+
+    from dask.distributed import Client
+
+    from ambdesign.study.backends import local_cluster
+
+    holder = socket.socket()
+    try:
+        holder.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            holder.bind(("0.0.0.0", 8787))
+            holder.listen()
+        except OSError:
+            pass  # someone else holds it already: the same condition
+        with local_cluster(1) as cluster, Client(cluster) as client:
+            assert client.submit(sum, [1, 2]).result() == 3
+    finally:
+        holder.close()
+
+
 def test_local_cluster_workers_run_one_thread_with_glibcs_malloc_defaults() -> None:
     """The workers `--workers` starts: one BLAS/OpenMP thread and no MALLOC_TRIM_THRESHOLD_ (20 % slower)."""
     import os
