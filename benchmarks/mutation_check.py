@@ -72,8 +72,8 @@ MUTANTS: tuple[Mutant, ...] = (
     # --- the three survivors of the issue-17 audit
     _m("units-hz", "units.py", "value *= 2.0 * math.pi", "value *= math.pi", SPEC,
        "a rotation rate in Hz converted with pi instead of 2 pi"),
-    _m("gate-min-boundary", "gates/__init__.py", "passed = measure.value >= limit if",
-       "passed = measure.value > limit if", GATES, "a min gate failing on its limit"),
+    _m("gate-min-boundary", "gates/__init__.py", "passed = v >= limit if", "passed = v > limit if", GATES,
+       "a min gate failing on its limit"),
     _m("rk4-stage4-continuous", "timedomain/integrator.py",
        "g4, v4 = (g, 0.0) if held else (g + h * v3, v + h * a3)",
        "g4, v4 = (g, 0.0) if held else (g + h * v2, v + h * a2)", LIFTOFF,
@@ -81,8 +81,8 @@ MUTANTS: tuple[Mutant, ...] = (
     # --- units and gates
     _m("units-rad-per-s-as-hz", "units.py", "value /= 2.0 * math.pi", "value /= math.pi", SPEC,
        "rad/s read as a frequency with pi instead of 2 pi"),
-    _m("gate-max-boundary", "gates/__init__.py", "else measure.value <= limit", "else measure.value < limit",
-       GATES, "a max gate failing on its limit"),
+    _m("gate-max-boundary", "gates/__init__.py", "else v <= limit", "else v < limit", GATES,
+       "a max gate failing on its limit"),
     _m("gate-margin-signed-scale", "gates/__init__.py", "scale = abs(limit) if limit != 0 else 1.0",
        "scale = limit if limit != 0 else 1.0", GATES, "the margin divided by a negative limit"),
     _m("constants-mu0", "constants.py", "MU_0: Final = 1.25663706127e-6", "MU_0: Final = 1.2566370614e-6",
