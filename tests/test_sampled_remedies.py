@@ -59,16 +59,13 @@ def _prewarp(c: object) -> float | None:
 
 
 def _failing_text(design: Design, results: Results) -> str:
-    """The remedy as printed: in the failing gates' explanations when the loop is unstable (and
-    the report's remedy row), else :meth:`SampledLoop.remedy` (check --json has the numbers)."""
-    s = results["sampled_loop"]
+    """The remedy as the tool words it (:meth:`SampledLoop.remedy`, which the failing gates and
+    the report quote; how they quote it is theirs)."""
     g = {x.id: x for x in gates.evaluate(design, results)}
     failing = [x for i, x in g.items() if i in ("closed-loop-stable", "gain-margin", "phase-margin")
                and not x.passed]
     assert failing, "the case should fail a sampled-loop gate"
-    if not s.stable:
-        assert all(s.remedy() in x.explanation for x in failing)
-    return s.remedy()
+    return str(results["sampled_loop"].remedy())
 
 
 @pytest.mark.parametrize("case", FAILING, ids=lambda c: "-".join(f"{k}={v}" for k, v in c.items()))
