@@ -42,7 +42,8 @@ def test_check_bundled_fan_fails_static_stability(fan_fixed_path: Path) -> None:
     assert "│              - │" in rows[0], rows
     result = runner.invoke(app, ["check", str(fan_fixed_path)])
     assert result.exit_code == 1, result.output
-    assert "verdict: FAIL: 1 error gate, 7 warnings; cause runup-amplitude" in result.output
+    # two not run: the bending gates, without rotor.shaft
+    assert "verdict: FAIL: 1 error gate, 7 warnings, 2 not run; cause runup-amplitude" in result.output
     assert "binding peak is 617 um at clearance II top" in result.output
     assert "radial-resonance-free" in result.output
     assert "Assumed: fixed-point model" in result.output
