@@ -178,6 +178,7 @@ def json_page() -> str:
         "| `gates` | list of gate objects, one for every gate ambdesign knows, in report order (below) |",
         "| `warnings` | problems with the spec's gate settings that do not change the verdict "
         "(a relaxation of a gate that did not run) |",
+        "| `policy` | the CI policy file the gates were judged under (`check --policy`), else null |",
         "| `results` | the analyses the gates used, by name; SI values (below) |",
         "| `error` | only for a spec that could not be checked (invalid, unreadable): `exit_code` (2) "
         "and `messages`, one located line each; then `name` is null, `passed` false, `gates` and "
@@ -216,6 +217,10 @@ def json_page() -> str:
         "| `explanation` | one sentence on what the numbers mean |",
         "| `reason` | the spec's reason when the gate was relaxed, else null |",
         "| `not_run_reason` | why the gate did not run (null when it ran) |",
+        "| `relaxation` | what the spec relaxed, in words (`disabled`, `warning instead of error`, "
+        "`limit 0.001 m set by the spec`), else null |",
+        "| `policy_violation` | why the `--policy` refuses the spec's relaxation (the gate was judged "
+        "without it and fails the design), else null |",
         "",
         "## Results by analysis",
         "",
@@ -305,7 +310,10 @@ def study_json_section() -> list[str]:
         "| `confidence`, `interval` | confidence level and method (`wilson` or `clopper-pearson`) |",
         "| `parameters` | list of `{path, kind, nominal, distribution, ...}`: the distribution's "
         "arguments (`mean`, `std`, `low`, `high`, `mode`) or the grid `levels`, SI |",
-        "| `yield.overall` | yield object: samples passing every error-severity gate |",
+        "| `yield.overall` | yield object: samples passing every error-severity gate (every gate "
+        "of the study when it names no error gate) |",
+        "| `yield.overall_of` | what the overall yield judges: `severity` (`error`, or `warning` when "
+        "the study names no error gate) and the `gates` |",
         "| `yield.gates` | gate id -> yield object plus `severity`, `unit`, `sense`, `worst_margin` |",
         "| `not_evaluated` | samples whose gates could not be evaluated (invalid variant); "
         "they count as failing |",
@@ -326,15 +334,33 @@ def study_json_section() -> list[str]:
     ]
 
 
+def _limit_rows() -> list[str]:
+    """One row per ``#:``-documented count of ambdesign.limits (its comment, then its value)."""
+    import re
+
+    from ambdesign import limits
+
+    text = (DOCS.parent / "src" / "ambdesign" / "limits.py").read_text(encoding="utf-8")
+    rows = []
+    for m in re.finditer(r"((?:^#: .*\n)+)^(MAX_[A-Z_]+) = ", text, flags=re.M):
+        doc = " ".join(line[3:].strip() for line in m.group(1).splitlines()).replace("``", "`")
+        rows.append(f"| {doc} (`{m.group(2)}`) | {getattr(limits, m.group(2)):,} |")
+    return rows
+
+
 def security_page() -> str:
     """docs/security.md: trust boundaries and every input limit, from the constants in the code."""
-    from ambdesign import io
+    from ambdesign import io, limits
     from ambdesign.axial import actuator_data
     from ambdesign.control import frf_data
     from ambdesign.spec import json_schema, yamlload
     from ambdesign.timedomain import integrator
     from ambdesign.units import KINDS, MAX_CHARS, MAX_DIGITS, MAX_EXPONENT, MAX_FACTORS, PARSE_SECONDS
 
+    worst_mb = limits.analysis_mb(
+        speed_points=limits.MAX_SPEED_POINTS, harmonics=limits.MAX_HARMONICS,
+        frequency_points=limits.MAX_FREQUENCY_POINTS,
+    )
     ints = []
     for name, d in json_schema().get("$defs", {}).items():
         for field, prop in d.get("properties", {}).items():
@@ -349,8 +375,10 @@ def security_page() -> str:
         "command line (the CI configuration) is trusted; the spec and every file it names are not.",
         "Whatever a spec holds, a run ends in exit 0 (pass), 1 (a gate fails) or 2 (invalid input,",
         "one located line per problem), without a traceback, within bounded time and memory, and",
-        "without printing the content of files outside the spec's folder (issue 14;",
-        "`tests/test_hostile.py` has one test per case, `tests/test_fuzz_cli.py` fuzzes the rest).",
+        "without printing the content of files outside the spec's folder (issues 14 and 22;",
+        "`tests/test_hostile.py` and `tests/test_hostile_files.py` have one test per case,",
+        "`tests/test_limits.py` holds the memory budget under `resource` limits, `tests/test_fuzz_cli.py`",
+        "fuzzes the rest).",
         "",
         "## Files read",
         "",
@@ -374,6 +402,41 @@ def security_page() -> str:
         f"| actuator force file (CSV, MATLAB) | {actuator_data.MAX_BYTES:,} bytes, "
         f"{actuator_data.MAX_POINTS:,} points, {actuator_data.MAX_LINE_CHARS:,} characters a CSV line |",
         "| integers in YAML | 4,300 digits (Python's limit); beyond 10^300 described, never converted |",
+        "",
+        "- A spec or study file is read only when it is a regular file; a symbolic link is followed",
+        "  only when its target lies inside the folder holding the link (`--allow-data-outside`",
+        "  lifts that), so a committed `spec.yaml` linking to `/etc/shadow` or a secrets file is",
+        "  refused unread. A study's `spec:` must lie inside the study file's folder.",
+        "- Every key, value, alias re-visit and merged key (`<<`) counts toward the node limit; a",
+        "  complex key (`? [...]`) is refused without being built, and a key longer than",
+        f"  {limits.MAX_KEY_CHARS} characters is refused, quoted as an excerpt. Strings (keys and values)",
+        "  may not hold control characters (`ESC`, `BEL`, carriage return...), lone surrogates or",
+        "  bidirectional overrides: a located error, the string shown escaped.",
+        "",
+        "## Lists and counts",
+        "",
+        "Every list and count of a spec, a study file (and a design problem) has a maximum, defined once",
+        "in `ambdesign.limits`. Past one, the run stops with a located exit-2 error naming the field;",
+        "where a user may mean it (a large study, a fine grid), the message names the flag that raises it.",
+        "",
+        "| limit | value |",
+        "|---|---|",
+        *_limit_rows(),
+        "",
+        "### Memory budget",
+        "",
+        "The memory the analyses of one design, or of one chunk of a study (evaluated together), plan for",
+        "is estimated before any work as variants x (speed points x "
+        f"({limits.BYTES_PER_SPEED:,} + {limits.BYTES_PER_SPEED_HARMONIC:,} x harmonics) + "
+        f"frequency points x {limits.BYTES_PER_FREQUENCY:,}) bytes",
+        "(the measured peak per point of `check`, rounded up) and must stay within the budget of "
+        f"{limits.MEMORY_BUDGET_MB:,} MB;",
+        "`ambdesign --max-memory MB ...` changes it. The error states both in MB and points at",
+        "`analysis.speed_points` (a spec) or `chunk_size` (a study). The worst spec the list limits",
+        "accept plans for "
+        f"{worst_mb:,.0f} MB;",
+        "`tests/test_limits.py` runs the worst accepted spec and study chunk under `resource` limits.",
+        "Should the estimate ever fall short, running out of memory is one message and exit 2.",
         "",
         "## Unit strings",
         "",
@@ -439,7 +502,21 @@ def security_page() -> str:
         "  either way temporary files and folders are removed and nothing is half-written.",
         "- With several specs, `--json` and `--junit` carry an entry for every spec named; one that",
         "  could not be checked is an error entry (docs/json.md) and a JUnit `<error>`.",
-        "- Terminal output is text: spec and file content is never read as rich markup or emoji codes.",
+        "- Terminal output is text: spec and file content is never read as rich markup or emoji codes,",
+        "  and a file name with control characters (from the shell's `specs/*.yaml`) is printed escaped;",
+        "  the JUnit file is valid XML whatever the text (characters XML cannot hold are written as",
+        "  `\\xNN`), and `report.md` escapes `<`, `&`, `[`, `]`, backticks and stars of spec text, so",
+        "  it holds no raw HTML or link from a spec (the HTML report escapes as HTML).",
+        "- `study` checks its outputs the same way before the run (the suffix too: `--table` .parquet",
+        "  or .csv, with pyarrow for Parquet; `--plot` .png, .svg or .pdf), and no two outputs of one",
+        "  command may name the same file. All outputs of `check` and `study` are built first and",
+        "  written together: each to a temporary file beside it, then renamed with Ctrl-C and SIGTERM",
+        "  held; a failure before the renames writes none. A temporary file names the process that",
+        "  made it (`.NAME.PID.XXXX.tmp`); one left by a killed run (SIGKILL) is removed by the next",
+        "  write of that file, one of a live process is left alone. `--junit -` writes to stdout.",
+        "- Gate relaxations (a limit, a warning, disabled) need a `reason` and are listed in the table,",
+        "  the JSON and the JUnit; `check --policy POLICY.yaml` (the CI job's file, README \"In CI\")",
+        "  pins limits and the relaxations allowed, and fails a design on one it does not allow.",
         "",
         "## The unit cache",
         "",
@@ -449,7 +526,10 @@ def security_page() -> str:
         "carries a checksum and is validated on reading (a finite float inside its kind's window, its",
         "text passing the grammar); any doubt discards it and pint recomputes. Writes merge with the",
         "file on disk and replace it atomically (parallel runs cannot corrupt it); the temporary file",
-        "is removed on every failure path; a cache path that is a folder or read-only only costs time.",
+        "is removed on every failure path; a cache path that is a folder or read-only only costs time,",
+        "and a FIFO or device in its place is ignored (never opened blocking, never replaced). Without",
+        "a home folder (no `HOME`, a container uid without a passwd entry) and no `XDG_CACHE_HOME`, the",
+        "tool runs without the cache and says so in one info line.",
         "The checksum detects corruption and careless edits, not a forger with write access to your",
         "cache folder (who could as well edit the installed code): on a shared CI runner, set",
         "`AMBDESIGN_NO_CACHE=1`.",
@@ -460,15 +540,19 @@ def security_page() -> str:
         "+-30 decades, flips signs, puts special values (0, NaN, infinities, 400-digit integers,",
         "`9**9**9 g`, `1 dB kg`), drops optional sections and swaps data paths for hostile ones",
         "(`/etc/passwd`, `../..`, `/proc/self/environ`, `/dev/zero`, a FIFO, a folder, a symlink out,",
-        "a 50 MB file). Every case must end in exit 0, 1 or 2 without a traceback or leaked content",
-        "within the per-case bound. CI runs 200 cases; the long run is",
+        "a 50 MB file). Round 2 (issue 22) adds generators of hostile structures (alias, complex-key and",
+        "merge-key bombs, long and escaped keys, deep nesting, tags, a bidirectional override), of lists",
+        "and point counts at and past their maxima, and of study files (sizes, chunks, overrides,",
+        "non-finite spreads, gate lists). Every case must end in exit 0, 1 or 2 without a traceback,",
+        "leaked content or terminal escape, within the per-case bound. CI runs 200 + 70 cases; the long",
+        "run (1,500 + 700) is",
         "",
         "```console",
         "$ AMBDESIGN_FUZZ_REPORT=fuzz.json python -m pytest -p no:cacheprovider tests/test_fuzz_cli.py \\",
         "      --hypothesis-profile=fuzz-long --hypothesis-seed=14",
         "```",
         "",
-        "(1,500 cases; results in docs/performance.md).",
+        "(results in docs/performance.md).",
     ]
     return "\n".join(out) + "\n"
 

@@ -221,3 +221,99 @@ def run_cli(args: list[str], *, seconds: float = CASE_SECONDS) -> Outcome:
     if crash is None and "Traceback" in out.getvalue() + err.getvalue():
         crash = "traceback printed"
     return Outcome(code, out.getvalue(), err.getvalue(), dt, crash)
+
+
+# --- round 2 (issue 22): structure, list and study generators ------------------------------------------
+
+#: hostile YAML structures, each ``size`` steering how large it grows (text made by :func:`structure`)
+STRUCTURES = ("alias", "complex_key", "merge", "long_key", "escape_key", "escape_value", "deep", "tag",
+              "many_keys", "bidi")
+
+
+def structure(kind: str, size: int) -> str:
+    """A YAML text of the hostile ``kind`` (a few hundred bytes that would expand to ``10**size``)."""
+    size = max(1, min(size, 12))
+    if kind == "alias":
+        lines = ["a0: &a0 [x, x, x, x, x, x, x, x, x, x]"]
+        lines += [f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]" for i in range(1, size)]
+        return "\n".join(lines) + "\n"
+    if kind == "complex_key":
+        lines = ["? &k0 [a, a, a, a, a, a, a, a, a, a]", ": 0"]
+        for i in range(1, size):
+            lines += [f"? &k{i} [{', '.join([f'*k{i - 1}'] * 10)}]", f": {i}"]
+        return "\n".join(lines) + "\n"
+    if kind == "merge":
+        lines = ["m0: &m0 {k0: 0, k1: 1}"]
+        lines += [f"m{i}: &m{i} {{<<: [*m{i - 1}, *m{i - 1}, *m{i - 1}, *m{i - 1}]}}" for i in range(1, size)]
+        return "\n".join(lines) + "\n"
+    if kind == "long_key":
+        return f'? "{"k" * (10 * 4**size)}"\n: 1\n'
+    if kind == "escape_key":
+        return f'"\\e[2J\\e[31mFAKE PASS{"!" * size}": 1\n'
+    if kind == "escape_value":
+        return f'name: "\\e[2J\\e[31mFAKE PASS\\a\\r{"!" * size}"\n'
+    if kind == "deep":
+        return "x: " + "[" * (50 * size) + "]" * (50 * size) + "\n"
+    if kind == "tag":
+        return f"x: !!python/object/apply:os.system ['echo {'h' * size}']\n"
+    if kind == "many_keys":
+        return "".join(f"k{i}: {i}\n" for i in range(min(10**size, 200_000)))
+    return f'name: "abc\\u202edesrever{"!" * size}"\n'  # bidirectional override
+
+
+#: list fields of the fan spec and the YAML item each repeats
+LISTS: tuple[tuple[tuple[Any, ...], Any], ...] = (
+    (("analysis", "harmonics"), 1),
+    (("analysis", "disturbance_speeds"), "100 rpm"),
+    (("plant", "structural_modes"), {"frequency": "2 kHz", "damping_ratio": 0.02, "gain": "1e-6 m/A"}),
+    (("passive_bearings", 0, "rotor_rings"),
+     {"inner_radius": "5 mm", "outer_radius": "10 mm", "height": "2 mm", "z": "0 mm", "magnetization": "up"}),
+    (("passive_bearings",), None),  # copies of the first bearing, renamed
+    (("gates",), None),  # many gate entries
+)
+#: point counts a spec may ask for
+COUNTS = ((("analysis", "speed_points"), (2, 400, 20_000, 100_000, 100_001, 10**9)),
+          (("analysis", "frequency_points"), (10, 2000, 100_000, 100_001, 10**9)))
+
+
+def list_case(which: int, length: int, count: int, count_value: int) -> Case:
+    """The fan with one list grown to ``length`` items and one point count set (hypothesis shrinks both)."""
+    data = copy.deepcopy(FAN_DATA)
+    path, item = LISTS[which % len(LISTS)]
+    parent = data
+    for part in path[:-1]:
+        parent = parent[part]
+    if path == ("passive_bearings",):
+        first = data["passive_bearings"][0]
+        data["passive_bearings"] = [{**copy.deepcopy(first), "name": f"b{i}"} for i in range(length)]
+    elif path == ("gates",):
+        data["gates"] = {f"gate-{i}": {"enabled": True} for i in range(length)}
+    else:
+        parent[path[-1]] = [copy.deepcopy(item) for _ in range(length)]
+    cpath, values = COUNTS[count % len(COUNTS)]
+    data[cpath[0]][cpath[1]] = values[count_value % len(values)]
+    return Case(data)
+
+
+#: study-file values a stranger may write
+STUDY_SAMPLES = (4, 0, -1, 10**7, 10**12, "nan", 3.5, True)
+STUDY_CHUNKS = (1, 4, 0, 10**5, 10**9, "x")
+STUDY_OVERRIDES = ({}, {"analysis.speed_points": 100_000}, {"analysis.frequency_points": 100_000},
+                   {"rotor.mass": "-1 kg"}, {"nosuch.path": 1}, {"rotor.inertia_polar": "1e6 kg*m^2"},
+                   {"analysis.harmonics": [1] * 50})
+STUDY_SPREADS = ("1 %", "nan %", "inf %", "-5 %", "1e308 %", "abc", "10 um", "0 %")
+STUDY_GATES: tuple[Any, ...] = ("all", [], ["steady-current"], ["no-such-gate"], ["steady-current"] * 200)
+
+
+def study_case(samples: int, chunk: int, overrides: int, spread: int, gates: int) -> str:
+    """A study file's text from drawn indices (spec: fan.yaml beside it)."""
+    doc: dict[str, Any] = {
+        "spec": "fan.yaml",
+        "samples": STUDY_SAMPLES[samples % len(STUDY_SAMPLES)],
+        "chunk_size": STUDY_CHUNKS[chunk % len(STUDY_CHUNKS)],
+        "overrides": STUDY_OVERRIDES[overrides % len(STUDY_OVERRIDES)],
+        "gates": STUDY_GATES[gates % len(STUDY_GATES)],
+        "parameters": [{"path": "rotor.mass", "distribution": "normal",
+                        "std": STUDY_SPREADS[spread % len(STUDY_SPREADS)]}],
+    }
+    return yaml.safe_dump(doc, sort_keys=False)

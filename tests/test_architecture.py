@@ -88,7 +88,7 @@ LAYERS: tuple[str, ...] = (
     "api",
     "cli",
 )
-GROUND_FLOOR = {"analyses", "constants", "display", "errors", "io", "lti", "model", "units"}
+GROUND_FLOOR = {"analyses", "constants", "display", "errors", "io", "limits", "lti", "model", "units"}
 #: the package itself (version, public API facade) and ``python -m ambdesign`` stand outside the layers.
 ENTRY_POINTS = {"ambdesign", "ambdesign.__main__"}
 #: names of the package root that are plain constants: reading one is no dependency on the root's

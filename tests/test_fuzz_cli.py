@@ -29,20 +29,61 @@ from hypothesis import strategies as st
 
 from fuzz_cli import (
     CASE_SECONDS,
+    FAN,
     HOSTILE_PATHS,
     LEAVES,
+    LISTS,
     OPTIONAL,
     SPECIAL,
+    STRUCTURES,
     build_case,
+    list_case,
     prepare_folder,
     run_cli,
+    structure,
+    study_case,
 )
 
 #: cases in the default (CI) run: about 0.1 s each, most specs being invalid after the edits
 CI_CASES = 200
 CASES = max(CI_CASES, settings.default.max_examples)
 
-STATS: dict[str, Any] = {"cases": 0, "codes": Counter(), "slowest": 0.0, "slowest_case": None}
+STATS: dict[str, Any] = {"cases": 0, "codes": Counter(), "slowest": 0.0, "slowest_case": None,
+                         "by_generator": Counter(), "crashes": 0, "hangs": 0, "max_rss_mb": 0.0}
+#: round 2 (issue 22): cases of each new generator, in CI and in the long run (fuzz-long)
+LONG = settings.default.max_examples >= 1000
+STRUCTURE_CASES = 400 if LONG else 40
+LIST_CASES = 200 if LONG else 20
+STUDY_CASES = 100 if LONG else 10
+
+
+def record(generator: str, out: Any, case: Any) -> None:
+    """Count a case (the long run's figures: cases, crashes, hangs, slowest case, largest RSS)."""
+    import resource
+
+    STATS["cases"] += 1
+    STATS["by_generator"][generator] += 1
+    STATS["codes"][out.code] += 1
+    if out.crash:
+        STATS["hangs" if out.crash.startswith("hang") else "crashes"] += 1
+    if out.seconds > STATS["slowest"]:
+        STATS["slowest"], STATS["slowest_case"] = out.seconds, (generator, case)
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KB on Linux
+    STATS["max_rss_mb"] = max(STATS["max_rss_mb"], rss)
+
+
+def clean(out: Any) -> None:
+    """What every case must show: a documented exit, no traceback, leak or terminal escape."""
+    assert out.crash is None, out.crash
+    assert out.code in (0, 1, 2)
+    text = out.out + out.err
+    assert "hunter2" not in text
+    assert "root:x:" not in text
+    assert "Traceback" not in text
+    assert "\x1b" not in text
+    assert "\x07" not in text
+    if out.code == 2:
+        assert out.err.startswith("error: "), out.err[:500]
 
 decades = st.one_of(st.integers(-30, 30), st.integers(-2, 2))  # far, and near the design
 edits = st.lists(
@@ -59,7 +100,8 @@ def folder(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     yield prepare_folder(tmp_path_factory.mktemp("fuzz"))
     report = os.environ.get("AMBDESIGN_FUZZ_REPORT")
     if report:
-        doc = {**STATS, "codes": {str(k): v for k, v in sorted(STATS["codes"].items(), key=str)}}
+        doc = {**STATS, "codes": {str(k): v for k, v in sorted(STATS["codes"].items(), key=str)},
+               "by_generator": dict(STATS["by_generator"])}
         Path(report).write_text(json.dumps(doc, indent=2, default=str) + "\n")
 
 
@@ -78,10 +120,7 @@ def test_hostile_specs_end_cleanly(
     out_json = folder / "case.json"
     args = ["check", str(spec)] + (["--json", str(out_json), "--force"] if with_json else [])
     out = run_cli(args, seconds=CASE_SECONDS)
-    STATS["cases"] += 1
-    STATS["codes"][out.code] += 1
-    if out.seconds > STATS["slowest"]:
-        STATS["slowest"], STATS["slowest_case"] = out.seconds, (edits, drops, paths)
+    record("leaves", out, (edits, drops, paths))
     if out.crash:  # also on stdout: hypothesis's own failure report can hide the message
         print("CRASH", out.crash[-2000:], case.text(), sep="\n")
     assert out.crash is None, f"{out.crash}\n--- spec ---\n{case.text()}"
@@ -101,3 +140,65 @@ def test_hostile_specs_end_cleanly(
         assert "error" in doc or out.code != 2
         if "error" in doc:
             assert doc["error"]["exit_code"] == out.code
+
+
+SLOW = [HealthCheck.too_slow, HealthCheck.function_scoped_fixture, HealthCheck.data_too_large]
+
+
+@settings(max_examples=STRUCTURE_CASES, deadline=None, suppress_health_check=SLOW)
+@given(kind=st.sampled_from(STRUCTURES), size=st.integers(1, 12), inside=st.booleans(),
+       with_junit=st.booleans())
+def test_hostile_structures_end_cleanly(
+    folder: Path, kind: str, size: int, inside: bool, with_junit: bool
+) -> None:
+    """Alias, complex-key and merge-key bombs, long and escaped keys, deep nesting, tags (issue 22)."""
+    from xml.etree import ElementTree as ET
+
+    text = structure(kind, size)
+    if inside:  # the same beside a valid spec's sections
+        text = FAN.read_text(encoding="utf-8") + "\n" + text
+    spec = folder / "structure.yaml"
+    spec.write_text(text, encoding="utf-8")
+    junit = folder / "structure.xml"
+    out = run_cli(["check", str(spec), *(["--junit", str(junit), "--force"] if with_junit else [])],
+                  seconds=CASE_SECONDS)
+    record("structures", out, (kind, size, inside))
+    clean(out)
+    assert len(out.err) < 20_000  # one short line per problem, never the expansion
+    if with_junit:
+        ET.parse(junit)
+
+
+@settings(max_examples=LIST_CASES, deadline=None, suppress_health_check=SLOW)
+@given(which=st.integers(0, len(LISTS) - 1), length=st.sampled_from([0, 1, 19, 20, 21, 50, 51, 1000]),
+       count=st.integers(0, 1), count_value=st.integers(0, 5))
+def test_hostile_lists_end_cleanly(
+    folder: Path, which: int, length: int, count: int, count_value: int
+) -> None:
+    """Every list and point count past its maximum is a located exit 2; at it, the budget holds."""
+    case = list_case(which, length, count, count_value)
+    spec = folder / "lists.yaml"
+    spec.write_text(case.text(), encoding="utf-8")
+    out = run_cli(["--max-memory", "300", "check", str(spec), "-q"], seconds=CASE_SECONDS)
+    record("lists", out, (which, length, count, count_value))
+    clean(out)
+
+
+@settings(max_examples=STUDY_CASES, deadline=None, suppress_health_check=SLOW)
+@given(draw=st.tuples(st.integers(0, 7), st.integers(0, 5), st.integers(0, 6), st.integers(0, 7),
+                     st.integers(0, 4)), min_yield=st.booleans())
+def test_hostile_studies_end_cleanly(
+    folder: Path, draw: tuple[int, int, int, int, int], min_yield: bool
+) -> None:
+    """Study files with hostile sizes, overrides, spreads and gate lists (the budget at 50 MB keeps
+    an accepted chunk small, so a case takes seconds)."""
+    import shutil
+
+    if not (folder / "fan.yaml").exists():
+        shutil.copy(FAN, folder / "fan.yaml")
+    study = folder / "study.yaml"
+    study.write_text(study_case(*draw), encoding="utf-8")
+    args = ["--max-memory", "50", "study", str(study), *(["--min-yield", "0.9"] if min_yield else [])]
+    out = run_cli(args, seconds=CASE_SECONDS)
+    record("studies", out, draw)
+    clean(out)

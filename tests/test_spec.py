@@ -180,10 +180,10 @@ def test_relaxed_gate_needs_reason(fan_path: Path) -> None:
 
 
 def test_gate_limit_parsed_in_gate_unit(fan_path: Path) -> None:
-    text = fan_text(fan_path) + "  tilt-stability: {limit: 1 N*m/deg}\n"
+    text = fan_text(fan_path) + "  tilt-stability: {limit: 1 N*m/deg, reason: unit test}\n"
     d = load_spec_text(text, base=CONFIGS)
     assert d.gates["tilt-stability"].limit == pytest.approx(180 / math.pi)
-    bad = fan_text(fan_path) + "  tilt-stability: {limit: 3 mm}\n"
+    bad = fan_text(fan_path) + "  tilt-stability: {limit: 3 mm, reason: unit test}\n"
     (line,) = problems_of(bad)
     assert "gates.tilt-stability.limit" in line
 

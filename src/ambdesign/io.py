@@ -18,6 +18,7 @@ excerpt, never a whole line. See docs/security.md.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -51,6 +52,27 @@ def excerpt(text: str, limit: int = EXCERPT_CHARS) -> str:
     if len(text) <= limit:
         return repr(text)
     return f"{text[:limit]!r}... ({len(text):,} characters)"
+
+
+def printable(text: str) -> str:
+    """``text`` with every character a terminal would act on written as an escape (``\\x1b``).
+
+    Control characters but tab and line feed, lone surrogates and bidirectional overrides
+    (:func:`ambdesign.limits.unsafe_character`); anything else is left as it is. The CLI passes
+    file names and messages through it: spec text is refused at loading, but a file name comes
+    from the shell (``check specs/*.yaml`` in a pull request's checkout).
+    """
+    from ambdesign.limits import unsafe_character
+
+    if unsafe_character(text) is None:
+        return text
+    out = []
+    for ch in text:
+        if ch in "\t\n" or unsafe_character(ch) is None:
+            out.append(ch)
+        else:
+            out.append(f"\\x{ord(ch):02x}" if ord(ch) < 0x100 else f"\\u{ord(ch):04x}")
+    return "".join(out)
 
 
 class FileReadError(DataError):
@@ -281,12 +303,75 @@ def _check_target(path: Path, force: bool) -> None:
     check_output(path, force=force)
 
 
-def write_bytes(path: str | Path, data: bytes, *, force: bool = False) -> Path:
-    """Write ``data`` to ``path`` atomically (refusing to overwrite unless ``force``)."""
-    p = Path(path)
-    _check_target(p, force)
+def check_distinct(**paths: str | Path | None) -> None:
+    """Refuse two outputs of one command that name the same file (``--json x --junit x``).
+
+    ``paths`` are by option name (``json="v.json"``); None and ``-`` (stdout) are skipped.
+    """
+    seen: dict[str, str] = {}
+    for option, path in paths.items():
+        if path is None or str(path) == "-":
+            continue
+        key = os.path.realpath(os.path.abspath(path))
+        if key in seen:
+            this, other = option.replace("_", "-"), seen[key].replace("_", "-")
+            raise AmbDesignError(
+                f"--{this}: expected a file other than --{other}'s, "
+                f"instead received the same path {excerpt(str(path))}"
+            )
+        seen[key] = option
+
+
+def check_suffix(path: str | Path | None, suffixes: tuple[str, ...], *, option: str) -> None:
+    """Refuse an output whose suffix the writer does not support, before any work."""
+    if path is None or str(path) == "-":
+        return
+    suffix = Path(path).suffix.lower()
+    if suffix not in suffixes:
+        raise AmbDesignError(
+            f"{option}: expected a file ending in {', '.join(suffixes)}, instead received "
+            f"{excerpt(str(path))}"
+        )
+
+
+#: temporary files of :func:`write_bytes`: ``.NAME.PID.RANDOM.tmp`` beside the target
+def _temp_prefix(name: str) -> str:
+    return f".{name}.{os.getpid()}."
+
+
+def remove_stale(folder: Path, name: str) -> None:
+    """Remove the temporary files a killed run (SIGKILL, power loss) left for ``name``.
+
+    A temporary file names the process that made it; one whose process no longer exists is
+    stale. Files of live processes (a parallel run) and anything else are left alone.
+    """
+    import re
+
+    pattern = re.compile(rf"^\.{re.escape(name)}\.(\d+)\.[A-Za-z0-9_]+\.tmp$")
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=_folder_of(p))
+        entries = list(os.scandir(folder))
+    except OSError:
+        return
+    for entry in entries:
+        m = pattern.match(entry.name)
+        if m is None or int(m.group(1)) == os.getpid():
+            continue
+        try:
+            os.kill(int(m.group(1)), 0)
+        except ProcessLookupError:
+            with contextlib.suppress(OSError):
+                if entry.is_file(follow_symlinks=False):
+                    os.unlink(entry.path)
+        except (PermissionError, OverflowError, OSError):
+            continue  # another user's live process, or no such pid at all: not ours to remove
+
+
+def _stage(p: Path, data: bytes) -> str:
+    """Write ``data`` to a new temporary file beside ``p``; returns its path."""
+    folder = _folder_of(p)
+    remove_stale(folder, p.name)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(p.name), suffix=".tmp", dir=folder)
     except OSError as exc:
         raise AmbDesignError(f"{p}: expected a writable folder, instead received: {exc.strerror}") from None
     try:
@@ -296,14 +381,45 @@ def write_bytes(path: str | Path, data: bytes, *, force: bool = False) -> Path:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, p)
     except BaseException as exc:
-        if os.path.exists(tmp):
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
         if isinstance(exc, OSError):
             raise AmbDesignError(f"{p}: could not be written: {exc.strerror or exc}") from None
         raise
-    return p
+    return tmp
+
+
+def write_bytes(path: str | Path, data: bytes, *, force: bool = False) -> Path:
+    """Write ``data`` to ``path`` atomically (refusing to overwrite unless ``force``)."""
+    return write_all([(path, data)], force=force)[0]
+
+
+def write_all(items: list[tuple[str | Path, bytes]], *, force: bool = False) -> list[Path]:
+    """Write several files all or nothing: each staged beside its target, then all renamed.
+
+    Every target is checked and every temporary file written first; the renames follow with
+    Ctrl-C and SIGTERM held. Any failure before them removes every temporary file and writes
+    nothing (``--json ok.json --table /nonexistent/t.csv`` leaves no ``ok.json``).
+    """
+    paths = [Path(p) for p, _ in items]
+    for p in paths:
+        _check_target(p, force)
+    staged: list[str] = []
+    try:
+        for p, (_, data) in zip(paths, items, strict=True):
+            staged.append(_stage(p, data))
+        with _signals_held():
+            for p, tmp in zip(paths, staged, strict=True):
+                try:
+                    os.replace(tmp, p)
+                except OSError as exc:
+                    raise AmbDesignError(f"{p}: could not be written: {exc.strerror or exc}") from None
+    finally:
+        for tmp in staged:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+    return paths
 
 
 def write_text(path: str | Path, text: str, *, force: bool = False) -> Path:
@@ -352,6 +468,11 @@ def write_json(path: str | Path, obj: Any, *, force: bool = False) -> Path | Non
 
 def save_figure(fig: Figure, path: str | Path, *, force: bool = False) -> Path:
     """Save a figure as PNG, SVG or PDF by suffix, atomically and deterministically."""
+    return write_bytes(path, figure_bytes(fig, path), force=force)
+
+
+def figure_bytes(fig: Figure, path: str | Path) -> bytes:
+    """The bytes of a figure as PNG, SVG or PDF by the suffix of ``path``, deterministically."""
     import io as _io
 
     p = Path(path)
@@ -367,7 +488,7 @@ def save_figure(fig: Figure, path: str | Path, *, force: bool = False) -> Path:
     if suffix == ".svg":
         metadata = {"Date": None, "Creator": "ambdesign"}
     fig.savefig(buf, format=suffix[1:], metadata=metadata, dpi=150)
-    return write_bytes(p, buf.getvalue(), force=force)
+    return buf.getvalue()
 
 
 @contextmanager

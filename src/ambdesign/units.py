@@ -334,8 +334,30 @@ def _cache_path() -> Any:
         key = _cache_key()
     except (PackageNotFoundError, OSError):  # pragma: no cover - pint is a dependency
         return None
-    root = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    root = os.environ.get("XDG_CACHE_HOME")
+    if not root:
+        try:
+            root = str(Path.home() / ".cache")
+        except (RuntimeError, KeyError, OSError):  # no HOME and no passwd entry (a container's uid)
+            _note("no home folder to keep the unit cache in (set XDG_CACHE_HOME): running without it")
+            return None
     return Path(root) / "ambdesign" / f"units-{key}.json"
+
+
+#: why the unit cache is not used, told once (:func:`cache_note`)
+_NOTES: list[str] = []
+_NOTED: set[str] = set()
+
+
+def _note(text: str) -> None:
+    if text not in _NOTED:
+        _NOTED.add(text)
+        _NOTES.append(text)
+
+
+def cache_note() -> str | None:
+    """Why the unit cache could not be used, once per reason (the CLI prints it as an info line)."""
+    return _NOTES.pop(0) if _NOTES else None
 
 
 def _checksum(key: str, value: float) -> str:
@@ -367,10 +389,18 @@ def _valid_entry(key: str, entry: object) -> float | None:
 
 def _read_cache_file(path: Any) -> dict[str, float]:
     import json
+    import os
 
-    try:
-        with open(path, encoding="utf-8") as fh:
-            data = json.loads(fh.read(4_000_000))
+    from ambdesign.io import FileReadError, read_text_limited
+
+    if not os.path.lexists(path):
+        return {}
+    try:  # a regular file only, read bounded: a FIFO or device as the cache file is ignored
+        data = json.loads(read_text_limited(path, limit=4_000_000, what="unit cache"))
+    except FileReadError as exc:
+        if "regular" in exc.reason or "folder" in exc.reason:
+            _note(f"the unit cache {path} is not a regular file: ignored")
+        return {}
     except (OSError, ValueError, RecursionError):
         return {}  # a damaged or missing cache is rebuilt, never trusted
     if not isinstance(data, dict):
@@ -411,8 +441,14 @@ def flush_cache() -> None:
         return
     import json
     import os
+    import stat
     import tempfile
 
+    try:
+        if not stat.S_ISREG(os.lstat(path).st_mode):
+            return  # a FIFO, device, folder or link where the cache file should be: left alone
+    except OSError:
+        pass  # missing: written below
     merged = _read_cache_file(path)  # entries written meanwhile by parallel runs
     merged.update(_CACHE)
     if len(merged) > CACHE_ENTRIES:

@@ -17,6 +17,7 @@ import typer
 
 from ambdesign import __version__
 from ambdesign.cli.common import STATE, PipeSafe, err_console, with_quiet
+from ambdesign.limits import MEMORY_BUDGET_MB
 
 #: command modules, in --help order.
 COMMAND_MODULES: tuple[str, ...] = (
@@ -63,13 +64,24 @@ def _root(
         "--allow-data-outside",
         help="Let a spec name data files outside its own folder (off: such a path is an error).",
     ),
+    max_memory: float = typer.Option(
+        None,
+        "--max-memory",
+        metavar="MB",
+        min=1.0,
+        help=f"Memory budget of the analyses of one design or study chunk [MB] (default "
+        f"{MEMORY_BUDGET_MB:,}; docs/security.md).",
+    ),
     version: bool = typer.Option(
         False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
     ),
 ) -> None:
+    from ambdesign.limits import set_memory_budget
+
     STATE.debug = debug
     STATE.quiet = quiet
     STATE.allow_data_outside = allow_data_outside
+    set_memory_budget(max_memory)  # every run: an in-process caller's earlier budget does not stay
 
 
 for _name in COMMAND_MODULES:
@@ -152,6 +164,16 @@ def main(argv: list[str] | None = None) -> None:
             exc.show()
         code = getattr(exc, "exit_code", 1)
         sys.exit(code if isinstance(code, int) else 1)
+    except MemoryError:
+        if STATE.debug:
+            raise
+        _report(
+            AmbDesignError(
+                "expected analyses that fit in memory, instead the computer ran out of it: use fewer "
+                "points or a smaller chunk_size, or a lower --max-memory budget (docs/security.md)"
+            )
+        )
+        sys.exit(2)
     except KeyboardInterrupt:
         _aborted()
         sys.exit(130)
@@ -163,9 +185,21 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(143 if terminated else 130)
     finally:
         _restore_signals(previous)
+        _cache_notes()
         sys.stdout.flush()
         sys.stdout = stdout
     sys.exit(rv if isinstance(rv, int) else 0)
+
+
+def _cache_notes() -> None:
+    """One info line per reason the unit cache was not used (no home folder, a FIFO as its file)."""
+    units = sys.modules.get("ambdesign.units")
+    if units is None:
+        return
+    from ambdesign.cli.common import info
+
+    while (note := units.cache_note()) is not None:
+        info(f"info: {note}")
 
 
 def _locate_last(exc: BaseException) -> BaseException:
@@ -222,9 +256,11 @@ def _report(exc: BaseException) -> None:
 
     con = err_console()
     lines = [str(p) for p in exc.problems] if isinstance(exc, SpecError) else str(exc).splitlines()
+    from ambdesign.io import printable
+
     for line in lines:
         con.print(
-            f"[bold red]error:[/bold red] {escape(line)}",
+            f"[bold red]error:[/bold red] {escape(printable(line))}",
             markup=True,
             highlight=False,
             soft_wrap=True,

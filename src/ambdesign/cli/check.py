@@ -40,7 +40,7 @@ def check(
         None, "--json", metavar="FILE", help="Write the verdict as JSON ('-' = stdout)."
     ),
     junit: Path = typer.Option(
-        None, "--junit", metavar="FILE", help="Write JUnit XML, one testcase per gate."
+        None, "--junit", metavar="FILE", help="Write JUnit XML, one testcase per gate ('-' = stdout)."
     ),
     frf: Path = typer.Option(
         None, "--frf", metavar="CSV", help="Measured plant FRF overriding the spec's."
@@ -48,15 +48,28 @@ def check(
     suggest: bool = typer.Option(
         False, "--suggest", help="For a failing spec: search one-value changes that pass (checked)."
     ),
+    policy_file: Path = typer.Option(
+        None, "--policy", metavar="POLICY.yaml",
+        help="The CI job's gate policy: pinned limits and the relaxations a spec may make (README).",
+    ),
     force: bool = FORCE_OPT,
 ) -> None:
     """Check designs against every gate; exit 0 pass, 1 fail, 2 invalid input."""
     from ambdesign.cli.common import located
     from ambdesign.errors import AmbDesignError, LimitError, SpecError, numerical_error, numerical_types
     from ambdesign.gates.verdict import CheckError, run_check
-    from ambdesign.io import check_outputs
+    from ambdesign.io import check_distinct, check_outputs
 
+    if str(junit) == "-" and json_out == "-":
+        raise AmbDesignError("--junit: expected a file, or stdout when --json is not, instead received "
+                             "'-' with --json -")
+    check_distinct(json=json_out, junit=junit)
     check_outputs(json_out, junit, force=force)
+    policy = None
+    if policy_file is not None:
+        from ambdesign.spec.policy import load_policy
+
+        policy = load_policy(policy_file)  # a broken policy stops the run (exit 2): it is the job's
     paths: list[Path | None] = list(specs) if specs else [None]
     outcomes: list[CheckOutcome | CheckError] = []
     worst = 0
@@ -68,7 +81,7 @@ def check(
             design = None
             try:
                 design = load_design(path, frf=frf)
-                outcome = run_check(design, spec_label=label)
+                outcome = run_check(design, spec_label=label, policy=policy)
             except numerical_types() as exc:
                 if STATE.debug:
                     raise
@@ -94,23 +107,44 @@ def check(
             outcomes.append(CheckError(spec=label, exit_code=exc.exit_code, messages=tuple(lines)))
             continue
         outcomes.append(outcome)
-        if json_out != "-":
+        if json_out != "-" and str(junit) != "-":
             _print_outcome(outcome)
             if suggest and not outcome.passed and frf is None:
-                from ambdesign.cli.design import print_suggestions
+                if policy is not None:
+                    # a suggestion is checked against the spec's own gate settings, not the policy's
+                    info("suggest: not run with --policy (suggestions are checked without the policy)")
+                else:
+                    from ambdesign.cli.design import print_suggestions
 
-                print_suggestions(path, label, outcome)
+                    print_suggestions(path, label, outcome)
         worst = max(worst, 0 if outcome.passed else 1)
 
-    from ambdesign.io import write_json, write_text
+    from ambdesign.io import dumps_json, write_all
 
+    # every output built first and written together (all or nothing); '-' is standard output
+    files: list[tuple[str | Path, bytes]] = []
+    streamed: list[str] = []
     if json_out is not None:
         doc = outcomes[0].to_dict() if len(paths) == 1 else [o.to_dict() for o in outcomes]
-        write_json(json_out, doc, force=force)
+        if json_out == "-":
+            streamed.append(dumps_json(doc))
+        else:
+            files.append((json_out, dumps_json(doc).encode("utf-8")))
     if junit is not None:
         from ambdesign.gates.verdict import junit_xml
 
-        write_text(junit, junit_xml(outcomes), force=force)
+        xml = junit_xml(outcomes)
+        if str(junit) == "-":
+            streamed.append(xml)
+        else:
+            files.append((junit, xml.encode("utf-8")))
+    write_all(files, force=force)
+    import sys
+
+    for text in streamed:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    if junit is not None and str(junit) != "-":
         info(f"wrote {junit}")
     raise typer.Exit(worst)
 
@@ -118,7 +152,9 @@ def check(
 def _error(line: str) -> None:
     from rich.markup import escape
 
-    err_console().print(f"[bold red]error:[/bold red] {escape(line)}", soft_wrap=True)
+    from ambdesign.io import printable
+
+    err_console().print(f"[bold red]error:[/bold red] {escape(printable(line))}", soft_wrap=True)
 
 
 def _print_outcome(outcome: CheckOutcome) -> None:
@@ -134,6 +170,7 @@ def _print_outcome(outcome: CheckOutcome) -> None:
         titles=True,
         explain="failed",
     )
+    _print_relaxations(outcome)
     _print_key_results(outcome)
     _print_data_files(outcome)
     _print_verdict(outcome)
@@ -143,11 +180,13 @@ def _print_data_files(outcome: CheckOutcome) -> None:
     """One line for each measured-data file the gates read: what was understood of it."""
     from rich.markup import escape
 
+    from ambdesign.io import printable
+
     results = outcome.results
     lines = [results.get("frf", {}).get("summary"), results.get("actuator_fit", {}).get("data")]
     for line in lines:
         if line and not line.startswith("no measured"):
-            console().print(f"[dim]data read: {escape(line)}[/dim]")
+            console().print(f"[dim]data read: {escape(printable(line))}[/dim]")
 
 
 def _print_verdict(outcome: CheckOutcome, *, prefix: str = "", first: bool = False) -> None:
@@ -172,6 +211,26 @@ def _print_verdict(outcome: CheckOutcome, *, prefix: str = "", first: bool = Fal
                   soft_wrap=True)
         return
     con.print(f"verdict: {line}\n")
+
+
+def _print_relaxations(outcome: CheckOutcome) -> None:
+    """Every gate the spec relaxes, with its reason, and what a policy refuses: for the reviewer."""
+    from rich.markup import escape
+
+    relaxed = [g for g in outcome.gates if g.relaxation is not None]
+    if not relaxed:
+        return
+    con = console()
+    under = f" (policy {escape(outcome.policy)})" if outcome.policy else ""
+    con.print(f"[bold]relaxed by the spec[/bold]{under}:")
+    for g in relaxed:
+        mark = "[bold red]REFUSED[/bold red] " if g.violation else ""
+        # a failing or not-run gate's reason is printed under its explanation above (not that of
+        # a gate failing because of another: it is listed by name only)
+        above = (not g.passed or not g.ran) and g.because is None
+        why = "reason above" if above and g.reason else f"reason: {escape(g.reason or 'none given')}"
+        con.print(f"  {mark}{escape(g.id)}: {escape(g.relaxation or '')}; {why}")
+    con.print()
 
 
 def _print_key_results(outcome: CheckOutcome) -> None:

@@ -123,20 +123,28 @@ def check_input_file(path: Path, *, option: str) -> None:
 
 def spec_label(spec: Path | None) -> str:
     """How a spec is named in output (``fan.yaml (bundled)`` for the default)."""
-    return str(spec) if spec is not None else "fan.yaml (bundled)"
+    from ambdesign.io import printable
+
+    return printable(str(spec)) if spec is not None else "fan.yaml (bundled)"
 
 
 def warn(message: str) -> None:
     """Print a yellow warning line on stderr."""
     from rich.markup import escape
 
-    err_console().print(f"[yellow]warning:[/yellow] {escape(message)}", markup=True, highlight=False)
+    from ambdesign.io import printable
+
+    err_console().print(
+        f"[yellow]warning:[/yellow] {escape(printable(message))}", markup=True, highlight=False
+    )
 
 
 def info(message: str) -> None:
     """Print an informational line on stderr unless --quiet."""
     if not STATE.quiet:
-        err_console().print(message, markup=False, highlight=False)
+        from ambdesign.io import printable
+
+        err_console().print(printable(message), markup=False, highlight=False)
 
 
 def stdout_is_tty() -> bool:

@@ -491,6 +491,13 @@ def sweep(
             f"--to: expected a bandwidth above --from ({lo:g} Hz), instead received {hi!r} Hz"
         )
     _below_nyquist("--to", hi, design)
+    from ambdesign.limits import MAX_SWEEP_POINTS
+
+    if step is not None and not (hi - lo) / step <= MAX_SWEEP_POINTS:
+        raise AmbDesignError(
+            f"--step: expected at most {MAX_SWEEP_POINTS:,} bandwidths from {lo:g} to {hi:g} Hz, instead "
+            f"received a step of {step:g} Hz ({(hi - lo) / step:,.0f} bandwidths; use --bisect)"
+        )
     result = _run_sweep(design, low=lo, high=hi, step=step, bisect=bisect, safety=c.safety_factor)
     outcome, results = _outcome(design, spec_label(spec), {"robust-stability"})
     import dataclasses

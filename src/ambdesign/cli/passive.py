@@ -29,6 +29,7 @@ from ambdesign.cli.common import (
     FORCE_OPT,
     JSON_OPT,
     SPEC_ARG,
+    STATE,
     console,
     fmt,
     info,
@@ -108,7 +109,9 @@ def passive(
         from ambdesign.spec.variants import study_variants
 
         path = spec if spec is not None else default_spec_path()
-        params, variants = study_variants(path, studies, label=spec_label(spec))
+        params, variants = study_variants(
+            path, studies, label=spec_label(spec), allow_data_outside=STATE.allow_data_outside
+        )
         studied = tuple(sorted({p.split(".")[0] for p in params}))
         with_geometry = {b.name for _, _, bs in variants for b in bs if b.has_geometry}
         if not with_geometry:

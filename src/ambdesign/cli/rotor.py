@@ -25,6 +25,7 @@ from ambdesign.cli.common import (
     print_gates,
     spec_label,
 )
+from ambdesign.limits import MAX_OVERLAYS, MAX_SPEED_POINTS
 
 if TYPE_CHECKING:
     pass
@@ -69,6 +70,8 @@ def _floats(text: str | None, option: str) -> tuple[float, ...]:
         ) from exc
     if not values or any(v <= 0 for v in values):
         raise SpecError(f"{option}: expected positive numbers, instead received {text!r}")
+    if len(values) > MAX_OVERLAYS:
+        raise SpecError(f"{option}: expected at most {MAX_OVERLAYS} values, instead received {len(values):,}")
     return values
 
 
@@ -103,7 +106,9 @@ def campbell(
         metavar="SPEED",
         help="Largest speed, rpm or with units (default: the spec's range).",
     ),
-    points: int = typer.Option(None, "--points", min=3, help="Number of speeds (default: the spec's)."),
+    points: int = typer.Option(
+        None, "--points", min=3, max=MAX_SPEED_POINTS, help="Number of speeds (default: the spec's)."
+    ),
     plot: Path = typer.Option(None, "--plot", metavar="FILE", help="Campbell diagram (.png/.svg/.pdf)."),
     json_out: str = JSON_OPT,
     force: bool = FORCE_OPT,

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Literal
 import typer
 
 from ambdesign.cli.common import FORCE_OPT, STATE, console, display, info, margin_text, stdout_is_tty
+from ambdesign.limits import MAX_SAMPLES, MAX_SAMPLES_CEILING
 
 if TYPE_CHECKING:
     from ambdesign.study.aggregate import StudyResult
@@ -57,6 +58,14 @@ def study(
     scheduler: str = typer.Option(
         None, "--scheduler", metavar="ADDRESS", help="Use a running Dask scheduler (tcp://host:8786)."
     ),
+    max_samples: int = typer.Option(
+        None,
+        "--max-samples",
+        min=1,
+        max=MAX_SAMPLES_CEILING,
+        metavar="N",
+        help=f"Accept a study of up to N samples or grid points (default {MAX_SAMPLES:,}; docs/security.md).",
+    ),
     schema: bool = typer.Option(False, "--schema", help="Print the study file's JSON Schema and exit."),
     force: bool = FORCE_OPT,
 ) -> None:
@@ -76,13 +85,13 @@ def study(
         raise AmbDesignError(f"--interval: expected wilson or exact, instead received {interval!r}")
     if workers is not None and scheduler is not None:
         raise AmbDesignError("expected one of --workers or --scheduler, instead received both")
-    _check_outputs(
-        [p for p in (table, plot) if p is not None]
-        + ([Path(json_out)] if json_out not in (None, "-") else []),
-        force,
-    )
+    if scheduler is not None:
+        from ambdesign.study.backends import scheduler_address
+
+        scheduler_address(scheduler)  # a malformed address stops the run before any work
+    _check_outputs(json_out=json_out, table=table, plot=plot, force=force)
     result = run_study(study_file, spec=spec, workers=workers, scheduler=scheduler,
-                       method="wilson" if interval == "wilson" else "exact")
+                       method="wilson" if interval == "wilson" else "exact", max_samples=max_samples)
     _outputs(result, json_out=json_out, table=table, plot=plot, force=force)
     if json_out != "-":
         _print(result)
@@ -104,22 +113,37 @@ def run_study(
     workers: int | None = None,
     scheduler: str | None = None,
     method: Literal["wilson", "exact"] = "wilson",
+    max_samples: int | None = None,
 ) -> StudyResult:
     """Load a study and evaluate it with the progress bar (shared with ``report --study``)."""
     from ambdesign.study.aggregate import combine
     from ambdesign.study.schema import load_study
 
-    s = load_study(study_file, spec=spec, allow_data_outside=STATE.allow_data_outside)
+    s = load_study(
+        study_file, spec=spec, allow_data_outside=STATE.allow_data_outside, max_samples=max_samples
+    )
     return combine(s, _run(s, workers=workers, scheduler=scheduler), method=method)
 
 
-def _check_outputs(paths: list[Path], force: bool) -> None:
-    """Refuse existing outputs before the (long) run rather than after it."""
-    from ambdesign.errors import OutputExistsError
+def _check_outputs(
+    *, json_out: str | None, table: Path | None, plot: Path | None, force: bool
+) -> None:
+    """Every output checked before the (long) run: suffix, folder, writable, distinct, new."""
+    from ambdesign.errors import AmbDesignError
+    from ambdesign.io import FIGURE_SUFFIXES, check_distinct, check_outputs, check_suffix
 
-    for p in paths:
-        if p.exists() and not force:
-            raise OutputExistsError(f"{p} exists: expected a new file, pass --force to overwrite it")
+    check_suffix(table, (".parquet", ".csv"), option="--table")
+    check_suffix(plot, FIGURE_SUFFIXES, option="--plot")
+    check_distinct(json=json_out, table=table, plot=plot)
+    check_outputs(json_out, table, plot, force=force)
+    if table is not None and table.suffix.lower() == ".parquet":
+        import importlib.util
+
+        if importlib.util.find_spec("pyarrow") is None:
+            raise AmbDesignError(
+                "--table: expected pyarrow for Parquet (pip install 'ambdesign[study]'), or a .csv "
+                "file, instead received a Python without pyarrow"
+            )
 
 
 def _run(s: Study, *, workers: int | None, scheduler: str | None) -> list[ChunkResult]:
@@ -152,27 +176,27 @@ def _run(s: Study, *, workers: int | None, scheduler: str | None) -> list[ChunkR
 def _outputs(
     result: StudyResult, *, json_out: str | None, table: Path | None, plot: Path | None, force: bool
 ) -> None:
-    from ambdesign.io import write_bytes, write_json
+    """Build every output in memory, then write them together (all or nothing, io.write_all)."""
+    from ambdesign.io import dumps_json, write_all, write_json
 
+    items: list[tuple[str | Path, bytes]] = []
     if table is not None:
         from ambdesign.study.aggregate import table_bytes
 
-        # build both in memory first; each write is atomic
-        data = table_bytes(result, table.suffix.lower())
+        items.append((table, table_bytes(result, table.suffix.lower())))
     if plot is not None:
+        from ambdesign.io import figure_bytes
         from ambdesign.plots.study import plot_study
 
-        fig = plot_study(result)
-    if json_out is not None:
-        write_json(json_out, result.to_dict(), force=force)
-    if table is not None:
-        write_bytes(table, data, force=force)
-        info(f"wrote {table}")
-    if plot is not None:
-        from ambdesign.io import save_figure
-
-        save_figure(fig, plot, force=force)
-        info(f"wrote {plot}")
+        items.append((plot, figure_bytes(plot_study(result), plot)))
+    if json_out is not None and json_out != "-":
+        items.append((json_out, dumps_json(result.to_dict()).encode("utf-8")))
+    write_all(items, force=force)
+    for path, _ in items:
+        if path != json_out:
+            info(f"wrote {path}")
+    if json_out == "-":
+        write_json("-", result.to_dict())
 
 
 def _print(result: StudyResult) -> None:
@@ -182,13 +206,15 @@ def _print(result: StudyResult) -> None:
     from rich.table import Table
 
     from ambdesign.gates import definitions
+    from ambdesign.io import printable
 
     s = result.study
     defs = definitions()
     pct = f"{s.confidence:.0%}"
     con = console()
     t = Table(
-        title=f"study {escape(s.file)}  [dim]({escape(s.spec_label)}, {len(result.index):,} "
+        title=f"study {escape(printable(s.file))}  [dim]({escape(printable(s.spec_label))}, "
+        f"{len(result.index):,} "
         f"{'samples, ' + s.sampler if s.mode == 'montecarlo' else 'grid points'})[/dim]",
         title_justify="left",
     )
@@ -224,7 +250,7 @@ def _print(result: StudyResult) -> None:
     o = result.overall()
     style = "green" if o.value == 1.0 else "red"
     con.print(
-        f"overall yield (every error gate): [bold {style}]{o.value:.2%}[/bold {style}]  "
+        f"overall yield ({_judged(result)}): [bold {style}]{o.value:.2%}[/bold {style}]  "
         f"{pct} interval {o.low:.2%} - {o.high:.2%}  ({o.passed:,} / {o.count:,}"
         f"{', interval ' + result.method if result.method != 'wilson' else ''})"
     )
@@ -261,6 +287,13 @@ def _print(result: StudyResult) -> None:
             else f"{w['gate']} fails without a value (see its explanation in check)"
         )
         con.print(f"[dim]worst sample {w['sample']}: {escape(why)}; {escape(vals)}[/dim]", soft_wrap=True)
+
+
+def _judged(result: StudyResult) -> str:
+    """Which gates the overall yield is over, in words."""
+    if result.judged_severity == "error":
+        return "every error gate"
+    return "every gate named, all warnings: the study names no error gate"
 
 
 def _unit(kind: str) -> str:

@@ -183,6 +183,12 @@ class Gate:
     because : str or None
         The gate whose failure is the root cause of this one's (it explains
         the cause; this gate's explanation says ``because <id>``).
+    relaxation : str or None
+        What the spec relaxed, in words (``"limit 1000 m instead of 0.0005 m"``, ``"warning
+        instead of error"``, ``"disabled"``), listed for reviewers in the table, JSON and JUnit.
+    violation : str or None
+        Why the CI job's policy refuses the spec's relaxation (``check --policy``): the gate
+        was evaluated without it and fails the design.
     """
 
     id: str
@@ -200,6 +206,8 @@ class Gate:
     difference: float | None = None
     missing: str | None = None
     because: str | None = None
+    relaxation: str | None = None
+    violation: str | None = None
 
     @property
     def explanation(self) -> str:
@@ -230,8 +238,9 @@ class Gate:
 
     @property
     def blocking(self) -> bool:
-        """True when this gate fails the design (error severity, evaluated, not passed)."""
-        return self.severity == "error" and self.ran and not self.passed
+        """True when this gate fails the design (error severity, evaluated, not passed; or a
+        relaxation the policy refuses)."""
+        return self.violation is not None or (self.severity == "error" and self.ran and not self.passed)
 
     @property
     def root_cause(self) -> bool:
@@ -268,6 +277,8 @@ class Gate:
             "explanation": self.explanation,
             "reason": self.reason,
             "not_run_reason": self.not_run,
+            "relaxation": self.relaxation,
+            "policy_violation": self.violation,
         }
 
 
@@ -372,7 +383,22 @@ def apply(defn: GateDef, measure: Measure, config: GateConfig | None) -> Gate:
         difference=None if value is None else (value - limit if defn.sense == "min" else limit - value),
         missing=missing,
         because=measure.because,
+        relaxation=relaxation(cfg, defn),
     )
+
+
+def relaxation(config: GateConfig | None, defn: GateDef) -> str | None:
+    """What the spec's settings relax, in words (None: nothing), as listed for reviewers."""
+    if config is None:
+        return None
+    words = []
+    if not config.enabled:
+        words.append("disabled")
+    if config.severity == "warning" and defn.severity == "error":
+        words.append("warning instead of error")
+    if config.limit is not None:
+        words.append(f"limit {config.limit:.6g} {defn.unit} set by the spec")
+    return "; ".join(words) or None
 
 
 def not_run(defn: GateDef, reason: str, config: GateConfig | None) -> Gate:
@@ -391,6 +417,7 @@ def not_run(defn: GateDef, reason: str, config: GateConfig | None) -> Gate:
         text=f"not run: {reason}.",
         reason=cfg.reason,
         not_run=reason,
+        relaxation=relaxation(config, defn),
     )
 
 
@@ -405,8 +432,24 @@ def relaxed(config: GateConfig | None, defn: GateDef) -> bool:
     )
 
 
+def violation_text(policy: Any, refused: tuple[str, ...]) -> str | None:
+    """The sentence of a gate whose relaxations the policy refuses (None when none are)."""
+    if not refused or policy is None:
+        return None
+    return (
+        f"the spec's relaxation ({'; '.join(refused)}) is not allowed by the policy {policy.file}: "
+        "the gate was evaluated without it, and the design fails on it"
+    )
+
+
 def evaluate(
-    design: Design, results: Any, *, only: set[str] | None = None, explain: bool = True
+    design: Design,
+    results: Any,
+    *,
+    only: set[str] | None = None,
+    explain: bool = True,
+    policy: Any = None,
+    refused: dict[str, tuple[str, ...]] | None = None,
 ) -> list[Gate]:
     """Evaluate every enabled gate of ``design``.
 
@@ -422,6 +465,10 @@ def evaluate(
         computed, and any error raised, here). False leaves a deferred
         sentence (:class:`Measure`) to its first reading: a design study keeps
         values and verdicts only, which do not depend on it.
+    policy : ambdesign.gates.policy.Policy, optional
+        A CI job's policy, ``design`` already enforced by :func:`ambdesign.gates.policy.enforce`:
+    refused : dict, optional
+        the relaxations it undid, by gate id; each such gate fails the design (``violation``).
 
     Returns
     -------
@@ -430,6 +477,10 @@ def evaluate(
         spec, or one that cannot be evaluated (its function returns
         :class:`NotRun` or None), is a ``not-run`` row with the reason.
     """
+    import dataclasses
+
+    refused = refused or {}
+
     out: list[Gate] = []
     configs = design.gates
     for gid, defn in _registry().items():
@@ -437,14 +488,22 @@ def evaluate(
             continue
         cfg = configs.get(gid)
         if cfg is not None and not cfg.enabled:
-            out.append(not_run(defn, f"disabled in the spec (gates.{gid}.enabled: false)", cfg))
+            gate = not_run(defn, f"disabled in the spec (gates.{gid}.enabled: false)", cfg)
+        else:
+            measure = defn.fn(design, results)
+            if measure is None or isinstance(measure, NotRun):
+                gate = not_run(defn, NOT_APPLICABLE if measure is None else measure.reason, cfg)
+            else:
+                gate = apply(defn, measure, cfg)
+        if refused.get(gid):
+            gate = dataclasses.replace(
+                gate,
+                relaxation="; ".join(refused[gid]),
+                violation=violation_text(policy, refused[gid]),
+            )
+        if not gate.ran:
+            out.append(gate)
             continue
-        measure = defn.fn(design, results)
-        if measure is None or isinstance(measure, NotRun):
-            reason = NOT_APPLICABLE if measure is None else measure.reason
-            out.append(not_run(defn, reason, cfg))
-            continue
-        gate = apply(defn, measure, cfg)
         if explain:
             gate.explanation  # noqa: B018 (written now: see ``explain``)
         out.append(gate)

@@ -5,6 +5,7 @@ Consumers of the gate list; no printing here (the CLI prints).
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -30,6 +31,8 @@ class CheckOutcome:
     warnings : tuple of str
         Problems with the spec's gate settings that do not change the verdict
         (a gate relaxed in the spec that did not run).
+    policy : str or None
+        The CI policy file the gates were judged under (``check --policy``).
     """
 
     spec: str
@@ -37,6 +40,7 @@ class CheckOutcome:
     gates: tuple[Gate, ...]
     results: dict[str, Any]
     warnings: tuple[str, ...] = ()
+    policy: str | None = None
 
     @property
     def passed(self) -> bool:
@@ -95,6 +99,7 @@ class CheckOutcome:
             "model": self.model,
             "gates": [g.to_dict() for g in self.gates],
             "warnings": list(self.warnings),
+            "policy": self.policy,
             "results": self.results,
         }
 
@@ -137,22 +142,30 @@ class CheckError:
 
 
 def run_check(
-    design: Any, *, spec_label: str, only: set[str] | None = None, results: Any = None
+    design: Any, *, spec_label: str, only: set[str] | None = None, results: Any = None, policy: Any = None
 ) -> CheckOutcome:
     """Evaluate every enabled gate of a design and collect the analyses they used.
 
     ``results`` (an :class:`~ambdesign.analyses.Results` of ``design``) lets a
     caller that needs the analyses too (the report) share them; by default a
-    fresh one is made. The verdict records the analyses computed by then.
+    fresh one is made. The verdict records the analyses computed by then. ``policy`` (a CI
+    job's :class:`~ambdesign.gates.policy.Policy`) is enforced on the design first (a fresh
+    ``results`` then), and every relaxation it refuses fails the verdict.
     """
     from ambdesign.analyses import Results
     from ambdesign.gates import definitions, evaluate, relaxed
 
+    refused: dict[str, tuple[str, ...]] = {}
+    if policy is not None:
+        from ambdesign.gates.policy import enforce
+
+        design, refused = enforce(design, policy)  # before any analysis: a limit can shape one
+        results = None
     if results is None:
         results = Results(design)
     results["bounds"]  # always reported, even with every gate disabled
     results["static_stability"]  # names the rotor model (and its assumption) in every verdict
-    gates = evaluate(design, results, only=only)
+    gates = evaluate(design, results, only=only, policy=policy, refused=refused)
     defs = definitions()
     warnings = tuple(
         f"gates.{g.id} relaxes a gate that did not run ({g.not_run}); the relaxation has no effect"
@@ -167,6 +180,7 @@ def run_check(
         gates=tuple(gates),
         results={k: v.to_dict() for k, v in results.computed().items()},
         warnings=warnings,
+        policy=policy.file if policy is not None else None,
     )
 
 
@@ -217,6 +231,12 @@ def junit_xml(outcomes: Sequence[CheckOutcome | CheckError]) -> str:
         nf = ns = 0
         for g in o.gates:
             case = ET.SubElement(suite, "testcase", classname=f"ambdesign.{o.spec}", name=g.id)
+            _relaxation_properties(case, g)
+            if g.violation is not None:
+                f = ET.SubElement(case, "failure", message=g.violation, type="PolicyViolation")
+                f.text = f"{g.title}: {g.violation}. Relaxed: {g.reason or 'no reason given'}"
+                nf += 1
+                continue
             if not g.ran:
                 s = ET.SubElement(case, "skipped", message=f"not run: {g.not_run}")
                 s.text = f"{g.title}: not run: {g.not_run}." + (
@@ -248,4 +268,31 @@ def junit_xml(outcomes: Sequence[CheckOutcome | CheckError]) -> str:
     root.set("errors", str(errors))
     root.set("skipped", str(skipped))
     ET.indent(root)
-    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+    text = '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+    return xml_safe(text)
+
+
+def _relaxation_properties(case: ET.Element, g: Gate) -> None:
+    """A relaxed gate's testcase carries what was relaxed and why (a reviewer sees it in CI)."""
+    if g.relaxation is None:
+        return
+    props = ET.SubElement(case, "properties")
+    ET.SubElement(props, "property", name="relaxation", value=g.relaxation)
+    ET.SubElement(props, "property", name="reason", value=g.reason or "")
+
+
+#: characters XML 1.0 cannot hold at all, even escaped (C0 controls but tab, LF, CR; U+FFFE, U+FFFF;
+#: lone surrogates)
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff\ud800-\udfff]")
+
+
+def xml_safe(text: str) -> str:
+    """``text`` with every character XML 1.0 forbids written as a visible ``\\xNN`` escape.
+
+    ElementTree escapes ``<``, ``&`` and quotes but writes control characters as they are, which
+    makes the whole file invalid (a CI viewer then shows no result for any spec of the run). The
+    markup ElementTree writes never holds such a character, so replacing them in the final text
+    only touches content.
+    """
+    return _NOT_XML.sub(lambda m: f"\\x{ord(m.group()):02x}" if ord(m.group()) < 0x100 else
+                        f"\\u{ord(m.group()):04x}", text)

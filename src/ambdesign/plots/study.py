@@ -47,7 +47,7 @@ def plot_yields(result: StudyResult, *, ax: Axes | None = None) -> Figure:
     sampled = s.mode != "grid"
     rows = [(gid, result.gate_yield(j), s.severity[j]) for j, gid in enumerate(s.gates)]
     rows = [r for r in rows if r[1].count > 0]
-    rows.append(("overall (error gates)", result.overall(), "error"))
+    rows.append((f"overall ({result.judged_severity} gates)", result.overall(), result.judged_severity))
     y = np.arange(len(rows))[::-1]
     val = np.array([r[1].value for r in rows]) * 100
     lo = np.array([r[1].low for r in rows]) * 100 if sampled else val

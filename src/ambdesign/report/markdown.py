@@ -25,10 +25,10 @@ def render_markdown(report: Report) -> tuple[str, dict[str, bytes]]:
         Relative path -> PNG bytes of every figure.
     """
     lines: list[str] = [
-        f"# {report.title}",
+        f"# {_inline(report.title)}",
         "",
         f"- **Verdict: {'PASS' if report.passed else 'FAIL'}**",
-        f"- Spec: `{report.spec}`",
+        f"- Spec: {_code(report.spec)}",
         f"- ambdesign {report.version}, generated {report.generated}",
         "- The verdict as JSON: [check.json](check.json) (the document of `ambdesign check --json`).",
         "",
@@ -37,12 +37,12 @@ def render_markdown(report: Report) -> tuple[str, dict[str, bytes]]:
     ]
     for i, s in enumerate(report.sections, 1):
         summary = f" — {s.summary}" if s.summary else ""
-        lines.append(f"{i}. [{s.title}](#{_anchor(s.title)}){summary}")
+        lines.append(f"{i}. [{_inline(s.title)}](#{_anchor(s.title)}){_inline(summary)}")
     lines.append("")
     if report.omitted:
         lines.append("Sections left out:")
         lines.append("")
-        lines.extend(f"- **{o.title}**: {o.reason}" for o in report.omitted)
+        lines.extend(f"- **{_inline(o.title)}**: {_inline(o.reason)}" for o in report.omitted)
         lines.append("")
     files: dict[str, bytes] = {}
     for s in report.sections:
@@ -51,7 +51,7 @@ def render_markdown(report: Report) -> tuple[str, dict[str, bytes]]:
 
 
 def _section(s: Section, files: dict[str, bytes]) -> list[str]:
-    out = [f"## {s.title}", ""]
+    out = [f"## {_inline(s.title)}", ""]
     if s.summary:
         out += [f"*{_inline(s.summary)}*", ""]
     for b in s.blocks:
@@ -97,9 +97,21 @@ def _cell(text: str) -> str:
     return _inline(text).replace("|", "\\|").replace("\n", " ")
 
 
+#: characters of spec text that Markdown would read as markup: ``<`` and ``&`` start raw HTML
+#: (``<script>``) and entities, ``[`` ``]`` links (``[x](javascript:...)``), a backtick code
+#: and a star emphasis (GFM leaves intraword underscores, k_r, alone)
+_MARKUP = str.maketrans({"&": "&amp;", "<": "&lt;", ">": "&gt;", "[": "\\[", "]": "\\]",
+                         "`": "\\`", "*": "\\*", "\\": "\\\\"})
+
+
 def _inline(text: str) -> str:
-    # GFM leaves intraword underscores (k_r) alone; a star would start emphasis.
-    return text.replace("*", "\\*")
+    """Text as Markdown shows it literally: no raw HTML, link or emphasis from spec text."""
+    return text.translate(_MARKUP)
+
+
+def _code(text: str) -> str:
+    """Text in a code span (HTML is not read there); its own backticks cannot close it."""
+    return "`` " + text.replace("`", "'") + " ``"
 
 
 def _anchor(title: str) -> str:

@@ -66,7 +66,8 @@ def study_section(result: StudyResult) -> Section:
         rows.append((gid, s.severity[j], _pct(y.value), f"{_pct(y.low)} - {_pct(y.high)}",
                      f"{y.passed:,} / {y.count:,}",
                      margin_text(lowest if math.isfinite(lowest) else None, unit=defs[gid].unit)))
-    rows.append(("overall (error gates)", "error", _pct(o.value), f"{_pct(o.low)} - {_pct(o.high)}",
+    judged = result.judged_severity
+    rows.append((f"overall ({judged} gates)", judged, _pct(o.value), f"{_pct(o.low)} - {_pct(o.high)}",
                  f"{o.passed:,} / {o.count:,}", _finite_margin(float(result.worst_margin.min()))))
     blocks.append(Table(("gate", "severity", "yield", f"{conf} interval", "passed", "worst margin"),
                         tuple(rows), caption="Yield per gate",

@@ -54,7 +54,7 @@ def load_spec(
         With every problem found, each located.
     """
     p = Path(path)
-    located = load_yaml_file(p, display=display)
+    located = load_yaml_file(p, display=display, allow_outside=allow_data_outside)
     return _build(located, base=p.resolve().parent, allow_data_outside=allow_data_outside)
 
 
@@ -142,7 +142,32 @@ def _build(
     )
     if problems:
         raise SpecError(problems)
+    check_memory(design, located, variants=1)
     return design
+
+
+def check_memory(design: Design, located: Located, *, variants: int, where: Problem | None = None) -> None:
+    """Refuse a design whose analyses (``variants`` at once) plan for more than the memory budget.
+
+    The error is located at ``analysis.speed_points`` of the spec, or at ``where`` (a study's
+    ``chunk_size``), and names ``--max-memory`` (:func:`ambdesign.limits.check_memory`).
+    """
+    from ambdesign.errors import LimitError
+    from ambdesign.limits import check_memory as check
+
+    an = design.analysis
+    try:
+        check(
+            speed_points=an.speed_points,
+            harmonics=len(an.harmonics),
+            frequency_points=an.frequency_points,
+            variants=variants,
+        )
+    except LimitError as exc:
+        if where is not None:
+            raise SpecError(Problem(where.file, where.line, where.column, where.field, str(exc))) from None
+        line, col = located.where(("analysis", "speed_points"))
+        raise SpecError(Problem(located.file, line, col, "analysis.speed_points", str(exc))) from None
 
 
 def _problems(
@@ -162,8 +187,10 @@ def _problems(
             allowed = _fields_at(root, loc[:-1])
             guess = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
             hint = f"; did you mean {guess[0]!r}?" if guess else ""
+            from ambdesign.io import excerpt
+
             msg = (
-                f"expected one of {', '.join(allowed)}, instead received unknown key {key!r}{hint}"
+                f"expected one of {', '.join(allowed)}, instead received unknown key {excerpt(key)}{hint}"
             )
             line, col = located.where(loc, key=True)
         elif etype == "missing":

@@ -19,6 +19,7 @@ from pydantic import (
     model_validator,
 )
 
+from ambdesign import limits
 from ambdesign.spec.quantity import Number, Quantity
 from ambdesign.spec.shaft import DiskSpec, ShaftSectionSpec
 
@@ -200,6 +201,31 @@ class RotorSpec(_Section):
             )
         return self
 
+    @model_validator(mode="after")
+    def _rigid_body(self) -> RotorSpec:
+        """A rigid body's inertias: I_a <= 2 I_t about the centre of mass.
+
+        For an axisymmetric body the perpendicular-axis (triangle) inequality of the principal
+        moments, I_z <= I_x + I_y, reads I_a <= 2 I_t,G, with equality for a thin disc; the
+        spec's I_t is about the pivot O, so it is transferred to the centre of mass by the
+        parallel-axis theorem, I_t,G = I_t - m L^2 (Goldstein, Classical Mechanics, sec. 5.3).
+        """
+        m, L = self.mass, self.cg_to_pivot
+        it_g = self.inertia_transverse - m * L * L
+        if not it_g > 0:
+            raise ValueError(
+                f"inertia_transverse: expected I_t about O above m L^2 = {m * L * L:.4g} kg*m^2 (the "
+                f"parallel-axis share of the CG's offset L = {L:g} m), instead received "
+                f"{self.inertia_transverse:.4g} kg*m^2: a rigid body cannot have that"
+            )
+        if self.inertia_polar > 2 * it_g * (1 + 1e-9):
+            raise ValueError(
+                f"inertia_polar: expected I_a <= 2 I_t about the centre of mass = {2 * it_g:.4g} kg*m^2 "
+                f"(I_t about the CG = I_t - m L^2 = {self.inertia_transverse:.4g} - {m * L * L:.4g}; equal "
+                f"for a thin disc), instead received {self.inertia_polar:.4g} kg*m^2: no rigid body has it"
+            )
+        return self
+
 
 class RunUpSpec(_Section):
     """Run-up: a constant acceleration, or the motor torque (acceleration = torque / I_a)."""
@@ -271,7 +297,7 @@ class StackSpec(_Section):
     ring-count study where the housing stack faces the lower rotor rings.
     """
 
-    count: Annotated[StrictInt, Field(ge=1, le=50)]
+    count: Annotated[StrictInt, Field(ge=1, le=limits.MAX_STACK_COUNT)]
     """Number of rings in the stack."""
     inner_radius: LengthGe0
     """Inner radius of every ring of the stack."""
@@ -332,9 +358,9 @@ class PassiveBearingSpec(_Section):
     stated: StatedSpec | None = None
     """Stiffnesses and force as stated (e.g. the paper's Table 1, finite elements)."""
     remanence: FluxDensityGt0 | None = Field(None, description="Default Br of its rings.")
-    rotor_rings: list[RingSpec] = Field(default_factory=list)
+    rotor_rings: list[RingSpec] = Field(default_factory=list, max_length=limits.MAX_RINGS)
     """Rings on the rotor, one by one."""
-    stator_rings: list[RingSpec] = Field(default_factory=list)
+    stator_rings: list[RingSpec] = Field(default_factory=list, max_length=limits.MAX_RINGS)
     """Rings on the stator, one by one."""
     rotor_stack: StackSpec | None = None
     """The rotor's rings as a regular stack."""
@@ -405,7 +431,8 @@ class ActiveBearingSpec(_Section):
 
 
 #: coefficients (highest power first), or a list of factor polynomials
-Coefficients = list[float] | list[list[float]]
+_Coefs = Annotated[list[float], Field(max_length=limits.MAX_COEFFICIENTS)]
+Coefficients = _Coefs | Annotated[list[_Coefs], Field(max_length=limits.MAX_COEFFICIENTS)]
 
 
 class TransferFunctionSpec(_Section):
@@ -453,7 +480,9 @@ class PlantSpec(_Section):
     """Design plant: the physics model (eq. 8) or the identified transfer function."""
     identified: TransferFunctionSpec | None = None
     """The identified transfer function (eq. 10 form), coil current [A] to position [m]."""
-    structural_modes: list[StructuralModeSpec] = Field(default_factory=list)
+    structural_modes: list[StructuralModeSpec] = Field(
+        default_factory=list, max_length=limits.MAX_STRUCTURAL_MODES
+    )
     """Structural modes added to the nominal plant (the modelling error when no FRF is measured)."""
 
     @model_validator(mode="after")
@@ -586,7 +615,9 @@ class SweepSpec(_Section):
         return self
 
 
-Matrix = list[list[float]]
+Matrix = Annotated[
+    list[Annotated[list[float], Field(max_length=limits.MAX_STATES)]], Field(max_length=limits.MAX_STATES)
+]
 
 
 class ControllerSpec(_Section):
@@ -707,16 +738,20 @@ class AnalysisSpec(_Section):
     """Analysis options."""
 
     speed_range: SpeedPair | None = Field(None, description="Default [0, 1.25 x rated].")
-    speed_points: Annotated[StrictInt, Field(ge=2, le=100_000)] = 400
+    speed_points: Annotated[StrictInt, Field(ge=2, le=limits.MAX_SPEED_POINTS)] = 400
     """Number of speeds of the Campbell diagram and unbalance response."""
     operating_range: SpeedPair | None = Field(None, description="Default [0, rated].")
-    harmonics: list[NumGt0Le100] = Field(default_factory=lambda: [1.0])
+    harmonics: list[NumGt0Le100] = Field(
+        default_factory=lambda: [1.0], max_length=limits.MAX_HARMONICS
+    )
     """Excitation orders drawn and checked (1 = once per revolution)."""
     frequency_range: FrequencyPair = Field(default_factory=lambda: [1.0, 10_000.0])
     """Frequency range of the loop analyses [low, high]."""
-    frequency_points: Annotated[StrictInt, Field(ge=10, le=100_000)] = 2000
+    frequency_points: Annotated[StrictInt, Field(ge=10, le=limits.MAX_FREQUENCY_POINTS)] = 2000
     """Number of frequencies of the loop analyses."""
-    disturbance_speeds: list[SpeedGe0] = Field(default_factory=list)
+    disturbance_speeds: list[SpeedGe0] = Field(
+        default_factory=list, max_length=limits.MAX_DISTURBANCE_SPEEDS
+    )
     """Spin speeds of the disturbance-rejection analysis (paper Fig. 13)."""
 
     @field_validator("speed_range", "operating_range", "frequency_range")
@@ -738,7 +773,10 @@ class GateSpec(_Section):
         None, description="Limit in the gate's unit (number in SI or string with units)."
     )
     reason: str | None = Field(
-        None, min_length=3, description="Why the gate was relaxed or its limit changed."
+        None,
+        min_length=3,
+        max_length=limits.MAX_TEXT_CHARS,
+        description="Why the gate was relaxed or its limit changed.",
     )
 
     @field_validator("limit", mode="before")
@@ -750,10 +788,13 @@ class GateSpec(_Section):
 
     @model_validator(mode="after")
     def _reason(self) -> GateSpec:
-        relaxed = not self.enabled or self.severity == "warning"
+        # any change of the contract needs its reason, listed for the reviewer: a limit too (in
+        # general only the gate knows its default, so a tighter limit cannot be told from a looser)
+        relaxed = not self.enabled or self.severity == "warning" or self.limit is not None
         if relaxed and not self.reason:
             raise ValueError(
-                "expected a reason when a gate is disabled or lowered to a warning, instead received none"
+                "expected a reason when a gate is disabled, lowered to a warning or given a limit, "
+                "instead received none"
             )
         return self
 
@@ -767,7 +808,9 @@ class Spec(_Section):
     """The rotor: mass properties, unbalance, speeds and clearances."""
     runup: RunUpSpec | None = None
     """The run-up from rest to rated speed (without it the run-up gate has no acceleration)."""
-    passive_bearings: list[PassiveBearingSpec] = Field(default_factory=list, max_length=20)
+    passive_bearings: list[PassiveBearingSpec] = Field(
+        default_factory=list, max_length=limits.MAX_PASSIVE_BEARINGS
+    )
     """The passive permanent-magnet bearings (radial and tilt axes)."""
     active_bearing: ActiveBearingSpec
     """The active axial bearing: the thrust actuator with its coil (paper sec. 4, eq. 6, Table 2)."""
@@ -781,7 +824,7 @@ class Spec(_Section):
     """The lift-off simulation (paper sec. 5; without it the lift-off gates do not run)."""
     analysis: AnalysisSpec = Field(default_factory=AnalysisSpec)
     """Grids and ranges of the analyses."""
-    gates: dict[str, GateSpec] = Field(default_factory=dict)
+    gates: dict[str, GateSpec] = Field(default_factory=dict, max_length=limits.MAX_GATE_ENTRIES)
     """Per-gate settings by gate id (docs/gates.md): enabled, severity, limit, reason."""
 
     @model_validator(mode="after")

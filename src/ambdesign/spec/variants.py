@@ -58,7 +58,7 @@ def parse_study(text: str) -> tuple[list[str], list[list[str]]]:
 
 
 def study_variants(
-    path: Path, studies: list[str], *, label: str | None = None
+    path: Path, studies: list[str], *, label: str | None = None, allow_data_outside: bool = False
 ) -> tuple[list[str], list[tuple[str, dict[str, str], tuple[PassiveBearing, ...]]]]:
     """The spec at ``path`` edited for every point of the ``--study`` options.
 
@@ -83,7 +83,7 @@ def study_variants(
     from ambdesign.spec.yamlload import load_yaml_file
 
     spec_name = label or str(path)
-    data = load_yaml_file(path, display=spec_name).data
+    data = load_yaml_file(path, display=spec_name, allow_outside=allow_data_outside).data
     parsed = [parse_study(s) for s in studies]
     params = [p for ps, _ in parsed for p in ps]
     out = []
@@ -97,7 +97,7 @@ def study_variants(
         point = " / ".join("+".join(vals) for vals in combo)
         design = load_spec_text(
             yaml.safe_dump(variant, sort_keys=False), file=f"{spec_name} [{point}]",
-            base=path.resolve().parent,
+            base=path.resolve().parent, allow_data_outside=allow_data_outside,
         )
         out.append((point, values, design.passive_bearings))
     return params, out

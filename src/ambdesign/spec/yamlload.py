@@ -17,11 +17,14 @@ from typing import Any
 import yaml
 
 from ambdesign.errors import Problem, SpecError
+from ambdesign.io import excerpt
+from ambdesign.limits import MAX_FILE_BYTES as MAX_BYTES
+from ambdesign.limits import MAX_KEY_CHARS, MAX_NODES, unsafe_character
 
-#: Largest spec file read [bytes].
-MAX_BYTES = 1_000_000
-#: Largest number of nodes after alias expansion.
-MAX_NODES = 100_000
+__all__ = ["MAX_BYTES", "MAX_KEY_CHARS", "MAX_NODES", "Loc", "Located", "dotted", "load_yaml_file",
+           "load_yaml_text"]
+
+_MERGE = "tag:yaml.org,2002:merge"
 
 Loc = tuple[str | int, ...]
 
@@ -77,7 +80,8 @@ class _Builder:
         line, col = self._pos(node)
         self.problems.append(Problem(self.file, line, col, dotted(loc), msg))
 
-    def build(self, node: yaml.Node, loc: Loc) -> Any:
+    def _tick(self, node: yaml.Node, loc: Loc) -> None:
+        """Count one node (a key, a value, an alias re-visit or a merged key) against the limit."""
         self.count += 1
         if self.count > MAX_NODES:
             raise SpecError(
@@ -85,10 +89,48 @@ class _Builder:
                     self.file,
                     *self._pos(node),
                     dotted(loc),
-                    f"expected at most {MAX_NODES:,} YAML nodes after alias expansion, "
-                    "instead received more (an alias-expansion bomb?)",
+                    f"expected at most {MAX_NODES:,} YAML nodes (keys, values, aliases and merged keys "
+                    "counted), instead received more (an alias or merge-key expansion bomb?)",
                 )
             )
+
+    def _pairs(self, node: yaml.MappingNode, loc: Loc) -> list[tuple[yaml.Node, yaml.Node, bool]]:
+        """The key-value nodes of a mapping with its merge keys (``<<``) expanded, each counted.
+
+        ``(key, value, merged)``: the mapping's own pairs first, then those of its merge sources
+        in order (a mapping, or a list of mappings of which the first wins). PyYAML's own
+        ``flatten_mapping`` is not used: before 6.0.4 it copies a repeated source every time
+        (an exponential merge-key bomb), and here every merged key counts toward the node limit.
+        """
+        own: list[tuple[yaml.Node, yaml.Node, bool]] = []
+        merged: list[tuple[yaml.Node, yaml.Node, bool]] = []
+        for knode, vnode in node.value:
+            self._tick(knode, loc)
+            if knode.tag != _MERGE:
+                own.append((knode, vnode, False))
+                continue
+            sources = vnode.value if isinstance(vnode, yaml.SequenceNode) else [vnode]
+            for src in sources:
+                if not isinstance(src, yaml.MappingNode):
+                    self._problem(src, loc, "expected a mapping (or a list of mappings) to merge with <<, "
+                                  f"instead received {_node_kind(src)}")
+                    continue
+                merged.extend((k, v, True) for k, v, _ in self._pairs(src, loc))
+        return own + merged
+
+    def _text(self, node: yaml.Node, loc: Loc, value: str) -> bool:
+        """Whether a string is printable text (no control character, no bidirectional override)."""
+        bad = unsafe_character(value)
+        if bad is None:
+            return True
+        self._problem(
+            node, loc, f"expected text without control characters, instead received {excerpt(value)} "
+            f"(with {bad!r})"
+        )
+        return False
+
+    def build(self, node: yaml.Node, loc: Loc) -> Any:
+        self._tick(node, loc)
         self.positions.setdefault(loc, self._pos(node))
         expected_tag = (
             "map"
@@ -98,24 +140,41 @@ class _Builder:
             else None
         )
         if expected_tag and node.tag != f"tag:yaml.org,2002:{expected_tag}":
-            self._problem(node, loc, f"expected plain YAML values, instead received the tag {node.tag!r}")
+            self._problem(
+                node, loc, f"expected plain YAML values, instead received the tag {excerpt(node.tag)}"
+            )
             return None
         if isinstance(node, yaml.MappingNode):
-            self.constructor.flatten_mapping(node)  # merge keys (<<)
             out: dict[str, Any] = {}
-            for knode, vnode in node.value:
+            for knode, vnode, merged in self._pairs(node, loc):
+                if not isinstance(knode, yaml.ScalarNode):
+                    # never constructed: a complex key can hold a whole bomb (``? &a [...]``)
+                    self._problem(knode, loc, f"expected a text key, instead received {_node_kind(knode)}")
+                    continue
                 try:
                     key = self.constructor.construct_object(knode, deep=True)
                 except ValueError:
                     key = None  # an unreadable key (a 5,000-digit integer) is not a text key
                 if not isinstance(key, str):
-                    self._problem(knode, loc, f"expected a text key, instead received {key!r}")
+                    self._problem(knode, loc, f"expected a text key, instead received {_shown(key)}")
+                    continue
+                if len(key) > MAX_KEY_CHARS:
+                    self._problem(
+                        knode, loc, f"expected a key of at most {MAX_KEY_CHARS} characters, instead "
+                        f"received {excerpt(key)}"
+                    )
+                    continue
+                if not self._text(knode, loc, key):
                     continue
                 sub = (*loc, key)
                 if key in out:
+                    if merged:
+                        continue  # a merged key never overrides the mapping's own (or an earlier source's)
                     first = self.key_positions.get(sub)
                     at = f" (first at line {first[0]})" if first else ""
-                    self._problem(knode, sub, f"expected each key once, instead received {key!r} again{at}")
+                    self._problem(
+                        knode, sub, f"expected each key once, instead received {excerpt(key)} again{at}"
+                    )
                     continue
                 self.key_positions[sub] = self._pos(knode)
                 out[key] = self.build(vnode, sub)
@@ -123,12 +182,35 @@ class _Builder:
         if isinstance(node, yaml.SequenceNode):
             return [self.build(v, (*loc, i)) for i, v in enumerate(node.value)]
         try:
-            return self.constructor.construct_object(node, deep=True)
+            value = self.constructor.construct_object(node, deep=True)
         except ValueError as exc:  # e.g. an integer of more than 4,300 digits
             self._problem(
                 node, loc, f"expected a plain YAML value, instead received one it cannot read ({exc})"
             )
             return None
+        if isinstance(value, str) and not self._text(node, loc, value):
+            return None
+        return value
+
+
+def _node_kind(node: yaml.Node) -> str:
+    if isinstance(node, yaml.MappingNode):
+        return "a mapping"
+    if isinstance(node, yaml.SequenceNode):
+        return "a list"
+    return f"the value {excerpt(str(node.value))}"
+
+
+def _shown(value: Any) -> str:
+    """A constructed scalar in a message: short and escaped (a key may be a 4,000-digit integer)."""
+    text = value if isinstance(value, str) else repr(value)
+    return excerpt(text) if isinstance(value, str) else text[:40] + ("..." if len(text) > 40 else "")
+
+
+def printable_cut(text: str, limit: int = 120) -> str:
+    """A parser's own message, cut and with control characters escaped (it may quote the file)."""
+    cut = text[:limit] + ("..." if len(text) > limit else "")
+    return cut.encode("unicode_escape").decode("ascii") if unsafe_character(cut) else cut
 
 
 def dotted(loc: Loc) -> str:
@@ -161,13 +243,13 @@ def load_yaml_text(text: str, file: str) -> Located:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else None
         col = mark.column + 1 if mark else None
-        what = exc.problem or exc.context or "invalid YAML"
+        what = printable_cut(exc.problem or exc.context or "invalid YAML")
         raise SpecError(
             Problem(file, line, col, "", f"expected valid YAML, instead received: {what}")
         ) from None
     except yaml.YAMLError as exc:
         raise SpecError(
-            Problem(file, None, None, "", f"expected valid YAML, instead received: {exc}")
+            Problem(file, None, None, "", f"expected valid YAML, instead received: {printable_cut(str(exc))}")
         ) from None
     if root is None:
         raise SpecError(
@@ -190,7 +272,7 @@ def load_yaml_text(text: str, file: str) -> Located:
                 mark.line + 1 if mark else None,
                 mark.column + 1 if mark else None,
                 "",
-                f"expected plain YAML values, instead received: {exc.problem}",
+                f"expected plain YAML values, instead received: {printable_cut(str(exc.problem))}",
             )
         ) from None
     except RecursionError:
@@ -219,13 +301,49 @@ def load_yaml_text(text: str, file: str) -> Located:
     return Located(data, builder.positions, builder.key_positions, file)
 
 
-def load_yaml_file(path: Path, *, display: str | None = None) -> Located:
-    """Read and parse a spec file (a regular file of at most :data:`MAX_BYTES`, read bounded)."""
+def load_yaml_file(
+    path: Path, *, display: str | None = None, allow_outside: bool = False, what: str = "spec file"
+) -> Located:
+    """Read and parse a spec or study file: a regular file of at most :data:`MAX_BYTES`, read bounded.
+
+    A symbolic link is followed only when its target lies inside the folder the path names
+    (``specs/fan.yaml`` -> ``specs/``), unless ``allow_outside`` (``--allow-data-outside``): a
+    committed ``spec.yaml`` linking to ``/etc/shadow`` or a secrets file is refused unread.
+    """
     from ambdesign.io import FileReadError, read_text_limited
 
     name = display or str(path)
+    reason = confinement(Path(path), what=what, allow_outside=allow_outside)
+    if reason is not None:
+        raise SpecError(Problem(name, None, None, "", reason))
     try:
-        text = read_text_limited(path, limit=MAX_BYTES, what="spec file", name=name)
+        text = read_text_limited(path, limit=MAX_BYTES, what=what, name=name)
     except FileReadError as exc:
         raise SpecError(Problem(name, None, None, "", exc.reason)) from None
     return load_yaml_text(text, name)
+
+
+def confinement(path: Path, *, what: str, allow_outside: bool) -> str | None:
+    """Why ``path`` may not be read as an input file (None: it may).
+
+    A symbolic link whose target (every link resolved) lies outside the folder holding the link
+    is refused unless ``allow_outside``; the type of what it reaches is checked on reading.
+    """
+    import os
+    import stat
+
+    try:
+        st = os.lstat(path)
+    except (OSError, ValueError):
+        return None  # missing or unusable: the reader says so
+    if not stat.S_ISLNK(st.st_mode) or allow_outside:
+        return None
+    from ambdesign.io import inside
+
+    folder = Path(os.path.abspath(path)).parent
+    if inside(path, folder):
+        return None
+    return (
+        f"expected a {what} inside its folder, instead received a symbolic link that resolves outside "
+        "it (not read; pass --allow-data-outside to follow it)"
+    )

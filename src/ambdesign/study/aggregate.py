@@ -103,9 +103,16 @@ class StudyResult:
     method: Method = "wilson"
 
     @property
+    def judged_severity(self) -> str:
+        """The severity of the gates the overall yield judges: ``error``, or ``warning`` when the
+        study names no error gate (its yield is then over its warning gates, never a vacuous 100 %)."""
+        return "error" if "error" in self.study.severity else "warning"
+
+    @property
     def error_columns(self) -> NDArray[np.bool_]:
-        """Which gates are error-severity (they make the overall verdict)."""
-        return np.array([s == "error" for s in self.study.severity], dtype=bool)
+        """Which gates make the overall yield: the error-severity ones, or every gate of the study
+        when it names no error gate (:attr:`judged_severity`)."""
+        return np.array([s == self.judged_severity for s in self.study.severity], dtype=bool)
 
     @property
     def sample_passed(self) -> NDArray[np.bool_]:
@@ -268,7 +275,14 @@ class StudyResult:
             "confidence": s.confidence,
             "interval": "wilson" if self.method == "wilson" else "clopper-pearson",
             "parameters": [p.to_dict() for p in s.parameters],
-            "yield": {"overall": self.overall().to_dict(), "gates": gates},
+            "yield": {
+                "overall": self.overall().to_dict(),
+                "overall_of": {
+                    "severity": self.judged_severity,
+                    "gates": [g for g, c in zip(s.gates, self.error_columns, strict=True) if c],
+                },
+                "gates": gates,
+            },
             "not_evaluated": int(sum(1 for e in self.errors if e)),
             "worst": self.worst(),
             "sensitivity": self.sensitivity(),

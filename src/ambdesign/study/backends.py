@@ -9,6 +9,7 @@ backend and worker count. Dask (``dask.distributed``) is imported only for
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
@@ -87,13 +88,7 @@ def dask_client(*, workers: int | None, scheduler: str | None) -> Iterator[Any]:
     cluster = None
     try:
         if scheduler is not None:
-            try:
-                client = Client(scheduler, timeout="5s")
-            except OSError as exc:
-                raise AmbDesignError(
-                    "--scheduler: expected a reachable Dask scheduler, "
-                    f"instead received {scheduler!r} ({exc})"
-                ) from None
+            client = connect(Client, scheduler)
         else:
             assert workers is not None
             cluster = local_cluster(workers)
@@ -105,6 +100,96 @@ def dask_client(*, workers: int | None, scheduler: str | None) -> Iterator[Any]:
     finally:
         if cluster is not None:
             cluster.close()
+
+
+#: schemes of a Dask scheduler address this tool connects to (``inproc://`` is one process's own)
+SCHEDULER_SCHEMES = ("tcp", "tls", "ws", "wss")
+#: seconds to connect to a scheduler and to receive its first answer
+SCHEDULER_TIMEOUT = 5.0
+_HOST = re.compile(r"^(?:[A-Za-z0-9](?:[A-Za-z0-9-]{0,61}[A-Za-z0-9])?\.)*[A-Za-z0-9](?:[A-Za-z0-9-]{0,61}"
+                   r"[A-Za-z0-9])?$|^\[[0-9A-Fa-f:.]+\]$")
+
+
+def scheduler_address(text: str) -> tuple[str, str, int]:
+    """``(scheme, host, port)`` of a Dask scheduler address, validated (an AmbDesignError, exit 2).
+
+    ``tcp://host:8786`` (also ``tls``, ``ws``, ``wss``), or ``host:port`` for tcp; the port
+    defaults to Dask's 8786.
+    """
+    from urllib.parse import urlsplit
+
+    from ambdesign.errors import AmbDesignError
+    from ambdesign.io import excerpt
+
+    def bad(why: str) -> AmbDesignError:
+        return AmbDesignError(
+            f"--scheduler: expected a Dask scheduler address such as tcp://host:8786 ({why}), "
+            f"instead received {excerpt(text)}"
+        )
+
+    if len(text) > 300 or not text.strip():
+        raise bad("at most 300 characters")
+    parts = urlsplit(text if "://" in text else f"tcp://{text}")
+    if parts.scheme not in SCHEDULER_SCHEMES:
+        raise bad(f"scheme {', '.join(s + '://' for s in SCHEDULER_SCHEMES)}")
+    if parts.path not in ("", "/") or parts.query or parts.fragment or parts.username or parts.password:
+        raise bad("a host and a port, nothing more")
+    try:
+        host, port = parts.hostname, parts.port
+    except ValueError:
+        raise bad("a port from 1 to 65535") from None
+    if not host or not _HOST.match(host if ":" not in host else f"[{host}]"):
+        raise bad("a host name or an IP address")
+    return parts.scheme, host, port or 8786
+
+
+def connect(client_class: Any, address: str) -> Any:
+    """A Dask client of the scheduler at ``address``, connected and answering within
+    :data:`SCHEDULER_TIMEOUT` (a clear AmbDesignError otherwise, never a hang or a traceback).
+
+    The TCP connection is tried first with the timeout; then the client is made in a helper
+    thread, abandoned when the scheduler does not answer in time (a server that accepts and
+    never answers would otherwise hold the run long past Dask's own timeout).
+    """
+    import socket
+    import threading
+
+    from ambdesign.errors import AmbDesignError
+    from ambdesign.io import excerpt
+
+    scheme, host, port = scheduler_address(address)
+    shown = excerpt(address)
+    target = f"{scheme}://{f'[{host}]' if ':' in host else host}:{port}"
+    try:
+        socket.create_connection((host, port), timeout=SCHEDULER_TIMEOUT).close()
+    except OSError as exc:
+        raise AmbDesignError(
+            f"--scheduler: expected a reachable Dask scheduler, instead received {shown} "
+            f"({exc.strerror or type(exc).__name__})"
+        ) from None
+    box: dict[str, Any] = {}
+
+    def make() -> None:
+        try:
+            box["client"] = client_class(target, timeout=f"{SCHEDULER_TIMEOUT:g}s")
+        except Exception as exc:
+            box["error"] = exc
+
+    t = threading.Thread(target=make, name="ambdesign-scheduler-connect", daemon=True)
+    t.start()
+    t.join(2 * SCHEDULER_TIMEOUT)
+    if t.is_alive():
+        raise AmbDesignError(
+            f"--scheduler: expected a Dask scheduler answering within {2 * SCHEDULER_TIMEOUT:g} s, "
+            f"instead {shown} accepted the connection and did not answer"
+        )
+    if "error" in box:
+        err = box["error"]
+        raise AmbDesignError(
+            f"--scheduler: expected a Dask scheduler, instead {shown} answered otherwise "
+            f"({type(err).__name__}: {excerpt(str(err), 80)})"
+        )
+    return box["client"]
 
 
 def local_cluster(workers: int) -> Any:

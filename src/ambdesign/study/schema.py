@@ -13,16 +13,18 @@ nominal, also for a negative one such as an axial force).
 
 from __future__ import annotations
 
+import math
 import re
 import types
 import typing
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, WithJsonSchema, model_validator
 
+from ambdesign import limits
 from ambdesign.errors import Problem, SpecError
 from ambdesign.spec.yamlload import Loc, Located, load_yaml_file
 
@@ -71,11 +73,15 @@ class GridSpec(_Section):
     """An explored spec field (grid)."""
 
     path: str = Field(description="Dotted spec path, as for parameters.")
-    levels: list[Value] | None = Field(None, min_length=1, max_length=10_000, description="Explicit levels.")
+    levels: list[Value] | None = Field(
+        None, min_length=1, max_length=limits.MAX_GRID_LEVELS, description="Explicit levels."
+    )
     range: list[Value] | None = Field(
         None, min_length=2, max_length=2, description="[low, high] with points."
     )
-    points: StrictInt | None = Field(None, ge=2, le=10_000, description="Evenly spaced levels over range.")
+    points: StrictInt | None = Field(
+        None, ge=2, le=limits.MAX_GRID_LEVELS, description="Evenly spaced levels over range."
+    )
 
     @model_validator(mode="after")
     def _one(self) -> GridSpec:
@@ -102,19 +108,27 @@ class StudySpec(_Section):
     spec: str | None = Field(None, description="The design spec, relative to the study file (or --spec).")
     overrides: dict[str, Any] = Field(
         default_factory=dict,
+        max_length=limits.MAX_OVERRIDES,
         description="Fixed edits of the spec for every variant: dotted path -> value as in the spec "
         "(e.g. 'rotor.model: fixed-point').",
     )
-    samples: StrictInt | None = Field(None, ge=1, le=10_000_000, description="Monte Carlo sample count.")
+    samples: StrictInt | None = Field(
+        None, ge=1, le=limits.MAX_SAMPLES_CEILING,
+        description=f"Monte Carlo sample count (above {limits.MAX_SAMPLES:,} only with study --max-samples).",
+    )
     seed: StrictInt = Field(0, ge=0, le=2**63 - 1, description="Seed of the sampler.")
     sampler: Sampler = Field("sobol", description="random | sobol | lhs (scipy.stats.qmc).")
-    parameters: list[ParameterSpec] = Field(default_factory=list, max_length=100)
-    grid: list[GridSpec] = Field(default_factory=list, max_length=10)
-    gates: Literal["all"] | list[str] = Field(
+    parameters: list[ParameterSpec] = Field(default_factory=list, max_length=limits.MAX_PARAMETERS)
+    grid: list[GridSpec] = Field(default_factory=list, max_length=limits.MAX_GRID_PARAMETERS)
+    gates: Literal["all"] | Annotated[list[str], Field(max_length=limits.MAX_STUDY_GATES)] = Field(
         "all", description="'all' (time-domain gates excluded) or a list of gate ids."
     )
     confidence: float = Field(0.95, gt=0.5, lt=1.0, description="Confidence level of the yield intervals.")
-    chunk_size: StrictInt = Field(256, ge=1, le=100_000, description="Variants per evaluated chunk.")
+    chunk_size: StrictInt = Field(
+        256, ge=1, le=limits.MAX_CHUNK_SIZE,
+        description="Variants per evaluated chunk (their analyses must fit the memory budget, "
+        "--max-memory).",
+    )
     objectives: list[ObjectiveSpec] = Field(default_factory=list, max_length=2)
 
     @model_validator(mode="after")
@@ -263,6 +277,7 @@ def load_study(
     spec: str | Path | None = None,
     display: str | None = None,
     allow_data_outside: bool = False,
+    max_samples: int | None = None,
 ) -> Study:
     """Load and validate a study file, resolving its parameters against the spec.
 
@@ -279,6 +294,9 @@ def load_study(
     allow_data_outside : bool
         ``--allow-data-outside``: the study's spec and the spec's data files may lie outside
         their folders.
+    max_samples : int, optional
+        The most samples (or grid points) accepted (default
+        :data:`ambdesign.limits.MAX_SAMPLES`; ``study --max-samples``).
 
     Raises
     ------
@@ -289,7 +307,7 @@ def load_study(
     from ambdesign.units import flush_cache
 
     p = Path(path)
-    located = load_yaml_file(p, display=display)
+    located = load_yaml_file(p, display=display, allow_outside=allow_data_outside, what="study file")
     try:
         model = StudySpec.model_validate(located.data)
     except ValidationError as exc:
@@ -307,13 +325,17 @@ def load_study(
     )
     if problems:
         raise SpecError(problems)
-    spec_data = with_overrides(load_yaml_file(spec_path, display=label), model.overrides, problem)
+    raw = load_yaml_file(spec_path, display=label, allow_outside=allow_data_outside)
+    spec_data = with_overrides(raw, model.overrides, problem)
     if problems:
         raise SpecError(problems)
     from ambdesign.spec import _build
 
     # the nominal design (with the overrides) must be valid itself
-    design = _build(spec_data, base=spec_path.resolve().parent, allow_data_outside=allow_data_outside)
+    try:
+        design = _build(spec_data, base=spec_path.resolve().parent, allow_data_outside=allow_data_outside)
+    except SpecError as exc:
+        raise SpecError(_overrides_located(exc, model.overrides, spec_data, located)) from None
 
     from ambdesign.gates import definitions
 
@@ -331,6 +353,10 @@ def load_study(
         gates = tuple(g for g in defs if g in model.gates)
     disabled = [g for g in gates if g in design.gates and not design.gates[g].enabled]
     gates = tuple(g for g in gates if g not in disabled)
+    if not gates and not problems:
+        why = f" (the spec disables {', '.join(disabled)})" if disabled else ""
+        problem(("gates",), f"expected at least one gate to judge, instead received none{why}: a yield "
+                "over no gate would be a vacuous 100 %")
 
     params: list[Parameter] = []
     section = "grid" if model.grid else "parameters"
@@ -356,19 +382,32 @@ def load_study(
     if problems:
         raise SpecError(problems)
     samples = model.samples or 0
+    what = "samples"
     if model.grid:
+        what = "grid points"
         samples = 1
         for par in params:
             samples *= len(par.levels)
-        if samples > 10_000_000:
-            raise SpecError(
-                Problem(
-                    located.file,
-                    *located.where(("grid",)),
-                    "grid",
-                    f"expected at most 10,000,000 grid points, instead received {samples:,}",
-                )
+    cap = limits.MAX_SAMPLES if max_samples is None else max_samples
+    if samples > cap:
+        key = "grid" if model.grid else "samples"
+        raise SpecError(
+            Problem(
+                located.file,
+                *located.where((key,)),
+                key,
+                f"expected at most {cap:,} {what}, instead received {samples:,} (a study that large "
+                f"takes hours: pass study --max-samples N, up to {limits.MAX_SAMPLES_CEILING:,}, "
+                "if you mean it)",
             )
+        )
+    from ambdesign.spec import check_memory
+
+    line, col = located.where(("chunk_size",))
+    check_memory(
+        design, spec_data, variants=max(1, min(model.chunk_size, samples)),
+        where=Problem(located.file, line, col, "chunk_size", ""),
+    )
     return Study(
         file=located.file,
         spec_path=spec_path,
@@ -447,6 +486,31 @@ def with_overrides(
         except SpecError as exc:
             problem(("overrides", key), exc.problems[0].message.replace("--study: ", ""))
     return Located(data, spec_data.positions, spec_data.key_positions, spec_data.file)
+
+
+def _overrides_located(
+    exc: SpecError, overrides: dict[str, Any], spec_data: Located, located: Located
+) -> list[Problem]:
+    """The nominal design's problems, those about a value the study's ``overrides`` set located
+    in the study file (where the value was written), the others left in the spec."""
+    from ambdesign.spec.yamlload import dotted
+
+    where: dict[str, str] = {}
+    for key in overrides:
+        try:
+            where[dotted(resolve_path(key, spec_data.data))] = key
+        except ValueError:
+            where[key] = key  # a new key the override adds: its own dotted form
+    out = []
+    for p in exc.problems:
+        hit = next((k for f, k in where.items() if p.field == f or p.field.startswith((f"{f}.", f"{f}["))),
+                   None)
+        if hit is None:
+            out.append(p)
+            continue
+        line, col = located.where(("overrides", hit))
+        out.append(Problem(located.file, line, col, f"overrides.{hit}", p.message))
+    return out
 
 
 class _PathError(ValueError):
@@ -581,8 +645,10 @@ def _resolve(entry: ParameterSpec | GridSpec, spec_data: Located) -> Parameter:
             try:
                 frac = float(value.strip()[:-1]) / 100.0
             except ValueError:
+                frac = math.nan
+            if not math.isfinite(frac):  # float() reads 'nan' and 'inf' too
                 raise ValueError(
-                    f"{name}: expected a percentage such as '2 %', instead received {value!r}"
+                    f"{name}: expected a finite percentage such as '2 %', instead received {value!r}"
                 ) from None
             # a location moves by the fraction of the nominal's size, so `low: -5 %` lies below the
             # nominal (and `high: +5 %` above) whatever the nominal's sign (an axial force is negative)
