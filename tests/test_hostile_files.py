@@ -801,3 +801,16 @@ def test_override_errors_are_located_in_the_study_file(tmp_path: Path) -> None:
     assert out.seconds < 20
     assert f"{study}:3:" in out.err
     assert "overrides.rotor.mass" in out.err
+
+
+def test_thousands_of_problems_print_a_bounded_report(tmp_path: Path) -> None:
+    """40,000 unknown keys (0.4 MB, 80,000 nodes) print 100 located lines and a count, not 8 MB (issue 22)."""
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("".join(f"k{i}: {i}\n" for i in range(40_000)), encoding="utf-8")
+    out = cli("check", str(spec), seconds=60)
+    assert out.code == 2
+    assert out.seconds < 30
+    lines = out.err.splitlines()
+    assert len(lines) == 101
+    # 40,000 unknown keys and 4 missing sections (name, rotor, active_bearing, controller)
+    assert lines[-1] == f"error: {spec}: and 39,904 more problems, not shown (the first 100 are)"

@@ -48,6 +48,10 @@ class Problem:
         return f"{where}{field}: {self.message}"
 
 
+#: how the line counting the problems past :data:`ambdesign.limits.MAX_PROBLEMS` begins
+_MORE = "and "
+
+
 class SpecError(AmbDesignError, ValueError):
     """The spec (or a file it names) is invalid; carries every problem found."""
 
@@ -56,6 +60,16 @@ class SpecError(AmbDesignError, ValueError):
             problems = [Problem("<spec>", None, None, "", problems)]
         elif isinstance(problems, Problem):
             problems = [problems]
+        problems = list(problems)
+        from ambdesign.limits import MAX_PROBLEMS
+
+        # a re-raised error keeps its count line (the last one, past MAX_PROBLEMS) as it is
+        counted = len(problems) == MAX_PROBLEMS + 1 and problems[-1].message.startswith(_MORE)
+        if len(problems) > MAX_PROBLEMS and not counted:
+            rest = len(problems) - MAX_PROBLEMS
+            more = f"{_MORE}{rest:,} more problem{'s' if rest != 1 else ''}, not shown"
+            problems = [*problems[:MAX_PROBLEMS],
+                        Problem(problems[0].file, None, None, "", f"{more} (the first {MAX_PROBLEMS} are)")]
         self.problems: tuple[Problem, ...] = tuple(problems)
         super().__init__("\n".join(str(p) for p in self.problems))
 

@@ -8,14 +8,13 @@ classes take their ``max_length``/``le`` from these names, docs/security.md
 prints them, and a file that goes past one gets a located exit-2 error that
 names the limit and the flag or field that raises it.
 
-Imports nothing of ambdesign but the error family (ground floor).
+Imports nothing of ambdesign at module level (the error family, which reads
+:data:`MAX_PROBLEMS`, is imported where an error is raised).
 """
 
 from __future__ import annotations
 
 import unicodedata
-
-from ambdesign.errors import LimitError
 
 # --- files -------------------------------------------------------------------------------------
 
@@ -25,6 +24,9 @@ MAX_FILE_BYTES = 1_000_000
 MAX_NODES = 100_000
 #: longest mapping key [characters] (spec keys are field names, gate ids and dotted paths)
 MAX_KEY_CHARS = 100
+#: problems one error reports, one line each (the rest are counted: 100,000 unknown keys of a
+#: 1 MB file would otherwise print 20 MB)
+MAX_PROBLEMS = 100
 
 # --- lists and counts of a spec ------------------------------------------------------------------
 
@@ -154,6 +156,8 @@ def check_memory(
     fields : tuple of str
         The fields the error points at (the first one locates it).
     """
+    from ambdesign.errors import LimitError
+
     budget = _budget_mb if budget_mb is None else budget_mb
     need = analysis_mb(
         speed_points=speed_points, harmonics=harmonics, frequency_points=frequency_points, variants=variants
