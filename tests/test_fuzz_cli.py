@@ -55,6 +55,9 @@ LONG = settings.default.max_examples >= 1000
 STRUCTURE_CASES = 400 if LONG else 40
 LIST_CASES = 200 if LONG else 20
 STUDY_CASES = 100 if LONG else 10
+#: per-case bound of the list generator [s]: it asks for the largest accepted grids on purpose
+#: (100,000 speed points take about 12 s idle, several times that on a loaded 2-core machine)
+LIST_SECONDS = 4 * CASE_SECONDS
 
 
 def record(generator: str, out: Any, case: Any) -> None:
@@ -179,7 +182,7 @@ def test_hostile_lists_end_cleanly(
     case = list_case(which, length, count, count_value)
     spec = folder / "lists.yaml"
     spec.write_text(case.text(), encoding="utf-8")
-    out = run_cli(["--max-memory", "300", "check", str(spec), "-q"], seconds=CASE_SECONDS)
+    out = run_cli(["--max-memory", "300", "check", str(spec), "-q"], seconds=LIST_SECONDS)
     record("lists", out, (which, length, count, count_value))
     clean(out)
 
