@@ -55,6 +55,10 @@ def heavy(tmp_path_factory: pytest.TempPathFactory) -> Path:
     assert result.exit_code == 0, result.output
     text = spec.read_text(encoding="utf-8")
     assert text.count("mass: 0.2 kg") == 1
+    # the 0.3 kg added at the CG, L = 22 mm above O, adds m L^2 to I_t about O (parallel axes): the
+    # 0.2 kg rotor's I_t with 0.5 kg would be no rigid body (I_a <= 2 (I_t - m L^2), issue 22)
+    assert text.count("inertia_transverse: 3e-4 kg*m^2") == 1
+    text = text.replace("inertia_transverse: 3e-4 kg*m^2", "inertia_transverse: 4.452e-4 kg*m^2")
     spec.write_text(text.replace("mass: 0.2 kg", "mass: 0.5 kg"), encoding="utf-8")
     return spec
 
@@ -212,6 +216,8 @@ def test_study_gives_the_gate_of_check(tmp_path: Path) -> None:
     study = tmp_path / "study.yaml"
     study.write_text(
         "spec: fan.yaml\nsamples: 6\nchunk_size: 6\nseed: 3\nsampler: random\n"
+        # up to 0.6 kg at L = 22 mm needs I_t about O >= m L^2 + I_a / 2 (a rigid body, issue 22)
+        "overrides: {rotor.inertia_transverse: 4.5e-4 kg*m^2}\n"
         "gates: [plant-consistency]\n"
         "parameters:\n  - {path: rotor.mass, distribution: uniform, low: 0.15 kg, high: 0.6 kg}\n",
         encoding="utf-8",

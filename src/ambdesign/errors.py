@@ -48,7 +48,10 @@ class Problem:
         return f"{where}{field}: {self.message}"
 
 
-#: how the line counting the problems past :data:`ambdesign.limits.MAX_PROBLEMS` begins
+#: problems one error reports, one line each (the rest are counted: 100,000 unknown keys of a
+#: 1 MB file would otherwise print 20 MB); listed with the other bounds in ambdesign.limits
+MAX_PROBLEMS = 100
+#: how the line counting the problems past :data:`MAX_PROBLEMS` begins
 _MORE = "and "
 
 
@@ -61,8 +64,6 @@ class SpecError(AmbDesignError, ValueError):
         elif isinstance(problems, Problem):
             problems = [problems]
         problems = list(problems)
-        from ambdesign.limits import MAX_PROBLEMS
-
         # a re-raised error keeps its count line (the last one, past MAX_PROBLEMS) as it is
         counted = len(problems) == MAX_PROBLEMS + 1 and problems[-1].message.startswith(_MORE)
         if len(problems) > MAX_PROBLEMS and not counted:

@@ -8,13 +8,14 @@ classes take their ``max_length``/``le`` from these names, docs/security.md
 prints them, and a file that goes past one gets a located exit-2 error that
 names the limit and the flag or field that raises it.
 
-Imports nothing of ambdesign at module level (the error family, which reads
-:data:`MAX_PROBLEMS`, is imported where an error is raised).
+Imports nothing of ambdesign but the error family (ground floor).
 """
 
 from __future__ import annotations
 
 import unicodedata
+
+from ambdesign.errors import MAX_PROBLEMS as _MAX_PROBLEMS
 
 # --- files -------------------------------------------------------------------------------------
 
@@ -24,9 +25,8 @@ MAX_FILE_BYTES = 1_000_000
 MAX_NODES = 100_000
 #: longest mapping key [characters] (spec keys are field names, gate ids and dotted paths)
 MAX_KEY_CHARS = 100
-#: problems one error reports, one line each (the rest are counted: 100,000 unknown keys of a
-#: 1 MB file would otherwise print 20 MB)
-MAX_PROBLEMS = 100
+#: problems one error reports, one line each (the rest are counted in one more line)
+MAX_PROBLEMS = _MAX_PROBLEMS
 
 # --- lists and counts of a spec ------------------------------------------------------------------
 
