@@ -167,7 +167,10 @@ def test_hostile_structures_end_cleanly(
                   seconds=CASE_SECONDS)
     record("structures", out, (kind, size, inside))
     clean(out)
-    assert len(out.err) < 20_000  # one short line per problem, never the expansion
+    from ambdesign.errors import MAX_PROBLEMS
+
+    assert out.err.count("\n") <= MAX_PROBLEMS + 1  # one line per problem, counted past the cap
+    assert len(out.err) < (MAX_PROBLEMS + 1) * 600  # never the expansion
     if with_junit:
         ET.parse(junit)
 
