@@ -7,7 +7,7 @@ an unknown key is an error (with a did-you-mean from the loader).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated, Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
@@ -20,83 +20,45 @@ from pydantic import (
 )
 
 from ambdesign import limits
-from ambdesign.spec.quantity import Number, Quantity
+from ambdesign.spec.quantity import (
+    AngularAccelerationGt0,
+    AreaGt0,
+    Current,
+    CurrentGt0,
+    DampingGe0,
+    FluxDensityGt0,
+    Force,
+    FrequencyGe0,
+    FrequencyGt0,
+    InductanceGe0,
+    InertiaGt0,
+    Length,
+    LengthGe0,
+    LengthGt0,
+    MassGt0,
+    NumAny,
+    NumGe0Le1,
+    NumGe0Lt1,
+    NumGe1,
+    NumGe1Le100,
+    NumGt0,
+    NumGt0Le2,
+    NumGt0Le100,
+    NumGt0Lt1,
+    Receptance,
+    ResistanceGt0,
+    SpeedGe0,
+    SpeedGt0,
+    Stiffness,
+    TiltStiffness,
+    TimeGe0,
+    TimeGt0,
+    TimeGt0Le60,
+    TorqueGt0,
+    VelocityGe0,
+    VoltageGt0,
+)
 from ambdesign.spec.shaft import DiskSpec, ShaftSectionSpec
-
-if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
-    AngularAccelerationGt0 = float
-    AreaGt0 = float
-    Current = float
-    CurrentGt0 = float
-    DampingGe0 = float
-    FluxDensityGt0 = float
-    Force = float
-    FrequencyGe0 = float
-    FrequencyGt0 = float
-    InductanceGe0 = float
-    InertiaGt0 = float
-    Length = float
-    LengthGe0 = float
-    LengthGt0 = float
-    MassGt0 = float
-    NumAny = float
-    NumGe0Le1 = float
-    NumGe0Lt1 = float
-    NumGe1 = float
-    NumGe1Le100 = float
-    NumGt0 = float
-    NumGt0Le100 = float
-    NumGt0Le2 = float
-    NumGt0Lt1 = float
-    Receptance = float
-    ResistanceGt0 = float
-    SpeedGe0 = float
-    SpeedGt0 = float
-    Stiffness = float
-    TiltStiffness = float
-    TimeGe0 = float
-    TimeGt0 = float
-    TimeGt0Le60 = float
-    TorqueGt0 = float
-    VelocityGe0 = float
-    VoltageGt0 = float
-else:
-    AngularAccelerationGt0 = Quantity("angular_acceleration", gt=0)
-    AreaGt0 = Quantity("area", gt=0)
-    Current = Quantity("current")
-    CurrentGt0 = Quantity("current", gt=0)
-    DampingGe0 = Quantity("damping", ge=0)
-    FluxDensityGt0 = Quantity("flux_density", gt=0)
-    Force = Quantity("force")
-    FrequencyGe0 = Quantity("frequency", ge=0)
-    FrequencyGt0 = Quantity("frequency", gt=0)
-    InductanceGe0 = Quantity("inductance", ge=0)
-    InertiaGt0 = Quantity("inertia", gt=0)
-    Length = Quantity("length")
-    LengthGe0 = Quantity("length", ge=0)
-    LengthGt0 = Quantity("length", gt=0)
-    MassGt0 = Quantity("mass", gt=0)
-    NumAny = Number()
-    NumGe0Le1 = Number(ge=0, le=1)
-    NumGe0Lt1 = Number(ge=0, lt=1)
-    NumGe1 = Number(ge=1)
-    NumGe1Le100 = Number(ge=1, le=100)
-    NumGt0 = Number(gt=0)
-    NumGt0Le100 = Number(gt=0, le=100)
-    NumGt0Le2 = Number(gt=0, le=2)
-    NumGt0Lt1 = Number(gt=0, lt=1)
-    Receptance = Quantity("receptance")
-    ResistanceGt0 = Quantity("resistance", gt=0)
-    SpeedGe0 = Quantity("speed", ge=0)
-    SpeedGt0 = Quantity("speed", gt=0)
-    Stiffness = Quantity("stiffness")
-    TiltStiffness = Quantity("tilt_stiffness")
-    TimeGe0 = Quantity("time", ge=0)
-    TimeGt0 = Quantity("time", gt=0)
-    TimeGt0Le60 = Quantity("time", gt=0, le=60)
-    TorqueGt0 = Quantity("torque", gt=0)
-    VelocityGe0 = Quantity("velocity", ge=0)
-    VoltageGt0 = Quantity("voltage", gt=0)
 
 
 class _Section(BaseModel):
