@@ -100,10 +100,11 @@ MEMORY_BUDGET_MB = 2_000
 _budget_mb: float = MEMORY_BUDGET_MB
 #: bytes one (variant, speed point) costs: the Campbell eigen-solve and the unbalance response keep
 #: complex 4 x 4 state matrices, their eigenvectors and the responses of every speed (measured: the
-#: bundled fan at 100,000 speed points, docs/security.md)
-BYTES_PER_SPEED = 1_000
-#: bytes one (variant, speed point, harmonic) adds (an unbalance response per order)
-BYTES_PER_SPEED_HARMONIC = 100
+#: bundled fan at 100,000 speed points, 2,220 bytes after issue 23's orbits at the clearance planes;
+#: 16 planes instead of 2 add about 140; docs/security.md)
+BYTES_PER_SPEED = 2_500
+#: bytes one (variant, speed point, harmonic) adds (an unbalance response per order; measured 224)
+BYTES_PER_SPEED_HARMONIC = 250
 #: bytes one (variant, frequency point) costs: loop responses, sensitivities, the small-gain test
 BYTES_PER_FREQUENCY = 2_500
 
