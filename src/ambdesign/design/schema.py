@@ -360,7 +360,7 @@ def load_problem(
     from ambdesign.units import UnitError, flush_cache, to_si
 
     p = Path(path)
-    located = load_yaml_file(p, display=display)
+    located = load_yaml_file(p, display=display, allow_outside=allow_data_outside, what="problem file")
     try:
         model = ProblemSpec.model_validate(located.data)
     except ValidationError as exc:
@@ -378,7 +378,7 @@ def load_problem(
     )
     if problems:
         raise SpecError(problems)
-    raw = load_yaml_file(spec_path, display=label)
+    raw = load_yaml_file(spec_path, display=label, allow_outside=allow_data_outside)
     spec_data = with_overrides(raw, model.overrides, problem)
     if problems:
         raise SpecError(problems)
