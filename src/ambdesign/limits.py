@@ -100,8 +100,8 @@ MEMORY_BUDGET_MB = 2_000
 _budget_mb: float = MEMORY_BUDGET_MB
 #: bytes one (variant, speed point) costs: the Campbell eigen-solve and the unbalance response keep
 #: complex 4 x 4 state matrices, their eigenvectors and the responses of every speed (measured: the
-#: bundled fan at 100,000 speed points, 2,220 bytes after issue 23's orbits at the clearance planes;
-#: 16 planes instead of 2 add about 140; docs/security.md)
+#: bundled fan at 100,000 speed points: 2,220 bytes on main after issues 21-25, up from under 1,000;
+#: 16 clearance planes instead of the fan's 2 add about 140; docs/security.md)
 BYTES_PER_SPEED = 2_500
 #: bytes one (variant, speed point, harmonic) adds (an unbalance response per order; measured 224)
 BYTES_PER_SPEED_HARMONIC = 250
