@@ -169,6 +169,7 @@ def _print_outcome(outcome: CheckOutcome) -> None:
         title=f"{escape(outcome.name)}  [dim]({escape(outcome.spec)})[/dim]",
         titles=True,
         explain="failed",
+        relaxations=False,  # listed below, every one with its reason
     )
     _print_relaxations(outcome)
     _print_key_results(outcome)

@@ -394,7 +394,9 @@ def gate_table(gates: Any, *, title: str, titles: bool, width: int) -> Any:
     return Group(*parts)
 
 
-def print_gates(gates: Any, *, title: str = "gates", titles: bool = False, explain: str = "all") -> None:
+def print_gates(
+    gates: Any, *, title: str = "gates", titles: bool = False, explain: str = "all", relaxations: bool = True
+) -> None:
     """Print gates as the one gate table of every command, then their explanations.
 
     A gate that fails because another fails (``because``) gets no sentence of
@@ -412,6 +414,9 @@ def print_gates(gates: Any, *, title: str = "gates", titles: bool = False, expla
     explain : {"all", "failed", "none"}
         Which gates' one-sentence explanations (and relaxation reasons) follow
         the table; ``failed`` includes the gates that did not run.
+    relaxations : bool
+        Name the relaxed gates among those failing because of another (False: the caller
+        lists every relaxation with its reason, as ``check`` does).
     """
     from rich.markup import escape
 
@@ -438,7 +443,7 @@ def print_gates(gates: Any, *, title: str = "gates", titles: bool = False, expla
         ids = ", ".join(escape(d.id) for d in deps)
         con.print(f"[red]because {escape(cause)} fails[/red] (no value exists): {ids}.", soft_wrap=False)
         relaxed = [d.id for d in deps if d.reason]
-        if relaxed:
+        if relaxed and relaxations:
             names = escape(", ".join(relaxed))
             con.print(f"  [dim]relaxed in the spec (reasons in --json): {names}[/dim]", soft_wrap=False)
 
