@@ -30,7 +30,11 @@ NON_FINITE = re.compile(r"(?<![\w.])[-+]?(nan|inf|infinity)(?![\w])", re.IGNOREC
 
 
 def _paper_reading() -> str:
-    return table_1_only(FAN.read_text(encoding="utf-8"))
+    """The fan's paper reading, run up at 1,500 rad/s^2: it passes (exit 0). Since issue 23 it fails
+    runup-amplitude at bearing II's clearance at the spec's 700 rad/s^2 (README: it needs 1,411),
+    and every case below must fail for its own reason only."""
+    return _replace(table_1_only(FAN.read_text(encoding="utf-8")), "acceleration: 700 rad/s^2",
+                    "acceleration: 1500 rad/s^2")
 
 
 def _replace(text: str, old: str, new: str) -> str:
@@ -50,7 +54,7 @@ CASES: dict[str, tuple[Any, str, tuple[str, ...], dict[str, float]]] = {
     ),
     # 100 rad/s^2 is far below the 607 rad/s^2 the tilt resonance needs (configs/fan.yaml, runup:)
     "slow-runup": (
-        lambda: _replace(_paper_reading(), "acceleration: 700 rad/s^2", "acceleration: 100 rad/s^2"),
+        lambda: _replace(_paper_reading(), "acceleration: 1500 rad/s^2", "acceleration: 100 rad/s^2"),
         "runup-amplitude",
         (),
         {},
