@@ -133,8 +133,13 @@ def test_failing_design_reads_as_well_as_a_passing_one(
     assert not NON_FINITE.search(table), NON_FINITE.search(table)
     lines = [line for line in table.splitlines() if line.strip()]
     assert lines[0].startswith("verdict: FAIL")
-    assert lines[-1] == lines[0]
-    assert root in lines[0]  # the root cause is named in the verdict
+    # at 80 columns a long verdict wraps onto a second line: the block before the table's
+    # title opens the output, and the same block closes it
+    title = next(i for i, line in enumerate(lines) if line.startswith("Yeh (2015)"))  # the design name
+    opening = lines[:title]
+    assert lines[-len(opening):] == opening
+    verdict = " ".join(line.strip() for line in opening)
+    assert root in verdict  # the root cause is named in the verdict
     rows = [line for line in lines if re.match(r"^(pass|FAIL|warn|n/a) ", line)]
     assert len(rows) >= 20  # the compact table: one line per gate, not stacked blocks
     assert max(len(line) for line in rows) <= 80
@@ -143,7 +148,7 @@ def test_failing_design_reads_as_well_as_a_passing_one(
     doc = _strict((tmp_path / "check.json").read_text(encoding="utf-8"))
     assert doc["passed"] is False
     assert root in doc["root_causes"]
-    assert doc["verdict"] == lines[0].removeprefix("verdict: ")
+    assert doc["verdict"] == verdict.removeprefix("verdict: ")
     for x in _numbers(doc):
         assert not (isinstance(x, str) and NON_FINITE.fullmatch(x.strip())), x
     for g in doc["gates"]:  # the sentences too: no "nan um", no "inf ms"

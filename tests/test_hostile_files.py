@@ -378,7 +378,7 @@ def test_policy_refuses_relaxations_it_does_not_allow_and_names_the_gate(tmp_pat
     assert out.seconds < 90
     assert "REFUSED runup-amplitude" in out.out
     assert "failing: runup-amplitude" not in out.out  # not -q: the verdict line counts it
-    assert "verdict: FAIL: 1 error gate, 7 warnings; cause runup-amplitude" in out.out
+    assert "verdict: FAIL: 1 error gate, 7 warnings, 2 not run; cause runup-amplitude" in out.out
     doc = json.loads(js.read_text())
     assert doc["policy"] == str(policy)
     g = {x["id"]: x for x in doc["gates"]}["runup-amplitude"]
