@@ -87,7 +87,7 @@ MUTANTS: tuple[Mutant, ...] = (
        "scale = limit if limit != 0 else 1.0", GATES, "the margin divided by a negative limit"),
     _m("constants-mu0", "constants.py", "MU_0: Final = 1.25663706127e-6", "MU_0: Final = 1.2566370614e-6",
        "test_constants test_actuator", "the pre-2019 exact mu_0 (4 pi 1e-7)"),
-    _m("spec-mass-sign", "spec/schema.py", 'MassGt0 = Quantity("mass", gt=0)', 'MassGt0 = Quantity("mass")',
+    _m("spec-mass-sign", "spec/quantity.py", 'MassGt0 = Quantity("mass", gt=0)', 'MassGt0 = Quantity("mass")',
        "test_spec_fuzz", "a spec with a zero or negative rotor mass accepted"),
     # --- lift-off integrator
     _m("rk4-stage4-discrete", "timedomain/integrator.py", "g4, v4 = g + h * v3, v + h * a3",

@@ -169,7 +169,8 @@ def test_hostile_structures_end_cleanly(
     clean(out)
     from ambdesign.errors import MAX_PROBLEMS
 
-    assert out.err.count("\n") <= MAX_PROBLEMS + 1  # one line per problem, counted past the cap
+    # one line per problem, counted past the cap (``--junit`` adds its "wrote" line)
+    assert sum(line.startswith("error:") for line in out.err.splitlines()) <= MAX_PROBLEMS + 1
     assert len(out.err) < (MAX_PROBLEMS + 1) * 600  # never the expansion
     if with_junit:
         ET.parse(junit)
