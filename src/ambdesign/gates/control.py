@@ -19,15 +19,10 @@ from typing import Any
 
 import numpy as np
 
+# the margin limits are the sampled loop's own (the sweep and the passing-rate search use them too)
+from ambdesign.control.sampled_loop import DELAY_MARGIN_SAMPLES, GAIN_MARGIN, PHASE_MARGIN
 from ambdesign.gates import Measure, NotRun, because, gate
 from ambdesign.model import Design
-
-#: Default smallest gain margin, as a factor in either direction (6 dB).
-GAIN_MARGIN = 2.0
-#: Default smallest phase margin [rad] (30 deg).
-PHASE_MARGIN = math.radians(30.0)
-#: Default smallest delay margin [sample periods] (one more sample than assumed).
-DELAY_MARGIN_SAMPLES = 1.0
 
 
 def _gm(up: float, low: float) -> str:
