@@ -113,3 +113,13 @@ def test_with_delay_is_z_to_the_minus_d(delay: int) -> None:
     np.testing.assert_allclose(ours.evaluate(z), np.asarray(ref(z)).ravel(), rtol=1e-12)
     # and at DC: the delay changes no gain
     assert ours.evaluate(np.array([1.0 + 0j]))[0] == pytest.approx(K.evaluate(np.array([1.0 + 0j]))[0])
+    # with_delay is the stacked delay line on a stack of one: a stack of two controllers, the second
+    # another one, each against its own python-control reference
+    K2 = StateSpace(np.array([[-0.3, 0.0], [0.6, 0.1]]), np.array([[0.2], [-1.0]]), np.array([[1.5, 0.4]]),
+                    np.array([[-0.2]]), dt=T)
+    A, B, C, D = sampled_loop.delay_line(np.stack([K.A, K2.A]), np.stack([K.B, K2.B]), np.stack([K.C, K2.C]),
+                                         np.stack([K.D, K2.D]), delay)
+    for i, Ki in enumerate((K, K2)):
+        refi = ct.ss(Ki.A, Ki.B, Ki.C, Ki.D, T) * ct.tf([1.0], [1.0] + [0.0] * delay, T)
+        stacked = StateSpace(A[i], B[i], C[i], D[i], dt=T)
+        np.testing.assert_allclose(stacked.evaluate(z), np.asarray(refi(z)).ravel(), rtol=1e-12)

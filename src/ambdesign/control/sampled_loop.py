@@ -138,23 +138,12 @@ def tustin_stack(A: FloatArray, B: FloatArray, C: FloatArray, D: FloatArray, dt:
 
 
 def with_delay(controller: StateSpace, delay: int) -> StateSpace:
-    """``z^-delay K``: the discrete controller followed by ``delay`` shift registers."""
+    """``z^-delay K``: :func:`delay_line` of one discrete controller (the simulation's form)."""
     if delay <= 0:
         return controller
-    n = controller.order
-    N = n + delay
-    A = np.zeros((N, N))
-    A[:n, :n] = controller.A
-    B = np.zeros((N, 1))
-    B[:n] = controller.B[:, :1]
-    # first register takes the controller's output, the others shift
-    A[n, :n] = controller.C[0]
-    B[n, 0] = controller.D[0, 0]
-    for j in range(1, delay):
-        A[n + j, n + j - 1] = 1.0
-    C = np.zeros((1, N))
-    C[0, N - 1] = 1.0
-    return StateSpace(A, B, C, np.zeros((1, 1)), dt=controller.dt)
+    A, B, C, D = delay_line(controller.A[None], controller.B[None, :, :1], controller.C[None, :1],
+                            controller.D[None, :1, :1], delay)
+    return StateSpace(A[0], B[0], C[0], D[0], dt=controller.dt)
 
 
 def closed_loop_matrix(plant_d: StateSpace, Ak: FloatArray, Bk: FloatArray, Ck: FloatArray,
@@ -255,7 +244,7 @@ def evaluate_discrete(plant: StateSpace, Ak: FloatArray, Bk: FloatArray, Ck: Flo
     Ck = np.broadcast_to(Ck, (k, 1, m))
     Dk = np.broadcast_to(Dk, (k, 1, 1))
     pd = zoh(plant, dt)
-    A2, B2, C2, D2 = _delayed(Ak, Bk, Ck, Dk, delay)
+    A2, B2, C2, D2 = delay_line(Ak, Bk, Ck, Dk, delay)
     poles = np.linalg.eigvals(closed_loop_matrix(pd, A2, B2, C2, D2))
     radius = np.max(np.abs(poles), axis=-1)
     loop = Loop((Factor.from_matrices(pd.A, pd.B[:, :1], pd.C[:1], pd.D[0, 0]),
@@ -263,9 +252,33 @@ def evaluate_discrete(plant: StateSpace, Ak: FloatArray, Bk: FloatArray, Ck: Flo
     return radius, poles, margins(loop, frequency)
 
 
-def _delayed(Ak: FloatArray, Bk: FloatArray, Ck: FloatArray, Dk: FloatArray,
-             delay: int) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """``z^-d K`` for a stack of controllers: the output goes through ``d`` shift registers."""
+def delay_line(Ak: FloatArray, Bk: FloatArray, Ck: FloatArray, Dk: FloatArray,
+               delay: int) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """``z^-d K`` for a stack of controllers: the output goes through ``d`` shift registers.
+
+    The one delay line of the package (the gates' loop, the sweep and the simulation's
+    controller, :func:`with_delay`). A delay of ``d`` whole samples is ``d`` extra
+    states, each the previous one a sample ago (Astrom and Wittenmark 1997, sec. 2.3,
+    systems with time delay): register 1 takes ``y_K = C_k x_k + D_k e``, register
+    ``j`` takes register ``j - 1``, the output is register ``d``, so the delayed
+    controller is strictly proper.
+
+    Parameters
+    ----------
+    Ak, Bk, Ck, Dk : ndarray, shapes (k, m, m), (k, m, 1), (k, 1, m), (k, 1, 1)
+        Discrete controllers.
+    delay : int
+        Samples ``d`` (none added when ``d <= 0``).
+
+    Returns
+    -------
+    A, B, C, D : ndarray, shapes (k, m + d, m + d), (k, m + d, 1), (k, 1, m + d), (k, 1, 1)
+
+    References
+    ----------
+    .. [1] Astrom, K. J. and Wittenmark, B. (1997), Computer-Controlled Systems,
+       3rd ed., Prentice Hall, sec. 2.3.
+    """
     if delay <= 0:
         return Ak, Bk, Ck, Dk
     k, m = Ak.shape[0], Ak.shape[-1]
@@ -329,7 +342,7 @@ def evaluate_stack(plant: tuple[FloatArray, FloatArray, FloatArray],
     Ap, Bp, Cp = plant
     Ak, Bk, Ck, Dk = controller
     Ad, Bd = zoh_stack(Ap, Bp, dt)
-    A2, B2, C2, D2 = _delayed(Ak, Bk, Ck, Dk, delay)
+    A2, B2, C2, D2 = delay_line(Ak, Bk, Ck, Dk, delay)
     k = Ad.shape[0]
     Acl = _closed_loop((Ad, Bd, Cp), (A2, B2, C2, D2))
     poles = np.linalg.eigvals(Acl)
@@ -369,7 +382,7 @@ def passes_defaults(plant: tuple[FloatArray, FloatArray, FloatArray],
     Ap, Bp, Cp = plant
     Ak, Bk, Ck, Dk = controller
     Ad, Bd = zoh_stack(Ap, Bp, dt)
-    A2, B2, C2, D2 = _delayed(Ak, Bk, Ck, Dk, delay)
+    A2, B2, C2, D2 = delay_line(Ak, Bk, Ck, Dk, delay)
     k = Ad.shape[0]
     Acl = _closed_loop((Ad, Bd, Cp), (A2, B2, C2, D2))
     radius = spectral_radius(Acl)
