@@ -31,7 +31,7 @@ from ambdesign import gates
 from ambdesign.analyses import Results
 from ambdesign.control import loop as loop_mod
 from ambdesign.lti import StateSpace
-from ambdesign.model import Design, GivenController
+from ambdesign.model import Design, GateConfig, GivenController
 from loop_reference import sampled_verdict
 
 #: Failing loops of the fan: below the rate the LTR design needs (plain and prewarped Tustin)
@@ -191,3 +191,31 @@ def test_given_prewarped_controller_is_python_controls(fan_design: Design) -> No
                                              design.controller.delay, prewarp=2 * math.pi * c.crossover)
     assert r["sampled_loop"].radius == pytest.approx(radius, rel=1e-9)
     assert r["sampled_loop"].phase_margin == pytest.approx(pm, rel=1e-8)
+
+
+def test_stable_loop_short_of_gain_margin_prints_a_checked_remedy(fan_design: Design) -> None:
+    """The fan at a 500 Hz designated bandwidth: stable, gain margin x1.89 < x2 (measured: the sampled
+    loop's upper edge). The gain-margin gate's sentence names the rate and bandwidth the loop's
+    search found, and each as printed passes python-control's independent verdict; under a limit
+    the search does not judge (x3, set by the spec) no remedy is printed."""
+    design = _with(fan_design, bandwidth=500.0)
+    r = Results(design)
+    s, c = r["sampled_loop"], r["controller"]
+    g = {x.id: x for x in gates.evaluate(design, r, only={"closed-loop-stable", "gain-margin"})}
+    assert g["closed-loop-stable"].passed
+    assert not g["gain-margin"].passed
+    text = g["gain-margin"].explanation
+    m = re.search(r"a sample rate of ([0-9.]+) kHz or a designated bandwidth of ([0-9.]+) Hz would pass",
+                  text)
+    assert m, text
+    rate, band = float(m.group(1)) * 1e3, float(m.group(2))
+    assert sampled_verdict(_ss(s.plant), _ss(c.controller), rate, s.delay)[0], f"{rate:g} Hz does not pass"
+    d = _with(design, bandwidth=band)
+    rr = Results(d)
+    assert sampled_verdict(_ss(rr["sampled_loop"].plant), _ss(rr["controller"].controller),
+                           d.controller.sample_rate, d.controller.delay)[0], f"{band:g} Hz does not pass"
+    strict = dataclasses.replace(design, gates={"gain-margin": GateConfig(limit=3.0)})
+    gm = gates.evaluate(strict, Results(strict), only={"gain-margin"})[0]
+    assert not gm.passed
+    assert "would pass" not in gm.explanation
+    assert "no remedy the tool could check" in gm.explanation

@@ -42,6 +42,25 @@ def _unstable(s: Any, what: str, limit: float) -> Measure:
     return because("closed-loop-stable", limit, f"an unstable loop has no {what}")
 
 
+def _fix(design: Design, s: Any, gate_id: str, value: float, default: float) -> str:
+    """The checked remedy of a stable sampled loop whose margin ``value`` is short (empty when it is not).
+
+    The remedy is the sampled loop's own search (:meth:`ambdesign.control.digital.SampledLoop.remedy`):
+    the rate or bandwidth it names was evaluated and has the default gain and phase margins.
+    That passes this gate only when its limit is no stricter than the default (a spec or a
+    CI policy can tighten it), so under a stricter limit nothing is printed as a fix.
+    """
+    cfg = design.gates.get(gate_id)
+    limit = default if cfg is None or cfg.limit is None else cfg.limit
+    if value >= limit:
+        return ""
+    if limit > default:
+        return (f"; no remedy the tool could check: its search judges the default {default:.4g}, "
+                f"below this gate's limit {limit:.4g}")
+    fix = s.remedy()
+    return f"; {fix}" if fix else ""
+
+
 def _design_name(c: Any) -> str:
     bw = getattr(c, "bandwidth", None)
     return f"the {bw:g} Hz LQG/LTR design" if bw else "the given controller"
@@ -163,7 +182,7 @@ def gain_margin(design: Design, results: Any) -> Measure:
     return Measure(
         value, GAIN_MARGIN,
         f"{_where(s)} stays stable for loop gains {_gm(up, low)}{why}{beside}; the gate takes "
-        "the nearer edge.",
+        f"the nearer edge{_fix(design, s, 'gain-margin', value, GAIN_MARGIN)}.",
     )
 
 
@@ -178,7 +197,8 @@ def phase_margin(design: Design, results: Any) -> Measure:
     return Measure(
         s.phase_margin, PHASE_MARGIN,
         f"{_where(s)}: phase margin {math.degrees(s.phase_margin):.1f} deg at the "
-        f"{s.crossover:.0f} Hz crossover{beside}.",
+        f"{s.crossover:.0f} Hz crossover{beside}"
+        f"{_fix(design, s, 'phase-margin', s.phase_margin, PHASE_MARGIN)}.",
     )
 
 
