@@ -138,16 +138,19 @@ if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
     Current = float
     CurrentGt0 = float
     DampingGe0 = float
+    DensityGt0 = float
     FluxDensityGt0 = float
     Force = float
     FrequencyGe0 = float
     FrequencyGt0 = float
     InductanceGe0 = float
+    InertiaGe0 = float
     InertiaGt0 = float
     Length = float
     LengthGe0 = float
     LengthGt0 = float
     MassGt0 = float
+    ModulusGt0 = float
     NumAny = float
     NumGe0Le1 = float
     NumGe0Lt1 = float
@@ -175,16 +178,19 @@ else:
     Current = Quantity("current")
     CurrentGt0 = Quantity("current", gt=0)
     DampingGe0 = Quantity("damping", ge=0)
+    DensityGt0 = Quantity("density", gt=0)
     FluxDensityGt0 = Quantity("flux_density", gt=0)
     Force = Quantity("force")
     FrequencyGe0 = Quantity("frequency", ge=0)
     FrequencyGt0 = Quantity("frequency", gt=0)
     InductanceGe0 = Quantity("inductance", ge=0)
+    InertiaGe0 = Quantity("inertia", ge=0)
     InertiaGt0 = Quantity("inertia", gt=0)
     Length = Quantity("length")
     LengthGe0 = Quantity("length", ge=0)
     LengthGt0 = Quantity("length", gt=0)
     MassGt0 = Quantity("mass", gt=0)
+    ModulusGt0 = Quantity("modulus", gt=0)
     NumAny = Number()
     NumGe0Le1 = Number(ge=0, le=1)
     NumGe0Lt1 = Number(ge=0, lt=1)

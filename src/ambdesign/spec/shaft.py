@@ -7,28 +7,19 @@ are errors, a docstring under a field is its description.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import Annotated, Any
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, WithJsonSchema, model_validator
 
-from ambdesign.spec.quantity import Quantity
-
-if TYPE_CHECKING:  # mypy sees plain floats; pydantic sees unit-aware validators
-    DensityGt0 = float
-    InertiaGe0 = float
-    Length = float
-    LengthGe0 = float
-    LengthGt0 = float
-    MassGt0 = float
-    ModulusGt0 = float
-else:
-    DensityGt0 = Quantity("density", gt=0)
-    InertiaGe0 = Quantity("inertia", ge=0)
-    Length = Quantity("length")
-    LengthGe0 = Quantity("length", ge=0)
-    LengthGt0 = Quantity("length", gt=0)
-    MassGt0 = Quantity("mass", gt=0)
-    ModulusGt0 = Quantity("modulus", gt=0)
+from ambdesign.spec.quantity import (
+    DensityGt0,
+    InertiaGe0,
+    Length,
+    LengthGe0,
+    LengthGt0,
+    MassGt0,
+    ModulusGt0,
+)
 
 
 class _Section(BaseModel):
