@@ -613,6 +613,33 @@ def test_stale_temporary_files_of_a_killed_run_are_removed(tmp_path: Path) -> No
     assert json.loads((tmp_path / "v.json").read_text())["spec"] == "fan.yaml (bundled)"
 
 
+def test_stale_staging_folders_of_a_killed_run_are_removed(tmp_path: Path) -> None:
+    """``report -o DIR``'s staging folder (io.Staging) left by a SIGKILLed run goes on the next staging."""
+    from ambdesign.io import Staging
+
+    dead = tmp_path / ".report.999999999.k1ll3d.tmp"  # no such process: a SIGKILLed run's
+    alive = tmp_path / f".report.{os.getppid()}.inuse.tmp"  # a live process's (a parallel run): left alone
+    other = tmp_path / ".report.notours.tmp"  # not a name the tool makes: left alone
+    outside = tmp_path / "outside"
+    for d in (dead, alive, other, outside):
+        (d / "figures").mkdir(parents=True)
+        (d / "figures" / "x.png").write_bytes(b"partial")
+    link = tmp_path / ".report.999999998.linked.tmp"  # a link with the tool's name: never followed
+    link.symlink_to(outside, target_is_directory=True)
+    with Staging(tmp_path / "report", ["report.md"]) as stage:
+        assert stage.folder is not None
+        assert stage.folder.name.startswith(f".report.{os.getpid()}.")  # it names its process too
+        stage.write_bytes("report.md", b"# report\n")
+        stage.commit()
+    assert (tmp_path / "report" / "report.md").read_bytes() == b"# report\n"
+    assert not dead.exists()
+    assert (alive / "figures" / "x.png").exists()
+    assert (other / "figures" / "x.png").exists()
+    assert link.is_symlink()
+    assert (outside / "figures" / "x.png").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        [alive.name, other.name, link.name, "outside", "report"])
+
 # --- 5. yields that mean something ---------------------------------------------------------------------
 
 

@@ -334,16 +334,18 @@ def check_suffix(path: str | Path | None, suffixes: tuple[str, ...], *, option: 
         )
 
 
-#: temporary files of :func:`write_bytes`: ``.NAME.PID.RANDOM.tmp`` beside the target
+#: temporary files of :func:`write_bytes` and folders of :class:`Staging`: ``.NAME.PID.RANDOM.tmp``
+#: beside the target
 def _temp_prefix(name: str) -> str:
     return f".{name}.{os.getpid()}."
 
 
 def remove_stale(folder: Path, name: str) -> None:
-    """Remove the temporary files a killed run (SIGKILL, power loss) left for ``name``.
+    """Remove the temporary files and staging folders a killed run (SIGKILL, power loss) left for ``name``.
 
-    A temporary file names the process that made it; one whose process no longer exists is
-    stale. Files of live processes (a parallel run) and anything else are left alone.
+    A temporary file or folder names the process that made it; one whose process no longer
+    exists is stale. Those of live processes (a parallel run), links, and anything the tool
+    did not name are left alone.
     """
     import re
 
@@ -362,6 +364,8 @@ def remove_stale(folder: Path, name: str) -> None:
             with contextlib.suppress(OSError):
                 if entry.is_file(follow_symlinks=False):
                     os.unlink(entry.path)
+                elif entry.is_dir(follow_symlinks=False):
+                    shutil.rmtree(entry.path, ignore_errors=True)
         except (PermissionError, OverflowError, OSError):
             continue  # another user's live process, or no such pid at all: not ours to remove
 
@@ -511,7 +515,9 @@ class Staging:
     system, so renames are atomic); :meth:`commit` renames them into place
     with Ctrl-C and SIGTERM held, and leaving the ``with`` block without a
     commit (an error, Ctrl-C, SIGTERM turned into an exception by the CLI)
-    removes the temporary folder: nothing is half-written.
+    removes the temporary folder: nothing is half-written. The folder names
+    the process (``.NAME.PID.RANDOM.tmp``), so one a killed run (SIGKILL)
+    left is removed by the next staging of that target (:func:`remove_stale`).
 
     Parameters
     ----------
@@ -557,9 +563,10 @@ class Staging:
     def __enter__(self) -> Staging:
         self.check()
         base = self.target if self.target.is_dir() else _folder_of(self.target)
+        name = self.target.name or "out"
+        remove_stale(base, name)  # a killed run's staging folder (it names its process)
         try:
-            prefix = f".{self.target.name or 'out'}."
-            self.folder = Path(tempfile.mkdtemp(prefix=prefix, suffix=".tmp", dir=base))
+            self.folder = Path(tempfile.mkdtemp(prefix=_temp_prefix(name), suffix=".tmp", dir=base))
         except OSError as exc:
             raise AmbDesignError(
                 f"{base}: expected a writable folder, instead received: {exc.strerror}"
