@@ -364,6 +364,18 @@ def test_every_relaxation_is_listed_in_the_table_json_and_junit(tmp_path: Path) 
     assert not list(cases["static-stability"].iter("property"))
 
 
+def test_quiet_check_still_lists_every_relaxation(tmp_path: Path) -> None:
+    """-q keeps the verdict line short, but a loosened gate is never silent (a pull request could)."""
+    spec = _gates_line(tmp_path, "  runup-amplitude: {limit: 1 km, reason: agreed in review 12}\n")
+    out = cli("check", str(spec), "-q", seconds=90)
+    assert out.code == 0
+    head, block = out.out.split("relaxed by the spec:", 1)
+    assert len(head.strip().splitlines()) == 1  # the one verdict line above it
+    assert "runup-amplitude: limit 1000 m set by the spec; reason: agreed in review 12" in block
+    for gid in FAN_WARNINGS:  # every reason here: -q prints no explanation to point above to
+        assert f"{gid}: warning instead of error; reason: " in block
+    assert "reason above" not in block
+
 def test_policy_refuses_relaxations_it_does_not_allow_and_names_the_gate(tmp_path: Path) -> None:
     spec = _gates_line(tmp_path, "  runup-amplitude: {limit: 1 km, reason: agreed in review 12}\n")
     policy = tmp_path / "policy.yaml"

@@ -103,7 +103,12 @@ def test_quiet_check_prints_only_the_verdict(tmp_path: Path) -> None:
     doc = json.loads(_run("check", "--json", "-").stdout)
     proc = _run("check", "-q")
     assert proc.returncode == (0 if doc["passed"] else 1)
-    (line,) = proc.stdout.splitlines()  # one line: the verdict
+    # one line, the verdict, then what the spec relaxes (the bundled fan: three warnings, with reasons)
+    line, *rest = proc.stdout.splitlines()
+    relaxed = [g["id"] for g in doc["gates"] if g["relaxation"] is not None]
+    assert relaxed
+    assert rest[0] == "relaxed by the spec:"
+    assert [r.split(":")[0].strip() for r in rest if r.startswith("  ")] == relaxed
     assert line.startswith(f"fan.yaml (bundled): {'PASS' if doc['passed'] else 'FAIL'}")
     assert f"{len(doc['gates'])} gates" in line
     for g in doc["gates"]:  # the failing error gates are named, no other

@@ -160,8 +160,10 @@ def _error(line: str) -> None:
 def _print_outcome(outcome: CheckOutcome) -> None:
     from rich.markup import escape
 
-    if STATE.quiet:  # -q: the verdict line and the gates that decide it, nothing else
+    if STATE.quiet:  # -q: the verdict line and the gates that decide it, and what the spec relaxes
         _print_verdict(outcome, prefix=f"{escape(outcome.spec)}: ")
+        # a pull request must not loosen a gate unseen, quiet or not
+        _print_relaxations(outcome, explained=False)
         return
     _print_verdict(outcome, first=True)  # the verdict opens the output and ends it (CI logs show the end)
     print_gates(
@@ -214,8 +216,12 @@ def _print_verdict(outcome: CheckOutcome, *, prefix: str = "", first: bool = Fal
     con.print(f"verdict: {line}\n")
 
 
-def _print_relaxations(outcome: CheckOutcome) -> None:
-    """Every gate the spec relaxes, with its reason, and what a policy refuses: for the reviewer."""
+def _print_relaxations(outcome: CheckOutcome, *, explained: bool = True) -> None:
+    """Every gate the spec relaxes, with its reason, and what a policy refuses: for the reviewer.
+
+    ``explained``: the failing gates' explanations (with their reasons) were printed above;
+    False under ``-q``, where every reason is printed here and no blank line follows.
+    """
     from rich.markup import escape
 
     relaxed = [g for g in outcome.gates if g.relaxation is not None]
@@ -228,10 +234,11 @@ def _print_relaxations(outcome: CheckOutcome) -> None:
         mark = "[bold red]REFUSED[/bold red] " if g.violation else ""
         # a failing or not-run gate's reason is printed under its explanation above (not that of
         # a gate failing because of another: it is listed by name only)
-        above = (not g.passed or not g.ran) and g.because is None
+        above = explained and (not g.passed or not g.ran) and g.because is None
         why = "reason above" if above and g.reason else f"reason: {escape(g.reason or 'none given')}"
         con.print(f"  {mark}{escape(g.id)}: {escape(g.relaxation or '')}; {why}")
-    con.print()
+    if explained:
+        con.print()
 
 
 def _print_key_results(outcome: CheckOutcome) -> None:
