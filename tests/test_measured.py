@@ -346,6 +346,32 @@ def test_force_curve_at_one_current(tmp_path: Path) -> None:
         force_io.parse_force("gap [mm],force,current [A]\n1,2,3\n", name="p.csv")
 
 
+def test_force_gaps_and_pulls_must_be_positive_and_are_located(tmp_path: Path) -> None:
+    """A zero gap, a push or a value outside its kind's window (a spec value's: ambdesign.units.KINDS)
+    is refused by the reader at its row (found by tests/test_fuzz_cli.py: the force fit's own check named
+    no file, line or column, and a gap of 1e-320 mm overflowed the fit)."""
+    import scipy.io
+
+    from ambdesign.model import ForceFile
+
+    head = "gap [mm],force [N],current [A]\n0.1,5,0\n"
+    gap = r"expected a positive gap of magnitude 1e-12 to 1000 m in column gap \[mm\], instead received "
+    with pytest.raises(DataError, match=rf"^p.csv:3: {gap}'0'"):
+        force_io.parse_force(head + "0,4,0\n0.3,3,0\n", name="p.csv")
+    with pytest.raises(DataError, match=rf"^p.csv:3: {gap}'1e-320'"):  # 1e-323 m: positive, unusable
+        force_io.parse_force(head + "1e-320,4,0\n0.3,3,0\n", name="p.csv")
+    with pytest.raises(DataError, match=r"^p.csv:4: expected a positive \(downward\) pull of magnitude"):
+        force_io.parse_force(head + "0.2,4,0\n0.3,-3,0\n", name="p.csv")
+    with pytest.raises(DataError, match=r"^p.csv:4: expected a current of zero or of magnitude 1e-12 to"):
+        force_io.parse_force(head + "0.2,4,0\n0.3,3,1e-300\n", name="p.csv")
+    assert force_io.parse_force(head + "0.2,4,-1\n0.3,3,0\n", name="p.csv").current.tolist() == [0, -1, 0]
+    scipy.io.savemat(tmp_path / "f.mat", {"g": [0.1, 0.2, -0.3], "F": [1.0, 2.0, 3.0], "I": [0.0, 0.0, 0.0]})
+    options = ForceFile(gap="g", gap_unit="mm", force="F", force_unit="N", current="I", current_unit="A")
+    with pytest.raises(DataError, match=r"^f.mat: element 3 of variable 'g': expected a positive gap of "
+                                        r"magnitude 1e-12 to 1000 m, instead received -0.3"):
+        force_io.read_force(tmp_path / "f.mat", options=options)
+
+
 def test_spec_mapping_is_validated_with_locations(tmp_path: Path, write_spec: Any) -> None:
     from ambdesign.errors import SpecError
     from ambdesign.spec import load_spec

@@ -51,6 +51,32 @@ _UNIT_IN_NAME: dict[str, tuple[str, str]] = {
 _NAMES = {"current": ("current", "i"), "gap": ("gap", "air_gap", "z"), "force": ("force", "pull", "f")}
 _KIND = {"current": "current", "gap": "length", "force": "force"}
 EXAMPLE = "'current [A], gap [mm], force [N]'"
+#: columns whose values must be positive: an air gap, and a pull (the actuator only attracts; the
+#: force fit, :func:`ambdesign.axial.actuator.fit_force`, asks the same)
+_POSITIVE = {"gap": "a positive gap", "force": "a positive (downward) pull"}
+
+
+def _out_of_window(si: dict[str, NDArray[Any]]) -> list[tuple[str, int, str]]:
+    """The first point of each column outside what the fit can use: (role, index, what was expected).
+
+    A gap and a pull must be positive; every value, as a spec value of its kind, zero or of a
+    magnitude inside the kind's window (:attr:`ambdesign.units.Kind.lo` to ``hi`` [SI]), which
+    keeps the fit's arithmetic finite (a gap of 1e-320 mm overflowed it).
+    """
+    from ambdesign.units import KINDS
+
+    out = []
+    for role, values in si.items():
+        kind = KINDS[_KIND[role]]
+        size = np.abs(values)
+        positive = role in _POSITIVE
+        bad = (values <= 0) if positive else np.zeros(values.shape, bool)
+        bad |= (size != 0) & ((size < kind.lo) | (size > kind.hi))
+        if bad.any():
+            head = _POSITIVE[role] if positive else f"a {role} of zero or"
+            out.append((role, int(np.flatnonzero(bad)[0]),
+                        f"{head} of magnitude {kind.lo:g} to {kind.hi:g} {kind.si}"))
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,6 +234,10 @@ def parse_force(
     if values.shape[0] < 3:
         raise located(name, 0, f"expected at least 3 data rows, instead received {values.shape[0]}")
     si = {n: values[:, j] * u.factor for j, (n, u) in enumerate(zip(names, units, strict=True))}
+    for role, k, what in _out_of_window(si):
+        j = names.index(role)
+        raise located(name, rows[1 + k][0], f"expected {what} in column {head[j].strip().lower()}, "
+                                            f"instead received {q(rows[1 + k][1][j])}")
     # without a current column the spec's one current was required above
     current = si["current"] if "current" in si else np.full(values.shape[0], float(current_value or 0.0))
     shown = tuple(f"{n} [{u.text}]" for n, u in zip(names, units, strict=True))
@@ -271,6 +301,10 @@ def force_from_mat(data: bytes, *, name: str, options: Any) -> ForceTable:
     if not finite.all():
         k = int(np.flatnonzero(~finite)[0])
         raise located(name, 0, f"element {k + 1}: expected finite values, instead received a non-finite one")
+    variable = {role: var for role, var, _ in needed}
+    for role, k, what in _out_of_window(si):
+        raise located(name, 0, f"element {k + 1} of variable {variable[role]!r}: expected {what}, "
+                               f"instead received {np.ravel(values[str(variable[role])])[k]:g}")
     if options.current is None:
         shown.append(f"current {options.current_value:g} A (from the spec)")
     return ForceTable(name, current, si["gap"], si["force"], (), tuple(shown))
