@@ -317,3 +317,68 @@ def study_case(samples: int, chunk: int, overrides: int, spread: int, gates: int
                         "std": STUDY_SPREADS[spread % len(STUDY_SPREADS)]}],
     }
     return yaml.safe_dump(doc, sort_keys=False)
+
+
+# --- round 3 (issue 25): measured-data files as an instrument or a stranger hands them over -----------
+
+#: where tests/measured_files.py's committed sample of every form lives
+MEASURED_DATA = ROOT / "tests" / "data" / "measured"
+#: (sample file, what reads it): ``fit`` reads a response, ``actuator`` a spec's force curve;
+#: a .mat file needs its variables named (the fit's options, the spec's mapping)
+MEASURED_FORMS: tuple[tuple[str, str], ...] = (
+    ("real-imag-si.csv", "fit"), ("db-um.csv", "fit"), ("rad-per-s.csv", "fit"), ("frf.uff", "fit"),
+    ("rig.mat", "fit"), ("force-units.csv", "actuator"), ("force-legacy.csv", "actuator"),
+    ("force.mat", "actuator"),
+)
+#: what a mutation writes into a file: numbers out of range, non-numbers, control and escape bytes,
+#: a hostile unit cell, a bidirectional override, invalid UTF-8
+MEASURED_BYTES = (b"nan", b"inf", b"-1e308", b"1e-320", b"0", b"x", b"", b"9**9**9", b"\x00",
+                  b"\x1b[2J\x1b[31m",
+                  b"[dB re 1e999 m/A]", b"\xe2\x80\xae", b"\xff\xfe", b",,,,", b"\n\n", b"1" * 400)
+#: mutations: 0 a cell replaced, 1 a header cell replaced, 2 cut at a byte, 3 a line dropped,
+#: 4 a line repeated (frequencies no longer increasing), 5 bytes inserted, 6 a byte flipped
+MEASURED_MUTATIONS = 7
+
+
+def measured_case(form: int, mutation: int, where: int, value: int) -> tuple[str, bytes, str]:
+    """A sample file mutated once; returns (file name, its bytes, the command that reads it)."""
+    name, command = MEASURED_FORMS[form % len(MEASURED_FORMS)]
+    data = (MEASURED_DATA / name).read_bytes()
+    put = MEASURED_BYTES[value % len(MEASURED_BYTES)]
+    kind = mutation % MEASURED_MUTATIONS
+    lines = data.split(b"\n")
+    at = where % max(len(data), 1)
+    if kind in (0, 1) and len(lines) > 1:
+        row = 0 if kind == 1 else 1 + where % (len(lines) - 1)
+        cells = lines[row].split(b",")
+        cells[where % len(cells)] = put
+        lines[row] = b",".join(cells)
+        data = b"\n".join(lines)
+    elif kind == 2:
+        data = data[:at]
+    elif kind in (3, 4) and lines:
+        row = where % len(lines)
+        lines[row : row + 1] = [] if kind == 3 else [lines[row], lines[row]]
+        data = b"\n".join(lines)
+    elif kind == 5:
+        data = data[:at] + put + data[at:]
+    elif data:
+        data = data[:at] + bytes([data[at] ^ 0xFF]) + data[at + 1 :]
+    return name, data, command
+
+
+def measured_args(name: str, command: str, folder: Path) -> list[str]:
+    """The command line reading ``folder/name`` (for ``actuator``, a spec naming it is written)."""
+    path = folder / name
+    if command == "fit":
+        mat = ["--frequency", "f", "--frequency-unit", "Hz", "--response", "H", "--response-unit", "m/A"]
+        return ["fit", str(path), *(mat if name.endswith(".mat") else [])]
+    data = copy.deepcopy(FAN_DATA)
+    force: Any = name
+    if name.endswith(".mat"):
+        force = {"file": name, "gap": "g", "gap_unit": "mm", "force": "F", "force_unit": "N",
+                 "current": "I", "current_unit": "A"}
+    data["measured"]["actuator_force"] = force
+    spec = folder / "measured.yaml"
+    spec.write_text(yaml.safe_dump(data, allow_unicode=True, sort_keys=False), encoding="utf-8")
+    return ["actuator", str(spec)]

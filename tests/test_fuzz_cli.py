@@ -33,11 +33,16 @@ from fuzz_cli import (
     HOSTILE_PATHS,
     LEAVES,
     LISTS,
+    MEASURED_BYTES,
+    MEASURED_FORMS,
+    MEASURED_MUTATIONS,
     OPTIONAL,
     SPECIAL,
     STRUCTURES,
     build_case,
     list_case,
+    measured_args,
+    measured_case,
     prepare_folder,
     run_cli,
     structure,
@@ -209,3 +214,23 @@ def test_hostile_studies_end_cleanly(
     out = run_cli(args, seconds=CASE_SECONDS)
     record("studies", out, draw)
     clean(out)
+
+
+#: round 3 (issue 25): measured-data cases; a readable file costs a fit (~0.7 s), a refused one ~0.05 s
+MEASURED_CASES = 200 if LONG else 8
+
+
+@settings(max_examples=MEASURED_CASES, deadline=None, suppress_health_check=SLOW)
+@given(form=st.integers(0, len(MEASURED_FORMS) - 1), mutation=st.integers(0, MEASURED_MUTATIONS - 1),
+       where=st.integers(0, 10**6), value=st.integers(0, len(MEASURED_BYTES) - 1))
+def test_hostile_measured_files_end_cleanly(folder: Path, form: int, mutation: int, where: int,
+                                            value: int) -> None:
+    """FRF files (CSV with units in its header, UFF 58, MATLAB) and force curves (CSV, MATLAB), each
+    mutated once: read or refused in one located line (exit 2), never a traceback or a raw escape."""
+    name, data, command = measured_case(form, mutation, where, value)
+    (folder / name).write_bytes(data)
+    out = run_cli(["-q", *measured_args(name, command, folder)], seconds=CASE_SECONDS)
+    record("measured", out, (form, mutation, where, value))
+    clean(out)
+    if out.code == 2:
+        assert name in out.err.splitlines()[0], out.err[:500]  # the file is named in its one line
