@@ -170,11 +170,11 @@ def test_the_other_gates_a_remedy_moves_are_named() -> None:
         }
         moved = {gid for gid in after if gid != "static-stability" and after[gid] != before[gid]}
         said = (
-            set(re.findall(r"([a-z]+(?:-[a-z]+)+)", part.split("; it also makes ")[-1]))
+            re.findall(r"([a-z]+(?:-[a-z]+)+)", part.split("; it also makes ")[-1])
             if "also" in part
-            else set()
+            else []
         )
-        assert said == moved, part
+        assert sorted(said) == sorted(moved), part  # each moved gate named, and named once
 
 
 def test_the_least_added_stiffness_is_the_closed_form_over_the_rotors_length() -> None:
