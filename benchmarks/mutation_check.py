@@ -259,8 +259,10 @@ MUTANTS: tuple[Mutant, ...] = (
        "a given controller prewarped at its crossover in Hz where rad/s is meant"),
     _m("delay-first-register", "control/sampled_loop.py", "C2[:, 0, N - 1] = 1.0", "C2[:, 0, m] = 1.0",
        SAMPLED, "the delay line's output from its first register: z^-1 whatever the delay"),
-    _m("with-delay-first-register", "control/sampled_loop.py", "C[0, N - 1] = 1.0", "C[0, n] = 1.0",
-       SAMPLED, "the simulation's delay line read from its first register"),
+    # (the simulation's delay line, with_delay, is delay_line on a stack of one since h28: one mutant)
+    _m("force-zero-gap", "measured/force.py", "bad = (values <= 0) if positive",
+       "bad = (values < 0) if positive", "test_measured",
+       "a measured force curve with a zero air gap read as data (the fit divides by it)"),
     _m("tustin-stack-prewarp", "control/sampled_loop.py", "kk = w / np.tan(w * dt / 2.0)",
        "kk = w / np.tan(w * dt)", REMEDY, "the batched prewarp map with tan(w T) for tan(w T / 2)"),
     _m("margins-nyquist-never", "control/margins.py", "if loop.dt > 0:  # the Nyquist point: L is real there",
