@@ -21,6 +21,12 @@ speeds):
   ``Q = lam^2 Mc + lam (Dc + W Gc) + Kc``, singular at an eigenvalue: ``u`` is
   orthogonal to the larger of its rows, ``u = [-Q_i1, Q_i0]``.
 
+The static stability (:func:`max_real_part`) and the Campbell diagram
+(:func:`branches`) of a design solve the same stack on the same speed grid;
+:func:`coupled_eigenvalues` keeps its last solves (keyed by the exact bytes of
+the matrices and speeds, within :data:`KEEP_BYTES`), so the second asks
+LAPACK nothing and gets the first's eigenvalues bit for bit.
+
 :func:`order` puts the modes into the four branches of
 :mod:`ambdesign.rotor.campbell` ([backward A, backward B, forward A, forward B]).
 
@@ -34,6 +40,9 @@ Machines*, 2010, sec. 3.5 (the first-order form).
 
 from __future__ import annotations
 
+import hashlib
+import threading
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -46,6 +55,9 @@ from ambdesign.rotor.rigid import RotorModel
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 BoolArray = NDArray[np.bool_]
+
+#: bytes of eigenvalues :func:`coupled_eigenvalues` keeps (the latest solve always)
+KEEP_BYTES = 32 * 2**20
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,6 +142,39 @@ class ModelStack:
         return a
 
 
+_kept: OrderedDict[bytes, tuple[tuple[NDArray[Any], ...], ComplexArray]] = OrderedDict()
+_kept_lock = threading.Lock()
+
+
+def coupled_eigenvalues(stack: ModelStack, speed: FloatArray) -> ComplexArray:
+    """``numpy.linalg.eigvals`` of :meth:`ModelStack.state_matrices`, (v, n) -> (v, n, 4) [1/s].
+
+    The same inputs (equal bytes of Mc, Dc, Kc, Gc and the speeds) give the
+    stored result of the earlier solve, a copy; the module docstring says why.
+    """
+    w = np.ascontiguousarray(speed, dtype=float)
+    parts = tuple(
+        np.ascontiguousarray(a)
+        for a in (stack.mass_matrix, stack.damping_matrix, stack.stiffness_matrix, stack.gyroscopic_matrix, w)
+    )
+    h = hashlib.blake2b(digest_size=16)
+    for a in parts:
+        h.update(f"{a.dtype.str}{a.shape}".encode())
+        h.update(a.data)
+    key = h.digest()
+    with _kept_lock:
+        hit = _kept.get(key)
+        if hit is not None and all(np.array_equal(a, b) for a, b in zip(hit[0], parts, strict=True)):
+            _kept.move_to_end(key)
+            return hit[1].copy()
+    lam = np.asarray(np.linalg.eigvals(stack.state_matrices(w)), dtype=complex)
+    with _kept_lock:
+        _kept[key] = (tuple(a.copy() for a in parts), lam.copy())
+        while len(_kept) > 1 and sum(v[1].nbytes for v in _kept.values()) > KEEP_BYTES:
+            _kept.popitem(last=False)
+    return lam
+
+
 def quadratic_roots(
     b: NDArray[Any], c: NDArray[Any], *, real: bool = False
 ) -> tuple[ComplexArray, ComplexArray]:
@@ -182,7 +227,7 @@ def max_real_part(stack: ModelStack, speed: FloatArray) -> FloatArray:
         out[dec] = np.maximum(trans[:, None], tilt)
     if cpl.size:
         sub, wc = (stack, w) if dec.size == 0 else (stack.take(cpl), w[cpl])
-        out[cpl] = np.linalg.eigvals(sub.state_matrices(wc)).real.max(axis=-1)
+        out[cpl] = coupled_eigenvalues(sub, wc).real.max(axis=-1)
     return out
 
 
@@ -203,7 +248,7 @@ def _decoupled_roots(stack: ModelStack, speed: FloatArray) -> ComplexArray:
 def _coupled(stack: ModelStack, speed: FloatArray) -> tuple[ComplexArray, ComplexArray]:
     """Eigenvalues (v, n, 4) and pencil mode shapes (v, n, 2, 4) of coupled models."""
     wc = speed
-    lc = np.asarray(np.linalg.eigvals(stack.state_matrices(wc)), dtype=complex)
+    lc = coupled_eigenvalues(stack, wc)
     m = stack.mass_matrix[:, None, None]  # (c, 1, 1, 2, 2) against lam (c, n, 4)
     d = stack.damping_matrix[:, None, None]
     k = stack.stiffness_matrix[:, None, None]
@@ -262,10 +307,10 @@ def eigenvalues(stack: ModelStack, speed: FloatArray) -> ComplexArray:
     if cpl.size == 0:
         return _decoupled_roots(stack, w)
     if dec.size == 0:
-        return np.asarray(np.linalg.eigvals(stack.state_matrices(w)), dtype=complex)
+        return coupled_eigenvalues(stack, w)
     lam = np.empty((*w.shape, 4), complex)
     lam[dec] = _decoupled_roots(stack.take(dec), w[dec])
-    lam[cpl] = np.linalg.eigvals(stack.take(cpl).state_matrices(w[cpl]))
+    lam[cpl] = coupled_eigenvalues(stack.take(cpl), w[cpl])
     return lam
 
 

@@ -241,7 +241,8 @@ def phi1(z: ComplexArray, ez: ComplexArray) -> ComplexArray:
         zs = z[small]
         acc = np.full(zs.shape, _PHI1[-1], complex)
         for c in _PHI1[-2::-1]:
-            acc = acc * zs + c
+            acc *= zs
+            acc += c
         out[small] = acc
     return out
 
@@ -310,19 +311,13 @@ class Basis:
             ``(V_h[0] + z_p V_h[1]) weight_p``: the weighted displacement at plane p of eigen-coordinates.
         n_dwell : ndarray of int, shape (V,)
         """
-        e, q, _ = dwell_tables(self, np.arange(self.stack.size))
+        e, q, _ = _dwell_tables(self, np.arange(self.stack.size))  # sample times last: BLAS products
         z, wt = self.stack.z, self.stack.weight  # (V, p)
-        q_planes = (q[:, :, :1] + z[:, None, :] * q[:, :, 1:2]) * wt[:, None, :]
+        q_planes = (q[:, :1, :] + z[:, :, None] * q[:, 1:2, :]) * wt[:, :, None]
         rows_planes = (self.hold_rows[:, None, 0, :] + z[..., None] * self.hold_rows[:, None, 1, :]) * wt[
             ..., None
         ]
-        return (
-            np.ascontiguousarray(e.transpose(0, 2, 1)),  # sample times last: BLAS products
-            np.ascontiguousarray(q.transpose(0, 2, 1)),
-            np.ascontiguousarray(q_planes.transpose(0, 2, 1)),
-            rows_planes,
-            self.dwell_steps,
-        )
+        return e, q, q_planes, rows_planes, self.dwell_steps
 
     @functools.cached_property
     def mid_speed2(self) -> FloatArray:
@@ -690,22 +685,29 @@ def _dwell(basis: Basis, cs: _Cases, peak: FloatArray, hist: ComplexArray, slot:
 
     From each rotor's tables (:attr:`Basis.dwell_tables`): the displacement at
     plane p is ``c_p (x_0 e^{mu t_i}) + q_p(t_i)`` at every sample time at once.
+    The cases go in blocks of similar sample counts, each block only as far as
+    its longest dwell (the tables are zero past a rotor's own count).
     """
     n = basis.steps
     e_tab, q_tab, qp_tab, rows_p, n_dwell = basis.dwell_tables
+    by_length = np.argsort(n_dwell[cs.vi], kind="stable")
     for c0 in range(0, cs.vi.size, DWELL_BLOCK):
-        sl = slice(c0, c0 + DWELL_BLOCK)
+        sl = by_length[c0 : c0 + DWELL_BLOCK]
         v = cs.vi[sl]
+        upto = int(n_dwell[v].max())
         a = rows_p[v] * cs.x[:, sl].T[:, None, :]  # (b, p, 4)
-        u = _combine(a, e_tab[v][:, None], qp_tab[v])  # (b, p, N)
+        u = _combine(a, e_tab[v, :, :upto][:, None], qp_tab[v, :, :upto])  # (b, p, N)
         ids = cs.ids[sl]
         peak[ids] = np.maximum(peak[ids], np.abs(u).max(axis=(1, 2)))
     mine = np.nonzero(slot[cs.ids] >= 0)[0]
-    if mine.size:
-        v = cs.vi[mine]
-        a2 = basis.hold_rows[v] * cs.x[:, mine].T[:, None, :]  # (K, 2, 4)
-        u2 = _combine(a2, e_tab[v][:, None], q_tab[v])  # (K, 2, N)
-        for c, k, uk in zip(cs.ids[mine], n_dwell[v], u2, strict=True):
+    mine = mine[np.argsort(n_dwell[cs.vi[mine]], kind="stable")]
+    for c0 in range(0, mine.size, DWELL_BLOCK):
+        sl = mine[c0 : c0 + DWELL_BLOCK]
+        v = cs.vi[sl]
+        upto = int(n_dwell[v].max())
+        a2 = basis.hold_rows[v] * cs.x[:, sl].T[:, None, :]  # (K, 2, 4)
+        u2 = _combine(a2, e_tab[v, :, :upto][:, None], q_tab[v, :, :upto])  # (K, 2, N)
+        for c, k, uk in zip(cs.ids[sl], n_dwell[v], u2, strict=True):
             hist[slot[c], n : n + k] = uk[:, :k].T
 
 
@@ -726,6 +728,12 @@ def dwell_tables(basis: Basis, variants: IntArray) -> tuple[ComplexArray, Comple
     :data:`STEP_BLOCK` samples exact and the powers by repeated products
     (relative rounding below STEP_BLOCK ulp).
     """
+    e, q, valid = _dwell_tables(basis, variants)
+    return e.transpose(0, 2, 1), q.transpose(0, 2, 1), valid
+
+
+def _dwell_tables(basis: Basis, variants: IntArray) -> tuple[ComplexArray, ComplexArray, BoolArray]:
+    """:func:`dwell_tables` with the sample times last: e (V', 4, N), q (V', 2, N), valid (V', N)."""
     vs = np.asarray(variants, int)
     n_max = int(basis.dwell_steps[vs].max()) if vs.size else 0
     i = np.arange(1, n_max + 1)
@@ -738,10 +746,21 @@ def dwell_tables(basis: Basis, variants: IntArray) -> tuple[ComplexArray, Comple
     step = np.exp(mu * dt[:, None])
     powers = np.ones((vs.size, STEP_BLOCK, 4), complex)
     powers[:, 1:] = np.cumprod(np.broadcast_to(step[:, None, :], (vs.size, STEP_BLOCK - 1, 4)), axis=1)
-    e = (start[:, :, None, :] * powers[:, None, :, :]).reshape(vs.size, -1, 4)[:, :n_max]
-    zt = mu[:, None, :] * t[..., None]
-    forced = t[..., None] * phi1(zt, e) * (basis.hold_beta[vs] * basis.rated[vs, None] ** 2)[:, None, :]
-    e[~valid] = 0.0
-    q = np.einsum("vrm,vim->vir", basis.hold_rows[vs], forced)
-    q[~valid] = 0.0
+    # the valid samples only (a rotor's padding past its own count is zero): sample i = b STEP_BLOCK + o + 1
+    rows, cols = np.nonzero(valid)
+    blk, off = np.divmod(cols, STEP_BLOCK)
+    ev = start[rows, blk] * powers[rows, off]  # (M, 4)
+    e = np.zeros((vs.size, 4, n_max), complex)
+    e[rows, :, cols] = ev
+    tv = t[rows, cols]
+    zt = mu[rows] * tv[:, None]
+    coef = basis.hold_beta[vs] * basis.rated[vs, None] ** 2
+    forced = tv[:, None] * phi1(zt, ev) * coef[rows]
+    hold = basis.hold_rows[vs]
+    q = np.zeros((vs.size, 2, n_max), complex)
+    for r in range(2):  # q_r = sum_m V_h[r, m] forced_m, term by term in mode order
+        acc = hold[rows, r, 0] * forced[:, 0]
+        for m in range(1, 4):
+            acc += hold[rows, r, m] * forced[:, m]
+        q[rows, r, cols] = acc
     return e, q, valid
