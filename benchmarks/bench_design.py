@@ -1,6 +1,9 @@
 """Design-synthesis timings: candidates per second, batched, against a loop of checks; optimiser vs random.
 
-Rows (seconds, one run each; the machine has 2 cores shared with others):
+Rows (seconds, one run each; the machine has 2 cores shared with others, so each
+time is given as wall clock and as this process's CPU time, ``time.process_time``:
+under load the wall clock counts other sessions' work, the CPU time much less of it,
+and the ratios of both are printed):
 
 - the candidates of ``configs/fan-pass.design.yaml`` (five stated values of the
   bundled fan, every error gate but the time-domain ones) evaluated as
@@ -64,24 +67,26 @@ def main() -> None:
     values = complete(problem, decode(problem, genes))
     with backend() as b:
         evaluate(problem, values[:2], b)  # imports and first-use caches out of the timing
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         ev = evaluate(problem, values, b)
-        batched = time.perf_counter() - t0
-    per = batched / len(values)
+        batched, batched_cpu = time.perf_counter() - t0, time.process_time() - c0
+    per, per_cpu = batched / len(values), batched_cpu / len(values)
     print(f"batched: {len(values)} candidates in {batched:.2f} s = {1 / per:.1f} candidates/s "
-          f"({per * 1e3:.2f} ms each; {int(ev.feasible.sum())} feasible)")
+          f"({per * 1e3:.2f} ms each, cpu {per_cpu * 1e3:.2f} ms; {int(ev.feasible.sum())} feasible)")
 
     only = set(problem.constraint_gates)
     base = problem.spec_path.resolve().parent
     for label, gates in (("the same gates", only), ("every gate (check as run)", None)):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for i in range(args.loop):
             text = edited_spec(problem, values[i], "bench")
             design = load_spec_text(text, file="bench.yaml", base=base)
             run_check(design, spec_label="bench.yaml", only=gates)
         loop = (time.perf_counter() - t0) / args.loop
-        print(f"loop of checks, {label}: {loop * 1e3:.1f} ms each ({args.loop} candidates); "
-              f"batched is {loop / per:.0f}x faster")
+        loop_cpu = (time.process_time() - c0) / args.loop
+        print(f"loop of checks, {label}: {loop * 1e3:.1f} ms each, cpu {loop_cpu * 1e3:.1f} ms "
+              f"({args.loop} candidates); batched is {loop / per:.0f}x faster "
+              f"(cpu {loop_cpu / per_cpu:.0f}x)")
 
     if args.no_optimise:
         return
