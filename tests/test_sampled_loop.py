@@ -231,7 +231,7 @@ def test_out_of_range_options_are_design_errors(fan: Design) -> None:
 def test_sweep_never_calls_stable_what_python_control_finds_unstable(fan: Design) -> None:
     """Bandwidths from 10 Hz to 3 kHz straddle the sampled loop's stability edge at 10 kHz."""
     from ambdesign.control import robust
-    from ambdesign.control.digital import balance_stack
+    from ambdesign.control.loop import balance_stack
 
     results = Results(fan)
     plant = results["controller"].plant

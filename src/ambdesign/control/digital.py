@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ambdesign.control import lqg
-from ambdesign.control.loop import iso_zone
+from ambdesign.control.loop import balance_stack, iso_zone
 from ambdesign.control.sampled_loop import (
     evaluate_stack,
     loop_plant,
@@ -298,21 +298,6 @@ def passing_bandwidths(designs: Sequence[Design], design_plants: Sequence[StateS
         for i, part in zip(idx, np.split(ok, np.cumsum(counts)[:-1]), strict=True):
             out[i] = float(bands[i][part][-1]) if part.any() else None
     return out
-
-
-def balance_stack(A: FloatArray, B: FloatArray, C: FloatArray) -> tuple[FloatArray, ...]:
-    """Batched :func:`ambdesign.control.loop.balance_realisation` of strictly proper SISO stacks."""
-    from ambdesign.control.riccati import balance_matrices
-
-    k, n = A.shape[0], A.shape[-1]
-    Cb = np.broadcast_to(C, (k, 1, n))
-    M = np.zeros((k, n + 1, n + 1))
-    M[:, :n, :n] = A
-    M[:, :n, n:] = B
-    M[:, n:, :n] = Cb
-    d = balance_matrices(M)
-    d = d[:, :n] / d[:, n:]
-    return A / d[:, :, None] * d[:, None, :], B / d[:, :, None], Cb * d[:, None, :]
 
 
 def continuous_figures(c: Any) -> dict[str, float]:

@@ -65,6 +65,29 @@ def balance_realisation(system: StateSpace) -> StateSpace:
     )
 
 
+def balance_stack(A: FloatArray, B: FloatArray, C: FloatArray) -> tuple[FloatArray, ...]:
+    """Batched :func:`balance_realisation` of strictly proper SISO stacks (same formulas).
+
+    Parameters
+    ----------
+    A, B : ndarray, shapes (k, n, n), (k, n, 1)
+    C : ndarray, shape (k, 1, n) or (1, n)
+
+    Returns
+    -------
+    A, B, C : ndarray, shapes (k, n, n), (k, n, 1), (k, 1, n)
+    """
+    k, n = A.shape[0], A.shape[-1]
+    Cb = np.broadcast_to(C, (k, 1, n))
+    M = np.zeros((k, n + 1, n + 1))
+    M[:, :n, :n] = A
+    M[:, :n, n:] = B
+    M[:, n:, :n] = Cb
+    d = balance_matrices(M)
+    d = d[:, :n] / d[:, n:]
+    return A / d[:, :, None] * d[:, None, :], B / d[:, :, None], Cb * d[:, None, :]
+
+
 def modal_response(
     A: FloatArray, B: FloatArray, C: FloatArray, s: ComplexArray
 ) -> ComplexArray:
@@ -190,7 +213,11 @@ def zpk(system: StateSpace) -> tuple[ComplexArray, ComplexArray, float]:
     gain : float
         ``k`` in ``k prod(s - z) / prod(s - p)``.
     """
-    num, den = tf_coefficients(system)
+    return zpk_of(*tf_coefficients(system))
+
+
+def zpk_of(num: FloatArray, den: FloatArray) -> tuple[ComplexArray, ComplexArray, float]:
+    """:func:`zpk` from the coefficients of :func:`tf_coefficients` (display only)."""
     zeros = np.roots(num) if num.size > 1 else np.zeros(0, complex)
     poles = np.roots(den) if den.size > 1 else np.zeros(0, complex)
     return zeros.astype(complex), poles.astype(complex), float(num[0] / den[0]) if num.size else 0.0

@@ -9,6 +9,7 @@ sweep solves 200 at once). The procedure and its references are stated in
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -99,6 +100,8 @@ def _t(M: FloatArray) -> FloatArray:
 def augment(plant: StateSpace) -> Augmented:
     """Integrator-augmented plant and the noise matrix giving a ``1/s`` target.
 
+    The batch of one of :func:`augment_stack`, without the leading axis.
+
     Parameters
     ----------
     plant : StateSpace
@@ -119,40 +122,82 @@ def augment(plant: StateSpace) -> Augmented:
     ----------
     Athans (1986); physics notes sec. 5.
     """
-    if plant.D.shape != (1, 1) or plant.B.shape[1] != 1 or plant.C.shape[0] != 1:
-        raise DesignError(f"expected a SISO plant, instead received D of shape {plant.D.shape}")
-    if abs(plant.D[0, 0]) > 0:
+    aug, unstable = augment_stack([plant])
+    return Augmented(aug.A[0], aug.B[0], aug.C[0], aug.L[0], float(np.asarray(aug.dc_gain)[0]), unstable[0])
+
+
+def augment_stack(plants: Sequence[StateSpace]) -> tuple[Augmented, list[ComplexArray]]:
+    """:func:`augment` of plants of equal order as one stack, and each plant's unstable poles.
+
+    Every step is a stacked numpy call acting on each plant as if alone (LAPACK runs
+    per matrix), so plant ``i`` of the stack gets the numbers it gets alone.
+
+    Parameters
+    ----------
+    plants : sequence of StateSpace
+        SISO, strictly proper, no pole at 0, all of the same order n.
+
+    Returns
+    -------
+    aug : Augmented
+        Stacked (leading axis k, :func:`stack_augmented`); ``unstable_poles`` empty.
+    unstable : list of ndarray
+        Each plant's poles with positive real part [rad/s].
+
+    Raises
+    ------
+    DesignError
+        For the first plant that :func:`augment` would refuse, with its message.
+    """
+    for plant in plants:
+        if plant.D.shape != (1, 1) or plant.B.shape[1] != 1 or plant.C.shape[0] != 1:
+            raise DesignError(f"expected a SISO plant, instead received D of shape {plant.D.shape}")
+        if abs(plant.D[0, 0]) > 0:
+            raise DesignError(
+                f"expected a strictly proper plant (D = 0), instead received D = {plant.D[0, 0]!r}"
+            )
+    n = plants[0].order
+    if any(p.order != n for p in plants):
         raise DesignError(
-            f"expected a strictly proper plant (D = 0), instead received D = {plant.D[0, 0]!r}"
+            "expected plants of one order in a stack, instead received orders "
+            f"{sorted({p.order for p in plants})}"
         )
-    A, B, C = plant.A, plant.B, plant.C
-    n = plant.order
-    if n == 0 or np.min(np.abs(np.linalg.eigvals(A))) < 1e-9 * max(1.0, np.abs(A).max()):
+    if n == 0:
+        raise DesignError("expected a plant without a pole at s = 0, instead received one")
+    k = len(plants)
+    A = np.stack([p.A for p in plants])
+    B = np.stack([p.B for p in plants])
+    C = np.stack([p.C for p in plants])
+    poles = np.linalg.eigvals(A)  # (k, n)
+    at_zero = np.min(np.abs(poles), axis=1) < 1e-9 * np.maximum(1.0, np.abs(A).max(axis=(1, 2)))
+    if np.any(at_zero):
         raise DesignError("expected a plant without a pole at s = 0, instead received one")
     AinvB = np.linalg.solve(A, B)
-    dc = float(-(C @ AinvB)[0, 0])
-    if dc == 0.0:
+    dc = -(C @ AinvB)[:, 0, 0]
+    if np.any(dc == 0.0):
         raise DesignError("expected a plant with non-zero static gain G(0), instead received 0")
     L_L = 1.0 / dc
-    Aa = np.zeros((n + 1, n + 1))
-    Aa[1:, 0] = B[:, 0]
-    Aa[1:, 1:] = A
-    Ba = np.zeros((n + 1, 1))
-    Ba[0, 0] = 1.0
-    Ca = np.hstack([np.zeros((1, 1)), C])
-    L = np.vstack([[[L_L]], -AinvB * L_L])
-    poles = np.linalg.eigvals(A)
-    aug = Augmented(Aa, Ba, Ca, L, dc, poles[poles.real > 0])
-    # The target must be 1/s exactly: check at a few points spread over the plant's poles.
-    scale = max(1.0, float(np.max(np.abs(poles))))
-    s = 1j * scale * np.array([1e-2, 1.0, 1e2])
-    target = StateSpace(Aa, L, Ca, np.zeros((1, 1))).evaluate(s) * s
-    if not np.allclose(target, 1.0, rtol=1e-6, atol=0):
+    Aa = np.zeros((k, n + 1, n + 1))
+    Aa[:, 1:, 0] = B[:, :, 0]
+    Aa[:, 1:, 1:] = A
+    Ba = np.zeros((k, n + 1, 1))
+    Ba[:, 0, 0] = 1.0
+    Ca = np.concatenate([np.zeros((k, 1, 1)), C], axis=2)
+    L = np.concatenate([L_L[:, None, None], -AinvB * L_L[:, None, None]], axis=1)
+    # The target must be 1/s exactly: check at a few points spread over each plant's poles.
+    scale = np.maximum(1.0, np.max(np.abs(poles), axis=1))
+    s = 1j * scale[:, None] * np.array([1e-2, 1.0, 1e2])  # (k, 3)
+    M = s[:, :, None, None] * np.eye(n + 1) - Aa[:, None]
+    phi = np.linalg.solve(M, np.broadcast_to(L[:, None].astype(complex), (k, 3, n + 1, 1)))
+    target = (Ca[:, None] @ phi)[..., 0, 0] * s
+    bad = ~np.all(np.isclose(target, 1.0, rtol=1e-6, atol=0), axis=1)
+    if np.any(bad):
         raise DesignError(
             "expected C_a (sI - A_a)^-1 L = 1/s for the augmented plant, instead received "
-            f"s C_a (sI - A_a)^-1 L = {target.tolist()!r}"
+            f"s C_a (sI - A_a)^-1 L = {target[int(np.argmax(bad))].tolist()!r}"
         )
-    return aug
+    unstable = [row[row.real > 0] for row in poles]
+    return Augmented(Aa, Ba, Ca, L, dc, np.zeros(0, complex)), unstable
 
 
 def kalman_gain(aug: Augmented, mu: FloatArray | float) -> FloatArray:

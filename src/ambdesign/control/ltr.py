@@ -60,15 +60,15 @@ from numpy.typing import NDArray
 
 from ambdesign.control.loop import (
     ISO_14839_ZONES,
-    balance_realisation,
-    freqresp,
+    balance_stack,
     iso_zone,
+    modal_response,
     tf_coefficients,
     tustin,
-    zpk,
+    zpk_of,
 )
 from ambdesign.control.lqg import (
-    augment,
+    augment_stack,
     compensator_matrices,
     kalman_gain,
     nominal_plant,
@@ -79,7 +79,7 @@ from ambdesign.control.lqg import (
 )
 from ambdesign.control.margins import Factor, Loop, margins
 from ambdesign.errors import DesignError
-from ambdesign.lti import StateSpace, feedback_negative
+from ambdesign.lti import StateSpace
 from ambdesign.model import Design
 
 # numpy dtype generics are not tracked precisely by mypy here; shapes and units are in the docs.
@@ -324,6 +324,8 @@ def ltr_design(
 ) -> LtrDesign:
     """Design the integrator-augmented LQG/LTR controller for one bandwidth.
 
+    The batch of one of :func:`ltr_designs` (one code path for ``check`` and a study).
+
     Parameters
     ----------
     plant : StateSpace
@@ -352,6 +354,54 @@ def ltr_design(
     ----------
     Yeh (2015) sec. 4.2; Athans (1986); physics notes sec. 5.
     """
+    return ltr_designs([plant], bandwidth=bandwidth, sample_rate=sample_rate, frequency=frequency,
+                       recovery=recovery, recovery_error=recovery_error, prewarp=prewarp,
+                       zone_limits=zone_limits)[0]
+
+
+def ltr_designs(
+    plants: Sequence[StateSpace],
+    *,
+    bandwidth: float,
+    sample_rate: float,
+    frequency: FloatArray,
+    recovery: float | None = None,
+    recovery_error: float = 0.1,
+    prewarp: bool = False,
+    zone_limits: tuple[float, float, float] = ISO_14839_ZONES,
+) -> list[LtrDesign]:
+    """:func:`ltr_design` of many plants of one order with the same settings, as one stack.
+
+    Every step runs along a leading axis of plants: the augmentation
+    (:func:`~ambdesign.control.lqg.augment_stack`), both Riccati equations by the
+    batched sign function, each member scaling and stopping its iteration as it
+    would alone (``solve_care(separate=True)``), the automatic recovery weight (one
+    regula-falsi iteration for every plant at once), the balanced controllers, the
+    closed loops' eigenvalues, the frequency responses (:func:`modal_response`) and
+    the margins (``margins(separate=True)``: each design its own grid and stopping).
+    Each step acts on each plant as on a batch of one (LAPACK runs per matrix, the
+    rest is elementwise), so design ``i`` is the design of ``plants[i]`` alone; only
+    the display forms (transfer-function coefficients, zeros and poles) and the
+    Tustin map are made per design. tests/test_ltr_batch.py checks it.
+
+    Parameters
+    ----------
+    plants : sequence of StateSpace
+        Coil current [A] -> position [m], strictly proper, all of the same order.
+    bandwidth, sample_rate, frequency, recovery, recovery_error, prewarp, zone_limits
+        As :func:`ltr_design`, shared by every plant.
+
+    Returns
+    -------
+    list of LtrDesign
+        One per plant, in order.
+
+    Raises
+    ------
+    DesignError
+        Invalid settings, or a plant that cannot be designed for (the first such
+        plant's reason: one failing plant fails the stack; the caller designs alone).
+    """
     if not (math.isfinite(bandwidth) and bandwidth > 0):
         raise DesignError(f"expected a positive, finite bandwidth [Hz], instead received {bandwidth!r}")
     if not (math.isfinite(sample_rate) and sample_rate > 0):
@@ -361,108 +411,126 @@ def ltr_design(
             f"expected a bandwidth below the Nyquist frequency {0.5 * sample_rate:g} Hz of the "
             f"{sample_rate:g} Hz sample rate, instead received {bandwidth!r} Hz"
         )
-    aug = augment(plant)
-    mu = 1.0 / (2 * math.pi * bandwidth) ** 2
-    H = kalman_gain(aug, np.array([mu]))
-    f_target = target_crossover(aug, H, frequency)
-    warnings: list[str] = []
-    zeros_p = np.roots(tf_coefficients(plant)[0])
-    nonminimum = bool(np.any(zeros_p.real > 0))
-    if nonminimum:
-        warnings.append(
-            "the plant is non-minimum phase (zeros "
-            + ", ".join(f"{z:.4g}" for z in zeros_p[zeros_p.real > 0])
-            + " rad/s): loop transfer recovery cannot succeed"
+    if recovery is not None and not (math.isfinite(recovery) and recovery > 0):
+        raise DesignError(
+            f"expected a positive, finite recovery weight q, instead received {recovery!r}"
         )
+    if not plants:
+        return []
+    k = len(plants)
+    aug, unstable = augment_stack(plants)
+    mu = 1.0 / (2 * math.pi * bandwidth) ** 2
+    H = kalman_gain(aug, np.full(k, mu))
+    f_target = target_crossover(aug, H, frequency)
     if recovery is None:
-        q_arr, err_arr = smallest_recovery(aug, H, f_target, recovery_error=recovery_error)
-        q = float(q_arr[0])
-        if err_arr[0] > recovery_error:
-            warnings.append(
-                f"recovery error {err_arr[0]:.3g} at crossover stays above {recovery_error:.3g} "
-                f"up to q = {q:.3g}"
-            )
+        q, reached = smallest_recovery(aug, H, f_target, recovery_error=recovery_error)
     else:
-        if not (math.isfinite(recovery) and recovery > 0):
-            raise DesignError(
-                f"expected a positive, finite recovery weight q, instead received {recovery!r}"
-            )
-        q = float(recovery)
-    Gc = regulator_gain(aug, np.array([q]))
-    err = float(recovery_errors(aug, Gc, H, f_target)[0])
+        q, reached = np.full(k, float(recovery)), np.full(k, math.nan)
+    Gc = regulator_gain(aug, q)
+    err = recovery_errors(aug, Gc, H, f_target)
     A_K, B_K, C_K = compensator_matrices(aug, Gc, H)
-    K = balance_realisation(StateSpace(A_K[0], B_K[0], C_K, np.zeros((1, 1))))
-    closed = feedback_negative(plant, K)
-    cl_poles, cl_vectors = np.linalg.eig(closed.A)
-    stable = bool(np.all(cl_poles.real < 0))
-    if not stable:
-        warnings.append("the nominal closed loop is unstable")
-    sep = np.concatenate([np.linalg.eigvals(aug.A - aug.B @ Gc[0]),
-                          np.linalg.eigvals(aug.A - H[0] @ aug.C)])
-    sep_error = float(np.max(np.min(np.abs(cl_poles[None, :] - sep[:, None]), axis=1)
-                             / np.maximum(np.abs(sep), 1.0)))
-    g_resp = freqresp(plant, frequency)
-    k_resp = freqresp(K, frequency)
-    loop = g_resp * k_resp
-    m = margins(Loop((Factor.from_matrices(plant.A, plant.B, plant.C, plant.D),
-                      Factor.from_matrices(K.A, K.B, K.C, K.D))), frequency).one()
-    target = freqresp(StateSpace(aug.A, H[0], aug.C, np.zeros((1, 1))), frequency)
-    p_sum = float(np.sum(aug.unstable_poles.real))
-    prewarp_hz = m["crossover"] if prewarp else None
+    Ak, Bk, Ck = balance_stack(A_K, B_K, C_K)
+    Ag = np.stack([p.A for p in plants])
+    Bg = np.stack([p.B for p in plants])
+    Cg = np.stack([p.C for p in plants])
+    n, m = Ag.shape[-1], Ak.shape[-1]
+    # the closed loop of u = -K y (lti.feedback_negative with D = 0): [[A, -B C_K], [B_K C, A_K]]
+    Acl = np.zeros((k, n + m, n + m))
+    Acl[:, :n, :n] = Ag
+    Acl[:, :n, n:] = -(Bg @ Ck)
+    Acl[:, n:, :n] = Bk @ Cg
+    Acl[:, n:, n:] = Ak
+    cl_poles, cl_vectors = np.linalg.eig(Acl)
+    stable = np.all(cl_poles.real < 0, axis=1)
+    sep = np.concatenate([np.linalg.eigvals(aug.A - aug.B @ Gc),
+                          np.linalg.eigvals(aug.A - H @ aug.C)], axis=1)
+    sep_error = np.max(np.min(np.abs(cl_poles[:, None, :] - sep[:, :, None]), axis=2)
+                       / np.maximum(np.abs(sep), 1.0), axis=1)
+    condition = np.linalg.cond(cl_vectors)
+    s = 2j * np.pi * np.asarray(frequency, dtype=float)
+    g_resp = modal_response(Ag, Bg, Cg, s)
+    k_resp = modal_response(Ak, Bk, Ck, s)
+    target = modal_response(aug.A, H, aug.C, s)
+    zero = np.zeros(k)
+    mg = margins(Loop((Factor.from_matrices(Ag, Bg, Cg, zero), Factor.from_matrices(Ak, Bk, Ck, zero))),
+                 frequency, separate=True)
     dt = 1.0 / sample_rate
-    discrete = tustin(
-        K, dt, prewarp_frequency=None if prewarp_hz is None else 2 * math.pi * prewarp_hz
-    )
-    num, den = tf_coefficients(K)
-    zeros_k, poles_k, gain_k = zpk(K)
-    peak = m["peak_sensitivity"]
-    return LtrDesign(
-        plant=plant,
-        controller=K,
-        discrete=discrete,
-        discretisation="tustin-prewarp" if prewarp else "tustin",
-        prewarp_frequency=prewarp_hz,
-        sample_rate=sample_rate,
-        bandwidth=bandwidth,
-        mu=mu,
-        recovery=q,
-        recovery_automatic=recovery is None,
-        recovery_error_limit=recovery_error,
-        recovery_error=err,
-        kalman_gain=H[0],
-        regulator_gain=Gc[0],
-        unstable_poles=aug.unstable_poles,
-        target_crossover=float(f_target[0]),
-        crossover_estimate=(2 * math.pi * bandwidth + 2 * p_sum) / (2 * math.pi),
-        crossover=m["crossover"],
-        gain_margin_upper=m["gain_margin_upper"],
-        gain_margin_lower=m["gain_margin_lower"],
-        phase_margin=m["phase_margin"],
-        peak_sensitivity=peak,
-        peak_sensitivity_frequency=m["peak_sensitivity_frequency"],
-        sensitivity_zone=iso_zone(peak, zone_limits),
-        sensitivity_zone_limits=zone_limits,
-        peak_complementary_sensitivity=m["peak_complementary_sensitivity"],
-        closed_loop_poles=cl_poles,
-        closed_loop_stable=stable,
-        delay_margin=m["delay_margin"],
-        gain_margin_upper_frequency=m["upper_frequency"],
-        gain_margin_lower_frequency=m["lower_frequency"],
-        separation_poles=sep,
-        separation_error=sep_error,
-        eigenvector_condition=float(np.linalg.cond(cl_vectors)),
-        controller_zeros=zeros_k,
-        controller_poles=poles_k,
-        controller_gain=gain_k,
-        controller_num=num,
-        controller_den=den,
-        nonminimum_phase=nonminimum,
-        frequency=frequency,
-        loop=loop,
-        target_loop=target,
-        controller_response=k_resp,
-        warnings=tuple(warnings),
-    )
+    out: list[LtrDesign] = []
+    for i, plant in enumerate(plants):
+        warnings: list[str] = []
+        zeros_p = np.roots(tf_coefficients(plant)[0])
+        nonminimum = bool(np.any(zeros_p.real > 0))
+        if nonminimum:
+            warnings.append(
+                "the plant is non-minimum phase (zeros "
+                + ", ".join(f"{z:.4g}" for z in zeros_p[zeros_p.real > 0])
+                + " rad/s): loop transfer recovery cannot succeed"
+            )
+        if recovery is None and reached[i] > recovery_error:
+            warnings.append(
+                f"recovery error {reached[i]:.3g} at crossover stays above {recovery_error:.3g} "
+                f"up to q = {q[i]:.3g}"
+            )
+        if not stable[i]:
+            warnings.append("the nominal closed loop is unstable")
+        K = StateSpace(Ak[i], Bk[i], Ck[i], np.zeros((1, 1)))
+        one = mg.one(i)
+        prewarp_hz = one["crossover"] if prewarp else None
+        discrete = tustin(
+            K, dt, prewarp_frequency=None if prewarp_hz is None else 2 * math.pi * prewarp_hz
+        )
+        num, den = tf_coefficients(K)
+        zeros_k, poles_k, gain_k = zpk_of(num, den)
+        peak = one["peak_sensitivity"]
+        p_sum = float(np.sum(unstable[i].real))
+        out.append(LtrDesign(
+            plant=plant,
+            controller=K,
+            discrete=discrete,
+            discretisation="tustin-prewarp" if prewarp else "tustin",
+            prewarp_frequency=prewarp_hz,
+            sample_rate=sample_rate,
+            bandwidth=bandwidth,
+            mu=mu,
+            recovery=float(q[i]),
+            recovery_automatic=recovery is None,
+            recovery_error_limit=recovery_error,
+            recovery_error=float(err[i]),
+            kalman_gain=H[i],
+            regulator_gain=Gc[i],
+            unstable_poles=unstable[i],
+            target_crossover=float(f_target[i]),
+            crossover_estimate=(2 * math.pi * bandwidth + 2 * p_sum) / (2 * math.pi),
+            crossover=one["crossover"],
+            gain_margin_upper=one["gain_margin_upper"],
+            gain_margin_lower=one["gain_margin_lower"],
+            phase_margin=one["phase_margin"],
+            peak_sensitivity=peak,
+            peak_sensitivity_frequency=one["peak_sensitivity_frequency"],
+            sensitivity_zone=iso_zone(peak, zone_limits),
+            sensitivity_zone_limits=zone_limits,
+            peak_complementary_sensitivity=one["peak_complementary_sensitivity"],
+            closed_loop_poles=cl_poles[i],
+            closed_loop_stable=bool(stable[i]),
+            delay_margin=one["delay_margin"],
+            gain_margin_upper_frequency=one["upper_frequency"],
+            gain_margin_lower_frequency=one["lower_frequency"],
+            separation_poles=sep[i],
+            separation_error=float(sep_error[i]),
+            eigenvector_condition=float(condition[i]),
+            controller_zeros=zeros_k,
+            controller_poles=poles_k,
+            controller_gain=gain_k,
+            controller_num=num,
+            controller_den=den,
+            nonminimum_phase=nonminimum,
+            frequency=frequency,
+            loop=g_resp[i] * k_resp[i],
+            target_loop=target[i],
+            controller_response=k_resp[i],
+            warnings=tuple(warnings),
+        ))
+    return out
 
 
 def analyse(design: Design, results: Any) -> Any:
@@ -475,39 +543,50 @@ def analyse(design: Design, results: Any) -> Any:
 
 
 def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Any]:
-    """Batch entry point ``controller``: one LQG/LTR design per distinct set of inputs.
+    """Batch entry point ``controller``: the LQG/LTR designs of a batch, distinct plants as stacks.
 
-    The design is a function of the nominal plant, the controller settings
-    and the frequency grid alone (the arguments of :func:`ltr_design`), so the
-    variants of a study that share them share one design: an identified plant
-    (the fan's eq. 10) does not change with the rotor's mass or the magnets'
-    tolerances. Variants with different plants are designed one by one.
+    The design is a function of the nominal plant, the controller settings and the
+    frequency grid alone (the arguments of :func:`ltr_design`), so the variants of
+    a study that share them bit for bit share one design: an identified plant (the
+    fan's eq. 10) does not change with the rotor's mass or the magnets' tolerances.
+    The distinct plants (a physics plant changes with the mass, k_i and the gap) are
+    designed together by :func:`ltr_designs`, one stack per setting, grid and plant
+    order; each design equals its design alone.
     """
     from ambdesign.control.sharing import BatchKeys
 
     keys = BatchKeys()
-    out: list[Any] = []
-    done: dict[Any, LtrDesign] = {}
-    for design, res in zip(designs, results, strict=True):
+    out: list[Any] = [None] * len(designs)
+    members: dict[Any, list[int]] = {}  # exact inputs -> the variants reading them
+    inputs: dict[Any, tuple[StateSpace, Any, FloatArray]] = {}
+    for i, (design, res) in enumerate(zip(designs, results, strict=True)):
         c = design.controller
         if c.type != "ltr":  # a given controller: nothing to design
             from ambdesign.control import given
 
-            out.append(given.analyse(design, res))
+            out[i] = given.analyse(design, res)
             continue
-        inputs = (nominal_plant(design, res), c, keys.frequencies(design))
-        key = keys.key(inputs)  # bit-identical plant (matrices, sample time), settings, grid
-        shared = done.get(key)
-        if shared is None:
-            shared = done[key] = ltr_design(
-                inputs[0],
-                bandwidth=c.bandwidth,
-                sample_rate=c.sample_rate,
-                frequency=inputs[2],
-                recovery=c.recovery,
-                recovery_error=c.recovery_error,
-                prewarp=c.prewarp,
-                zone_limits=c.sensitivity_zones,
-            )
-        out.append(shared)
+        x = (nominal_plant(design, res), c, keys.frequencies(design))
+        key = keys.key(x)  # bit-identical plant (matrices, sample time), settings, grid
+        if key not in members:
+            members[key], inputs[key] = [], x
+        members[key].append(i)
+    stacks: dict[Any, list[Any]] = {}
+    for key, (plant, c, grid) in inputs.items():
+        stacks.setdefault((keys.key(c), keys.key(grid), plant.order), []).append(key)
+    for group in stacks.values():
+        _, c, grid = inputs[group[0]]
+        made = ltr_designs(
+            [inputs[key][0] for key in group],
+            bandwidth=c.bandwidth,
+            sample_rate=c.sample_rate,
+            frequency=grid,
+            recovery=c.recovery,
+            recovery_error=c.recovery_error,
+            prewarp=c.prewarp,
+            zone_limits=c.sensitivity_zones,
+        )
+        for key, one in zip(group, made, strict=True):
+            for i in members[key]:
+                out[i] = one
     return out

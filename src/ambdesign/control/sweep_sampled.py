@@ -89,7 +89,7 @@ def sampled_gates(A_K: FloatArray, B_K: FloatArray, C_K: FloatArray, settings: S
                   grid: FloatArray) -> SampledGates:
     """Tustin-discretise ``k`` controllers and judge their sampled loops at once."""
     from ambdesign.control import sampled_loop as sl
-    from ambdesign.control.digital import balance_stack
+    from ambdesign.control.loop import balance_stack
     from ambdesign.control.margins import Factor, Loop, margins
 
     A, B, C = balance_stack(A_K, B_K, C_K)
