@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 if TYPE_CHECKING:
-    from ambdesign.control.robust import ModellingError
+    from ambdesign.control.uncertainty import ModellingError
 
 FloatArray = NDArray[Any]
 ComplexArray = NDArray[Any]

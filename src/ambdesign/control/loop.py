@@ -18,6 +18,7 @@ References
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -138,14 +139,33 @@ def freqresp(system: StateSpace, frequency: FloatArray) -> ComplexArray:
     """SISO continuous frequency response by :func:`modal_response` (``O(n f)``).
 
     Equals ``system.freqresp`` (batched solves, ``O(n^3 f)``) to rounding; used on
-    the start-up path of ``ambdesign check``.
+    the start-up path of ``ambdesign check``. The batch of one of :func:`freqresp_stack`.
+    """
+    out: ComplexArray = freqresp_stack([system], frequency)[0]
+    return out
+
+
+def freqresp_stack(systems: Sequence[StateSpace], frequency: FloatArray) -> ComplexArray:
+    """:func:`freqresp` of many SISO continuous systems, those of one order as one stack.
+
+    Returns
+    -------
+    ndarray, shape (k, f)
+        Row ``i``: the response of ``systems[i]`` at ``frequency`` [Hz], as alone.
     """
     s = 2j * np.pi * np.asarray(frequency, dtype=float)
-    if system.order == 0:
-        return np.full(s.shape, system.D[0, 0], dtype=complex)
-    out: ComplexArray = (
-        modal_response(system.A[None], system.B[None, :, :1], system.C[:1], s)[0] + system.D[0, 0]
-    )
+    out = np.empty((len(systems), s.size), dtype=complex)
+    orders: dict[int, list[int]] = {}
+    for i, system in enumerate(systems):
+        orders.setdefault(system.order, []).append(i)
+    for n, idx in orders.items():
+        D = np.array([systems[i].D[0, 0] for i in idx], dtype=float)[:, None]
+        if n == 0:
+            out[idx] = np.broadcast_to(D, (len(idx), s.size))
+            continue
+        out[idx] = modal_response(np.stack([systems[i].A for i in idx]),
+                                  np.stack([systems[i].B[:, :1] for i in idx]),
+                                  np.stack([systems[i].C[:1] for i in idx]), s) + D
     return out
 
 

@@ -32,190 +32,44 @@ from ambdesign.control import loop, lqg, ltr
 from ambdesign.control.evidence import Evidence, evidence, loop_band
 from ambdesign.control.sharing import BatchKeys, representatives
 from ambdesign.control.sweep_sampled import SampledGates, SampledSettings, sampled_gates
-from ambdesign.errors import DataError, DesignError
+from ambdesign.control.uncertainty import (
+    ModellingError,
+    error_from_measured,
+    error_from_modes,
+    errors_from_measured,
+    errors_from_modes,
+    mode_response,
+    modelling_error,
+    modelling_errors,
+    modes_state_space,
+    true_plant,
+)
+from ambdesign.errors import DesignError
 from ambdesign.lti import StateSpace
-from ambdesign.model import Design, StructuralMode
+from ambdesign.model import Design
 
 __all__ = [
     "Evidence",
+    "ModellingError",
     "SampledGates",
     "SampledSettings",
+    "error_from_measured",
+    "error_from_modes",
+    "errors_from_measured",
+    "errors_from_modes",
     "evidence",
     "loop_band",
+    "mode_response",
+    "modelling_error",
+    "modelling_errors",
+    "modes_state_space",
     "sampled_gates",
+    "true_plant",
 ]
 
 # numpy dtype generics are not tracked precisely by mypy here; shapes and units are in the docs.
 FloatArray = NDArray[Any]
 ComplexArray = NDArray[Any]
-ErrorSource = Literal["measured", "structural_modes"]
-
-
-# --------------------------------------------------------------------------- modelling error
-
-
-def mode_response(modes: tuple[StructuralMode, ...], frequency: FloatArray) -> ComplexArray:
-    """Sum of structural-mode responses ``g w^2 / (s^2 + 2 zeta w s + w^2)`` [m/A].
-
-    Parameters
-    ----------
-    modes : tuple of StructuralMode
-    frequency : ndarray, shape (f,)
-        [Hz].
-
-    Returns
-    -------
-    ndarray, shape (f,)
-    """
-    s = 2j * np.pi * np.asarray(frequency, dtype=float)
-    out = np.zeros(s.shape, dtype=complex)
-    for m in modes:
-        w = 2 * math.pi * m.frequency
-        out += m.gain * w**2 / (s**2 + 2 * m.damping_ratio * w * s + w**2)
-    return out
-
-
-def modes_state_space(modes: tuple[StructuralMode, ...]) -> StateSpace:
-    """State-space sum of structural modes (modal coordinates, one pair per mode)."""
-    n = 2 * len(modes)
-    A = np.zeros((n, n))
-    B = np.zeros((n, 1))
-    C = np.zeros((1, n))
-    for i, m in enumerate(modes):
-        w = 2 * math.pi * m.frequency
-        A[2 * i, 2 * i + 1] = w
-        A[2 * i + 1, 2 * i] = -w
-        A[2 * i + 1, 2 * i + 1] = -2 * m.damping_ratio * w
-        B[2 * i + 1, 0] = w
-        C[0, 2 * i] = m.gain
-    return StateSpace(A, B, C, np.zeros((1, 1)))
-
-
-def true_plant(nominal: StateSpace, modes: tuple[StructuralMode, ...]) -> StateSpace:
-    """Nominal plant plus structural modes in parallel (the "true" plant of a study)."""
-    M = modes_state_space(modes)
-    n, k = nominal.order, M.order
-    A = np.block([[nominal.A, np.zeros((n, k))], [np.zeros((k, n)), M.A]])
-    return StateSpace(A, np.vstack([nominal.B, M.B]), np.hstack([nominal.C, M.C]), nominal.D + M.D)
-
-
-@dataclass(frozen=True, eq=False)
-class ModellingError:
-    """Additive modelling error ``dG = G_true - G_nominal`` on a frequency grid.
-
-    Attributes
-    ----------
-    source : {"measured", "structural_modes"}
-    frequency : ndarray, shape (f,)
-        [Hz].
-    nominal : ndarray, shape (f,)
-        ``G_nominal(j w)`` [m/A].
-    true : ndarray, shape (f,)
-        Measured response, or nominal plus modes [m/A].
-    error : ndarray, shape (f,)
-        ``dG`` [m/A].
-    sign_flipped : bool
-        The measured data had the opposite sign convention (compared as ``-G_measured``).
-    warnings : tuple of str
-    """
-
-    source: ErrorSource
-    frequency: FloatArray = field(repr=False)
-    nominal: ComplexArray = field(repr=False)
-    true: ComplexArray = field(repr=False)
-    error: ComplexArray = field(repr=False)
-    sign_flipped: bool = False
-    warnings: tuple[str, ...] = ()
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary."""
-        mag = np.abs(self.error)
-        i = int(np.argmax(mag))
-        return {
-            "source": self.source,
-            "points": int(self.frequency.size),
-            "peak_error": float(mag[i]),
-            "peak_error_frequency": float(self.frequency[i]),
-            "sign_flipped": self.sign_flipped,
-            "warnings": list(self.warnings),
-        }
-
-
-def error_from_measured(
-    nominal: StateSpace, frequency: FloatArray, measured: ComplexArray
-) -> ModellingError:
-    """``dG = G_measured - G_nominal`` at the measured frequencies.
-
-    The sign convention of an identified model is easily lost (the paper's
-    eq. 10); when the measured response is opposite in sign to the nominal
-    at the lowest decade of the data it is compared as ``-G_measured`` and
-    a warning says so.
-
-    Parameters
-    ----------
-    nominal : StateSpace
-    frequency : ndarray, shape (f,)
-        [Hz].
-    measured : ndarray, shape (f,)
-        [m/A].
-
-    Returns
-    -------
-    ModellingError
-    """
-    f = np.asarray(frequency, dtype=float)
-    g = loop.freqresp(nominal, f)
-    low = f <= f[0] * 10
-    agreement = np.real(np.sum(measured[low] * np.conj(g[low])))
-    warnings: list[str] = []
-    flipped = bool(agreement < 0)
-    true = -measured if flipped else measured
-    if flipped:
-        warnings.append(
-            "the measured response has the opposite sign to the nominal plant at low frequency: "
-            "compared as -G_measured"
-        )
-    rel = np.abs(true[low] - g[low]) / np.abs(g[low])
-    if np.median(rel) > 0.5:
-        raise DataError(
-            "expected the measured response to follow the nominal plant at its lowest decade "
-            f"(relative error < 0.5), instead received a median relative error of {np.median(rel):.3g}"
-        )
-    return ModellingError("measured", f, g, true, true - g, flipped, tuple(warnings))
-
-
-def error_from_modes(
-    nominal: StateSpace, modes: tuple[StructuralMode, ...], frequency: FloatArray
-) -> ModellingError:
-    """``dG`` = the structural modes, on ``frequency`` plus each mode's resonance.
-
-    The natural frequencies and their half-power points are added to the
-    grid so that lightly damped peaks are never stepped over.
-    """
-    extra = [m.frequency * (1 + k * m.damping_ratio) for m in modes for k in (-1.0, 0.0, 1.0)]
-    f = np.unique(np.concatenate([np.asarray(frequency, dtype=float), np.asarray(extra, float)]))
-    g = loop.freqresp(nominal, f)
-    dg = mode_response(modes, f)
-    return ModellingError("structural_modes", f, g, g + dg, dg)
-
-
-def modelling_error(
-    design: Design, nominal: StateSpace, measured: Any | None
-) -> ModellingError | None:
-    """The design's modelling error: measured data first, else the spec's structural modes.
-
-    Parameters
-    ----------
-    design : Design
-    nominal : StateSpace
-    measured : MeasuredFrf or None
-        From the analysis ``frf``.
-    """
-    if measured is not None and measured.available:
-        return error_from_measured(nominal, measured.frequency, measured.response)
-    if design.plant.structural_modes:
-        return error_from_modes(nominal, design.plant.structural_modes, lqg.design_frequencies(design))
-    return None
 
 
 # --------------------------------------------------------------------------- batched designs
@@ -353,24 +207,10 @@ def evaluate_bandwidths(
         aug, b, grid=grid, recovery=recovery, recovery_error=recovery_error
     )
     k = b.size
-    # Closed-loop A of u = -K y for every design: [[A, -B C_K], [B_K C, A_K]].
-    n, m = plant.order, A_K.shape[-1]
-    Acl = np.zeros((k, n + m, n + m))
-    Acl[:, :n, :n] = plant.A
-    Acl[:, :n, n:] = -plant.B @ C_K
-    Acl[:, n:, :n] = B_K @ plant.C
-    Acl[:, n:, n:] = A_K
-    stable = np.max(np.linalg.eigvals(Acl).real, axis=1) < 0
-    s = 2j * np.pi * error.frequency
-    K = loop.modal_response(A_K, B_K, C_K, s)  # (k, f)
-    G = error.nominal[None, :]
-    ks = np.abs(K / (1.0 + G * K))
-    inverse_ks = 1.0 / ks
     dg = np.abs(error.error)
-    with np.errstate(divide="ignore"):
-        r = inverse_ks / (safety_factor * dg[None, :])
-    i = np.argmin(r, axis=1)
-    ratio = r[np.arange(k), i]
+    stable, ratio, i, inverse_ks = _small_gain((plant.A, plant.B, plant.C), (A_K, B_K, C_K),
+                                               error.frequency, error.nominal[None, :], dg[None, :],
+                                               safety_factor=safety_factor)
     passed = stable & (ratio > 1.0)
     gates = None
     if sampled is not None:
@@ -393,6 +233,97 @@ def evaluate_bandwidths(
         method="step" if k > 1 else "single",
         sampled=gates,
     )
+
+
+def _small_gain(plant: tuple[FloatArray, ...], controller: tuple[FloatArray, ...], frequency: FloatArray,
+                nominal: ComplexArray, error_magnitude: FloatArray, *,
+                safety_factor: float) -> tuple[NDArray[np.bool_], FloatArray, NDArray[np.intp], FloatArray]:
+    """Nominal stability and the small-gain ratio (eq. 11) of k controllers on their plants.
+
+    Parameters
+    ----------
+    plant : (A, B, C)
+        Shapes (n, n), (n, 1), (1, n) shared, or (k, n, n), (k, n, 1), (k, 1, n).
+    controller : (A_K, B_K, C_K)
+        Shapes (k, m, m), (k, m, 1), (1, m) (:func:`lqg.compensator_matrices`).
+    frequency : ndarray, shape (f,)
+        [Hz].
+    nominal, error_magnitude : ndarray, shape (1 or k, f)
+        ``G(j w)`` [m/A] and ``|dG|`` [m/A].
+
+    Returns
+    -------
+    stable, ratio, worst, inverse_ks : shapes (k,), (k,), (k,) indices into ``frequency``, (k, f)
+    """
+    A, B, C = plant
+    A_K, B_K, C_K = controller
+    k = A_K.shape[0]
+    # Closed-loop A of u = -K y for every design: [[A, -B C_K], [B_K C, A_K]].
+    n, m = A.shape[-1], A_K.shape[-1]
+    Acl = np.zeros((k, n + m, n + m))
+    Acl[:, :n, :n] = A
+    Acl[:, :n, n:] = -B @ C_K
+    Acl[:, n:, :n] = B_K @ C
+    Acl[:, n:, n:] = A_K
+    stable = np.max(np.linalg.eigvals(Acl).real, axis=1) < 0
+    s = 2j * np.pi * frequency
+    K = loop.modal_response(A_K, B_K, C_K, s)  # (k, f)
+    ks = np.abs(K / (1.0 + nominal * K))
+    inverse_ks = 1.0 / ks
+    with np.errstate(divide="ignore"):
+        r = inverse_ks / (safety_factor * error_magnitude)
+    i = np.argmin(r, axis=1)
+    return stable, r[np.arange(k), i], i, inverse_ks
+
+
+def evaluate_designs(
+    plants: Sequence[StateSpace],
+    errors: Sequence[ModellingError],
+    bandwidth: float,
+    recovery: FloatArray,
+    *,
+    safety_factor: float = 1.0,
+) -> list[Sweep]:
+    """The small-gain test of one LQG/LTR design per plant, all plants as one stack.
+
+    Plant ``i`` is designed at ``bandwidth`` with its recovery weight ``recovery[i]``
+    (the q of its ``controller`` analysis) and tested against ``errors[i]``; the
+    Riccati solutions are each member's own (``solve_care(separate=True)``), so each
+    result is the test of that plant alone (:func:`evaluate_bandwidths` of its one
+    bandwidth). The plants must share an order and the errors one frequency grid.
+
+    Returns
+    -------
+    list of Sweep
+        One single-row sweep per plant.
+    """
+    if safety_factor < 1:
+        raise DesignError(f"expected a safety factor >= 1, instead received {safety_factor!r}")
+    f = errors[0].frequency
+    if any(not np.array_equal(e.frequency, f) for e in errors):
+        raise DesignError("expected modelling errors on one frequency grid for a stack of designs")
+    aug, _ = lqg.augment_stack(plants)
+    k = len(plants)
+    b = np.full(k, float(bandwidth))
+    q = np.asarray(recovery, dtype=float).reshape(k)
+    H = lqg.kalman_gain(aug, 1.0 / (2 * np.pi * b) ** 2)
+    Gc = lqg.regulator_gain(aug, q)
+    A_K, B_K, C_K = lqg.compensator_matrices(aug, Gc, H)
+    dg = np.abs(np.stack([e.error for e in errors]))
+    stable, ratio, i, inverse_ks = _small_gain(
+        (np.stack([p.A for p in plants]), np.stack([p.B for p in plants]), np.stack([p.C for p in plants])),
+        (A_K, B_K, C_K), f, np.stack([e.nominal for e in errors]), dg, safety_factor=safety_factor)
+    passed = stable & (ratio > 1.0)
+    out = []
+    for j in range(k):
+        one = slice(j, j + 1)
+        out.append(Sweep(
+            bandwidths=b[one], recovery=q[one], stable=stable[one], ratio=ratio[one],
+            worst_frequency=f[i[one]], passed=passed[one], safety_factor=safety_factor, frequency=f,
+            error_magnitude=dg[j], inverse_ks=inverse_ks[one],
+            largest_passing=largest_of_run(b[one], passed[one]), method="single",
+        ))
+    return out
 
 
 def bisect_bandwidth(
@@ -586,43 +517,58 @@ def _inputs(design: Design, results: Any, keys: BatchKeys) -> tuple[Any, ...]:
 
 
 def analyse_batch(designs: Sequence[Design], results: Sequence[Any]) -> list[Robustness]:
-    """Batch entry point ``robust``: one small-gain test per distinct set of inputs.
+    """Batch entry point ``robust``: one small-gain test per distinct set of inputs, stacked.
 
     The test reads the chosen controller (its plant, loop, q or given controller), the
     measured response or structural modes, the controller settings and the analysis grid
     (:func:`_inputs`); variants whose inputs are bit-identical (a tolerance study of an
-    identified plant: all of them) share one result. Distinct tests run one by one:
-    :func:`evaluate_bandwidths` batches over bandwidths of one plant, and distinct
-    variants differ in their plant or modelling error.
+    identified plant: all of them) share one result. The distinct LQG/LTR tests that
+    share their settings, data and plant order (a study of a physics plant: one plant per
+    variant) are one stack (:func:`evaluate_designs`, each plant's test as alone); a
+    given controller is tested on its own.
     """
     keys = BatchKeys()  # designs and results keep the keyed objects alive
     inputs = [_inputs(d, r, keys) for d, r in zip(designs, results, strict=True)]
     rep, distinct = representatives([keys.key(x) for x in inputs])
-    done = {i: _analyse_one(designs[i], results[i]) for i in distinct}
+    done: dict[int, Robustness] = {}
+    stacks: dict[Any, list[int]] = {}
+    for i in distinct:
+        if designs[i].controller.type != "ltr":
+            done[i] = _analyse_one(designs[i], results[i])
+            continue
+        c, plant, _, _, _, *data = inputs[i]  # the same inputs but the variant's own plant and design
+        stacks.setdefault(keys.key((c, plant.order, *data)), []).append(i)
+    for idx in stacks.values():
+        made = _analyse_ltr([designs[i] for i in idx], [results[i] for i in idx])
+        done.update(zip(idx, made, strict=True))
     return [done[r] for r in rep]
 
 
 def _analyse_one(design: Design, results: Any) -> Robustness:
     """The small-gain test of one design (:func:`analyse`)."""
     c = design.controller
+    if c.type == "ltr":
+        return _analyse_ltr([design], [results])[0]
     chosen = results["controller"]
     error = modelling_error(design, chosen.plant, results["frf"])
     if error is None:
         return Robustness(None, None, c.bandwidth, c.safety_factor)
     ev = evidence(error, loop_band(chosen.frequency, chosen.loop))
-    if c.type != "ltr":
-        test = evaluate_controller(chosen.plant, error, chosen.controller,
-                                   safety_factor=c.safety_factor)
-        return Robustness(error, test, math.nan, c.safety_factor, ev)
-    test = evaluate_bandwidths(
-        chosen.plant,
-        error,
-        np.array([c.bandwidth]),
-        grid=lqg.design_frequencies(design),
-        recovery=chosen.recovery,
-        safety_factor=c.safety_factor,
-    )
-    return Robustness(error, test, c.bandwidth, c.safety_factor, ev)
+    test = evaluate_controller(chosen.plant, error, chosen.controller, safety_factor=c.safety_factor)
+    return Robustness(error, test, math.nan, c.safety_factor, ev)
+
+
+def _analyse_ltr(designs: Sequence[Design], results: Sequence[Any]) -> list[Robustness]:
+    """The small-gain tests of LQG/LTR designs sharing settings, data and plant order (one stack)."""
+    c = designs[0].controller
+    chosen = [r["controller"] for r in results]
+    errors = modelling_errors(designs[0], [x.plant for x in chosen], results[0]["frf"])
+    if errors is None:
+        return [Robustness(None, None, c.bandwidth, c.safety_factor) for _ in designs]
+    tests = evaluate_designs([x.plant for x in chosen], errors, c.bandwidth,
+                             np.array([x.recovery for x in chosen]), safety_factor=c.safety_factor)
+    return [Robustness(e, t, c.bandwidth, c.safety_factor, evidence(e, loop_band(x.frequency, x.loop)))
+            for e, t, x in zip(errors, tests, chosen, strict=True)]
 
 
 def evaluate_controller(plant: StateSpace, error: ModellingError, K: StateSpace, *,
