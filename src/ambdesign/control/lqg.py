@@ -224,7 +224,8 @@ def kalman_gain(aug: Augmented, mu: FloatArray | float) -> FloatArray:
     return H[0] if mu_a.ndim == 0 else H
 
 
-def regulator_gain(aug: Augmented, q: FloatArray | float) -> FloatArray:
+def regulator_gain(aug: Augmented, q: FloatArray | float, *,
+                   groups: NDArray[np.intp] | None = None) -> FloatArray:
     """LQR gains ``G_c = B_a' P`` for ``Q = q C_a' C_a``, ``R = 1``.
 
     Parameters
@@ -232,6 +233,9 @@ def regulator_gain(aug: Augmented, q: FloatArray | float) -> FloatArray:
     aug : Augmented
     q : float or ndarray, shape (k,)
         Recovery weights.
+    groups : ndarray of int, shape (k,), optional
+        For a stack of plants: which solutions iterate together (``solve_care(groups=)``);
+        by default each alone.
 
     Returns
     -------
@@ -242,7 +246,8 @@ def regulator_gain(aug: Augmented, q: FloatArray | float) -> FloatArray:
     A = np.broadcast_to(aug.A, (k.size, *aug.A.shape[-2:]))
     B = np.broadcast_to(aug.B, (k.size, *aug.B.shape[-2:]))
     Q = k.reshape(-1, 1, 1) * (_t(aug.C) @ aug.C)
-    P = solve_care(A, B, Q, np.ones((1, 1)), separate=aug.stacked)
+    P = solve_care(A, B, Q, np.ones((1, 1)), separate=aug.stacked,
+                   groups=groups if aug.stacked else None)
     Gc = _t(aug.B) @ P
     return Gc[0] if q_a.ndim == 0 else Gc
 
@@ -406,7 +411,8 @@ def smallest_recovery(
 
     def h(x: FloatArray, idx: NDArray[np.intp]) -> FloatArray:
         sub = aug.take(idx)
-        err = recovery_errors(sub, regulator_gain(sub, 10.0**x), H[idx], crossover[idx])
+        # a design's points iterate together, as its plant's stack alone does
+        err = recovery_errors(sub, regulator_gain(sub, 10.0**x, groups=idx), H[idx], crossover[idx])
         out: FloatArray = np.log(err) - target
         return out
 

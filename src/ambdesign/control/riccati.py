@@ -96,24 +96,34 @@ def _sign(Z: FloatArray, two_n: int, tol: float) -> FloatArray:
     return Z
 
 
-def _sign_separately(Z: FloatArray, two_n: int, tol: float) -> FloatArray:
-    """:func:`_sign` of each member of a stack (k, 2n, 2n) as if alone: its own scaling and stop."""
+def _sign_grouped(Z: FloatArray, two_n: int, tol: float, groups: NDArray[np.intp]) -> FloatArray:
+    """:func:`_sign` of each group of a stack (k, 2n, 2n) as if that group were alone.
+
+    ``groups[i]`` names member i's group: a group scales (or not) and stops together, as
+    :func:`_sign` does with its whole stack, so its solutions do not depend on the other
+    groups; one group per member is each member alone.
+    """
     Z = Z.copy()
-    live = np.arange(Z.shape[0])
-    scaled = np.ones(Z.shape[0], bool)
+    k = Z.shape[0]
+    count = int(groups.max()) + 1 if k else 0
+    live = np.arange(k)
+    scaled = np.ones(k, bool)
+    step = np.zeros(k)
     for _ in range(100):
-        step = np.empty(live.size)
         for flag in (True, False):
-            sel = np.flatnonzero(scaled[live] == flag)
-            if sel.size == 0:
+            idx = live[scaled[live] == flag]
+            if idx.size == 0:
                 continue
-            idx = live[sel]
             Z_next = _sign_step(Z[idx], two_n, flag)
-            step[sel] = (np.linalg.norm(Z_next - Z[idx], axis=(-2, -1))
+            step[idx] = (np.linalg.norm(Z_next - Z[idx], axis=(-2, -1))
                          / np.linalg.norm(Z_next, axis=(-2, -1)))
             Z[idx] = Z_next
-        scaled[live] = step > 1e-2
-        live = live[~(step < tol)]
+        worst = np.zeros(count)
+        np.maximum.at(worst, groups[live], step[live])
+        g = worst[groups[live]]
+        # near convergence the scaling factor is 1 to rounding: plain Newton steps (Byers 1987)
+        scaled[live] = g > 1e-2
+        live = live[~(g < tol)]
         if live.size == 0:
             break
     return Z
@@ -121,7 +131,7 @@ def _sign_separately(Z: FloatArray, two_n: int, tol: float) -> FloatArray:
 
 def solve_care(
     A: FloatArray, B: FloatArray, Q: FloatArray, R: FloatArray, *, tol: float = 1e-13,
-    separate: bool = False,
+    separate: bool = False, groups: NDArray[np.intp] | None = None,
 ) -> FloatArray:
     """Stabilising solution of the continuous algebraic Riccati equation.
 
@@ -141,6 +151,9 @@ def solve_care(
         For a stack (k, n, n): each member scales and stops its iteration as it
         would alone, so that its solution does not depend on the others (a batch
         of different plants). By default the stack stops together (a sweep).
+    groups : ndarray of int, shape (k,), optional
+        For a stack (k, n, n): the members of each group scale and stop together, as that
+        group alone with the default (``separate`` is one group per member).
 
     Returns
     -------
@@ -173,7 +186,11 @@ def solve_care(
     d = balance_matrices(ham)
     Z = ham / d[..., :, None] * d[..., None, :]
     two_n = 2 * n
-    Z = _sign_separately(Z, two_n, tol) if separate and Z.ndim == 3 else _sign(Z, two_n, tol)
+    if Z.ndim == 3 and (separate or groups is not None):
+        g = np.arange(Z.shape[0]) if groups is None else np.asarray(groups, dtype=np.intp)
+        Z = _sign_grouped(Z, two_n, tol, g)
+    else:
+        Z = _sign(Z, two_n, tol)
     eye = np.eye(n)
     M = np.concatenate([Z[..., :n, n:], Z[..., n:, n:] + eye], axis=-2)
     rhs = -np.concatenate([Z[..., :n, :n] + eye, Z[..., n:, :n]], axis=-2)
