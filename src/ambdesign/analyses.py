@@ -24,6 +24,7 @@ to keep in step with the gates.
 from __future__ import annotations
 
 import importlib
+import weakref
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from typing import Any, Protocol
 
@@ -133,10 +134,16 @@ def resolve(name: str) -> Callable[[Design, Results], Any]:
 
 
 class _Group:
-    """Linked results of a chunk of variants (:func:`batch_group`)."""
+    """Linked results of a chunk of variants (:func:`batch_group`).
+
+    The group holds its members by weak reference (each member holds the group): no
+    reference cycle, so a chunk's results, tens of megabytes of responses and run-ups,
+    are freed as soon as the caller drops them, not at the next cyclic collection
+    (which let a 10,000-sample study keep three or four chunks alive: 580 MB).
+    """
 
     def __init__(self, members: Sequence[Results]) -> None:
-        self.members = list(members)
+        self.members = [weakref.ref(r) for r in members]
         #: batched analyses whose batch call raised: computed per member from then on
         self.failed: set[str] = set()
 
@@ -149,7 +156,8 @@ class _Group:
         """
         from ambdesign.errors import CALCULATION
 
-        todo = [r for r in self.members if name not in r._done and name not in r._running]
+        alive = (ref() for ref in self.members)
+        todo = [r for r in alive if r is not None and name not in r._done and name not in r._running]
         if not todo:
             return
         try:
