@@ -6,6 +6,7 @@ import dataclasses
 import os
 import shutil
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -43,8 +44,23 @@ def pytest_configure(config: pytest.Config) -> None:
     _SAVED_ENV["AMBDESIGN_NO_CACHE"] = os.environ.pop("AMBDESIGN_NO_CACHE", None)
 
 
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """Start ruff and mypy in the background when tests/test_tooling.py is collected (tooling_runs)."""
+    wanted = {item.name.removeprefix("test_").removesuffix("_clean") for item in session.items
+              if item.path.name == "test_tooling.py"}
+    if wanted:
+        import tooling_runs
+
+        for name in sorted(wanted & set(tooling_runs.COMMANDS)):
+            tooling_runs.start(name)
+
+
 def pytest_unconfigure(config: pytest.Config) -> None:
-    """Give the environment back and remove the session's home folder."""
+    """Give the environment back and remove the session's home folder; end unread tool runs."""
+    import sys
+
+    if "tooling_runs" in sys.modules:
+        sys.modules["tooling_runs"].stop_all()
     for key, value in _SAVED_ENV.items():
         if value is None:
             os.environ.pop(key, None)
@@ -62,6 +78,21 @@ def _fresh_unit_cache(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pyt
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path_factory.mktemp("cache")))
     monkeypatch.setattr(units, "_CACHE", None)
     monkeypatch.setattr(units, "_CACHE_DIRTY", False)
+
+
+@pytest.fixture(autouse=True)
+def _default_memory_budget() -> Iterator[None]:
+    """Every test starts and ends with the default memory budget.
+
+    An in-process CLI run with ``--max-memory 50`` (the study fuzz cases) leaves its budget set
+    until the next CLI run resets it; a test that then loads a study directly was refused at 50 MB
+    whenever no CLI test happened to run in between (seen when the files ran in another order).
+    """
+    from ambdesign.limits import set_memory_budget
+
+    set_memory_budget(None)
+    yield
+    set_memory_budget(None)
 
 
 @pytest.fixture(scope="session")

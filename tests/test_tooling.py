@@ -1,30 +1,20 @@
-"""The repository stays ruff- and mypy-clean (part of the one test command)."""
+"""The repository stays ruff- and mypy-clean (part of the one test command).
+
+Both run in a child process from the repository root; the session starts them as soon as it
+has collected these tests (tests/tooling_runs.py), so mypy's cold run overlaps the rest of the
+suite on a second core. The verdict is the command's exit code, as before.
+"""
 
 from __future__ import annotations
 
-import shutil
-import subprocess
-import sys
-from pathlib import Path
-
-ROOT = Path(__file__).resolve().parents[1]
+from tooling_runs import finished
 
 
 def test_ruff_clean() -> None:
-    ruff = shutil.which("ruff")
-    cmd = [ruff] if ruff else [sys.executable, "-m", "ruff"]
-    proc = subprocess.run(
-        [*cmd, "check", "src", "tests", "benchmarks", "docs"],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    proc = finished("ruff")
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
 def test_mypy_clean() -> None:
-    proc = subprocess.run(
-        [sys.executable, "-m", "mypy"], cwd=ROOT, capture_output=True, text=True, check=False
-    )
+    proc = finished("mypy")
     assert proc.returncode == 0, proc.stdout[-5000:] + proc.stderr[-2000:]
