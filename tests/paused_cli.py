@@ -13,7 +13,7 @@ sleep)::
 
 Points: ``report-building`` (``build_report`` has been called: nothing written
 yet), ``report-staging`` (the first report file is in the staging folder, the
-others are not), ``check-second-spec`` (the first of several specs has been
+others are not; the report is built of :data:`STAGING_SECTIONS` only), ``check-second-spec`` (the first of several specs has been
 checked, the second is about to be read).
 """
 
@@ -26,6 +26,8 @@ from typing import Any
 
 #: Longest pause [s]: a test that never signals still ends (the CLI then goes on).
 PAUSE = 120.0
+#: the report sections built when the pause is at ``report-staging`` (a figure among them)
+STAGING_SECTIONS = ("verdict", "unbalance")
 
 
 def _pause(marker: Path) -> None:
@@ -48,7 +50,19 @@ def _install(point: str, marker: Path) -> None:
         build.build_report = paused_build  # type: ignore[assignment]
     elif point == "report-staging":
         from ambdesign import io
+        from ambdesign.report import build
 
+        # what is tested is the staging of the files, not their content: a report of two
+        # sections (the verdict, one figure) stages the same four kinds of file (report.html,
+        # report.md, check.json, a figure) through the same code as the full report, which
+        # took about 10 s to build before the pause
+        build_report = build.build_report
+
+        def small_build(*args: Any, **kwargs: Any) -> Any:
+            kwargs.setdefault("only", STAGING_SECTIONS)
+            return build_report(*args, **kwargs)
+
+        build.build_report = small_build  # type: ignore[assignment]
         write_bytes = io.Staging.write_bytes
 
         def paused_write(self: io.Staging, name: str, data: bytes) -> None:
