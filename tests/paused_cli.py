@@ -13,8 +13,9 @@ sleep)::
 
 Points: ``report-building`` (``build_report`` has been called: nothing written
 yet), ``report-staging`` (the first report file is in the staging folder, the
-others are not; the report is built of :data:`STAGING_SECTIONS` only), ``check-second-spec`` (the first of several specs has been
-checked, the second is about to be read).
+others are not; the report is built of :data:`STAGING_SECTIONS` only),
+``check-second-spec`` (the first of several specs has been checked, the second
+is about to be read).
 """
 
 from __future__ import annotations

@@ -91,6 +91,20 @@ def _run(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
                           check=False, cwd=cwd, env=env)
 
 
+def _run_here(*args: str, cwd: Path, monkeypatch: pytest.MonkeyPatch) -> subprocess.CompletedProcess[str]:
+    """:func:`_run` in this process (the CLI's own ``main``, its error boundary and exit code; 80
+    columns; tests/fuzz_cli.py's ``run_cli``): the cases read what the CLI writes, not how a process
+    starts, and a Python start-up with its imports cost about 3 s a case. ``passing_limits`` keeps a
+    real subprocess."""
+    from fuzz_cli import run_cli
+
+    monkeypatch.chdir(cwd)
+    monkeypatch.setenv("COLUMNS", "80")
+    out = run_cli(list(args), seconds=300.0)
+    assert out.crash is None, out.crash
+    return subprocess.CompletedProcess(["ambdesign", *args], out.code, out.out, out.err)
+
+
 def _strict(text: str) -> Any:
     def refuse(name: str) -> None:
         raise AssertionError(f"non-finite constant {name} in the JSON")
@@ -120,11 +134,12 @@ def passing_limits(tmp_path_factory: pytest.TempPathFactory) -> dict[str, float]
 
 @pytest.mark.parametrize("case", list(CASES))
 def test_failing_design_reads_as_well_as_a_passing_one(
-    case: str, tmp_path: Path, passing_limits: dict[str, float]
+    case: str, tmp_path: Path, passing_limits: dict[str, float], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     make, root, dependents, own_limits = CASES[case]
     spec = _write_spec(tmp_path, make(), "spec.yaml")
-    proc = _run("check", str(spec), "--json", "check.json", "--junit", "junit.xml", cwd=tmp_path)
+    proc = _run_here("check", str(spec), "--json", "check.json", "--junit", "junit.xml", cwd=tmp_path,
+                     monkeypatch=monkeypatch)
     assert proc.returncode == 1, proc.stdout[-3000:] + proc.stderr  # a verdict, never 2
     assert "Traceback" not in proc.stderr
 
@@ -184,11 +199,13 @@ def test_failing_design_reads_as_well_as_a_passing_one(
 
 
 @pytest.mark.parametrize("case", ["pushing-actuator", "unstable-rotor"])
-def test_markdown_report_of_a_failing_design_has_no_non_finite_number(case: str, tmp_path: Path) -> None:
+def test_markdown_report_of_a_failing_design_has_no_non_finite_number(
+    case: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """The report's tables print a dash and the reason once, never ``nan um``, ``inf ms``."""
     make, root, _, _ = CASES[case]
     spec = _write_spec(tmp_path, make(), "spec.yaml")
-    proc = _run("-q", "report", str(spec), "-o", "out", cwd=tmp_path)
+    proc = _run_here("-q", "report", str(spec), "-o", "out", cwd=tmp_path, monkeypatch=monkeypatch)
     assert proc.returncode == 1, proc.stderr[-3000:]
     md = (tmp_path / "out" / "report.md").read_text(encoding="utf-8")
     html = (tmp_path / "out" / "report.html").read_text(encoding="utf-8")
