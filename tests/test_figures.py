@@ -17,7 +17,7 @@ then checked one by one against the results the figures draw.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -57,7 +57,7 @@ def _variant(edits: dict[str, Any]) -> Design:
 
 
 @pytest.fixture(scope="module")
-def loaded() -> dict[str, tuple[Design, Results]]:
+def loaded() -> Iterator[dict[str, tuple[Design, Results]]]:
     out = {}
     for name, path in SPECS.items():
         d = load_spec(path)
@@ -65,15 +65,44 @@ def loaded() -> dict[str, tuple[Design, Results]]:
     for name, (edits, _figures) in VARIANTS.items():
         d = _variant(edits)
         out[name] = (d, Results(d))
-    return out
+    yield out
+    _DRAWN.clear()
 
 
+#: figures already built in this module: (function, id(design), id(results)) -> (design, results, figure)
+_DRAWN: dict[tuple[str, int, int], tuple[Design, Results, Any]] = {}
+
+
+def _shared(build: Callable[[Design, Results], Any]) -> Callable[[Design, Results], Any]:
+    """Build each figure of one (design, results) pair once in this module.
+
+    The checks read a figure's artists (and draw it on a canvas of their own), never change it,
+    so the figure test_figure_draws_what_it_says checked is the one the defect tests read, instead
+    of a second build of the same thing from the same results (about a third of the module's time).
+    The entry holds the design and results themselves, so their ids are not reused while cached.
+    """
+
+    def shared(d: Design, r: Results) -> Any:
+        key = (build.__name__, id(d), id(r))
+        hit = _DRAWN.get(key)
+        if hit is not None and hit[0] is d and hit[1] is r:
+            return hit[2]
+        fig = build(d, r)
+        _DRAWN[key] = (d, r, fig)
+        return fig
+
+    shared.__doc__ = build.__doc__
+    return shared
+
+
+@_shared
 def _campbell(d: Design, r: Results) -> Any:
     from ambdesign.plots.rotor import plot_campbell
 
     return plot_campbell(r["campbell"])
 
 
+@_shared
 def _campbell_overlay(d: Design, r: Results) -> Any:
     """`ambdesign campbell --tilt-stiffness 1,8,18.02` (the paper's Figure 4), as the command builds it."""
     from ambdesign.plots.rotor import plot_campbell
@@ -84,18 +113,21 @@ def _campbell_overlay(d: Design, r: Results) -> Any:
     )
 
 
+@_shared
 def _unbalance(d: Design, r: Results) -> Any:
     from ambdesign.plots.rotor import plot_unbalance
 
     return plot_unbalance(r["unbalance"])
 
 
+@_shared
 def _runup(d: Design, r: Results) -> Any:
     from ambdesign.plots.rotor import plot_runup
 
     return plot_runup(r["runup"])
 
 
+@_shared
 def _passive(d: Design, r: Results) -> Any:
     """`ambdesign passive --plot`: the design's own bearings."""
     from ambdesign.cli.passive import _bearing_rows, _nominal_study
@@ -104,6 +136,7 @@ def _passive(d: Design, r: Results) -> Any:
     return plot_tradeoff(_nominal_study(_bearing_rows(d, "fast", 0.0)), design=d)
 
 
+@_shared
 def _study(d: Design, r: Results) -> Any:
     """`ambdesign passive --study` on a grid of two parameters (no sequence: no line)."""
     from ambdesign.magnets.rings import study
@@ -118,6 +151,7 @@ def _study(d: Design, r: Results) -> Any:
     return plot_tradeoff(res, design=d)
 
 
+@_shared
 def _actuator(d: Design, r: Results) -> Any:
     from ambdesign.axial import actuator as act
     from ambdesign.cli.axial import DEFAULT_CURRENTS, _gap_grid
@@ -127,6 +161,7 @@ def _actuator(d: Design, r: Results) -> Any:
     return plot_force_curves(curves)
 
 
+@_shared
 def _budget(d: Design, r: Results) -> Any:
     from ambdesign.axial.budget import budget_force_curves
     from ambdesign.plots.actuator import plot_force_curves
@@ -135,18 +170,21 @@ def _budget(d: Design, r: Results) -> Any:
     return plot_force_curves(budget_force_curves(d, b), budget=b)
 
 
+@_shared
 def _loop(d: Design, r: Results) -> Any:
     from ambdesign.plots.control import plot_loop
 
     return plot_loop(r["controller"], sampled=r["sampled_loop"])  # as `ambdesign ltr --plot` draws it
 
 
+@_shared
 def _sweep(d: Design, r: Results) -> Any:
     from ambdesign.plots.control import plot_robust
 
     return plot_robust(r["bandwidth_sweep"].sweep, chosen=d.controller.bandwidth)
 
 
+@_shared
 def _fit(d: Design, r: Results) -> Any:
     """`ambdesign fit` on the design's response: the fan's measured FRF; the heavy plant with its modes."""
     from ambdesign.control import fitting
@@ -163,6 +201,7 @@ def _fit(d: Design, r: Results) -> Any:
     return plot_fit(fitting.fit(f, h, form="paper"))
 
 
+@_shared
 def _liftoff(d: Design, r: Results) -> Any:
     from ambdesign.plots.simulate import plot_liftoff
 
@@ -170,6 +209,7 @@ def _liftoff(d: Design, r: Results) -> Any:
                                                           "liftoff-steady-current")))
 
 
+@_shared
 def _disturbance(d: Design, r: Results) -> Any:
     from ambdesign.plots.simulate import plot_stiffness
 
