@@ -763,15 +763,21 @@ def _server(answer: bytes | None) -> tuple[int, object]:
 @pytest.mark.parametrize(("answer", "words"), [(None, "did not answer"),
                                                (b"HTTP/1.0 200 OK\r\n\r\nhello", "answered otherwise")])
 def test_a_server_that_is_not_dask_is_a_clear_error(
-    small_study: Path, answer: bytes | None, words: str
+    small_study: Path, answer: bytes | None, words: str, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    # the scheduler timeout at 1 s instead of 5 s: the same two waits (the connection, then twice
+    # the timeout for the first answer), 2 s instead of 10 s of this test's time; a wait without
+    # the bound still hangs past cli's 60 s guard
+    from ambdesign.study import backends
+
+    monkeypatch.setattr(backends, "SCHEDULER_TIMEOUT", 1.0)
     port, srv = _server(answer)
     try:
         out = cli("study", str(small_study), "--scheduler", f"tcp://127.0.0.1:{port}", seconds=60)
     finally:
         srv.close()  # type: ignore[attr-defined]
     assert out.code == 2
-    assert out.seconds < 30  # the 5 s connect + 10 s first answer, with loading
+    assert out.seconds < 30  # the 1 s connect + 2 s first answer, with loading
     assert words in out.err or "reachable" in out.err
 
 
