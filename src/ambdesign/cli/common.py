@@ -30,6 +30,35 @@ FORCE_OPT = typer.Option(False, "--force", help="Overwrite existing output files
 QUIET_OPT = typer.Option(
     False, "--quiet", "-q", help="No progress or info lines on stderr (results and warnings stay)."
 )
+#: where a study's or a design's chunks run (``study``, ``design``; checked by :func:`backend_where`)
+WORKERS_OPT = typer.Option(
+    None, "--workers", min=1, metavar="N", help="Start a local Dask cluster of N worker processes."
+)
+SCHEDULER_OPT = typer.Option(
+    None, "--scheduler", metavar="ADDRESS", help="Use a running Dask scheduler (tcp://host:8786)."
+)
+
+
+def backend_where(workers: int | None, scheduler: str | None) -> str:
+    """Check ``--workers``/``--scheduler`` before any work (one of them, a well-formed address); in words.
+
+    Raises
+    ------
+    AmbDesignError
+        Both given, or a malformed scheduler address (exit 2).
+    """
+    from ambdesign.errors import AmbDesignError
+
+    if workers is not None and scheduler is not None:
+        raise AmbDesignError("expected one of --workers or --scheduler, instead received both")
+    if scheduler is not None:
+        from ambdesign.study.backends import scheduler_address
+
+        scheduler_address(scheduler)
+        return f"Dask scheduler {scheduler}"
+    if workers is not None:
+        return f"{workers} local Dask worker{'s' if workers != 1 else ''}"
+    return "in-process"
 
 
 @dataclass

@@ -17,7 +17,17 @@ from typing import TYPE_CHECKING
 
 import typer
 
-from ambdesign.cli.common import FORCE_OPT, STATE, console, display, info, margin_text
+from ambdesign.cli.common import (
+    FORCE_OPT,
+    SCHEDULER_OPT,
+    STATE,
+    WORKERS_OPT,
+    backend_where,
+    console,
+    display,
+    info,
+    margin_text,
+)
 
 if TYPE_CHECKING:
     from ambdesign.design.evaluate import Evaluated
@@ -47,12 +57,8 @@ def design(
     plot: Path = typer.Option(
         None, "--plot", metavar="FILE", help="Plot convergence and the front (.png, .svg, .pdf)."
     ),
-    workers: int = typer.Option(
-        None, "--workers", min=1, metavar="N", help="Start a local Dask cluster of N worker processes."
-    ),
-    scheduler: str = typer.Option(
-        None, "--scheduler", metavar="ADDRESS", help="Use a running Dask scheduler (tcp://host:8786)."
-    ),
+    workers: int = WORKERS_OPT,
+    scheduler: str = SCHEDULER_OPT,
     schema: bool = typer.Option(False, "--schema", help="Print the problem file's JSON Schema and exit."),
     force: bool = FORCE_OPT,
 ) -> None:
@@ -67,8 +73,7 @@ def design(
         raise typer.Exit(0)
     if problem_file is None:
         raise AmbDesignError("expected a design problem file (PROBLEM.yaml), instead received none")
-    if workers is not None and scheduler is not None:
-        raise AmbDesignError("expected one of --workers or --scheduler, instead received both")
+    where = backend_where(workers, scheduler)
     check_outputs(json_out, out, table, plot, force=force)
     from ambdesign.design.evaluate import backend
     from ambdesign.design.outputs import run_design
@@ -82,13 +87,6 @@ def design(
             "instead received an ImportError"
         ) from None
     problem = load_problem(problem_file, spec=spec, allow_data_outside=STATE.allow_data_outside)
-    where = (
-        f"{workers} local Dask worker{'s' if workers != 1 else ''}"
-        if workers
-        else f"Dask scheduler {scheduler}"
-        if scheduler
-        else "in-process"
-    )
     info(
         f"{problem.algorithm}: {problem.generations} generations of {problem.population} "
         f"({problem.searched} variable{'s' if problem.searched != 1 else ''}, "

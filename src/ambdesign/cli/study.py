@@ -16,7 +16,18 @@ from typing import TYPE_CHECKING, Literal
 
 import typer
 
-from ambdesign.cli.common import FORCE_OPT, STATE, console, display, info, margin_text, stdout_is_tty
+from ambdesign.cli.common import (
+    FORCE_OPT,
+    SCHEDULER_OPT,
+    STATE,
+    WORKERS_OPT,
+    backend_where,
+    console,
+    display,
+    info,
+    margin_text,
+    stdout_is_tty,
+)
 from ambdesign.limits import MAX_SAMPLES, MAX_SAMPLES_CEILING
 
 if TYPE_CHECKING:
@@ -52,12 +63,8 @@ def study(
         help="Exit 1 when the overall yield's lower confidence bound is below this (CI gate).",
     ),
     interval: str = typer.Option("wilson", "--interval", help="Confidence interval: wilson or exact."),
-    workers: int = typer.Option(
-        None, "--workers", min=1, metavar="N", help="Start a local Dask cluster of N worker processes."
-    ),
-    scheduler: str = typer.Option(
-        None, "--scheduler", metavar="ADDRESS", help="Use a running Dask scheduler (tcp://host:8786)."
-    ),
+    workers: int = WORKERS_OPT,
+    scheduler: str = SCHEDULER_OPT,
     max_samples: int = typer.Option(
         None,
         "--max-samples",
@@ -83,12 +90,7 @@ def study(
 
     if interval not in ("wilson", "exact"):
         raise AmbDesignError(f"--interval: expected wilson or exact, instead received {interval!r}")
-    if workers is not None and scheduler is not None:
-        raise AmbDesignError("expected one of --workers or --scheduler, instead received both")
-    if scheduler is not None:
-        from ambdesign.study.backends import scheduler_address
-
-        scheduler_address(scheduler)  # a malformed address stops the run before any work
+    backend_where(workers, scheduler)  # a malformed address stops the run before any work
     _check_outputs(json_out=json_out, table=table, plot=plot, force=force)
     result = run_study(study_file, spec=spec, workers=workers, scheduler=scheduler,
                        method="wilson" if interval == "wilson" else "exact", max_samples=max_samples)
@@ -149,13 +151,7 @@ def _check_outputs(
 def _run(s: Study, *, workers: int | None, scheduler: str | None) -> list[ChunkResult]:
     from ambdesign.study.backends import run_chunks
 
-    where = (
-        f"{workers} local Dask worker{'s' if workers != 1 else ''}"
-        if workers
-        else f"Dask scheduler {scheduler}"
-        if scheduler
-        else "in-process"
-    )
+    where = backend_where(workers, scheduler)
     info(f"{s.samples:,} variants in {s.chunks} chunk{'s' if s.chunks != 1 else ''}, {where}")
     if not (stdout_is_tty() and not STATE.quiet):
         return run_chunks(s, workers=workers, scheduler=scheduler)

@@ -16,11 +16,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, model_validator
 
-from ambdesign.errors import Problem as Located_Problem
 from ambdesign.errors import SpecError
-from ambdesign.spec.yamlload import Loc, Located, load_yaml_file
+from ambdesign.spec.yamlload import Loc, Located
 
 Value = int | float | str
 Algorithm = Literal["nsga2", "ga", "de"]
@@ -355,33 +354,15 @@ def load_problem(
     SpecError
         Every problem found, each located in the problem (or the spec) file.
     """
-    from ambdesign.spec import _build, _problems
-    from ambdesign.study.schema import locate_spec, with_overrides
+    from ambdesign.spec import _build
+    from ambdesign.study.schema import load_with_spec
     from ambdesign.units import UnitError, flush_cache, to_si
 
-    p = Path(path)
-    located = load_yaml_file(p, display=display, allow_outside=allow_data_outside, what="problem file")
-    try:
-        model = ProblemSpec.model_validate(located.data)
-    except ValidationError as exc:
-        raise SpecError(_problems(exc, located, model=ProblemSpec)) from None
-    problems: list[Located_Problem] = []
-
-    def problem(loc: Loc, msg: str) -> None:
-        from ambdesign.spec.yamlload import dotted
-
-        line, col = located.where(loc)
-        problems.append(Located_Problem(located.file, line, col, dotted(loc), msg))
-
-    spec_path, label = locate_spec(
-        p, model.spec, spec=spec, allow_data_outside=allow_data_outside, problem=problem, what="problem"
+    loaded = load_with_spec(
+        path, ProblemSpec, what="problem", spec=spec, display=display, allow_data_outside=allow_data_outside
     )
-    if problems:
-        raise SpecError(problems)
-    raw = load_yaml_file(spec_path, display=label, allow_outside=allow_data_outside)
-    spec_data = with_overrides(raw, model.overrides, problem)
-    if problems:
-        raise SpecError(problems)
+    model, located, problem, problems = loaded.model, loaded.located, loaded.problem, loaded.problems
+    spec_path, label, spec_data = loaded.spec_path, loaded.label, loaded.spec_data
     design = _build(spec_data, base=spec_path.resolve().parent, allow_data_outside=allow_data_outside)
     try:
         density = _density(model.magnet_density)

@@ -278,6 +278,7 @@ def load_study(
     display: str | None = None,
     allow_data_outside: bool = False,
     max_samples: int | None = None,
+    spec_data: Located | None = None,
 ) -> Study:
     """Load and validate a study file, resolving its parameters against the spec.
 
@@ -297,38 +298,23 @@ def load_study(
     max_samples : int, optional
         The most samples (or grid points) accepted (default
         :data:`ambdesign.limits.MAX_SAMPLES`; ``study --max-samples``).
+    spec_data : Located, optional
+        The spec's data, already read (a design problem's yield study: the problem's spec with
+        its overrides), instead of reading the spec file.
 
     Raises
     ------
     SpecError
         Every problem found, each located in the study (or the spec) file.
     """
-    from ambdesign.spec import _problems
     from ambdesign.units import flush_cache
 
-    p = Path(path)
-    located = load_yaml_file(p, display=display, allow_outside=allow_data_outside, what="study file")
-    try:
-        model = StudySpec.model_validate(located.data)
-    except ValidationError as exc:
-        raise SpecError(_problems(exc, located, model=StudySpec)) from None
-    problems: list[Problem] = []
-
-    def problem(loc: Loc, msg: str) -> None:
-        line, col = located.where(loc)
-        from ambdesign.spec.yamlload import dotted
-
-        problems.append(Problem(located.file, line, col, dotted(loc), msg))
-
-    spec_path, label = locate_spec(
-        p, model.spec, spec=spec, allow_data_outside=allow_data_outside, problem=problem
+    loaded = load_with_spec(
+        path, StudySpec, what="study", spec=spec, display=display, allow_data_outside=allow_data_outside,
+        spec_data=spec_data,
     )
-    if problems:
-        raise SpecError(problems)
-    raw = load_yaml_file(spec_path, display=label, allow_outside=allow_data_outside)
-    spec_data = with_overrides(raw, model.overrides, problem)
-    if problems:
-        raise SpecError(problems)
+    model, located, problem, problems = loaded.model, loaded.located, loaded.problem, loaded.problems
+    spec_path, label, spec_data = loaded.spec_path, loaded.label, loaded.spec_data
     from ambdesign.spec import _build
 
     # the nominal design (with the overrides) must be valid itself
@@ -428,6 +414,108 @@ def load_study(
         allow_data_outside=allow_data_outside,
         overrides=tuple((k, str(v)) for k, v in model.overrides.items()),
     )
+
+
+M = typing.TypeVar("M", bound=BaseModel)
+
+
+@dataclass(frozen=True)
+class Loaded(typing.Generic[M]):
+    """A study (or design problem) file read and validated, with its spec located and read.
+
+    Attributes
+    ----------
+    model : pydantic model
+        The file validated by its schema.
+    located : Located
+        The file's YAML with positions.
+    problems : list of Problem
+        The problems found so far (:meth:`problem` adds one, located in the file).
+    spec_path : Path
+    label : str
+        How the spec is named in output.
+    spec_data : Located
+        The spec's data with the file's ``overrides`` applied.
+    """
+
+    model: M
+    located: Located
+    problems: list[Problem]
+    spec_path: Path
+    label: str
+    spec_data: Located
+
+    def problem(self, loc: Loc, msg: str) -> None:
+        """Add a problem located at ``loc`` in the file."""
+        _add(self.problems, self.located, loc, msg)
+
+
+def load_with_spec(
+    path: str | Path,
+    schema: type[M],
+    *,
+    what: str,
+    spec: str | Path | None,
+    display: str | None,
+    allow_data_outside: bool,
+    spec_data: Located | None = None,
+) -> Loaded[M]:
+    """Read a study or design problem file: validate it, locate and read its spec, apply its overrides.
+
+    The preamble both loaders share: the file's schema problems at once (exit 2), then the
+    spec (:func:`locate_spec`) and its data with the file's ``overrides``
+    (:func:`with_overrides`), each problem located in the file.
+
+    Parameters
+    ----------
+    path : str or Path
+    schema : pydantic model class
+        :class:`StudySpec` or the design problem's schema (with ``spec`` and ``overrides``).
+    what : str
+        ``"study"`` or ``"problem"`` (in messages).
+    spec, display, allow_data_outside
+        As for :func:`load_study`.
+    spec_data : Located, optional
+        The spec's data already read (a design's yield study reads the problem's spec, its
+        overrides applied): used instead of reading ``spec_path``.
+
+    Raises
+    ------
+    SpecError
+        The file's problems, or those of its spec's location and overrides.
+    """
+    from ambdesign.spec import _problems
+
+    p = Path(path)
+    located = load_yaml_file(p, display=display, allow_outside=allow_data_outside, what=f"{what} file")
+    try:
+        model = schema.model_validate(located.data)
+    except ValidationError as exc:
+        raise SpecError(_problems(exc, located, model=schema)) from None
+    problems: list[Problem] = []
+
+    def problem(loc: Loc, msg: str) -> None:
+        _add(problems, located, loc, msg)
+
+    spec_path, label = locate_spec(
+        p, getattr(model, "spec", None), spec=spec, allow_data_outside=allow_data_outside,
+        problem=problem, what=what,
+    )
+    if problems:
+        raise SpecError(problems)
+    if spec_data is None:
+        spec_data = load_yaml_file(spec_path, display=label, allow_outside=allow_data_outside)
+    data = with_overrides(spec_data, getattr(model, "overrides", {}), problem)
+    if problems:
+        raise SpecError(problems)
+    return Loaded(model, located, problems, spec_path, label, data)
+
+
+def _add(problems: list[Problem], located: Located, loc: Loc, msg: str) -> None:
+    from ambdesign.spec.yamlload import dotted
+
+    line, col = located.where(loc)
+    problems.append(Problem(located.file, line, col, dotted(loc), msg))
 
 
 def locate_spec(
