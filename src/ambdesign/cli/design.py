@@ -87,11 +87,19 @@ def design(
             "instead received an ImportError"
         ) from None
     problem = load_problem(problem_file, spec=spec, allow_data_outside=STATE.allow_data_outside)
+    yc = problem.yield_constraint
+    sampled = (
+        ""
+        if yc is None
+        else f", yield of {yc.file} ({yc.study.samples:,} samples per candidate, "
+        + ("every feasible candidate" if yc.when == "search" else "on the front")
+        + ")"
+    )
     info(
         f"{problem.algorithm}: {problem.generations} generations of {problem.population} "
         f"({problem.searched} variable{'s' if problem.searched != 1 else ''}, "
         f"{len(problem.constraint_gates)} gates"
-        f"{f', {len(problem.targets)} targets' if problem.targets else ''}), "
+        f"{f', {len(problem.targets)} targets' if problem.targets else ''}{sampled}), "
         f"{where}"
     )
     with backend(workers=workers, scheduler=scheduler) as b:
@@ -197,6 +205,9 @@ def _print(result: DesignResult) -> None:
         t.add_column(escape(_short(v.path)), justify="right", overflow="fold")
     for o in p.objectives:
         t.add_column(f"{o.sense} {escape(_short(o.label))}", justify="right", overflow="fold")
+    yc = p.yield_constraint
+    if yc is not None:
+        t.add_column(f"yield (min {yc.minimum:.1%})", justify="right", no_wrap=True)
     t.add_column("binding gates", overflow="fold")
     if len(rows) > 20:  # an even sample of the front, the chosen design among it
         import numpy as np
@@ -214,6 +225,8 @@ def _print(result: DesignResult) -> None:
         cells += [
             _objective(float(ev.objectives[r, k]), o.unit, o.source) for k, o in enumerate(p.objectives)
         ]
+        if yc is not None:
+            cells.append(_yield_cell(result, r))
         cells.append(escape(", ".join(binding(p, ev, r)) or "-"))
         t.add_row(*cells)
     con.print(t)
@@ -223,6 +236,16 @@ def _print(result: DesignResult) -> None:
             "> the chosen design, nearest the ideal point[/dim]"
         )
     names = constraint_names(p)
+    if result.yield_unmet and yc is not None:
+        best = result.yields[i]
+        con.print(
+            f"[bold red]no feasible design[/bold red]: {len(result.yields)} candidate"
+            f"{'s' if len(result.yields) != 1 else ''} met every other constraint but none reached the "
+            f"yield of {escape(yc.file)} (min {yc.minimum:.1%}, {yc.study.samples:,} samples each); the "
+            f"highest, shown with >, is {best[0] / best[1]:.1%} ({best[0]:,} / {best[1]:,})",
+            soft_wrap=True,
+        )
+        return
     if not result.feasible:
         unpassed = [names[j] for j in result.choice.unpassed]
         closest = ", ".join(
@@ -258,11 +281,25 @@ def _violated(result: DesignResult, k: int, name: str) -> str:
     if k < n:
         g = float(ev.constraints[i, k])
         return f"{name} (no margin: not run or no value)" if g >= 1e6 else f"{name} {margin_text(-g)}"
+    if k >= n + len(p.targets):  # the yield (when: search)
+        yc = p.yield_constraint
+        assert yc is not None
+        got = f"{result.yields[i][0] / result.yields[i][1]:.1%}" if i in result.yields else "not sampled"
+        return f"yield {got} against min {yc.minimum:.1%}"
     t = p.targets[k - n]
     q = float(ev.quantities[i, p.quantities.index(t.quantity)])
     unit = t.unit or "1"
     got = display(q, unit) if math.isfinite(q) else "no value"
     return f"{t.quantity} {got} against {display(t.value, unit)} +- {display(t.tolerance, unit)}"
+
+
+def _yield_cell(result: DesignResult, r: int) -> str:
+    """A candidate's tolerance yield, coloured by whether it reaches the minimum; '-' when not sampled."""
+    y = result.yield_of(r)
+    if y is None:
+        return "-"
+    style = "green" if y["met"] else "red"
+    return f"[{style}]{y['value']:.1%}[/{style}] ({y['passed']}/{y['count']})"
 
 
 def _short(path: str) -> str:

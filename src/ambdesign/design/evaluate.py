@@ -13,7 +13,8 @@ Constraints follow pymoo's convention, ``G <= 0`` feasible, and are the
 gates' relative margins (:func:`ambdesign.gates.margin`) so the optimiser
 sees how far a candidate is from passing: for a gate with the extra margin
 ``e`` [gate unit], ``G = e / s - margin`` (``s = |limit|``, 1 for a zero
-limit), so ``G <= 0`` means the value clears its limit by ``e``. A gate that
+limit), so ``G <= 0`` means the value clears its limit by ``e``; an extra
+margin of ``p %`` is ``e = p/100 |limit|``, so ``G = p/100 - margin``. A gate that
 passed is never given ``G > 0``, nor a failing one ``G <= 0`` (the sign
 follows the gate's verdict, the size its margin). A gate without a margin
 (not run, no value, or the candidate is invalid) is given :data:`NO_EVIDENCE`:
@@ -61,6 +62,9 @@ class Evaluated:
         The problem's derived quantities [SI].
     errors : tuple of str
         Why a candidate could not be evaluated ("" when it was).
+    yield_counts : ndarray, shape (n, 2)
+        Tolerance samples passing and sampled (``constraints.yield`` with ``when: search``,
+        :mod:`ambdesign.design.yields`); NaN where the candidate was not sampled.
     """
 
     values: FloatArray
@@ -72,6 +76,7 @@ class Evaluated:
     passed: FloatArray
     quantities: FloatArray
     errors: tuple[str, ...]
+    yield_counts: FloatArray
 
     @property
     def feasible(self) -> NDArray[np.bool_]:
@@ -106,20 +111,31 @@ class Backend:
 
     def __init__(self, client: Any = None) -> None:
         self.client = client
-        self._shared: Any = None
+        self._shared: list[tuple[Any, Any]] = []  # (study, its scattered future), by identity
+        #: a candidate's tolerance yield, by its values' bytes: a candidate met again is not sampled again
+        self.yields: dict[bytes, tuple[int, int]] = {}
 
     def run(self, problem: Problem, blocks: list[tuple[int, FloatArray]]) -> list[Any]:
         """:func:`~ambdesign.study.evaluate.evaluate_values` of each ``(start, values)`` block, in order."""
         from ambdesign.design.quantities import Reader
-        from ambdesign.study.evaluate import evaluate_values
 
         reader = Reader(_read_names(problem), problem.magnet_density)
+        return self.run_study(problem.study, blocks, quantities=reader)
+
+    def run_study(
+        self, study: Any, blocks: list[tuple[int, FloatArray]], *, quantities: Any = None
+    ) -> list[Any]:
+        """The chunks ``(start, values)`` of any study (the problem's, or its yield study), in order."""
+        from ambdesign.study.evaluate import evaluate_values
+
         if self.client is None:
-            return [evaluate_values(problem.study, v, start=s, quantities=reader) for s, v in blocks]
-        if self._shared is None:
-            self._shared = self.client.scatter(problem.study, broadcast=True)
+            return [evaluate_values(study, v, start=s, quantities=quantities) for s, v in blocks]
+        shared = next((f for known, f in self._shared if known is study), None)
+        if shared is None:
+            shared = self.client.scatter(study, broadcast=True)
+            self._shared.append((study, shared))
         futures = [
-            self.client.submit(evaluate_values, self._shared, v, start=s, quantities=reader, pure=False)
+            self.client.submit(evaluate_values, shared, v, start=s, quantities=quantities, pure=False)
             for s, v in blocks
         ]
         return list(self.client.gather(futures))
@@ -194,27 +210,33 @@ def evaluate(problem: Problem, values: FloatArray, backend: Backend, *, start: i
     constraints = np.empty((len(values), len(problem.constraint_gates) + len(problem.targets)))
     for k, g in enumerate(problem.constraint_gates):
         j = col[g]
-        constraints[:, k] = gate_constraint(
-            margin[:, j], limit[:, j], passed[:, j], problem.extra_margins.get(g, 0.0)
-        )
+        with np.errstate(invalid="ignore"):
+            extra = problem.extra_margin(g, limit[:, j])  # NaN where no limit: no evidence anyway
+        constraints[:, k] = gate_constraint(margin[:, j], limit[:, j], passed[:, j], extra)
     for k, t in enumerate(problem.targets, start=len(problem.constraint_gates)):
         read_t = quantities[:, problem.quantities.index(t.quantity)]
         with np.errstate(invalid="ignore"):
             g_t = np.abs(read_t - t.value) / t.tolerance - 1.0
         constraints[:, k] = np.where(np.isfinite(g_t), g_t, NO_EVIDENCE)
     constraints[bad, :] = NO_EVIDENCE
-    return Evaluated(values, objectives, constraints, value, limit, margin, passed, quantities, errors)
+    counts = np.full((len(values), 2), np.nan)
+    return Evaluated(
+        values, objectives, constraints, value, limit, margin, passed, quantities, errors, counts
+    )
 
 
-def gate_constraint(margin: FloatArray, limit: FloatArray, passed: FloatArray, extra: float) -> FloatArray:
+def gate_constraint(
+    margin: FloatArray, limit: FloatArray, passed: FloatArray, extra: float | FloatArray
+) -> FloatArray:
     """``G`` of a gate (module docstring): ``extra / s - margin``, signed by the verdict.
 
     Parameters
     ----------
     margin, limit, passed : ndarray, shape (n,)
         The gate's relative margin, limit and verdict (1 pass, 0 fail, NaN not applicable).
-    extra : float
-        Extra margin beyond the limit [gate unit].
+    extra : float or ndarray, shape (n,)
+        Extra margin beyond the limit [gate unit] (:meth:`~ambdesign.design.schema.Problem.extra_margin`:
+        a percentage of the limit is that fraction of each candidate's ``|limit|``).
     """
     scale = np.where(limit != 0, np.abs(limit), 1.0)
     with np.errstate(invalid="ignore"):

@@ -51,6 +51,12 @@ BINDING_MARGIN = 0.01
 Progress = Callable[[int, int, Evaluated], None]
 
 
+def searched_yield(problem: Problem) -> int:
+    """1 when the tolerance yield is a constraint of the search (its column follows the targets), else 0."""
+    yc = problem.yield_constraint
+    return int(yc is not None and yc.when == "search")
+
+
 def genes_bounds(problem: Problem) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:
     """Lower and upper gene bounds, and the indices of the rounded (integer) genes."""
     lo, hi, rounded = [], [], []
@@ -116,6 +122,7 @@ class Archive:
             passed=cat("passed"),
             quantities=cat("quantities"),
             errors=tuple(e for x in c for e in x.errors),
+            yield_counts=cat("yield_counts"),
         )
 
 
@@ -137,7 +144,7 @@ def optimise(problem: Problem, backend: Backend, *, progress: Progress | None = 
     lo, hi, rounded = genes_bounds(problem)
     archive = Archive()
     sign = np.array([1.0 if o.sense == "min" else -1.0 for o in problem.objectives])
-    n_constr = len(problem.constraint_gates) + len(problem.targets)
+    n_constr = len(problem.constraint_gates) + len(problem.targets) + searched_yield(problem)
 
     class _Round(Repair):
         def _do(self, _problem: Any, X: Any, **kwargs: Any) -> Any:
@@ -156,6 +163,10 @@ def optimise(problem: Problem, backend: Backend, *, progress: Progress | None = 
             start = sum(len(c.errors) for c in archive.chunks)
             values = complete(problem, decode(problem, np.asarray(x, dtype=float)))
             ev = evaluate(problem, values, backend, start=start)
+            if problem.yield_constraint is not None and problem.yield_constraint.when == "search":
+                from ambdesign.design.yields import with_yield
+
+                ev = with_yield(problem, ev, backend)
             archive.add(ev, self.generation)
             f = ev.objectives * sign
             out["F"] = np.where(np.isfinite(f), f, NO_OBJECTIVE)

@@ -12,14 +12,18 @@ chunk of its variants (docs/design.md).
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, model_validator
 
+from ambdesign.design.constraints import YieldSpec, extra_margin
 from ambdesign.errors import SpecError
 from ambdesign.spec.yamlload import Loc, Located
+
+if TYPE_CHECKING:
+    from ambdesign.design.constraints import YieldConstraint
 
 Value = int | float | str
 Algorithm = Literal["nsga2", "ga", "de"]
@@ -117,9 +121,15 @@ class ConstraintsSpec(_Section):
     )
     margins: dict[str, Value] = Field(
         default_factory=dict,
-        description="Extra margin beyond a gate's limit, in the gate's units: {phase-margin: 5 deg}.",
+        description="Extra margin beyond a gate's limit, in the gate's units ({phase-margin: 5 deg}) or "
+        "a percentage of its limit ({robust-stability: 10 %}).",
     )
     targets: list[TargetSpec] = Field(default_factory=list, max_length=100)
+    yield_: YieldSpec | None = Field(
+        None,
+        alias="yield",
+        description="A tolerance study's yield each chosen candidate must reach (costly; docs/design.md).",
+    )
 
 
 class AlgorithmSpec(_Section):
@@ -271,7 +281,7 @@ class Problem:
     constraint_gates : tuple of str
         The gates every feasible candidate passes.
     extra_margins : dict
-        gate id -> extra margin beyond its limit [gate unit, SI].
+        gate id -> extra margin beyond its limit [gate unit, SI] (``{phase-margin: 5 deg}``).
     targets : tuple of Target
     quantities : tuple of str
         The derived quantities read from each candidate (objectives and targets).
@@ -284,6 +294,11 @@ class Problem:
         The problem's fixed spec edits (path, value as written).
     magnet_density : float
         [kg/m^3]
+    relative_margins : dict
+        gate id -> extra margin as a fraction of the gate's ``|limit|`` (``{robust-stability: 10 %}``);
+        :meth:`extra_margin` adds both.
+    yield_constraint : YieldConstraint or None
+        ``constraints.yield`` resolved (:mod:`ambdesign.design.constraints`).
     """
 
     file: str
@@ -302,6 +317,13 @@ class Problem:
     study: Any
     overrides: tuple[tuple[str, str], ...] = ()
     magnet_density: float = NDFEB_DENSITY
+    relative_margins: dict[str, float] = field(default_factory=dict)
+    yield_constraint: YieldConstraint | None = None
+
+    def extra_margin(self, gate: str, limit: Any) -> Any:
+        """The extra margin gate ``gate`` must clear beyond ``limit`` [gate unit]: the absolute one
+        plus the percentage of ``|limit|`` (a float or an array of limits)."""
+        return self.extra_margins.get(gate, 0.0) + self.relative_margins.get(gate, 0.0) * abs(limit)
 
     @property
     def spec_label(self) -> str:
@@ -412,24 +434,23 @@ def load_problem(
                 )
         gates = [g for g in defs if g in listed and g in enabled]
 
-    from ambdesign.units import KINDS
-
     extra: dict[str, float] = {}
+    relative: dict[str, float] = {}
     for g, v in c.margins.items():
         if not gate_id(("constraints", "margins", g), g):
             continue
         if g not in gates:
             problem(("constraints", "margins", g), f"expected a constrained gate, instead received {g!r}")
             continue
-        unit = defs[g].unit
-        kind = next((k.name for k in KINDS.values() if k.si == unit), "dimensionless")
         try:
-            extra[g] = to_si(v, kind)
-        except UnitError as exc:
+            absolute, fraction = extra_margin(v, defs[g].unit)
+        except ValueError as exc:
             problem(("constraints", "margins", g), str(exc))
             continue
-        if not extra[g] >= 0:
-            problem(("constraints", "margins", g), f"expected an extra margin >= 0, instead received {v!r}")
+        if absolute:
+            extra[g] = absolute
+        if fraction:
+            relative[g] = fraction
 
     targets: list[Target] = []
     quantities: list[str] = []
@@ -540,6 +561,21 @@ def load_problem(
         overrides=tuple((k, str(v)) for k, v in model.overrides.items()),
         allow_data_outside=allow_data_outside,
     )
+    resolved = None
+    if c.yield_ is not None:
+        from ambdesign.design.constraints import resolve_yield
+
+        resolved = resolve_yield(
+            c.yield_,
+            problem_file=Path(path),
+            study=study,
+            population=model.algorithm.population,
+            generations=model.algorithm.generations,
+            allow_data_outside=allow_data_outside,
+            problem=problem,
+        )
+        if problems:
+            raise SpecError(problems)
     return Problem(
         file=located.file,
         spec_text=spec_path.read_text(encoding="utf-8"),
@@ -557,6 +593,8 @@ def load_problem(
         study=study,
         overrides=tuple((k, str(v)) for k, v in model.overrides.items()),
         magnet_density=density,
+        relative_margins=relative,
+        yield_constraint=resolved,
     )
 
 

@@ -349,7 +349,7 @@ def load_study(
     entries: list[ParameterSpec | GridSpec] = [*model.grid] or [*model.parameters]
     for i, entry in enumerate(entries):
         try:
-            params.append(_resolve(entry, spec_data))
+            params.append(resolve_parameter(entry, spec_data))
         except ValueError as exc:
             problem((section, i, "path") if isinstance(exc, _PathError) else (section, i), str(exc))
     paths = [x.path for x in params]
@@ -716,7 +716,8 @@ def _kind_of(tp: Any) -> str | None:
     return None
 
 
-def _resolve(entry: ParameterSpec | GridSpec, spec_data: Located) -> Parameter:
+def resolve_parameter(entry: ParameterSpec | GridSpec, spec_data: Located) -> Parameter:
+    """A study parameter (or grid entry) as written, resolved against the spec data (its units, its nominal)."""
     from ambdesign.units import UnitError, to_si
 
     loc = resolve_path(entry.path, spec_data.data)
