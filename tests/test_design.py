@@ -258,8 +258,18 @@ def test_gate_constraint_follows_the_verdict_and_the_extra_margin() -> None:
 
 @pytest.mark.slow
 def test_same_seed_gives_byte_identical_json_in_process_and_on_a_local_cluster(tmp_path: Path) -> None:
-    # chunks of 5 over a population of 12: chunks that are not the population, on two workers
+    # chunks of 5 over a population of 12: chunks that are not the population, on two workers; the
+    # tolerance yield of every feasible candidate (6 samples in chunks of 4) runs on the workers too
     text = KR.replace("{population: 16, generations: 15}", "{population: 12, generations: 3}\nchunk_size: 5")
+    text = text.replace(
+        "gates: [radial-resonance-free]",
+        "gates: [radial-resonance-free]\n  yield: {study: tol.yaml, min: 0.5, when: search, samples: 6}",
+    )
+    (tmp_path / "tol.yaml").write_text(
+        "samples: 64\nseed: 5\nchunk_size: 4\ngates: [radial-resonance-free]\nparameters:\n"
+        "  - {path: rotor.mass, distribution: normal, std: 3 %}\n"
+        '  - {path: "passive_bearings[II].stated.radial_stiffness", distribution: normal, std: 5 %}\n'
+    )
     problem = _problem(tmp_path, text.replace("seed: 1", "seed: 7"))
     a, b = tmp_path / "a.json", tmp_path / "b.json"
     for path, extra in ((a, []), (b, ["--workers", "2"])):
@@ -267,6 +277,9 @@ def test_same_seed_gives_byte_identical_json_in_process_and_on_a_local_cluster(t
             main(["-q", "design", str(problem), "--json", str(path), *extra])
         assert exc.value.code == 0
     assert a.read_bytes() == b.read_bytes()
+    doc = json.loads(a.read_text())
+    assert doc["best"]["yield"]["count"] == 6
+    assert doc["yield"]["evaluated"] > 0
 
 
 def test_check_suggest_offers_only_changes_that_check_passes(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
