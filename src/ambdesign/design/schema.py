@@ -576,7 +576,7 @@ def load_problem(
         )
         if problems:
             raise SpecError(problems)
-    return Problem(
+    result = Problem(
         file=located.file,
         spec_text=spec_path.read_text(encoding="utf-8"),
         variables=tuple(variables),
@@ -596,6 +596,13 @@ def load_problem(
         relative_margins=relative,
         yield_constraint=resolved,
     )
+    from ambdesign.design.specedit import writable_problems  # --out refused now, not after the search
+
+    for loc, msg in writable_problems(result, [v.path for v in model.variables]):
+        problem(loc, msg)
+    if problems:
+        raise SpecError(problems)
+    return result
 
 
 def _density(value: Any) -> float:

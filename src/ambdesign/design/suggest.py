@@ -126,7 +126,8 @@ def suggest(
 ) -> list[Suggestion]:
     """Up to :data:`MOST` verified one-value changes making every error gate pass (module docstring)."""
     from ambdesign.design.evaluate import Backend, evaluate
-    from ambdesign.design.outputs import edited_spec, verify
+    from ambdesign.design.outputs import verify
+    from ambdesign.design.specedit import edited_spec
 
     backend = Backend()
     found: list[tuple[float, Suggestion]] = []
