@@ -717,7 +717,7 @@ def _kind_of(tp: Any) -> str | None:
 
 
 def resolve_parameter(entry: ParameterSpec | GridSpec, spec_data: Located) -> Parameter:
-    """A study parameter (or grid entry) as written, resolved against the spec data (its units, its nominal)."""
+    """A study parameter (or grid entry) as written, resolved against the spec data (units, nominal)."""
     from ambdesign.units import UnitError, to_si
 
     loc = resolve_path(entry.path, spec_data.data)
