@@ -280,12 +280,18 @@ def design_json_section() -> list[str]:
         "| `variables` | list of `{path, unit, nominal, low, high, scale, integer}`, `{..., choices}` "
         "or `{..., tie: {field, factor, offset}}` (tied fields and the fixed fields they read last) |",
         "| `objectives` | list of `{label, sense, unit}` |",
-        "| `constraints` | the constraint columns: gate ids, then `target:<quantity>` |",
+        "| `constraints` | the constraint columns: gate ids, then `target:<quantity>`, then `yield` "
+        "(`constraints.yield` with `when: search`) |",
         "| `best` | candidate object of the chosen design (the closest one when none is feasible), plus "
         "`gates` (every gate of `check` on the written spec: `{id, status, value, limit, margin, unit, "
         "severity}`) and `check_passed` (check's verdict on it) |",
         "| `front` | several objectives: the feasible non-dominated candidates, by the first objective |",
-        "| `unpassed` | constraint columns that no candidate satisfied |",
+        "| `unpassed` | constraint columns that no candidate satisfied (and `yield` when no sampled "
+        "candidate reached it on the front) |",
+        "| `yield` | null without `constraints.yield`; else `{study, min, when, samples, sampler, seed, "
+        "gates, severity, evaluated, unmet}`: the study as named, the least yield, the mode, samples per "
+        "candidate, the study's sampler and seed, the gates it counts and their severity, how many "
+        "candidates were sampled, and whether none reached `min` on the front |",
         "| `convergence` | per generation: `{generation, evaluations, feasible, best, least_violation}` |",
         "",
         "### Candidate object",
@@ -299,6 +305,10 @@ def design_json_section() -> list[str]:
         "binding      : [str]  constraint gates within 1 % of their limit (or failing)",
         "constraints  : {name: float}   G of each constraint (<= 0 met; the gate's relative margin",
         "                      with the sign flipped, less any extra margin; 1e6: no evidence)",
+        "yield        : object or null  the tolerance yield when the candidate was sampled:",
+        "                      {value, low, high, passed, count, confidence, met}: the yield object",
+        "                      of `ambdesign study` (above), its confidence level, and whether",
+        "                      value reaches the problem's min",
         "```",
         "",
     ]

@@ -266,9 +266,11 @@ def choose(problem: Problem, ev: Evaluated) -> Choice:
 
 
 def binding(problem: Problem, ev: Evaluated, i: int) -> list[str]:
-    """The constraint gates of candidate ``i`` within :data:`BINDING_MARGIN` of their limit (or failing)."""
+    """The constraint gates of candidate ``i`` within :data:`BINDING_MARGIN` of their limit (or failing);
+    a gate that does not apply to it (not run: no verdict) binds nothing."""
+    col = {g: j for j, g in enumerate(problem.study.gates)}
     out = []
     for k, g in enumerate(problem.constraint_gates):
-        if -ev.constraints[i, k] < BINDING_MARGIN:
+        if -ev.constraints[i, k] < BINDING_MARGIN and not np.isnan(ev.passed[i, col[g]]):
             out.append(g)
     return out

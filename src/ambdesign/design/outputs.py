@@ -42,11 +42,10 @@ def verify(problem: Problem, text: str) -> Verified:
     )
     outcome = run_check(design, spec_label=problem.spec_label)
     by_id = {g.id: g for g in outcome.gates}
+    # a gate check could not run does not block, in check's verdict as in the batched evaluation
+    # (G = 0 there: it does not apply); one that ran must pass and clear its extra margin
     ok = all(
-        g in by_id
-        and by_id[g].ran
-        and by_id[g].passed
-        and _clears(by_id[g], problem)
+        g in by_id and (not by_id[g].ran or (by_id[g].passed and _clears(by_id[g], problem)))
         for g in problem.constraint_gates
     )
     return Verified(tuple(outcome.gates), outcome.passed, ok)
