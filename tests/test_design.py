@@ -356,3 +356,20 @@ def test_a_spec_outside_the_problem_folder_is_refused(tmp_path: Path) -> None:
     with pytest.raises(SpecError) as info:
         load_problem(p)
     assert "expected a spec inside the problem file's folder" in str(info.value.problems[0])
+
+
+def test_a_constraint_gate_check_cannot_run_neither_blocks_nor_binds(tmp_path: Path) -> None:
+    # the bundled fan has no rotor.shaft: rigid-body-validity is not run (docs/gates.md), in check's
+    # verdict as in the batched evaluation; listing it must not make every candidate infeasible
+    text = KR.replace("gates: [radial-resonance-free]", "gates: [radial-resonance-free, rigid-body-validity]")
+    problem = load_problem(_problem(tmp_path, text.replace("generations: 15", "generations: 3")))
+    with backend() as b:
+        r = run_design(problem, b)
+    assert r.feasible
+    assert r.verified.constraints_pass
+    gate = next(g for g in r.verified.gates if g.id == "rigid-body-validity")
+    assert not gate.ran
+    # on every candidate its G is 0 (does not apply), which is within 1 % of a limit, yet binds nothing
+    col = problem.constraint_gates.index("rigid-body-validity")
+    assert (r.evaluated.constraints[:, col] == 0.0).all()
+    assert "rigid-body-validity" not in r.to_dict()["best"]["binding"]
