@@ -14,6 +14,7 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from ambdesign.cli.app import main
@@ -195,3 +196,55 @@ def test_an_extra_margin_of_the_wrong_dimension_names_the_gates_unit(tmp_path: P
     with pytest.raises(SpecError) as info:
         load_problem(p)
     assert "expected a quantity in rad (the gate's unit) or a percentage of its limit" in str(info.value)
+
+
+FRONT = """
+overrides: {rotor.model: fixed-point}
+variables:
+  - {path: "passive_bearings[II].stated.radial_stiffness", low: 20000 N/m, high: 40000 N/m}
+objectives:
+  - {minimize: "passive_bearings[II].stated.radial_stiffness"}
+  - {maximize: margin, gate: radial-resonance-free}
+constraints:
+  gates: [radial-resonance-free]
+  yield: {study: tol.yaml, min: 0.9}
+algorithm: {population: 8, generations: 3}
+seed: 3
+"""
+
+
+def test_on_a_front_every_member_is_sampled_and_the_chosen_one_reaches_the_yield(tmp_path: Path) -> None:
+    from ambdesign.plots.design import plot_front
+
+    (tmp_path / "tol.yaml").write_text(TOLERANCES, encoding="utf-8")
+    p = tmp_path / "problem.yaml"
+    p.write_text(FRONT, encoding="utf-8")
+    problem = load_problem(p)
+    with backend() as b:
+        r = run_design(problem, b)
+    front = list(r.choice.front)
+    assert set(front) <= set(r.yields)  # every member sampled
+    ev = r.evaluated
+    k = ev.values[front, 0]
+    y = np.array([r.yields[i][0] / r.yields[i][1] for i in front])
+    # every sample passes iff k (1 + 0.05 z) + 9,000 N/m >= m (1 + 0.02 z') W_r^2: with the same draws
+    # for every member (common random numbers) the passing set only grows with k, so does the yield
+    assert np.all(np.diff(k) > 0)
+    assert np.all(np.diff(y) >= 0)
+    assert y[0] < 0.9 <= y[-1]  # the front spans the minimum, so the choice is not the plain one
+    assert r.feasible
+    best = r.choice.best
+    assert r.yields[best][0] / r.yields[best][1] >= 0.9
+    # nearest the ideal point among the members reaching 0.9, both objectives scaled to [0, 1] over
+    # the front: the margin is linear in k here, so a member at s = (k - k_min) / (k_max - k_min) is
+    # at distance sqrt(s^2 + (1 - s)^2) from the ideal point, least where s is nearest 1/2
+    reaching = [i for i, v in zip(front, y, strict=True) if v >= 0.9]
+    s = (ev.values[reaching, 0] - k.min()) / (k.max() - k.min())
+    assert best == reaching[int(np.argmin(np.abs(s - 0.5)))]
+    assert r.verified.constraints_pass
+    # the figure rings each sampled member by whether it reaches the minimum
+    fig = plot_front(r)
+    rings = {c.get_label(): c.get_offsets() for c in fig.axes[0].collections if "yield" in c.get_label()}
+    below = len(front) - len(reaching)
+    assert len(rings[f"yield reaches 90% ({len(reaching)})"]) == len(reaching)
+    assert len(rings[f"yield below 90% ({below})"]) == below

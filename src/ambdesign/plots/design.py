@@ -85,6 +85,23 @@ def plot_front(result: DesignResult, *, ax: Axes | None = None) -> Figure:
             markersize=4,
             label=f"front ({len(front)})",
         )
+    yc = result.problem.yield_constraint
+    sampled = np.array([i for i in result.choice.front if i in result.yields], dtype=int)
+    if yc is not None and len(sampled):
+        # each front member whose tolerance yield was sampled, ringed by whether it reaches min
+        y = np.array([result.yields[i][0] / result.yields[i][1] for i in sampled])
+        for met, color, name in ((True, COLORS[2], "reaches"), (False, COLORS[3], "below")):
+            pick = sampled[(y >= yc.minimum) == met]
+            if len(pick):
+                ax.scatter(
+                    f[pick, 0] * fx,
+                    f[pick, 1] * fy,
+                    s=70,
+                    facecolors="none",
+                    edgecolors=color,
+                    linewidths=1.2,
+                    label=f"yield {name} {yc.minimum:.0%} ({len(pick)})",
+                )
     b = result.choice.best
     if np.all(np.isfinite(f[b, :2])):
         ax.plot(
