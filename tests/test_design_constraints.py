@@ -145,18 +145,12 @@ def test_yield_errors_are_located_in_the_problem_file(tmp_path: Path) -> None:
     assert "expected a study whose overrides leave the problem's variables alone" in str(info.value)
 
 
-MARGIN = """
-overrides: {rotor.model: fixed-point}
-variables:
-  - {path: "passive_bearings[II].stated.radial_stiffness", low: 10000 N/m, high: 60000 N/m}
-objectives:
-  - {minimize: "passive_bearings[II].stated.radial_stiffness"}
-constraints:
-  gates: [radial-resonance-free]
-  margins: {radial-resonance-free: MARGIN}
-algorithm: {population: 16, generations: 15}
-seed: 1
-"""
+#: the one-variable problem with an extra margin (MARGIN) on the bound instead of a yield
+MARGIN = (
+    PROBLEM.replace("HIGH", "60000 N/m")
+    .replace("  yield: YIELD", "  margins: {radial-resonance-free: MARGIN}")
+    .replace("{population: 8, generations: 3}", "{population: 16, generations: 15}")
+)
 
 
 def test_an_extra_margin_in_percent_of_the_limit_moves_the_optimum_by_it(tmp_path: Path) -> None:
@@ -198,19 +192,13 @@ def test_an_extra_margin_of_the_wrong_dimension_names_the_gates_unit(tmp_path: P
     assert "expected a quantity in rad (the gate's unit) or a percentage of its limit" in str(info.value)
 
 
-FRONT = """
-overrides: {rotor.model: fixed-point}
-variables:
-  - {path: "passive_bearings[II].stated.radial_stiffness", low: 20000 N/m, high: 40000 N/m}
-objectives:
-  - {minimize: "passive_bearings[II].stated.radial_stiffness"}
-  - {maximize: margin, gate: radial-resonance-free}
-constraints:
-  gates: [radial-resonance-free]
-  yield: {study: tol.yaml, min: 0.9}
-algorithm: {population: 8, generations: 3}
-seed: 3
-"""
+#: less stiffness against more margin (every feasible k is on the front), the yield on the front
+FRONT = (
+    PROBLEM.replace("low: 10000 N/m, high: HIGH", "low: 20000 N/m, high: 40000 N/m")
+    .replace("\nconstraints:", "\n  - {maximize: margin, gate: radial-resonance-free}\nconstraints:")
+    .replace("YIELD", "{study: tol.yaml, min: 0.9}")
+    .replace("seed: 1", "seed: 3")
+)
 
 
 def test_on_a_front_every_member_is_sampled_and_the_chosen_one_reaches_the_yield(tmp_path: Path) -> None:

@@ -301,6 +301,8 @@ def writable_problems(problem: Problem, paths: list[str]) -> list[tuple[Loc, str
         if exc.variable is not None and exc.variable in paths:
             return [(("variables", paths.index(exc.variable), "path"), msg)]
         return [(("overrides", exc.override) if exc.override is not None else ("spec",), msg)]
+    except (AmbDesignError, ValueError) as exc:  # a value format_value cannot write back
+        return [(("spec",), f"expected a spec the chosen design can be written into, instead received {exc}")]
     return []
 
 
