@@ -112,3 +112,28 @@ def test_a_spec_the_design_cannot_be_written_into_is_refused_before_any_evaluati
     assert exc.value.code == 2
     err = capsys.readouterr().err
     assert "generation" not in err  # refused before the first population
+
+
+def test_check_disagreeing_with_the_batched_evaluation_is_said_not_hidden(
+    tmp_path: Path,
+    capsys,  # type: ignore[no-untyped-def]
+    monkeypatch,  # type: ignore[no-untyped-def]
+) -> None:
+    # a candidate is reported feasible only when check on its written spec agrees; when it never
+    # does, exit 1 says so instead of naming no failing gate
+    from ambdesign.design import outputs
+
+    real = outputs.verify
+
+    def disagreeing(problem, text):  # type: ignore[no-untyped-def]
+        v = real(problem, text)
+        return outputs.Verified(v.gates, v.passed, False)
+
+    monkeypatch.setattr(outputs, "verify", disagreeing)
+    text = PROBLEM.replace("spec: fan.yaml\n", "").replace("generations: 2", "generations: 1")
+    (tmp_path / "problem.yaml").write_text(text, encoding="utf-8")
+    with pytest.raises(SystemExit) as exc:
+        main(["design", str(tmp_path / "problem.yaml")])
+    assert exc.value.code == 1
+    printed = " ".join(capsys.readouterr().out.split())
+    assert "did not in check on their written specs" in printed

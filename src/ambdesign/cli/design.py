@@ -251,6 +251,17 @@ def _print(result: DesignResult) -> None:
         closest = ", ".join(
             _violated(result, k, names[k]) for k in range(len(names)) if ev.constraints[i, k] > 0
         )
+        if not closest:  # feasible in the batched evaluation, not in check on its written spec
+            by_id = {g.id: g for g in result.verified.gates}
+            differ = [g for g in p.constraint_gates if g in by_id and by_id[g].ran and not by_id[g].passed]
+            con.print(
+                "[bold red]no feasible design[/bold red]: the candidates that met every constraint in the "
+                "batched evaluation did not in check on their written specs"
+                + (f" ({escape(', '.join(differ))} fail there)" if differ else "")
+                + "; this is a bug, please report it with the problem file",
+                soft_wrap=True,
+            )
+            return
         con.print(
             "[bold red]no feasible design[/bold red]: "
             + (f"no candidate passed {escape(', '.join(unpassed))}; " if unpassed else "")
