@@ -10,7 +10,7 @@ fields included) and then the study's sampled values put in place, and a
 distribution written relative to the nominal (``std: 3 %``, a default mean)
 is read again against the candidate's value of a field the problem varies,
 exactly as ``ambdesign study STUDY --spec BEST.yaml`` reads it on the written
-spec (tests/test_design_yield.py checks the two agree).
+spec (tests/test_design_constraints.py checks the two agree).
 
 Every candidate is sampled at the same points of the study's sequence (the
 study's seed and sampler, chunk by chunk as the study draws them,
