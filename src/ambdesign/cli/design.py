@@ -103,22 +103,34 @@ def design(
         f"{where}"
     )
     with backend(workers=workers, scheduler=scheduler) as b:
-        result = run_design(problem, b, progress=_progress)
+        result = run_design(problem, b, progress=_Progress())
     _outputs(result, out=out, json_out=json_out, table=table, plot=plot, force=force)
     if json_out != "-":
         _print(result)
     raise typer.Exit(0 if result.feasible else 1)
 
 
-def _progress(generation: int, total: int, ev: Evaluated) -> None:
-    import numpy as np
+class _Progress:
+    """One line a generation: its feasible count and least violation, and the best so far."""
 
-    feasible = np.asarray(ev.feasible)
-    violation = np.asarray(ev.violation)
-    info(
-        f"generation {generation}/{total}: {int(feasible.sum())} of {len(feasible)} feasible"
-        + ("" if feasible.any() else f", least violation {float(violation.min()):.3g}")
-    )
+    def __init__(self) -> None:
+        self.feasible = 0
+        self.least = float("inf")
+
+    def __call__(self, generation: int, total: int, ev: Evaluated) -> None:
+        import numpy as np
+
+        feasible = np.asarray(ev.feasible)
+        violation = np.asarray(ev.violation)
+        self.feasible += int(feasible.sum())
+        line = f"generation {generation}/{total}: {int(feasible.sum())} of {len(feasible)} feasible"
+        if self.feasible:
+            line += f" ({self.feasible} so far)"
+        else:
+            least = float(violation.min())
+            self.least = min(self.least, least)
+            line += f", least violation {least:.3g} (best so far {self.least:.3g})"
+        info(line)
 
 
 def _outputs(

@@ -195,6 +195,8 @@ def _algorithm(problem: Problem, repair: Any) -> Any:
     if problem.algorithm == "de":
         from pymoo.algorithms.soo.nonconvex.de import DE
 
+        # pymoo's DE sets eliminate_duplicates itself (False: a trial vector replaces its parent only)
+        kw.pop("eliminate_duplicates")
         return DE(variant="DE/rand/1/bin", CR=0.9, F=0.8, sampling=FloatRandomSampling(), **kw)
     ops = {"sampling": FloatRandomSampling(), "crossover": SBX(eta=15, prob=0.9), "mutation": PM(eta=20)}
     if problem.algorithm == "nsga2":
