@@ -18,40 +18,34 @@ rotor:
   rated_speed: 4000 rpm            # abstract and sec. 2
   bearing_gap: 0.5 mm              # sec. 2, "0.25 mm (which equals half of the bearing gap)"
   vibration_limit: 0.25 mm         # sec. 2, half of the bearing gap
-  clearances:                      # where the rotor can touch (docs/rotor.md, "Clearance planes")
-    # Bearing II's radial air gap between its concentric stacks (Fig. 6): the paper's 0.5 mm
-    # bearing gap (sec. 2), at both ends of the stacks' axial overlap, the housing stack's foot and
-    # top (22.065 mm and 3 x 2 mm above; the orbit |x_O + z theta| is largest at one end). Steady
-    # limit: half of it, 0.25 mm (sec. 2). Bearing I's rings face each other axially (Fig. 5):
-    # moving radially they touch nothing, so they add no clearance. Bearing II's ring geometry below
-    # (chosen for Table 1) has a 1.031 mm gap, not the paper's 0.5 mm: with a 0.5 mm gap (housing
-    # radii 15.5-17.5 mm) the same rings give 85,900 N/m and 4.38 N*m/rad, not Table 1's 38,000 and
-    # 1.4, so the geometry does not reproduce Table 1 at the paper's gap (docs/passive.md). These
-    # planes state the paper's gap; the rings would default to their own 1.031 mm.
-    - {name: II bottom, z: 22.065 mm, radial: 0.5 mm}   # sec. 2 gap; z: housing stack foot
-    - {name: II top, z: 28.065 mm, radial: 0.5 mm}      # sec. 2 gap; z: housing stack top
+  # clearances: where the rotor can touch (docs/rotor.md, "Clearance planes"). Not stated: they
+  # default to bearing II's radial air gap between its concentric stacks (Fig. 6), 0.5 mm, the
+  # paper's bearing gap (sec. 2: 0.25 mm "equals half of the bearing gap"), at both ends of the
+  # stacks' axial overlap; steady limit half of it. Bearing I's rings face each other axially
+  # (Fig. 5): moving radially they touch nothing, so they add no clearance.
   damping_ratio: 0.02              # assumed: the paper gives no damping (air-borne rotor, eddy
                                    # currents in the magnets); needed for finite resonance amplitudes
   # model: the free rigid rotor (translation and tilt coupled) is the default whenever every
-  # bearing plane is known; here the rings give them (their force centres). With these rings the
-  # fan is statically unstable as a free body (static-stability, docs/rotor.md). `model: fixed-point`
-  # reads it with the paper's simplification (pivot O held radially), named as an assumption.
+  # bearing plane is known; here the rings give them (their force centres). With bearing II's rings
+  # below (force centre 9.45 mm above O) the fan is statically stable as a free body
+  # (static-stability, docs/rotor.md); with the first rings, 18.6 mm above O, it was not
+  # (fan-unstable.yaml). `model: fixed-point` reads it with the paper's simplification (pivot O
+  # held radially), named as an assumption.
 
 runup:
   acceleration: 700 rad/s^2        # assumed, 0.6 s to rated. The paper says only "as long as the
                                    # rotor accelerates fast enough" (sec. 3) and reports a successful
-                                   # run-up; with the printed I_a and 2 % damping, read with the
-                                   # fixed-point model, no contact at bearing II's 0.5 mm air gap needs
-                                   # at least 1,411 rad/s^2 (`ambdesign runup`), about 0.2 N m of net
-                                   # motor torque, a lot for a 127 mm fan. With I_a = 1.4e-5 (which the
-                                   # paper's 55 N m/rad and 2,200 rpm imply) 262 rad/s^2 suffice.
+                                   # run-up; `ambdesign runup` gives the least acceleration that keeps
+                                   # the orbit inside bearing II's 0.5 mm air gap for this spec.
 
 passive_bearings:
-  # Ring geometry: the paper gives no dimensions. These are CHOSEN (benchmarks/design_fan_passive.py,
-  # docs/passive.md) so that the coaxial rigid-magnet model (NdFeB Br 1.23 T, no iron) comes as close
-  # to Table 1 as it can. `use: stated` keeps the paper's Table 1 stiffnesses in the analyses and
-  # shows the geometry beside it; the rings still place each bearing (its force centre) for the
-  # free rigid rotor. Delete the `use` lines to design from the rings.
+  # Ring geometry: the paper gives no dimensions. Bearing I's rings are CHOSEN
+  # (benchmarks/design_fan_passive.py) to meet three of its Table 1 values; bearing II's are FOUND by
+  # `ambdesign design fan-rings.design.yaml` (docs/passive.md): its four Table 1 values within 3 %,
+  # the paper's 0.5 mm radial gap and 0.2 mm pole offset, every error gate passing. The coaxial
+  # rigid-magnet model (NdFeB Br 1.23 T, no iron) computes them. `use: stated` keeps the paper's
+  # Table 1 stiffnesses in the analyses and shows the geometry beside it; the rings still place each
+  # bearing (its force centre) for the free rigid rotor. Delete the `use` lines to design from the rings.
   - name: I                        # sec. 3, Fig. 5: two axially polarised rings in attraction
     stated:                        # Table 1 (finite elements)
       radial_stiffness: 8000 N/m
@@ -74,14 +68,17 @@ passive_bearings:
       axial_force: -21.2 N         # downward
     use: stated
     remanence: 1.23 T
-    # 2 mm x 2 mm rings on a 15 mm hub; radial gap 1.031 mm solved for 38,000 N/m, stack foot
-    # 21.865 mm above O for 1.4 N*m/rad. The housing faces the lower three rotor rings with its poles
-    # 0.2 mm higher (rotor below: downward force); the force comes out -26.6 N, not -21.2 N (the
-    # extra rotor ring's end pole adds to the offset force; no rigid-magnet geometry met both, see docs)
-    rotor_stack: {count: 4, inner_radius: 13 mm, outer_radius: 15 mm, height: 2 mm,
-                  bottom: 21.865 mm, first: up, alternating: true}
-    stator_stack: {count: 3, inner_radius: 16.031 mm, outer_radius: 18.031 mm, height: 2 mm,
-                  bottom: 22.065 mm, first: up, alternating: true}
+    # Found by `ambdesign design fan-rings.design.yaml` (ga, seed 1, generation 80 of 80; 5,120
+    # candidates), rounded to 1 um: 1 mm x 3.7 mm rings, the rotor stack 5.762-6.762 mm from its
+    # foot 5.334 mm above O, the housing stack across the paper's 0.5 mm radial gap with its poles
+    # 0.2 mm higher (rotor below: downward force), facing the lower three rotor rings. The rings
+    # give 36,979 N/m, 1.362 N*m/rad, 73,957 N/m (Earnshaw: 2 k_r) and -21.18 N, each within 3 %
+    # of Table 1 (docs/passive.md). The first rings (2 mm x 2 mm on a 15 mm hub, 1.031 mm gap,
+    # foot 21.865 mm) made the free rotor statically unstable: fan-unstable.yaml.
+    rotor_stack: {count: 4, inner_radius: 5.762 mm, outer_radius: 6.762 mm, height: 3.7 mm,
+                  bottom: 5.334 mm, first: up, alternating: true}
+    stator_stack: {count: 3, inner_radius: 7.262 mm, outer_radius: 9.248 mm, height: 3.7 mm,
+                  bottom: 5.534 mm, first: up, alternating: true}
 
 active_bearing:                    # sec. 4, eq. 6, Table 2
   pole_area_inner: 3.14e-4 m^2     # A1, Table 2
