@@ -204,7 +204,7 @@ def runup_amplitude(design: Design, results: Any) -> Measure | NotRun:
             return "no acceleration in the search range keeps it"
         if m.acceleration <= 0.0 and not math.isfinite(m.maximum):
             # no search (runup.minimum_acceleration): the quasi-static peak is within the limit
-            return "it needs no minimum acceleration (the quasi-static run-up stays within every clearance)"
+            return "needs no minimum acceleration (the quasi-static run-up stays within every clearance)"
         # the passing end of the search's bracket, rounded outwards so that the printed value passes
         return f"needs >= {math.ceil(m.acceleration):,.0f} rad/s^2" + (
             f" and <= {math.floor(m.maximum):,.0f} rad/s^2" if math.isfinite(m.maximum) else ""
