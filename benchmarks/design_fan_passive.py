@@ -13,21 +13,20 @@ Bearing I (two rings in attraction, rotor ring below the stationary one):
   rigid magnets without iron.
 
 Bearing II (rotor stack of 4 rings inside a housing stack of 3, alternating,
-repelling): rings 2 mm x 2 mm, rotor stack outer radius 15 mm (the hub);
-the housing stack faces the lower three rotor rings, its
-poles 0.2 mm above the rotor's (so the force on the rotor is downward). The
-radial gap is solved for k_r = 38,000 N/m and the stack's height above O for
-a tilting stiffness of 1.4 N m/rad. The downward force then comes out larger
-than Table 1's 21.2 N: with one extra rotor ring the unbalanced end pole adds
-to the offset force (a search over heights, widths, gaps and hub radii, see
-docs/passive.md, found no rigid-magnet geometry meeting both 38,000 N/m and
-21.2 N with the stated 0.2 mm offset; among those keeping the paper's
-ring-count ordering, small 2 mm x 2 mm rings on a 15 mm hub come closest).
+repelling): the FIRST rings, 2 mm x 2 mm on a 15 mm hub, the radial gap solved
+for k_r = 38,000 N/m and the stack's height above O for 1.4 N m/rad, the
+housing's poles 0.2 mm above the rotor's. They miss the force (-26.6 N) and
+the paper's 0.5 mm gap (1.031 mm), and they put the bearing's force centre
+18.6 mm above O, where the free rotor is statically unstable: they are kept
+in configs/fan-unstable.yaml, the failing example, and this script prints
+them with the paper's ring-count study on them. The bundled fan's bearing II
+rings were found by ``ambdesign design configs/fan-rings.design.yaml``
+instead (docs/passive.md), and ``--write`` keeps them.
 
 Run: python benchmarks/design_fan_passive.py [--write]   (about 1 s)
 ``--write`` rewrites the passive_bearings section of configs/fan.yaml and of
-its byte-identical copy src/ambdesign/data/fan.yaml with this geometry, each
-bearing keeping ``use: stated`` (Table 1 drives the analyses, the rings are
+its byte-identical copy src/ambdesign/data/fan.yaml up to bearing II with bearing I's geometry,
+keeping ``use: stated`` (Table 1 drives the analyses, the rings are
 shown beside it); the rest of the spec is left as it is.
 """
 
@@ -109,31 +108,26 @@ def _mm(x: float) -> str:
 
 
 def yaml_section(bearings: dict[str, PassiveBearing]) -> str:
-    """The passive_bearings section of configs/fan.yaml (up to ``active_bearing:``)."""
-    b1, b2 = bearings["I"], bearings["II"]
+    """The passive_bearings section of configs/fan.yaml up to bearing II (:func:`with_section`)."""
+    b1 = bearings["I"]
     r, s = b1.rotor_rings[0], b1.stator_rings[0]
     z_gap = (r.z + r.height / 2 + s.z - s.height / 2) / 2
     gap = s.z - s.height / 2 - (r.z + r.height / 2)
-    q, h = b2.rotor_rings[0], b2.stator_rings[0]
-    t1, t2 = TABLE_1["I"], TABLE_1["II"]
+    t1 = TABLE_1["I"]
 
     def ring(x: Ring) -> str:
         return (f"{{inner_radius: {_mm(x.inner_radius)}, outer_radius: {_mm(x.outer_radius)}, "
                 f"height: {_mm(x.height)}, z: {_mm(x.z)}, magnetization: up}}")
 
-    def stack_(rings: tuple[Ring, ...]) -> str:
-        x = rings[0]
-        return (f"{{count: {len(rings)}, inner_radius: {_mm(x.inner_radius)}, "
-                f"outer_radius: {_mm(x.outer_radius)}, height: {_mm(x.height)},\n"
-                f"                  bottom: {_mm(x.z - x.height / 2)}, first: up, alternating: true}}")
-
-    c1, c2 = compute_bearing(b1), compute_bearing(b2)
+    c1 = compute_bearing(b1)
     return f"""passive_bearings:
-  # Ring geometry: the paper gives no dimensions. These are CHOSEN (benchmarks/design_fan_passive.py,
-  # docs/passive.md) so that the coaxial rigid-magnet model (NdFeB Br 1.23 T, no iron) comes as close
-  # to Table 1 as it can. `use: stated` keeps the paper's Table 1 stiffnesses in the analyses and
-  # shows the geometry beside it; the rings still place each bearing (its force centre) for the
-  # free rigid rotor. Delete the `use` lines to design from the rings.
+  # Ring geometry: the paper gives no dimensions. Bearing I's rings are CHOSEN
+  # (benchmarks/design_fan_passive.py) to meet three of its Table 1 values; bearing II's are FOUND by
+  # `ambdesign design fan-rings.design.yaml` (docs/passive.md): its four Table 1 values within 3 %,
+  # the paper's 0.5 mm radial gap and 0.2 mm pole offset, every error gate passing. The coaxial
+  # rigid-magnet model (NdFeB Br 1.23 T, no iron) computes them. `use: stated` keeps the paper's
+  # Table 1 stiffnesses in the analyses and shows the geometry beside it; the rings still place each
+  # bearing (its force centre) for the free rigid rotor. Delete the `use` lines to design from the rings.
   - name: I                        # sec. 3, Fig. 5: two axially polarised rings in attraction
     stated:                        # Table 1 (finite elements)
       radial_stiffness: 8000 N/m
@@ -150,24 +144,6 @@ def yaml_section(bearings: dict[str, PassiveBearing]) -> str:
       - {ring(r)}
     stator_rings:                  # on the structural member above (attracting: same direction)
       - {ring(s)}
-  - name: II                       # sec. 3, Fig. 6: rotor stack of 4 rings, housing stack of 3,
-    stated:                        # repelling, poles offset 0.2 mm downward; Table 1
-      radial_stiffness: 38000 N/m
-      tilt_stiffness: 1.4 N*m/rad
-      axial_instability: 74400 N/m
-      axial_force: -21.2 N         # downward
-    use: stated
-    remanence: 1.23 T
-    # {_mm(q.height)} x {_mm(q.outer_radius - q.inner_radius)} rings on a {_mm(q.outer_radius)} hub; \
-radial gap {_mm(h.inner_radius - q.outer_radius)} solved for {t2['radial_stiffness']:,.0f} N/m, stack foot
-    # {_mm(q.z - q.height / 2)} above O for {t2['tilt_stiffness']} N*m/rad. The housing faces the lower \
-three rotor rings with its poles
-    # 0.2 mm higher (rotor below: downward force); the force comes out {c2.axial_force:.1f} N, not -21.2 N \
-(the
-    # extra rotor ring's end pole adds to the offset force; no rigid-magnet geometry met both, see docs)
-    rotor_stack: {stack_(b2.rotor_rings)}
-    stator_stack: {stack_(b2.stator_rings)}
-
 """
 
 
@@ -177,8 +153,12 @@ FAN_SPECS = (ROOT / "configs" / "fan.yaml", ROOT / "src" / "ambdesign" / "data" 
 
 
 def with_section(fan: str, bearings: dict[str, PassiveBearing]) -> str:
-    """Spec text ``fan`` with its passive_bearings section (up to ``active_bearing:``) replaced."""
-    start, end = fan.index("\npassive_bearings:") + 1, fan.index("\nactive_bearing:") + 1
+    """Spec text ``fan`` with its passive_bearings section up to bearing II replaced.
+
+    Bearing II's rings are not this script's: ``ambdesign design configs/fan-rings.design.yaml``
+    found them, and they are kept as the spec has them.
+    """
+    start, end = fan.index("\npassive_bearings:") + 1, fan.index("\n  - name: II ") + 1
     return fan[:start] + yaml_section(bearings) + fan[end:]
 
 

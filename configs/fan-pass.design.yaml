@@ -2,7 +2,7 @@
 # gates. Search the stated stiffnesses of both ring bearings and the run-up acceleration for the
 # design with the least total passive radial stiffness that passes every error gate.
 # `ambdesign design configs/fan-pass.design.yaml --out fan-pass.yaml` (docs/design.md).
-spec: fan.yaml
+spec: fan-unstable.yaml
 variables:
   - {path: "passive_bearings[I].stated.radial_stiffness", low: 2000 N/m, high: 80000 N/m, scale: log}
   - {path: "passive_bearings[I].stated.tilt_stiffness", low: 0.5 N*m/rad, high: 100 N*m/rad, scale: log}

@@ -63,6 +63,7 @@ _DISPLAY: dict[str, tuple[str, float]] = {
     "rad/s": ("rpm", 60.0 / (2.0 * 3.141592653589793)),
     "s": ("ms", 1e3),
     "rad": ("deg", 180.0 / 3.141592653589793),
+    "m^3": ("cm^3", 1e6),  # magnet volumes
 }
 
 

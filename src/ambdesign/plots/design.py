@@ -39,7 +39,7 @@ def plot_convergence(result: DesignResult, *, ax: Axes | None = None) -> Figure:
             "o-",
             color=COLORS[0],
             markersize=3,
-            label="best feasible so far",
+            label=f"best feasible {result.problem.objectives[0].label} so far",
         )
         ax.set_ylabel(label, fontsize=8)
     viol = np.array([c["least_violation"] for c in conv], dtype=float)
@@ -54,9 +54,12 @@ def plot_convergence(result: DesignResult, *, ax: Axes | None = None) -> Figure:
             label="least total violation (none feasible yet)",
         )
         tw.set_ylabel("least total constraint violation", fontsize=8)
-        tw.legend(fontsize=7, loc="upper right")
-    if have.any():
-        ax.legend(fontsize=7, loc="upper right")
+    # one legend for both axes, below them, so that it hides neither curve
+    drawn = [ax] if have.all() or not have.any() else [ax, tw]
+    handles = [h for a in drawn for h in a.get_legend_handles_labels()[0]]
+    ax.legend(
+        handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False
+    )
     ax.set_xlabel("generation")
     ax.set_title(
         f"convergence ({len(result.evaluated.errors):,} candidates, {result.problem.algorithm})", fontsize=9
