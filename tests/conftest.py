@@ -17,6 +17,8 @@ from ambdesign.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 FAN = ROOT / "configs" / "fan.yaml"
+#: the failing example: the fan with its first bearing II rings, statically unstable as a free body
+UNSTABLE = ROOT / "configs" / "fan-unstable.yaml"
 
 # The long fuzz run of docs/security.md: ``--hypothesis-profile=fuzz-long`` (tests/test_fuzz_cli.py
 # takes its case count from it; tests that set max_examples themselves keep theirs).
@@ -102,6 +104,18 @@ def fan_path() -> Path:
 
 
 @pytest.fixture(scope="session")
+def unstable_path() -> Path:
+    """Path of configs/fan-unstable.yaml (the failing example)."""
+    return UNSTABLE
+
+
+@pytest.fixture(scope="session")
+def unstable_design() -> Design:
+    """configs/fan-unstable.yaml as a Design: the fan with its first rings, statically unstable."""
+    return load_spec(UNSTABLE)
+
+
+@pytest.fixture(scope="session")
 def fan_design() -> Design:
     """The bundled fan as a Design (the paper's printed parameters)."""
     return load_spec(FAN)
@@ -144,9 +158,11 @@ def table_1_only(text: str) -> str:
 
 @pytest.fixture(scope="session")
 def fan_fixed_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The paper's reading of the fan: configs/fan.yaml with Table 1 alone (no rings, so no bearing
-    planes: the fixed-point model), beside copies of its data files."""
-    text = table_1_only(FAN.read_text(encoding="utf-8"))
+    """The paper's reading of the fan: Table 1 alone (no rings, so no bearing planes: the fixed-point
+    model), beside copies of its data files. From configs/fan-unstable.yaml, whose stated clearances
+    (the paper's 0.5 mm gap at the first rings' planes, 22.065 and 28.065 mm) are kept: the bundled
+    fan's come from its rings, which this reading drops."""
+    text = table_1_only(UNSTABLE.read_text(encoding="utf-8"))
     return _write_spec(tmp_path_factory.mktemp("fan_fixed"), text, "fan.yaml")
 
 

@@ -62,8 +62,11 @@ def slender(design: Design) -> Design:
     return with_geometry(design, RotorGeometry(shaft, -0.005, (*magnets, impeller)), restate=True)
 
 
-def test_fan_shaft_spec_is_fan_yaml_plus_the_shaft(fan_design: Design, fan_shaft: Design) -> None:
-    """configs/fan-shaft.yaml changes nothing of fan.yaml but the name, the shaft and the disks."""
+def test_fan_shaft_spec_is_fan_unstable_yaml_plus_the_shaft(
+    unstable_design: Design, fan_shaft: Design
+) -> None:
+    """configs/fan-shaft.yaml changes nothing of fan-unstable.yaml but the name, the shaft and the disks."""
+    fan_design = unstable_design
     assert fan_design.rotor.geometry is None
     assert fan_shaft.rotor.geometry is not None
     same = dataclasses.replace(

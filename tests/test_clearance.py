@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from tests.conftest import FAN, ROOT
+from tests.conftest import FAN, ROOT, UNSTABLE
 
 from ambdesign.analyses import Results
 from ambdesign.gates import evaluate
@@ -50,7 +50,7 @@ def test_concentric_stacks_give_their_radial_gap() -> None:
     Overlap: the housing stack (3 x 2 mm from 22.065 mm) lies inside the rotor stack
     (4 x 2 mm from 21.865 mm), so the planes are the housing's foot and top.
     """
-    fan = load_spec(FAN)
+    fan = load_spec(UNSTABLE)  # the first rings (configs/fan-unstable.yaml)
     bottom, top = bearing_clearances(fan.passive_bearings[1])
     assert bottom.radial == pytest.approx(16.031e-3 - 15e-3, rel=1e-12)
     assert top.radial == bottom.radial
@@ -184,10 +184,11 @@ def test_the_json_lists_every_plane(fan_fixed: Design) -> None:
 
 
 def test_damping_acts_on_the_divergent_mode_too() -> None:
-    """The physics notes (sec. 9): 2 % on both modes of the fan's free rotor, growth 6.25 1/s at 5,000 rpm."""
+    """The physics notes (sec. 9): 2 % on both modes of the fan's free rotor (its first rings,
+    configs/fan-unstable.yaml), growth 6.25 1/s at 5,000 rpm."""
     from ambdesign.rotor.modes import ModelStack, max_real_part
 
-    fan = load_spec(FAN)
+    fan = load_spec(UNSTABLE)
     model = Results(fan)["rotor_model"]
     re = max_real_part(ModelStack.of([model]), np.array([[5000 * math.pi / 30]]))
     assert re[0, 0] == pytest.approx(6.25, abs=0.01)

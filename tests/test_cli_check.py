@@ -26,12 +26,24 @@ def run(*args: str) -> tuple[int, str, str]:
     return proc.returncode, proc.stdout, proc.stderr
 
 
-def test_check_bundled_fan_fails_static_stability(fan_fixed_path: Path) -> None:
-    """The chosen rings make the fan statically unstable as a free body (docs/rotor.md); the
+def test_check_bundled_fan_passes() -> None:
+    """The bundled fan's bearing II rings were found by ``ambdesign design
+    configs/fan-rings.design.yaml``: statically stable as a free body, every error gate passes."""
+    result = runner.invoke(app, ["check"])
+    assert result.exit_code == 0, result.output
+    assert "verdict: PASS" in result.output
+    rows = [line for line in result.output.splitlines() if "static-stability" in line and "│" in line]
+    assert rows
+    assert "pass" in rows[0]
+    assert "Free rigid rotor" in result.output
+
+
+def test_check_failing_example_fails_static_stability(unstable_path: Path, fan_fixed_path: Path) -> None:
+    """The first rings make the fan statically unstable as a free body (docs/rotor.md); the
     paper's reading (Table 1 alone, fixed-point model) fails only the run-up at bearing II's
     0.5 mm radial air gap (docs/rotor.md: 700 rad/s^2 against ~1,400 needed), its model named as
     an assumption."""
-    result = runner.invoke(app, ["check"])
+    result = runner.invoke(app, ["check", str(unstable_path)])
     assert result.exit_code == 1, result.output
     assert "verdict: FAIL" in result.output
     assert "static-stability: Statically unstable" in result.output
@@ -73,9 +85,9 @@ def test_check_json_schema_and_determinism(tmp_path: Path, fan_fixed_path: Path)
 
 def test_check_json_to_stdout() -> None:
     result = runner.invoke(app, ["check", "--json", "-"])
-    assert result.exit_code == 1
+    assert result.exit_code == 0
     doc = json.loads(result.stdout)
-    assert doc["passed"] is False
+    assert doc["passed"] is True
     assert doc["model"]["rotor"] == "free"
 
 
@@ -87,8 +99,8 @@ def test_outputs_not_overwritten_without_force(tmp_path: Path) -> None:
     assert "--force" in err
     assert out.read_text() == "mine"
     code, _, _ = run("check", "--json", str(out), "--force")
-    assert code == 1  # the bundled fan fails static-stability
-    assert json.loads(out.read_text())["passed"] is False
+    assert code == 0  # the bundled fan passes
+    assert json.loads(out.read_text())["passed"] is True
 
 
 def test_failing_gate_exits_1_with_junit(tmp_path: Path, fan_fixed_path: Path, write_spec: Any) -> None:
@@ -161,7 +173,7 @@ def test_init_writes_and_refuses(tmp_path: Path, fan_path: Path) -> None:
     assert "--force" in err
     assert target.read_text() == "edited"
     assert run("init", str(target), "--force")[0] == 0
-    assert runner.invoke(app, ["check", str(target)]).exit_code == 1  # static-stability, as the fan
+    assert runner.invoke(app, ["check", str(target)]).exit_code == 1  # the 3 relaxed gates are errors again
     moved = tmp_path / "moved.yaml"
     moved.write_text(written.replace("rated_speed: 4000 rpm", "rated_speed: 3000 rpm"))
     from ambdesign.spec import load_spec

@@ -29,6 +29,16 @@ BOUND = 0.2 * (4000 * RPM) ** 2
 OTHERS = 8000.0 + 1000.0
 
 
+CONFIGS = Path(__file__).resolve().parents[1] / "configs"
+
+
+def _beside_unstable(tmp_path: Path) -> Path:
+    """configs/fan-unstable.yaml (the first rings: 2 mm x 2 mm, 13-15 mm) and its data files in tmp_path."""
+    for name in ("fan-unstable.yaml", "fan-frf.csv", "actuator-force.csv"):
+        (tmp_path / name).write_bytes((CONFIGS / name).read_bytes())
+    return tmp_path / "fan-unstable.yaml"
+
+
 def _problem(tmp_path: Path, text: str, name: str = "problem.yaml") -> Path:
     p = tmp_path / name
     p.write_text(text, encoding="utf-8")
@@ -128,6 +138,7 @@ def test_two_objective_front_is_the_closed_form_line(tmp_path: Path) -> None:
 
 
 CHOICES = """
+spec: fan-unstable.yaml
 variables:
   - {path: "passive_bearings[II].rotor_stack.count", choices: [3, 5]}
   - {path: "passive_bearings[II].rotor_stack.outer_radius", low: 14.5 mm, high: 15.5 mm}
@@ -151,6 +162,7 @@ def _ring_volumes(count: int, r_out: float, r_stator: float) -> float:
 
 
 def test_choices_and_ties_are_respected(tmp_path: Path) -> None:
+    _beside_unstable(tmp_path)
     problem = load_problem(_problem(tmp_path, CHOICES))
     with backend() as b:
         r = run_design(problem, b)
@@ -310,12 +322,12 @@ def test_same_seed_gives_byte_identical_json_in_process_and_on_a_local_cluster(t
 
 
 def test_check_suggest_offers_only_changes_that_check_passes(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
-    # the fan read at its fixed point fails only runup-amplitude; every line offered, pasted into
-    # the spec, must make check pass (checked here again, independently of the search)
+    # the failing example read at its fixed point fails only runup-amplitude; every line offered,
+    # pasted into the spec, must make check pass (checked here again, independently of the search)
     from ambdesign.gates.verdict import run_check
-    from ambdesign.spec import bundled_spec_path, load_spec_text
+    from ambdesign.spec import load_spec_text
 
-    src = bundled_spec_path()
+    src = CONFIGS / "fan-unstable.yaml"
     at = "  damping_ratio: 0.02 "
     text = src.read_text().replace(at, "  model: fixed-point\n" + at, 1)
     spec = tmp_path / "fan.yaml"

@@ -23,7 +23,7 @@ from xml.etree import ElementTree as ET
 
 import pytest
 
-from conftest import FAN, _write_spec, table_1_only
+from conftest import UNSTABLE, _write_spec, table_1_only
 
 #: a word that is a non-finite number (not "info", not "infinite")
 NON_FINITE = re.compile(r"(?<![\w.])[-+]?(nan|inf|infinity)(?![\w])", re.IGNORECASE)
@@ -33,7 +33,7 @@ def _paper_reading() -> str:
     """The fan's paper reading, run up at 1,500 rad/s^2: it passes (exit 0). Since issue 23 it fails
     runup-amplitude at bearing II's clearance at the spec's 700 rad/s^2 (README: it needs 1,411),
     and every case below must fail for its own reason only."""
-    return _replace(table_1_only(FAN.read_text(encoding="utf-8")), "acceleration: 700 rad/s^2",
+    return _replace(table_1_only(UNSTABLE.read_text(encoding="utf-8")), "acceleration: 700 rad/s^2",
                     "acceleration: 1500 rad/s^2")
 
 
@@ -45,9 +45,9 @@ def _replace(text: str, old: str, new: str) -> str:
 #: case -> (spec text, root-cause gate, gates that must fail because of it, limits that legitimately
 #: follow the change: gate id -> expected limit)
 CASES: dict[str, tuple[Any, str, tuple[str, ...], dict[str, float]]] = {
-    # the chosen rings make the fan a free body with a divergent mode (docs/rotor.md)
+    # the first rings make the fan a free body with a divergent mode (configs/fan-unstable.yaml)
     "unstable-rotor": (
-        lambda: FAN.read_text(encoding="utf-8"),
+        lambda: UNSTABLE.read_text(encoding="utf-8"),
         "static-stability",
         ("radial-resonance-free", "unbalance-amplitude", "runup-amplitude", "critical-speed-separation"),
         {},

@@ -9,6 +9,7 @@ gate's own value and limit.
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 from typer.testing import CliRunner
@@ -101,7 +102,8 @@ def test_centred_free_rotor_campbell_is_the_fixed_point_one(fan_fixed: Design) -
 
 
 def test_cli_campbell_of_the_unstable_fan_names_the_divergent_modes() -> None:
-    res = CliRunner().invoke(app, ["campbell"])
+    unstable = Path(__file__).resolve().parents[1] / "configs" / "fan-unstable.yaml"
+    res = CliRunner().invoke(app, ["campbell", str(unstable)])
     assert res.exit_code == 0, res.output  # the separation gate is relaxed to a warning in the fan
     assert "divergent" in res.output
     assert "see static-stability" in res.output

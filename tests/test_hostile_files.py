@@ -488,7 +488,7 @@ def test_a_file_name_with_escapes_is_printed_escaped(tmp_path: Path) -> None:
     spec = spec_with(tmp_path, *PASSING, name="\x1b[2J\x07evil.yaml")
     junit = tmp_path / "v.xml"
     out = cli("check", str(spec), "--junit", str(junit), seconds=90)
-    assert out.code == 1
+    assert out.code == 0  # the fan read at its fixed point passes: a verdict, the name escaped
     assert "\x1b" not in out.out + out.err
     assert "\x07" not in out.out + out.err
     assert "\\x1b[2J\\x07evil.yaml" in out.out
@@ -697,12 +697,12 @@ def test_a_runner_without_a_home_runs_without_the_cache(tmp_path: Path) -> None:
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120,
                           check=False, cwd=tmp_path)
     assert time.perf_counter() - t0 < 120
-    assert proc.returncode == 1, proc.stderr  # the bundled fan fails its gates: a verdict, no traceback
+    assert proc.returncode == 0, proc.stderr  # the bundled fan passes: a verdict, no traceback
     assert "Traceback" not in proc.stderr
     assert proc.stderr.count("no home folder to keep the unit cache") == 0  # -q: no info lines
     proc = subprocess.run([sys.executable, "-c", code.replace(", '-q'", "")], capture_output=True, text=True,
                           env=env, timeout=120, check=False, cwd=tmp_path)
-    assert proc.returncode == 1
+    assert proc.returncode == 0
     assert proc.stderr.count("info: no home folder to keep the unit cache") == 1
 
 
@@ -714,7 +714,7 @@ def test_a_fifo_as_the_cache_file_is_ignored(tmp_path: Path, monkeypatch: pytest
     path.parent.mkdir(parents=True)
     os.mkfifo(path)
     out = cli("check", "-q", seconds=60)  # a blocking open of the FIFO would hang here
-    assert out.code == 1
+    assert out.code == 0  # the bundled fan's verdict
     assert out.seconds < 60
     assert path.is_fifo()  # left alone, never replaced
 

@@ -49,5 +49,16 @@ def test_init_verdict_stated_in_the_readme(tmp_path: Path) -> None:
 def test_fixed_point_verdict_stated_in_the_readme(tmp_path: Path) -> None:
     text = FAN.read_text(encoding="utf-8").replace("\nrotor:\n", "\nrotor:\n  model: fixed-point\n", 1)
     assert "model: fixed-point" in text
-    assert "fails one gate, `runup-amplitude`" in README.replace("\n", " ")
-    assert _errors(_beside_the_fan(tmp_path, text)) == ["runup-amplitude"]
+    assert "as an assumption) passes too" in README.replace("\n", " ")
+    assert _errors(_beside_the_fan(tmp_path, text)) == []
+    assert _errors(FAN) == []
+    assert "The bundled fan **passes**" in README
+
+
+def test_failing_example_verdict_stated_in_the_readme() -> None:
+    prose = README.replace("\n", " ")
+    m = re.search(r"`ambdesign check configs/fan-unstable.yaml` fails (\d+) error gates", prose)
+    assert m, "README states the failing example's verdict"
+    errors = _errors(ROOT / "configs" / "fan-unstable.yaml")
+    assert len(errors) == int(m.group(1))
+    assert "static-stability" in errors

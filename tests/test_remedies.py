@@ -17,7 +17,7 @@ import re
 import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
-from tests.conftest import FAN, ROOT
+from tests.conftest import ROOT, UNSTABLE
 
 from ambdesign.analyses import Results
 from ambdesign.constants import GRAVITY
@@ -98,7 +98,7 @@ def _stated(design: Design, name: str, **kw: float) -> Design:
 
 def _fan_variants(rng: np.random.Generator, n: int) -> list[Design]:
     """The fan on its rings (free rotor, Table 1 at the force centres) with stiffnesses and L varied."""
-    fan = load_spec(FAN)
+    fan = load_spec(UNSTABLE)
     out = []
     for _ in range(n):
         d = _stated(
@@ -155,7 +155,7 @@ def test_every_printed_stability_remedy_applied_as_printed_passes() -> None:
 
 def test_the_other_gates_a_remedy_moves_are_named() -> None:
     """On the fan: what the sentence says each remedy makes pass or fail is what the copy's gates do."""
-    fan = load_spec(FAN)
+    fan = load_spec(UNSTABLE)
     res = Results(fan)
     (g,) = evaluate(fan, res, only={"static-stability"})
     before = {x.id: x.status for x in evaluate(fan, res, explain=False) if x.severity == "error"}
@@ -179,7 +179,7 @@ def test_the_other_gates_a_remedy_moves_are_named() -> None:
 
 def test_the_least_added_stiffness_is_the_closed_form_over_the_rotors_length() -> None:
     """The fan (free rotor): Table 1 at the rings' force centres, the active bearing at O."""
-    fan = load_spec(FAN)
+    fan = load_spec(UNSTABLE)
     centres = [compute_bearing(b).tilt_centre for b in fan.passive_bearings]
     kr = 8000.0 + 38000.0 + 1000.0
     c = 8000.0 * centres[0] + 38000.0 * centres[1]

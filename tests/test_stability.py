@@ -121,8 +121,28 @@ def test_fixes_are_the_exact_thresholds(fan_design: Design) -> None:
     assert abs(np.linalg.det(first_principles_k(d2))) < 1e-8 * np.abs(k).max() ** 2
 
 
-def test_the_fans_rings_make_it_statically_unstable(fan_design: Design) -> None:
-    """Table 1 stiffnesses at the force centres of the chosen rings: k_t - c^2/k_r < m g L."""
+def test_the_fans_found_rings_make_it_statically_stable(fan_design: Design) -> None:
+    """Table 1 stiffnesses at the force centres of the rings fan-rings.design.yaml found:
+    sum k_i z_i = 8,000 x 43.79 mm + 38,000 x 9.447 mm = 709 N < sqrt(k_r K_t) = 920 N."""
+    r = Results(fan_design)
+    s = r["static_stability"]
+    b = totals(fan_design)
+    centres = [compute_bearing(p).tilt_centre for p in fan_design.passive_bearings]
+    assert centres == pytest.approx([0.04379, 0.009447], abs=1e-5)
+    c = sum(p.radial_stiffness * e for p, e in zip(b.passive, centres, strict=True))
+    mgl = fan_design.rotor.mass * GRAVITY * fan_design.rotor.cg_to_pivot
+    schur = b.tilt_stiffness - mgl - c * c / b.radial_stiffness
+    assert schur > 0
+    assert s.free_tilt_stiffness == pytest.approx(schur, rel=1e-9)
+    assert s.stable
+    gates = {g.id: g for g in evaluate(fan_design, r)}
+    assert gates["static-stability"].passed
+    assert gates["tilt-stability"].value == pytest.approx(schur + mgl, rel=1e-9)  # limit m g L
+
+
+def test_the_fans_first_rings_make_it_statically_unstable(unstable_design: Design) -> None:
+    """Table 1 stiffnesses at the force centres of the first rings: k_t - c^2/k_r < m g L."""
+    fan_design = unstable_design
     r = Results(fan_design)
     s = r["static_stability"]
     b = totals(fan_design)
@@ -154,8 +174,8 @@ def test_the_fans_rings_make_it_statically_unstable(fan_design: Design) -> None:
     assert math.isnan(r["runup"].minimum.acceleration)
 
 
-def test_divergent_modes_are_labelled_divergent(fan_design: Design) -> None:
-    c = campbell_of_design(fan_design, totals(fan_design), points=50)
+def test_divergent_modes_are_labelled_divergent(unstable_design: Design) -> None:
+    c = campbell_of_design(unstable_design, totals(unstable_design), points=50)
     div = [b for b in c.branches if b.direction == "divergent"]
     assert len(div) == 2
     assert {b.name.split("(")[1] for b in div} == {"growing)", "decaying)"}

@@ -519,15 +519,16 @@ gates: [radial-resonance-free]
 
 
 def test_gate_failing_without_a_value_counts_as_failing(tmp_path: Path) -> None:
-    # the bundled fan as a free rigid body is statically unstable (static-stability fails), so the
-    # radial gates fail "rotor unstable" with no value: no evidence of a pass, the worst margin is -inf
+    # the failing example (configs/fan-unstable.yaml) as a free rigid body is statically unstable
+    # (static-stability fails), so the radial gates fail "rotor unstable" with no value: no evidence
+    # of a pass, the worst margin is -inf
     path = _study(tmp_path, """
 samples: 8
 parameters:
   - {path: rotor.rated_speed, distribution: uniform, low: 3000 rpm, high: 5000 rpm}
 gates: [radial-resonance-free]
 """)
-    r = _run(path)
+    r = _run(path, spec=Path(__file__).resolve().parents[1] / "configs" / "fan-unstable.yaml")
     assert np.isnan(r.value[:, 0]).all()
     assert (r.passed[:, 0] == 0.0).all()
     assert r.overall().passed == 0
