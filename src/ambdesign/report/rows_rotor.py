@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from ambdesign.report.rows import (
     PAPER_POLAR_INERTIA,
     RPM,
@@ -319,14 +321,13 @@ def _runup_rows(design: Design, fixed: Any, results: Any) -> list[Row]:
             value=r.peak_displacement * 1e6,
             sense="below",
             unit="um",
-            expect="differs",
-            bounds=(550.0, 700.0),
+            expect="agrees",
             printed="'as long as the rotor accelerates fast enough, it will not collide'",
             reason=f"Binding at {r.peak_plane} (bearing II's 0.5 mm radial air gap): "
-            f"{r.peak_displacement * 1e6:,.0f} um near {r.peak_speed * RPM:,.0f} rpm. With the printed "
-            "I_a = 1.4e-4 kg m^2 the forward tilt resonance (3,201 rpm) is slow to pass: 'fast enough' is "
-            "about 1,400 rad/s^2 here, twice the assumed rate (the paper gives none). Bounds: 550 to "
-            "700 um (the peak falls as the rate rises).",
+            f"{r.peak_displacement * 1e6:,.0f} um near {r.peak_speed * RPM:,.0f} rpm, within the gap at the "
+            "assumed rate (the paper gives none; `ambdesign runup` gives the least one). With the first "
+            "rings' clearance planes (configs/fan-unstable.yaml, higher up the rotor) the same reading "
+            "peaks at 617 um and needs about 1,400 rad/s^2.",
         ),
         inequality(
             t,
@@ -345,21 +346,30 @@ def _runup_rows(design: Design, fixed: Any, results: Any) -> list[Row]:
     ]
     free = results["static_stability"]
     if free.model == "free":
+        u, ru = results["unbalance"], results["runup"]
+        holds = (
+            bool(free.stable)
+            and bool(np.all(np.asarray(u.plane_worst) <= np.asarray(u.plane_limits)))
+            and bool(np.all(np.asarray(ru.plane_peaks) <= np.asarray(ru.plane_limits)))
+        )
         rows.append(
             claim(
                 t,
                 "Steady unbalance and run-up within the clearance planes, free rigid body on the rings",
                 "sec. 2-3",
                 printed="within 0.25 mm steady; no contact in the run-up",
-                holds=bool(free.stable),
-                value_text=f"no orbit: statically unstable ({free.smallest_eigenvalue:,.0f} 1/s^2)",
-                value=free.smallest_eigenvalue,
-                unit="1/s^2",
-                expect="differs",
-                bounds=(-40_000.0, -20_000.0),
-                reason="With Table 1 at the chosen rings' force centres the free rotor diverges (rows above, "
-                "static-stability): no steady orbit and no run-up exist at any clearance plane. Bounds: the "
-                "smallest eigenvalue of the stiffness pencil, -28,593 1/s^2.",
+                holds=holds,
+                value_text=(
+                    f"steady {u.worst * 1e6:,.0f} um at {u.worst_plane}, run-up "
+                    f"{ru.peak_displacement * 1e6:,.0f} um at {ru.peak_plane} ({acc})"
+                    if free.stable
+                    else f"no orbit: statically unstable ({free.smallest_eigenvalue:,.0f} 1/s^2)"
+                ),
+                expect="agrees",
+                reason="Table 1 at the force centres of the spec's rings (bearing II's found by "
+                "`ambdesign design configs/fan-rings.design.yaml`): the free rotor is statically stable, "
+                "its steady orbit and its run-up at the spec's rate stay inside bearing II's 0.5 mm radial "
+                "air gap at both ends of the stacks.",
             )
         )
     return rows
@@ -419,22 +429,20 @@ def _rotor_model_rows(design: Design, results: Any) -> list[Row]:
     rows.append(
         inequality(
             t,
-            "Tilt statically stable as a free rigid body on the chosen rings, k_θ - c²/k_r > m g L",
+            "Tilt statically stable as a free rigid body on the spec's rings, k_θ - c²/k_r > m g L",
             "sec. 2, eq. 3-4 (free body)",
             limit=mgl,
             value=free.free_tilt_stiffness + mgl,
             sense="above",
             unit="N m/rad",
-            expect="differs",
-            # k_θ - c²/k_r = 18.0 - 1,058² / 47,000 = -5.8 N m/rad; bounds: c²/k_r from 20 to 28 N m/rad
-            bounds=(-10.0, -2.0),
+            expect="agrees",
             printed="k_θ > m g L: stable",
-            reason=f"Table 1 stiffnesses at the force centres of the chosen rings (coupling c = "
-            f"{free.coupling:,.0f} N/rad, vanishing {free.coupling_free_point * 1e3:.1f} mm above O): the "
-            "coupling outweighs k_r (k_θ - m g L), the stiffness matrix is indefinite and the rotor "
-            "diverges. The paper's unprinted geometry is not this one; these rings reproduce Table 1 "
-            "about O but cannot hold the rotor without O being held. Bounds: k_θ - c²/k_r between "
-            "-10 and -2 N m/rad (c²/k_r = 24 against k_θ = 18).",
+            reason=f"Table 1 stiffnesses at the force centres of the spec's rings (coupling c = "
+            f"{free.coupling:,.0f} N/rad, vanishing {free.coupling_free_point * 1e3:.1f} mm above O): "
+            "c²/k_r stays below k_θ - m g L, so the stiffness matrix is positive definite without O held. "
+            "Bearing II's rings were found for it (docs/passive.md); the first rings, whose force centre "
+            "was 18.6 mm above O (configs/fan-unstable.yaml), gave -5.8 N m/rad: the paper's fixed-point "
+            "reading hides that the free body's stability depends on where the bearings act.",
         )
     )
     return rows
@@ -479,31 +487,26 @@ def _passive_rows(design: Design, results: Any) -> list[Row]:
         assert st is not None
         for key, label, unit in _TABLE1:
             forced = b.name == "I" and key == "axial_instability"
-            force_ii = b.name == "II" and key == "axial_force"
             rows.append(
                 equal(
                     t,
-                    f"Bearing {b.name} {label} from the chosen ring geometry",
+                    f"Bearing {b.name} {label} from the spec's ring geometry",
                     "Table 1",
                     paper=getattr(st, key),
                     value=getattr(g, key),
                     unit=unit,
                     tolerance=0.05,
-                    expect="differs" if forced or force_ii else "agrees",
-                    # I: 2 k_r with k_r within 5 % of 8,000 N/m; II: what the stiffness-matched rings give
-                    bounds=(2 * 8_000 * 0.95 / 26_300 - 1, 2 * 8_000 * 1.05 / 26_300 - 1)
-                    if forced
-                    else (-0.35, -0.15)
-                    if force_ii
-                    else None,
+                    expect="differs" if forced else "agrees",
+                    # I: 2 k_r with k_r within 5 % of 8,000 N/m
+                    bounds=(2 * 8_000 * 0.95 / 26_300 - 1, 2 * 8_000 * 1.05 / 26_300 - 1) if forced else None,
                     reason=(
                         "Earnshaw: rigid magnets give exactly 2 k_r, so no geometry reaches Table 1's "
                         "26,300 N/m with 8,000 N/m radial (bounds: 2 k_r with k_r within 5 % of 8,000)."
                         if forced
-                        else "Modelling choice: the rings are chosen for bearing II's radial and tilting "
-                        "stiffness; the rigid-magnet pair (no iron) that gives them repels 15 to 35 % more "
-                        "than the finite-element force of Table 1 (the bounds)."
-                        if force_ii
+                        else "Modelling choice: the paper gives no dimensions; bearing II's rings were found "
+                        "by `ambdesign design configs/fan-rings.design.yaml` for all four Table 1 values "
+                        "within 3 % at the paper's 0.5 mm gap, every error gate passing (docs/passive.md)."
+                        if b.name == "II"
                         else "Modelling choice: the paper gives no dimensions; the spec's rings are chosen "
                         "so the coaxial rigid-magnet model (no iron) comes within 5 % of Table 1 "
                         "(docs/passive.md)."
@@ -534,11 +537,12 @@ def _ring_count_rows() -> list[Row]:
             value=radial[label],
             unit="N/m",
             tolerance=0.05,
-            expect="differs",
-            bounds=(0.05, 0.20),
-            reason="Modelling choice: the study varies the ring counts of the chosen geometry (rigid "
-            "magnets, no iron), matched to the paper at 3+4; the paper's finite-element geometry is "
-            "not published. The rigid stacks come out 5 to 20 % stiffer than the paper's (the bounds).",
+            expect="agrees" if label == "3+3" else "differs",
+            bounds=None if label == "3+3" else (0.05, 0.10),
+            reason="Modelling choice: the study varies the ring counts of the spec's geometry (rigid "
+            "magnets, no iron, bearing II's rings found for Table 1 at 3+4); the paper's finite-element "
+            "geometry is not published. 3+3 comes within 1 % of the paper's; 4+4 comes out 5 to 10 % "
+            "stiffer (the bounds).",
             digits=5,
         )
         for label in ("3+3", "4+4")
