@@ -412,3 +412,31 @@ def test_a_constraint_gate_check_cannot_run_neither_blocks_nor_binds(tmp_path: P
     col = problem.constraint_gates.index("rigid-body-validity")
     assert (r.evaluated.constraints[:, col] == 0.0).all()
     assert "rigid-body-validity" not in r.to_dict()["best"]["binding"]
+
+
+def test_the_showcase_problem_admits_the_bundled_rings_and_refuses_the_first_ones() -> None:
+    # configs/fan-rings.design.yaml found the bundled fan's bearing II rings (docs/design.md): the
+    # rings as written in fan.yaml (rounded to 1 um) meet every constraint of the problem, the first
+    # rings (configs/fan-unstable.yaml: 13-15 mm, 2 mm high, foot 21.865 mm, housing to 18.031 mm)
+    # do not: their free rotor is statically unstable and their force misses Table 1
+    from ambdesign.design.evaluate import complete, evaluate
+    from ambdesign.design.outputs import constraint_names
+
+    problem = load_problem(CONFIGS / "fan-rings.design.yaml")
+    assert [v.path.split(".")[-1] for v in problem.variables[: problem.searched]] == [
+        "outer_radius", "height", "bottom", "outer_radius"
+    ]
+    found = [6.762e-3, 3.7e-3, 5.334e-3, 9.248e-3]
+    first = [15e-3, 2e-3, 21.865e-3, 18.031e-3]
+    with backend() as b:
+        ev = evaluate(problem, complete(problem, np.array([found, first])), b)
+    names = constraint_names(problem)
+    assert ev.feasible.tolist() == [True, False]
+    failing = {names[k] for k in np.flatnonzero(ev.constraints[1] > 0)}
+    assert {"static-stability", "target:passive_bearings[II].geometry.axial_force"} <= failing
+    # the tie gives the paper's 0.5 mm gap and the 1 mm ring width
+    row = ev.values[0]
+    path = [v.path for v in problem.variables]
+    inner = row[path.index("passive_bearings[II].stator_stack.inner_radius")]
+    assert inner - row[path.index("passive_bearings[II].rotor_stack.outer_radius")] == pytest.approx(0.5e-3)
+    assert row[path.index("passive_bearings[II].rotor_stack.inner_radius")] == pytest.approx(5.762e-3)
