@@ -1,9 +1,10 @@
 """Every figure, drawn for passing and failing designs: what it draws, not its pixels.
 
-The designs: the bundled fan (configs/fan.yaml, failing: its free rigid rotor
-is statically unstable), tests/data/heavy_rings.yaml (a heavier, faster rotor
+The designs: the bundled fan (configs/fan.yaml, passing), the failing example
+(configs/fan-unstable.yaml: its free rigid rotor is statically unstable),
+tests/data/heavy_rings.yaml (a heavier, faster rotor
 on three computed ring bearings: other magnitudes, other label positions),
-and variants of the fan that fail in other ways (:data:`VARIANTS`): its
+and variants of the failing example that fail in other ways (:data:`VARIANTS`): its
 ``rotor.model: fixed-point`` reading (run-up over its limit), a slower
 run-up, a controller sampled at 2 kHz (the sampled loop is unstable) and a
 1 A coil current limit (lift-off saturates). Each figure is drawn as the
@@ -33,8 +34,9 @@ from ambdesign.spec.variants import set_path
 
 ROOT = Path(__file__).resolve().parents[1]
 FAN = ROOT / "configs" / "fan.yaml"
+UNSTABLE = ROOT / "configs" / "fan-unstable.yaml"
 HEAVY = Path(__file__).resolve().parent / "data" / "heavy_rings.yaml"
-SPECS = {"fan": FAN, "heavy": HEAVY}
+SPECS = {"fan": FAN, "unstable": UNSTABLE, "heavy": HEAVY}
 RPM = 2 * math.pi / 60  # [rad/s] per rpm
 
 #: failing variants of the fan: the spec edits, and the figures each one is for
@@ -50,10 +52,11 @@ VARIANTS: dict[str, tuple[dict[str, Any], tuple[str, ...]]] = {
 
 
 def _variant(edits: dict[str, Any]) -> Design:
-    data = yaml.safe_load(FAN.read_text(encoding="utf-8"))
+    data = yaml.safe_load(UNSTABLE.read_text(encoding="utf-8"))
     for path, value in edits.items():
         set_path(data, path, value)
-    return load_spec_text(yaml.safe_dump(data, sort_keys=False), file="fan-variant.yaml", base=FAN.parent)
+    text = yaml.safe_dump(data, sort_keys=False)
+    return load_spec_text(text, file="fan-variant.yaml", base=UNSTABLE.parent)
 
 
 @pytest.fixture(scope="module")
@@ -369,8 +372,8 @@ def _lines(ax: Any) -> dict[str, Any]:
 
 def test_unbalance_of_an_unstable_rotor_says_why_it_has_no_curve(loaded: FanResults) -> None:
     """The fan's free rotor diverges: no plane curve, no entry for one; the limit and the reason instead."""
-    d, r = loaded["fan"]
-    assert not r["static_stability"].stable  # the premise: the bundled fan is statically unstable
+    d, r = loaded["unstable"]
+    assert not r["static_stability"].stable  # the premise: the failing example is statically unstable
     ax = _unbalance(d, r).axes[0]
     assert not [name for name in _lines(ax) if name.startswith(("plane", "translation"))]
     assert _legend(ax) == ["limit 250 um"]  # rotor.vibration_limit: 0.25 mm
@@ -403,7 +406,7 @@ def test_unbalance_draws_the_translation_of_o_once(loaded: FanResults) -> None:
 
 def test_runup_of_an_unstable_rotor_spans_the_planned_ramp(loaded: FanResults) -> None:
     """No history: the axis runs over the ramp 4,000 rpm / 700 rad/s^2 = 0.598 s, not 1 s; limits labelled."""
-    d, r = loaded["fan"]
+    d, r = loaded["unstable"]
     ax = _runup(d, r).axes[0]
     assert ax.get_xlim() == pytest.approx((0.0, 4000 * RPM / 700.0))
     assert _legend(ax) == ["run-up limit 500 um", "steady limit 250 um"]  # 2 x and 1 x the 250 um
@@ -430,7 +433,7 @@ def _growing(campbell: Any) -> list[tuple[Any, Any]]:
 
 
 def test_campbell_of_an_unstable_rotor_says_so_and_marks_the_growing_modes(loaded: FanResults) -> None:
-    d, r = loaded["fan"]
+    d, r = loaded["unstable"]
     c = r["campbell"]
     ax = _campbell(d, r).axes[0]
     assert "UNSTABLE" in ax.get_title()
@@ -461,7 +464,7 @@ def test_campbell_of_a_stable_rotor_has_no_warning(loaded: FanResults) -> None:
     assert any(t.get_text().startswith("3,201 rpm") for t in ax.texts)  # the paper's tilt crossing
 
 
-@pytest.mark.parametrize("spec", ["fan", "fixed-point"])
+@pytest.mark.parametrize("spec", ["unstable", "fixed-point"])
 def test_overlay_shows_every_tilt_stiffness(spec: str, loaded: FanResults) -> None:
     """Figure 4: coinciding curves nest (the first widest, underneath); colours keyed apart from styles.
 
@@ -492,7 +495,7 @@ def test_overlay_shows_every_tilt_stiffness(spec: str, loaded: FanResults) -> No
     for text, style in keyed.items():
         assert (text in entries) == (style in branch_styles), text
     for t in keys:
-        assert t.endswith("(unstable)") == (spec == "fan"), t  # the free fan is unstable at every k_t drawn
+        assert t.endswith("(unstable)") == (spec == "unstable"), t  # unstable at every k_t drawn
 
 
 def test_loop_legends_beside_the_data_and_the_phase_spans_it(loaded: FanResults) -> None:

@@ -128,10 +128,10 @@ def test_quiet_check_prints_only_the_verdict(tmp_path: Path) -> None:
 def test_closed_stdout_is_not_an_error() -> None:
     """`ambdesign check | head -1`: the reader closes the pipe early; the exit code stays the verdict's.
 
-    Twelve specs print ~150 kB, more than a pipe buffers (64 kB on Linux), so
-    the writer does meet the closed pipe.
+    Twelve failing specs (the failing example, whose explanations are long) print ~150 kB, more
+    than a pipe buffers (64 kB on Linux), so the writer does meet the closed pipe.
     """
-    fan = str(Path(__file__).resolve().parents[1] / "configs" / "fan.yaml")
+    fan = str(Path(__file__).resolve().parents[1] / "configs" / "fan-unstable.yaml")
     with subprocess.Popen(
         [sys.executable, "-m", "ambdesign", "check", *[fan] * 12],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
