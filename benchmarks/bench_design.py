@@ -28,8 +28,11 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
+import re
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -43,25 +46,41 @@ def main() -> None:
     ap.add_argument("--loop", type=int, default=10)
     ap.add_argument("--fixed-point", action="store_true", help="Read the rotor at its fixed point.")
     ap.add_argument("--no-optimise", action="store_true", help="Only the evaluation rows.")
+    ap.add_argument("--problem", type=Path, default=PROBLEM, help="Problem file (default fan-pass).")
+    ap.add_argument("--no-loop", action="store_true", help="Only the optimiser against random search.")
     args = ap.parse_args()
 
-    from ambdesign.design.evaluate import backend, complete, evaluate
-    from ambdesign.design.optimise import choose, decode, genes_bounds
-    from ambdesign.design.outputs import edited_spec, run_design
+    from ambdesign.design.optimise import genes_bounds
     from ambdesign.design.schema import load_problem
+
+    path = args.problem.resolve()
+    if args.fixed_point:  # the same problem with the rotor read at its fixed point, beside it
+        text = args.problem.read_text()
+        fixed = "\noverrides: {rotor.model: fixed-point}"
+        text = re.sub(r"(?m)^spec: .*$", lambda m: m.group(0) + fixed, text, count=1)
+        path = args.problem.resolve().parent / f".bench-fixed-point-{os.getpid()}.design.yaml"
+        path.write_text(text)
+        try:
+            problem = load_problem(path)
+        finally:
+            path.unlink()
+    else:
+        problem = load_problem(path)
+    lo, hi, _ = genes_bounds(problem)
+    if not args.no_loop:
+        _rows(args, problem, lo, hi)
+    if not args.no_optimise:
+        _versus_random(problem, lo, hi)
+
+
+def _rows(args: argparse.Namespace, problem: Any, lo: Any, hi: Any) -> None:
+    """Candidates per second batched, against loops of checks."""
+    from ambdesign.design.evaluate import backend, complete, evaluate
+    from ambdesign.design.optimise import decode
+    from ambdesign.design.outputs import edited_spec
     from ambdesign.gates.verdict import run_check
     from ambdesign.spec import load_spec_text
 
-    path = PROBLEM
-    if args.fixed_point:
-        import tempfile
-
-        folder = Path(tempfile.mkdtemp())
-        path = folder / PROBLEM.name
-        text = PROBLEM.read_text().replace("spec: fan.yaml\n", "overrides: {rotor.model: fixed-point}\n")
-        path.write_text(text)
-    problem = load_problem(path)
-    lo, hi, _ = genes_bounds(problem)
     rng = np.random.default_rng(0)
     genes = lo + (hi - lo) * rng.random((args.population, len(lo)))
     values = complete(problem, decode(problem, genes))
@@ -88,8 +107,14 @@ def main() -> None:
               f"({args.loop} candidates); batched is {loop / per:.0f}x faster "
               f"(cpu {loop_cpu / per_cpu:.0f}x)")
 
-    if args.no_optimise:
-        return
+
+
+def _versus_random(problem: Any, lo: Any, hi: Any) -> None:
+    """The optimiser's best against the best of as many uniform random candidates."""
+    from ambdesign.design.evaluate import backend, complete, evaluate
+    from ambdesign.design.optimise import choose, decode
+    from ambdesign.design.outputs import run_design
+
     with backend() as b:
         t0 = time.perf_counter()
         r = run_design(problem, b)
@@ -98,16 +123,23 @@ def main() -> None:
     n = len(ev.errors)
     best = float(ev.objectives[r.choice.best, 0]) if r.feasible else float("nan")
     print(f"optimiser ({problem.algorithm}, seed {problem.seed}): {n} evaluations in {took:.1f} s, "
-          f"best {best:.1f} (feasible {r.feasible})")
+          f"best {best:.6g} (feasible {r.feasible}, {int(ev.feasible.sum())} feasible candidates)")
     rnd = dataclasses.replace(problem)
     genes = lo + (hi - lo) * np.random.default_rng(problem.seed).random((n, len(lo)))
     with backend() as b:
         rev = evaluate(rnd, complete(rnd, decode(rnd, genes)), b)
     c = choose(rnd, rev)
-    rbest = float(rev.objectives[c.best, 0]) if c.feasible else float("nan")
-    print(f"random search, {n} evaluations: best {rbest:.1f} (feasible {c.feasible}, "
-          f"{int(rev.feasible.sum())} feasible candidates); optimiser "
-          f"{'better' if best < rbest else 'NOT better'} by {(rbest - best) / rbest:+.2%}")
+    if not c.feasible:
+        print(f"random search, {n} evaluations: no feasible candidate (least total violation "
+              f"{float(rev.violation.min()):.3g}); the optimiser "
+              f"{'found one' if r.feasible else 'found none either'}")
+        return
+    rbest = float(rev.objectives[c.best, 0])
+    sign = 1.0 if problem.objectives[0].sense == "min" else -1.0
+    better = r.feasible and sign * best < sign * rbest
+    print(f"random search, {n} evaluations: best {rbest:.6g} ({int(rev.feasible.sum())} feasible "
+          f"candidates); optimiser {'better' if better else 'NOT better'} by "
+          f"{sign * (rbest - best) / abs(rbest):+.2%}")
 
 
 if __name__ == "__main__":
