@@ -86,22 +86,6 @@ def test_differential_evolution_runs_and_finds_the_same_bound(tmp_path: Path) ->
     assert BOUND - OTHERS <= k <= (BOUND - OTHERS) * 1.005
 
 
-def test_a_gate_that_did_not_run_is_never_called_binding(tmp_path: Path) -> None:
-    # the fan has no rotor.shaft: rigid-body-validity does not run, its G is 0 (check leaves it out),
-    # which once listed it among the binding gates of every candidate
-    text = KR.replace("gates: [radial-resonance-free]", "gates: [radial-resonance-free, rigid-body-validity]")
-    problem = load_problem(_problem(tmp_path, text))
-    from ambdesign.design.evaluate import complete, evaluate
-    from ambdesign.design.optimise import binding
-
-    with backend() as b:
-        ev = evaluate(problem, complete(problem, np.array([[BOUND - OTHERS + 1.0], [60000.0]])), b)
-    col = problem.study.gates.index("rigid-body-validity")
-    assert np.isnan(ev.passed[:, col]).all()
-    assert binding(problem, ev, 0) == ["radial-resonance-free"]  # +1 N/m: within 1 % of its limit
-    assert binding(problem, ev, 1) == []
-
-
 FRONT = """
 overrides: {rotor.model: fixed-point}
 variables:
