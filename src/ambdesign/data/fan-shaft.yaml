@@ -1,6 +1,8 @@
-# ambdesign spec: configs/fan.yaml with a shaft and hub (rotor.shaft, rotor.disks) for the bending
-# modes and the rigid-body-validity gate; everything else is fan.yaml's (tests/test_bending_gate.py
-# checks that the two designs differ only there). The fan of
+# ambdesign spec: configs/fan-unstable.yaml (the fan with its FIRST bearing II rings, statically
+# unstable as a free body: the shaft and hub below were sized for those rings' masses and places)
+# with a shaft and hub (rotor.shaft, rotor.disks) for the bending modes and the rigid-body-validity
+# gate; everything else is fan-unstable.yaml's (tests/test_bending_gate.py checks that the two
+# designs differ only there). The fan of
 #   T.-J. Yeh, "Design, Analysis and Control of a Semi-active Magnetic Bearing
 #   System for Rotating Machine Applications", ICINCO 2015, pp. 503-510.
 # Every value says where it comes from. "assumed" marks values the paper does
