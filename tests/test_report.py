@@ -99,7 +99,12 @@ def test_verdict_holds_the_gates_with_independent_numbers(
         value = float(gt["value"])
         rule = value >= limit if gt["sense"] == "min" else value <= limit
         assert gt["passed"] is (rule and math.isfinite(value)), gt["id"]
-    blocking = [gt["id"] for gt in doc["gates"] if gt["severity"] == "error" and not gt["passed"]]
+    # a gate that did not run (no rotor.shaft) is reported, not blocking: the verdict is the run gates'
+    blocking = [
+        gt["id"]
+        for gt in doc["gates"]
+        if gt["severity"] == "error" and not gt["passed"] and gt["status"] != "not-run"
+    ]
     assert doc["passed"] is (not blocking)
     assert fan_report.passed is doc["passed"]
 
