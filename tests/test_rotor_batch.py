@@ -17,10 +17,12 @@ from typing import Any
 
 import numpy as np
 import pytest
+from tests.conftest import UNSTABLE
 
 from ambdesign.analyses import Results, compute_batch
 from ambdesign.model import Design
 from ambdesign.rotor import modes, rigid
+from ambdesign.spec import load_spec
 
 RPM = 2 * math.pi / 60
 REL = 1e-12
@@ -63,7 +65,8 @@ def variants(fan_design: Design) -> list[Design]:
         _speeds(_rotor(fixed, inertia_polar=1.4e-5, damping_ratio=0.05), 4600.0),
         _rotor(fixed, cg_to_pivot=0.03),
         _stated(fixed, "I", tilt_stiffness=-2.0),  # k_t < m g L: statically unstable (tilt)
-        fan_design,  # free rotor with the rings' force centres: statically unstable (coupling)
+        fan_design,  # free rotor with the found rings' force centres: statically stable
+        load_spec(UNSTABLE),  # the first rings' force centres: statically unstable (coupling)
         _placed(_rotor(fan_design, damping_ratio=0.0), (0.035, 0.004)),  # free, undamped
         _speeds(_stated(_placed(fan_design, (0.03, -0.01), 0.002), "II", radial_stiffness=30000.0), 3000.0),
         _speeds(_rotor(fixed, eccentricity=60e-6), 4000.0, points=250),  # another grid length

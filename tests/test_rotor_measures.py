@@ -116,11 +116,11 @@ def test_free_rotor_tilt_value_counts_gravity_once(fan_design: Design) -> None:
     assert g.passed == (free_kt > mgl)
 
 
-def test_divergence_rate_of_the_unstable_free_rotor(fan_design: Design) -> None:
+def test_divergence_rate_of_the_unstable_free_rotor(unstable_design: Design) -> None:
     """M q'' + K q = 0 with q = phi e^{sigma t}: sigma^2 = -lambda_1 of K phi = lambda M phi (scipy)."""
     import scipy.linalg
 
-    r = Results(fan_design)
+    r = Results(unstable_design)
     s = r["static_stability"]
     model = r["rotor_model"]
     assert not s.stable
