@@ -782,8 +782,14 @@ def test_a_server_that_is_not_dask_is_a_clear_error(
 
 
 def test_nobody_listening_is_refused_fast(small_study: Path) -> None:
-    port, srv = _server(None)
-    srv.close()  # type: ignore[attr-defined]
+    # a port bound and released, never listened on: the connection is refused. (Closing a listening
+    # socket while a thread sits in accept() on it does not stop the kernel accepting: the
+    # connection was then accepted and held, Dask timed out instead, and the socket leaked.)
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
     out = cli("study", str(small_study), "--scheduler", f"127.0.0.1:{port}")
     assert out.code == 2
     assert out.seconds < 20
