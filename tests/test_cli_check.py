@@ -36,6 +36,10 @@ def test_check_bundled_fan_passes() -> None:
     assert rows
     assert "pass" in rows[0]
     assert "Free rigid rotor" in result.output
+    # the quasi-static run-up stays inside every clearance: no minimum acceleration to name
+    runup = runner.invoke(app, ["runup"])
+    assert runup.exit_code == 0, runup.output
+    assert "needs no minimum acceleration" in runup.output.replace("\n", " ")
 
 
 def test_check_failing_example_fails_static_stability(unstable_path: Path, fan_fixed_path: Path) -> None:

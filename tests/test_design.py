@@ -424,3 +424,34 @@ def test_the_showcase_problem_admits_the_bundled_rings_and_refuses_the_first_one
     inner = row[path.index("passive_bearings[II].stator_stack.inner_radius")]
     assert inner - row[path.index("passive_bearings[II].rotor_stack.outer_radius")] == pytest.approx(0.5e-3)
     assert row[path.index("passive_bearings[II].rotor_stack.inner_radius")] == pytest.approx(5.762e-3)
+
+
+def test_convergence_of_an_infeasible_run_has_readable_ticks(tmp_path: Path) -> None:
+    # no candidate passes (bearing II far too soft): the violation falls by parts per million, where a
+    # log axis once labelled every tick "1.22942 x 10^0"; generations are whole numbers
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ambdesign.plots.design import plot_design
+
+    _beside_unstable(tmp_path)
+    text = """
+spec: fan-unstable.yaml
+variables:
+  - {path: "passive_bearings[II].stated.radial_stiffness", low: 10000 N/m, high: 20000 N/m}
+objectives:
+  - {minimize: magnet_volume}
+algorithm: {population: 8, generations: 3}
+seed: 1
+"""
+    with backend() as b:
+        r = run_design(load_problem(_problem(tmp_path, text)), b)
+    assert not r.feasible
+    fig = plot_design(r)
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    labels = [t.get_text() for t in ax.get_yticklabels() if t.get_text()]
+    assert len(labels) >= 3
+    assert len(set(labels)) == len(labels)
+    ticks = [t.get_text().replace("−", "-") for t in ax.get_xticklabels() if t.get_text()]
+    assert all(float(t).is_integer() for t in ticks)

@@ -30,6 +30,8 @@ def test_display_units() -> None:
     assert display(0.2305, "s") == "230.5 ms"
     assert display(math.radians(55.0), "rad") == "55.00 deg"
     assert display(1.105, "1") == "1.105"
+    # a ring's magnet: pi (r_o^2 - r_i^2) h = pi (6.762^2 - 5.762^2) mm^2 x 3.7 mm = 0.1456 cm^3
+    assert display(math.pi * (6.762e-3**2 - 5.762e-3**2) * 3.7e-3, "m^3") == "0.1456 cm^3"
 
 
 def test_margin_text() -> None:

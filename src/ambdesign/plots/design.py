@@ -45,14 +45,13 @@ def plot_convergence(result: DesignResult, *, ax: Axes | None = None) -> Figure:
     viol = np.array([c["least_violation"] for c in conv], dtype=float)
     if not have.all():
         tw = ax.twinx() if have.any() else ax
-        tw.semilogy(
-            gen[~have],
-            np.maximum(viol[~have], 1e-12),
-            "s--",
-            color=COLORS[1],
-            markersize=3,
-            label="least total violation (none feasible yet)",
-        )
+        shown = np.maximum(viol[~have], 1e-12)
+        tw.plot(gen[~have], shown, "s--", color=COLORS[1], markersize=3,
+                label="least total violation (none feasible yet)")
+        if shown.max() > 10.0 * shown.min():  # a log axis only where it spans a decade
+            tw.set_yscale("log")  # (a narrower span gives ticks that all read alike)
+        else:
+            tw.ticklabel_format(axis="y", style="plain", useOffset=False)
         tw.set_ylabel("least total constraint violation", fontsize=8)
     # one legend for both axes, below them, so that it hides neither curve
     drawn = [ax] if have.all() or not have.any() else [ax, tw]
@@ -60,6 +59,9 @@ def plot_convergence(result: DesignResult, *, ax: Axes | None = None) -> Figure:
     ax.legend(
         handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False
     )
+    from matplotlib.ticker import MaxNLocator
+
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))  # generations are whole numbers
     ax.set_xlabel("generation")
     ax.set_title(
         f"convergence ({len(result.evaluated.errors):,} candidates, {result.problem.algorithm})", fontsize=9

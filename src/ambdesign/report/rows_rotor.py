@@ -9,8 +9,6 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from ambdesign.report.rows import (
     PAPER_POLAR_INERTIA,
     RPM,
@@ -346,12 +344,12 @@ def _runup_rows(design: Design, fixed: Any, results: Any) -> list[Row]:
     ]
     free = results["static_stability"]
     if free.model == "free":
+        from ambdesign.gates import evaluate
+
         u, ru = results["unbalance"], results["runup"]
-        holds = (
-            bool(free.stable)
-            and bool(np.all(np.asarray(u.plane_worst) <= np.asarray(u.plane_limits)))
-            and bool(np.all(np.asarray(ru.plane_peaks) <= np.asarray(ru.plane_limits)))
-        )
+        # the verdicts check gives: every clearance plane against its own limit (gates/rotor.py)
+        judged = evaluate(design, results, only={"unbalance-amplitude", "runup-amplitude"}, explain=False)
+        holds = bool(free.stable) and all(g.ran and g.passed for g in judged) and len(judged) == 2
         rows.append(
             claim(
                 t,
@@ -367,9 +365,10 @@ def _runup_rows(design: Design, fixed: Any, results: Any) -> list[Row]:
                 ),
                 expect="agrees",
                 reason="Table 1 at the force centres of the spec's rings (bearing II's found by "
-                "`ambdesign design configs/fan-rings.design.yaml`): the free rotor is statically stable, "
-                "its steady orbit and its run-up at the spec's rate stay inside bearing II's 0.5 mm radial "
-                "air gap at both ends of the stacks.",
+                "`ambdesign design configs/fan-rings.design.yaml`), judged by the gates "
+                "unbalance-amplitude and runup-amplitude at bearing II's 0.5 mm radial air gap, both ends "
+                "of the stacks: "
+                + ("the free rotor is statically stable and both stay inside." if holds else "it fails."),
             )
         )
     return rows
